@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.22)
+project(formica VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the grid engine's speed is part of its contract.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FORMICA_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(FORMICA_BUILD_TESTS "Build the tests" ON)
+option(FORMICA_BUILD_BENCH "Build the benchmarks" ON)
+
+# Floating-point flags are fixed for reproducibility: no -ffast-math, no FMA
+# contraction, no -march=native. The same seed must give the same bits on every
+# machine that runs this build. (-fno-math-errno changes no value: it only
+# lets sqrt compile to one instruction without setting errno.)
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wpedantic
+                    -Wshadow -Wnon-virtual-dtor)
+if(FORMICA_WERROR)
+  add_compile_options(-Werror)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+
+# Version string for manifests: git describe when available.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE FORMICA_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT FORMICA_GIT_VERSION)
+  set(FORMICA_GIT_VERSION "unknown")
+endif()
+
+include(cmake/FormicaTest.cmake)
+if(FORMICA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(src/core)
+add_subdirectory(src/grid)
+add_subdirectory(plugins)
+add_subdirectory(src/app)
+
+if(FORMICA_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(FORMICA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

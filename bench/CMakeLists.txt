@@ -1,0 +1,5 @@
+# Benchmarks print figures; they never gate a test.
+add_executable(grid_bench grid_bench.cc)
+target_link_libraries(grid_bench PRIVATE formica_builtins benchmark::benchmark)
+target_compile_definitions(grid_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(grid_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

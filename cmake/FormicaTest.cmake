@@ -1,0 +1,19 @@
+# formica_add_test(NAME SOURCES a.cc b.cc LIBS lib... LABELS unit|integration|render|slow)
+#
+# One GoogleTest executable per call; every test it contains is registered with
+# ctest under the given labels, so `ctest -L unit` runs the fast set.
+function(formica_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    message(FATAL_ERROR "formica_add_test(${name}): LABELS is required")
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    FORMICA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    PROPERTIES LABELS "${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 30)
+endfunction()

@@ -1,0 +1,134 @@
+#include "foraging/layouts.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace formica::foraging {
+
+PilesLayout::PilesLayout(int singles, std::vector<PileGroup> piles)
+    : singles_(singles), piles_(std::move(piles)) {
+  FORMICA_THROW_UNLESS(singles_ >= 0, singles_);
+  for (const PileGroup& g : piles_) FORMICA_THROW_UNLESS(g.count >= 0 && g.size >= 1, g.count, g.size);
+}
+
+int PilesLayout::resource_count() const {
+  int n = singles_;
+  for (const PileGroup& g : piles_) n += g.count * g.size;
+  return n;
+}
+
+Layout PilesLayout::Generate(const ArenaGeometry& arena, Rng& rng) const {
+  const int n = arena.cells;
+  const long cells = static_cast<long>(n) * n;
+  if (resource_count() > cells / 2) {
+    throw std::runtime_error("layout of " + std::to_string(resource_count()) +
+                             " resources does not fit a " + std::to_string(n) + "x" +
+                             std::to_string(n) + " lattice (at most half its cells)");
+  }
+  std::vector<std::uint8_t> occupied(static_cast<std::size_t>(cells), 0);
+  auto at = [&](Cell c) -> std::uint8_t& {
+    return occupied[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(c.x)];
+  };
+  Layout layout;
+  layout.resources.reserve(static_cast<std::size_t>(resource_count()));
+  auto place = [&](Cell c) {
+    at(c) = 1;
+    layout.resources.push_back(c);
+  };
+
+  // Singles anywhere on the lattice, redrawn while occupied.
+  for (int i = 0; i < singles_; ++i) {
+    Cell c;
+    do {
+      c = Cell{static_cast<int>(rng.UniformInt(static_cast<std::uint64_t>(n))),
+               static_cast<int>(rng.UniformInt(static_cast<std::uint64_t>(n)))};
+    } while (at(c));
+    place(c);
+  }
+
+  // Piles: a centre away from earlier centres, then each resource on its own.
+  const int lo = 2, hi = n - 5;
+  if (hi < lo) throw std::runtime_error("lattice too small for piles: " + std::to_string(n));
+  std::vector<Cell> centres;
+  auto clip = [n](long v) { return static_cast<int>(v < 0 ? 0 : (v >= n ? n - 1 : v)); };
+  for (const PileGroup& g : piles_) {
+    for (int p = 0; p < g.count; ++p) {
+      Cell centre;
+      long tries = 0;
+      bool near = true;
+      while (near) {
+        if (++tries > 1000000) throw std::runtime_error("cannot place pile centres 2 cells apart");
+        centre = Cell{lo + static_cast<int>(rng.UniformInt(static_cast<std::uint64_t>(hi - lo + 1))),
+                      lo + static_cast<int>(rng.UniformInt(static_cast<std::uint64_t>(hi - lo + 1)))};
+        near = false;
+        for (const Cell& e : centres) {
+          const double dx = centre.x - e.x, dy = centre.y - e.y;
+          if (std::sqrt(dx * dx + dy * dy) < 2.0) near = true;
+        }
+      }
+      centres.push_back(centre);
+      for (int k = 0; k < g.size; ++k) {
+        double radius = 2.0;
+        while (true) {
+          const double r = rng.Uniform(0.0, radius);
+          const double a = rng.Uniform(0.0, 2 * std::numbers::pi);
+          const Cell c{clip(std::lround(centre.x + r * std::cos(a))),
+                       clip(std::lround(centre.y + r * std::sin(a)))};
+          if (!at(c)) {
+            place(c);
+            break;
+          }
+          radius += 1.0;
+          if (radius > 8.0 * n) throw std::runtime_error("cannot place a pile resource");
+        }
+      }
+    }
+  }
+  return layout;
+}
+
+PilesLayoutPlugin::PilesLayoutPlugin(std::string id, std::string description, int singles,
+                                     std::vector<PileGroup> piles)
+    : id_(std::move(id)), description_(std::move(description)), singles_(singles), piles_(std::move(piles)) {}
+
+std::vector<KeyDoc> PilesLayoutPlugin::keys() const {
+  std::string pl;
+  for (const PileGroup& g : piles_) {
+    pl += (pl.empty() ? "" : ", ") + std::string("{count: ") + std::to_string(g.count) +
+          ", size: " + std::to_string(g.size) + "}";
+  }
+  return {
+      {"layout.singles", "integer", "resources", std::to_string(singles_),
+       "single resources, each at a uniform random free cell"},
+      {"layout.piles", "list of {count, size}", "resources", "[" + pl + "]",
+       "pile groups, placed in order after the singles"},
+  };
+}
+
+std::shared_ptr<const LayoutGenerator> PilesLayoutPlugin::Configure(const ConfigNode& layout) const {
+  layout.ExpectKeys({"type", "singles", "piles"});
+  int singles = singles_;
+  std::vector<PileGroup> piles = piles_;
+  if (auto s = layout.Find("singles")) {
+    const long long v = s->AsInt();
+    if (v < 0 || v > 1000000) s->Fail("must be in [0, 1000000] (got " + std::to_string(v) + ")");
+    singles = static_cast<int>(v);
+  }
+  if (auto p = layout.Find("piles")) {
+    piles.clear();
+    for (const ConfigNode& e : p->Elements()) {
+      e.ExpectKeys({"count", "size"});
+      const long long count = e.Child("count").AsInt();
+      const long long size = e.Child("size").AsInt();
+      if (count < 0 || count > 100000) e.Child("count").Fail("must be in [0, 100000]");
+      if (size < 1 || size > 100000) e.Child("size").Fail("must be in [1, 100000]");
+      piles.push_back(PileGroup{static_cast<int>(count), static_cast<int>(size)});
+    }
+  }
+  return std::make_shared<PilesLayout>(singles, piles);
+}
+
+PilesLayout PowerLawLayout() { return PilesLayout(64, {{16, 4}, {4, 16}, {1, 64}}); }
+
+}  // namespace formica::foraging

@@ -1,0 +1,118 @@
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "app/manifest.h"
+#include "core/engine.h"
+#include "core/io.h"
+#include "core/parallel.h"
+#include "core/stats.h"
+#include "core/world_spec.h"
+
+namespace formica::app {
+
+void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o) {
+  app.add_option("--world", o.world, "world file (YAML)")->required();
+  app.add_option("--params", o.params, "parameter file (YAML)")->required();
+  app.add_option("--replicates", o.replicates, "number of evaluations")->check(CLI::Range(1, 100000000));
+  app.add_option("--seed", o.seed, "master seed; replicate seeds are derived from it");
+  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  app.add_option("--set", o.sets, "override a world key, e.g. errors.positional_sigma_cells=4.5");
+  app.add_option("--out", o.out, "write evaluations.csv and manifest.json here");
+  app.add_option("--format", o.format, "summary format")->check(CLI::IsMember({"text", "json"}));
+}
+
+int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
+                const std::vector<std::string>& argv) {
+  std::vector<ConfigOverride> overrides;
+  for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
+  const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
+  const Genome genome =
+      LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id);
+
+  // Run the replicates; each writes its own slot, so the thread count never matters.
+  const auto n = static_cast<std::size_t>(o.replicates);
+  std::vector<EvaluationResult> results(n);
+  const auto t0 = std::chrono::steady_clock::now();
+  ParallelFor(n, o.threads, [&](std::size_t i, int) {
+    results[i] = Evaluate(world, genome, SeedsForReplicate(o.seed, i));
+  });
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::vector<double> collected;
+  int failed = 0;
+  for (const EvaluationResult& r : results) {
+    if (r.ok) collected.push_back(r.collected);
+    else ++failed;
+  }
+
+  // Results and manifest.
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    std::ostringstream csv;
+    csv << "replicate,layout_seed,behaviour_seed,ok,collected";
+    for (const Metric& m : results.front().metrics) csv << "," << m.name;
+    csv << ",failure\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const EvaluationSeeds s = SeedsForReplicate(o.seed, i);
+      const EvaluationResult& r = results[i];
+      csv << i << "," << s.layout << "," << s.behaviour << "," << (r.ok ? 1 : 0) << "," << r.collected;
+      for (const Metric& m : r.metrics) csv << "," << FormatDouble(m.value);
+      csv << "," << r.failure << "\n";
+    }
+    WriteFileAtomic(o.out + "/evaluations.csv", csv.str());
+    nlohmann::json extra;
+    extra["subcommand"] = "evaluate";
+    extra["replicates"] = o.replicates;
+    extra["threads"] = o.threads == 0 ? HardwareThreads() : o.threads;
+    extra["overrides"] = o.sets;
+    extra["wall_s"] = wall_s;
+    const nlohmann::json manifest =
+        MakeManifest(argv, o.seed, {{"world", o.world}, {"params", o.params}}, extra);
+    WriteFileAtomic(o.out + "/manifest.json", manifest.dump(2) + "\n");
+  }
+
+  // Summary.
+  if (collected.empty()) {
+    std::cerr << "formica evaluate: every evaluation failed; first reason: " << results.front().failure << "\n";
+    return 1;
+  }
+  const Summary s = Summarize(collected);
+  if (o.format == "json") {
+    nlohmann::json j;
+    j["n"] = s.n;
+    j["failed"] = failed;
+    j["mean"] = s.mean;
+    j["sd"] = s.sd;
+    j["ci95"] = std::isfinite(s.ci95) ? nlohmann::json(s.ci95) : nlohmann::json(nullptr);
+    j["min"] = *std::min_element(collected.begin(), collected.end());
+    j["max"] = *std::max_element(collected.begin(), collected.end());
+    j["world"] = o.world;
+    j["params"] = o.params;
+    j["seed"] = o.seed;
+    j["wall_s"] = wall_s;
+    nlohmann::json metrics;
+    for (std::size_t k = 0; k < results.front().metrics.size(); ++k) {
+      double sum = 0;
+      for (const EvaluationResult& r : results) sum += r.metrics[k].value;
+      metrics[results.front().metrics[k].name] = sum / static_cast<double>(n);
+    }
+    j["metrics_mean"] = metrics;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "world " << o.world << " (" << world.engine_id << ", " << world.robots
+              << " robots, " << world.layout->resource_count() << " resources), params " << o.params
+              << "\n";
+    std::cout << "collected per evaluation: mean " << s.mean << ", sd " << s.sd;
+    if (std::isfinite(s.ci95)) std::cout << ", 95% CI +/- " << s.ci95;
+    std::cout << " (n = " << s.n << (failed ? ", " + std::to_string(failed) + " failed" : "") << ", seed "
+              << o.seed << ", " << wall_s << " s)\n";
+    if (!o.out.empty()) std::cout << "results in " << o.out << "/evaluations.csv\n";
+  }
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace formica::app

@@ -1,0 +1,49 @@
+#include <iostream>
+
+#include "app/commands.h"
+#include "core/world_spec.h"
+
+namespace formica::app {
+
+namespace {
+// Prints a file's problems; returns how many there were.
+int Report(const std::string& path, const std::function<void()>& check) {
+  try {
+    check();
+  } catch (const ConfigErrors& es) {
+    for (const ConfigError& e : es.errors()) std::cerr << e.what() << "\n";
+    return static_cast<int>(es.errors().size());
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  }
+  std::cout << path << ": ok\n";
+  return 0;
+}
+}  // namespace
+
+int RunValidate(const std::vector<std::string>& paths, const Registry& registry) {
+  int problems = 0;
+  for (const std::string& path : paths) {
+    problems += Report(path, [&] {
+      const ConfigNode root = ConfigNode::LoadFile(path);
+      // A world file names its engine; anything else is read as a parameter file.
+      if (root.IsMap() && root.Has("engine")) {
+        ReadWorldSpec(root, registry);
+        return;
+      }
+      std::string controller = "formica.cpfa";
+      if (root.IsMap() && root.Has("controller")) {
+        const ConfigNode c = root.Child("controller");
+        controller = c.AsString();
+        if (!registry.FindController(controller)) {
+          c.Fail("unknown controller '" + controller + "' (known: " + registry.ControllerIds() + ")");
+        }
+      }
+      ReadGenome(root, registry.FindController(controller)->parameters(), controller);
+    });
+  }
+  return problems == 0 ? 0 : 2;
+}
+
+}  // namespace formica::app

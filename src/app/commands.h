@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// The `formica` subcommands. Each Run* returns the process exit code; user-input
+/// errors propagate as ConfigError and the caller turns them into exit code 2.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/registry.h"
+
+namespace formica::app {
+
+/// Options of `formica evaluate`.
+struct EvaluateOptions {
+  std::string world;
+  std::string params;
+  int replicates = 30;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::vector<std::string> sets;
+  std::string out;
+  std::string format = "text";
+};
+
+/// Adds the subcommand's options to `app`.
+void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o);
+int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+
+/// `formica validate PATH...`: reports every problem of each file.
+int RunValidate(const std::vector<std::string>& paths, const Registry& registry);
+
+/// `formica plugins`: lists the registered plug-ins with their keys.
+int RunPlugins(const Registry& registry);
+
+}  // namespace formica::app

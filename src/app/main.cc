@@ -1,0 +1,57 @@
+// The `formica` command line.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "app/builtins.h"
+#include "app/commands.h"
+#include "app/manifest.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  using namespace formica;
+  const std::vector<std::string> args(argv, argv + argc);
+  CLI::App app("formica: ant-inspired foraging swarms in a grid world and a physics world");
+  app.set_version_flag("--version", FormicaVersion());
+  app.require_subcommand(1);
+
+  app::EvaluateOptions eval;
+  CLI::App* evaluate = app.add_subcommand("evaluate", "evaluate a parameter set on N layouts");
+  app::AddEvaluateOptions(*evaluate, eval);
+
+  std::vector<std::string> validate_paths;
+  CLI::App* validate = app.add_subcommand("validate", "check world or parameter files; list every problem");
+  validate->add_option("paths", validate_paths, "files to check")->required();
+
+  CLI::App* plugins = app.add_subcommand("plugins", "list plug-ins with their keys, units and defaults");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // a bad command line is bad input
+  }
+
+  try {
+    const Registry registry = BuiltinRegistry();
+    if (*evaluate) return app::RunEvaluate(eval, registry, args);
+    if (*validate) return app::RunValidate(validate_paths, registry);
+    if (*plugins) return app::RunPlugins(registry);
+  } catch (const ConfigErrors& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "formica: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,55 @@
+#include "app/manifest.h"
+
+#include <chrono>
+#include <ctime>
+#include <iomanip>
+#include <sstream>
+
+#include "core/hash.h"
+#include "core/io.h"
+
+#ifndef FORMICA_VERSION
+#define FORMICA_VERSION "unknown"
+#endif
+
+namespace formica {
+
+std::string FormicaVersion() { return FORMICA_VERSION; }
+
+namespace {
+std::string Hex(std::uint64_t v) {
+  std::ostringstream os;
+  os << std::hex << std::setw(16) << std::setfill('0') << v;
+  return os.str();
+}
+std::string NowUtc() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::ostringstream os;
+  os << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
+  return os.str();
+}
+}  // namespace
+
+nlohmann::json MakeManifest(const std::vector<std::string>& argv, std::uint64_t seed,
+                            const std::vector<ManifestInput>& inputs, const nlohmann::json& extra) {
+  nlohmann::json m;
+  m["formica_version"] = FormicaVersion();
+  m["command"] = argv;
+  m["seed"] = seed;
+  m["started_utc"] = NowUtc();
+  nlohmann::json in = nlohmann::json::array();
+  for (const ManifestInput& i : inputs) {
+    nlohmann::json e;
+    e["role"] = i.role;
+    e["path"] = i.path;
+    e["fnv1a64"] = Hex(Fnv1a(ReadFile(i.path)));
+    in.push_back(e);
+  }
+  m["inputs"] = in;
+  for (auto it = extra.begin(); it != extra.end(); ++it) m[it.key()] = it.value();
+  return m;
+}
+
+}  // namespace formica

@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// The manifest written next to every run's results: command, seed, version,
+/// and the hashes of the inputs.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace formica {
+
+/// One input file of a run.
+struct ManifestInput {
+  std::string role;  ///< "world", "params", ...
+  std::string path;
+};
+
+/// Builds the manifest object; `extra` fields are merged in.
+nlohmann::json MakeManifest(const std::vector<std::string>& argv, std::uint64_t seed,
+                            const std::vector<ManifestInput>& inputs,
+                            const nlohmann::json& extra = nlohmann::json::object());
+
+/// The formica version string (git describe at configure time).
+std::string FormicaVersion();
+
+}  // namespace formica

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// The Evaluation contract: world + genome + seeds -> result.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+#include "core/plugin.h"
+#include "core/world_spec.h"
+
+namespace formica {
+
+/// The seeds of one evaluation. The layout seed alone decides the layout, so
+/// teams that share it see the same resources; the behaviour seed decides every
+/// other draw (controllers, motion, sensor noise).
+struct EvaluationSeeds {
+  std::uint64_t layout = 0;
+  std::uint64_t behaviour = 0;
+  friend bool operator==(const EvaluationSeeds&, const EvaluationSeeds&) = default;
+};
+
+/// Seeds of replicate `i` of a batch run with master seed `seed`.
+EvaluationSeeds SeedsForReplicate(std::uint64_t seed, std::uint64_t replicate);
+
+/// The outcome of one evaluation.
+struct EvaluationResult {
+  int collected = 0;     ///< resources delivered to the nest
+  bool ok = true;        ///< false if the evaluation failed (e.g. a physics blow-up)
+  std::string failure;   ///< why it failed
+  Metrics metrics;       ///< per-evaluation figures, in a fixed order for a given world
+
+  /// The value of a named metric; throws std::out_of_range if absent.
+  double metric(const std::string& name) const;
+};
+
+/// Data an engine derives from a world once, at load: immutable, shared by
+/// every evaluation of that world (e.g. the grid's move tables).
+class EngineData {
+ public:
+  virtual ~EngineData() = default;
+};
+
+/// A simulation engine ("grid", later "physics").
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual std::string id() const = 0;
+  virtual std::string description() const = 0;
+  /// Engine-specific checks of a loaded world; returns the problems found.
+  virtual std::vector<ConfigError> Validate(const WorldSpec& world) const = 0;
+  /// Derives the engine's data for a validated world (nullptr if it needs none).
+  virtual std::shared_ptr<const EngineData> Prepare(const WorldSpec& world) const {
+    (void)world;
+    return nullptr;
+  }
+  /// Runs one evaluation. Thread-safe: it touches no shared mutable state.
+  virtual EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
+                                    const EvaluationSeeds& seeds) const = 0;
+};
+
+/// Runs one evaluation of `genome` in `world` (validates the genome first).
+EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
+                          const EvaluationSeeds& seeds);
+
+}  // namespace formica

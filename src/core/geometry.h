@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// Shared geometry and the unit conversions stated once: the arena's cell
+/// lattice (cells <-> metres) and the genome's time unit (ticks <-> seconds).
+///
+/// World frame W: origin at the arena's centre, x east, y north, metres.
+/// Cell (i, j) covers [i, i+1) x [j, j+1) cell lengths from the arena's south-west
+/// corner; its centre is the cell's position in W.
+
+#include <cmath>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+namespace formica {
+
+/// A 2-D vector in metres (or a direction).
+using Vec2 = Eigen::Vector2d;
+
+/// One tick of the study's model in seconds: 1800 s / 6750 ticks. The genome's
+/// rates are per tick, per travel or search step and per turn (SPEC §6).
+inline constexpr double kTickSeconds = 1800.0 / 6750.0;
+
+/// Converts a duration in ticks to seconds.
+constexpr double TicksToSeconds(double ticks) { return ticks * kTickSeconds; }
+/// Converts a duration in seconds to ticks (not rounded).
+constexpr double SecondsToTicks(double seconds) { return seconds / kTickSeconds; }
+
+/// Integer cell coordinates on the arena lattice.
+struct Cell {
+  int x = 0;
+  int y = 0;
+  friend bool operator==(const Cell&, const Cell&) = default;
+};
+
+/// The arena's lattice: `cells` per side over `size_m` metres.
+struct ArenaGeometry {
+  int cells = 90;
+  double size_m = 10.0;
+  Cell nest{45, 45};
+
+  /// Length of one cell (one travel or search step) in metres.
+  double cell_m() const { return size_m / cells; }
+
+  /// True if the cell lies on the lattice.
+  bool InGrid(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < cells && c.y < cells; }
+
+  /// Centre of a cell in the world frame, metres.
+  Vec2 CellToWorld(Cell c) const {
+    const double h = 0.5 * size_m;
+    return Vec2((c.x + 0.5) * cell_m() - h, (c.y + 0.5) * cell_m() - h);
+  }
+
+  /// The cell containing a world point, clipped onto the lattice.
+  Cell WorldToCell(const Vec2& p_W) const {
+    const double h = 0.5 * size_m;
+    auto clip = [this](long v) { return static_cast<int>(v < 0 ? 0 : (v >= cells ? cells - 1 : v)); };
+    return Cell{clip(std::lround((p_W.x() + h) / cell_m() - 0.5)),
+                clip(std::lround((p_W.y() + h) / cell_m() - 0.5))};
+  }
+};
+
+}  // namespace formica

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// Controller parameters: their declaration (name, unit, initial distribution)
+/// and a genome (one value per declared parameter). A controller declares its
+/// parameters once; loading, saving, logging and the GA all work from that list.
+
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/random.h"
+
+namespace formica {
+
+/// The distribution a GA draws a parameter's initial value from.
+struct InitialDistribution {
+  enum class Kind { kUniform, kExponential };
+  Kind kind = Kind::kUniform;
+  double a = 0.0;  ///< uniform: lower bound; exponential: rate
+  double b = 1.0;  ///< uniform: upper bound; exponential: unused
+
+  static InitialDistribution Uniform(double lo, double hi) { return {Kind::kUniform, lo, hi}; }
+  static InitialDistribution Exponential(double rate) { return {Kind::kExponential, rate, 0.0}; }
+
+  /// Draws one value.
+  double Sample(Rng& rng) const {
+    return kind == Kind::kUniform ? rng.Uniform(a, b) : rng.Exponential(a);
+  }
+  /// Human-readable form, e.g. "U(0, 1)" or "Exp(rate 5)".
+  std::string ToString() const;
+};
+
+/// One evolvable parameter of a controller.
+struct ParameterSpec {
+  std::string name;         ///< key in parameter files, e.g. "travel_give_up"
+  std::string symbol;       ///< short symbol, e.g. "p_st"
+  std::string unit;         ///< e.g. "probability per travel step"
+  std::string description;  ///< one sentence
+  InitialDistribution initial;
+};
+
+/// The values of a controller's parameters, in declaration order.
+struct Genome {
+  std::vector<double> values;
+  friend bool operator==(const Genome&, const Genome&) = default;
+};
+
+/// Checks a genome against the declaration: one finite value >= 0 per parameter.
+/// Throws std::invalid_argument naming the first offending parameter.
+void ValidateGenome(const std::vector<ParameterSpec>& specs, const Genome& genome);
+
+/// Reads a parameter file: a YAML mapping from each declared name to a value
+/// (an optional `controller:` key names the controller it is for). Every
+/// parameter must be present, finite and >= 0; unknown keys are errors.
+/// Throws ConfigError naming file, line and field.
+Genome ReadGenome(const ConfigNode& root, const std::vector<ParameterSpec>& specs,
+                  const std::string& controller_id);
+
+/// Loads a parameter file from disk (see ReadGenome).
+Genome LoadGenomeFile(const std::string& path, const std::vector<ParameterSpec>& specs,
+                      const std::string& controller_id);
+
+/// Writes a genome as a parameter file (with the units as comments), readable by
+/// LoadGenomeFile. `header` lines are written as comments at the top.
+std::string GenomeToYaml(const std::vector<ParameterSpec>& specs, const Genome& genome,
+                         const std::string& controller_id, const std::string& header = "");
+
+}  // namespace formica

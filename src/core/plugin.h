@@ -1,0 +1,149 @@
+#pragma once
+/// @file
+/// The plug-in interfaces: controllers (decisions only), layouts (where the
+/// resources lie) and engines (grid, physics), and the documentation of the
+/// configuration keys each one accepts.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/geometry.h"
+#include "core/params.h"
+#include "core/random.h"
+
+namespace formica {
+
+/// Documentation of one configuration key, listed by `formica plugins`.
+struct KeyDoc {
+  std::string name;         ///< key, dotted below the plug-in's section
+  std::string type;         ///< "number", "integer", "string", "list", ...
+  std::string unit;         ///< SI unit or "cells", "ticks", "probability", "" if none
+  std::string fallback;     ///< default value as text ("required" if none)
+  std::string description;  ///< one sentence
+};
+
+/// One named, per-evaluation number reported with a result.
+struct Metric {
+  std::string name;
+  double value = 0.0;
+};
+using Metrics = std::vector<Metric>;
+
+// ---------------------------------------------------------------------------
+// Controllers
+// ---------------------------------------------------------------------------
+
+/// The kind of a trip out of the nest; it decides the travel give-up chance and
+/// whether the search at the target is informed. Positional error is applied by
+/// the world to the targets of pheromone and site-fidelity trips, never to
+/// uninformed (edge) ones.
+enum class TripKind : std::uint8_t { kUninformed, kPheromone, kSiteFidelity };
+
+/// What a robot knows when a decision is due: only what a real robot could.
+struct Observation {
+  double time_s = 0.0;  ///< simulated time since the evaluation started
+  Vec2 p_WR_est{0, 0};  ///< the robot's estimate of its own position in W, metres
+  bool at_nest = false;
+};
+
+/// An intent to travel: where, and why.
+struct Trip {
+  TripKind kind = TripKind::kUninformed;
+  Vec2 target_W{0, 0};  ///< target in W, metres
+};
+
+/// The decision for one search step.
+struct SearchAction {
+  bool give_up = false;  ///< stop searching and return to the nest (no move this step)
+  bool turn = false;     ///< turn by turn_rad before moving
+  double turn_rad = 0.0;
+};
+
+/// What the robot knows when it reaches the nest.
+struct NestVisit {
+  bool carrying = false;  ///< it brings a resource (just delivered)
+  int neighbours = 0;     ///< detected neighbours of the resource when it was picked up
+  Vec2 found_W_est{0, 0}; ///< recorded location of the found resource (with the world's error)
+};
+
+/// What a team controller is told when it is made for one evaluation.
+struct TeamContext {
+  int robots = 0;
+  ArenaGeometry arena;
+  /// Time between two search steps at the robot's nominal speed (grid: 4 ticks).
+  double search_step_period_s = 4 * kTickSeconds;
+  /// Seed of the controllers' own random streams (one per robot is derived from it).
+  std::uint64_t seed = 0;
+};
+
+/// The decisions of one team for one evaluation. The world calls it whenever a
+/// robot's next decision is due; robots are numbered 0..robots-1. It sees only
+/// observations and emits intents: it never sees a grid cell or a physics body.
+/// Team-wide state (e.g. pheromone waypoints) lives here and is new per evaluation.
+class TeamController {
+ public:
+  virtual ~TeamController() = default;
+  /// The first trip, at the start of the evaluation (the robot is at the nest).
+  virtual Trip Begin(int robot, const Observation& obs) = 0;
+  /// A travel step is due. Returns true to give up and begin an uninformed search
+  /// where the robot stands, without moving this step.
+  virtual bool GiveUpTravel(int robot, const Observation& obs) = 0;
+  /// The robot reached its trip's target and begins searching there.
+  virtual void Arrived(int robot, const Observation& obs) = 0;
+  /// A search step is due: give up, or move one step (after an optional turn).
+  virtual SearchAction SearchStep(int robot, const Observation& obs) = 0;
+  /// The robot picked up a resource; `neighbours` is the number it detected around it.
+  virtual void PickedUp(int robot, const Observation& obs, int neighbours) = 0;
+  /// The robot is at the nest (after delivering, or after giving up): the next trip.
+  virtual Trip AtNest(int robot, const Observation& obs, const NestVisit& visit) = 0;
+  /// Adds the controller's own per-evaluation metrics (e.g. pheromones laid).
+  virtual void AppendMetrics(Metrics& metrics) const { (void)metrics; }
+};
+
+/// A registered controller: its id, its declared parameters, and a factory.
+class ControllerPlugin {
+ public:
+  virtual ~ControllerPlugin() = default;
+  virtual std::string id() const = 0;
+  virtual std::string description() const = 0;
+  /// The evolvable parameters, in genome order.
+  virtual const std::vector<ParameterSpec>& parameters() const = 0;
+  /// Makes the team's controllers for one evaluation. The genome has been validated.
+  virtual std::unique_ptr<TeamController> MakeTeam(const Genome& genome,
+                                                   const TeamContext& context) const = 0;
+};
+
+// ---------------------------------------------------------------------------
+// Layouts
+// ---------------------------------------------------------------------------
+
+/// Where the resources lie at the start of one evaluation, as lattice cells.
+struct Layout {
+  std::vector<Cell> resources;
+};
+
+/// A configured layout generator (immutable; shared by all evaluations).
+class LayoutGenerator {
+ public:
+  virtual ~LayoutGenerator() = default;
+  /// Draws a fresh layout. Throws std::runtime_error if the arena cannot hold it.
+  virtual Layout Generate(const ArenaGeometry& arena, Rng& rng) const = 0;
+  /// Number of resources every layout has.
+  virtual int resource_count() const = 0;
+};
+
+/// A registered layout type (e.g. "power_law").
+class LayoutPlugin {
+ public:
+  virtual ~LayoutPlugin() = default;
+  virtual std::string id() const = 0;
+  virtual std::string description() const = 0;
+  virtual std::vector<KeyDoc> keys() const = 0;
+  /// Reads the `layout:` section (its `type` key already matched this plug-in).
+  virtual std::shared_ptr<const LayoutGenerator> Configure(const ConfigNode& layout) const = 0;
+};
+
+}  // namespace formica

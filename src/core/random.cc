@@ -1,0 +1,39 @@
+#include "core/random.h"
+
+namespace formica::internal {
+
+namespace {
+// Builds the 256-layer tables for a 52-bit mantissa: layer i has right edge
+// x_i; k[i] is the fraction of layer i wholly under the density, scaled to
+// 2^52; w[i] = x_i / 2^52; f[i] = exp(-x_i^2 / 2). Layer 0 is the base strip
+// plus the tail, of the same area v as every other layer.
+ZigguratTables Build() {
+  ZigguratTables t{};
+  const double m = 0x1.0p52;
+  const double v = 0.00492867323399;  // area of each layer
+  double dn = kZigguratR;
+  double tn = dn;
+  const double q = v / std::exp(-0.5 * dn * dn);
+  t.k[0] = static_cast<std::uint64_t>((dn / q) * m);
+  t.k[1] = 0;
+  t.w[0] = q / m;
+  t.w[255] = dn / m;
+  t.f[0] = 1.0;
+  t.f[255] = std::exp(-0.5 * dn * dn);
+  for (int i = 254; i >= 1; --i) {
+    dn = std::sqrt(-2.0 * std::log(v / dn + std::exp(-0.5 * dn * dn)));
+    t.k[i + 1] = static_cast<std::uint64_t>((dn / tn) * m);
+    tn = dn;
+    t.f[i] = std::exp(-0.5 * dn * dn);
+    t.w[i] = dn / m;
+  }
+  return t;
+}
+}  // namespace
+
+const ZigguratTables& Ziggurat() {
+  static const ZigguratTables tables = Build();  // a constant, built once
+  return tables;
+}
+
+}  // namespace formica::internal

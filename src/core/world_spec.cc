@@ -1,0 +1,251 @@
+#include "core/world_spec.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "core/engine.h"
+#include "core/hash.h"
+#include "core/registry.h"
+
+namespace formica {
+
+namespace {
+
+// Collects the problems of a file, so that one run reports all of them.
+class Problems {
+ public:
+  // Runs `f`, keeping a ConfigError (or each of a ConfigErrors) it throws.
+  void Try(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const ConfigErrors& es) {
+      for (const ConfigError& e : es.errors()) list_.push_back(e);
+    } catch (const ConfigError& e) {
+      list_.push_back(e);
+    }
+  }
+  void Add(const ConfigError& e) { list_.push_back(e); }
+  void ThrowIfAny() const {
+    if (list_.size() == 1) throw list_.front();
+    if (!list_.empty()) throw ConfigErrors(list_);
+  }
+
+ private:
+  std::vector<ConfigError> list_;
+};
+
+// Reads a `[x, y]` cell.
+Cell ReadCell(const ConfigNode& n) {
+  const std::vector<ConfigNode> e = n.Elements();
+  if (e.size() != 2) n.Fail("expected [x, y], got a list of " + std::to_string(e.size()));
+  return Cell{static_cast<int>(e[0].AsInt()), static_cast<int>(e[1].AsInt())};
+}
+
+}  // namespace
+
+std::vector<KeyDoc> WorldKeys() {
+  return {
+      {"name", "string", "", "\"\"", "a short name for the world"},
+      {"description", "string", "", "\"\"", "free text"},
+      {"engine", "string", "", "required", "engine id: grid"},
+      {"arena.cells", "integer", "cells", "90", "lattice cells per side"},
+      {"arena.size_m", "number", "m", "10.0", "side length of the square arena"},
+      {"nest.cell", "[x, y]", "cells", "[45, 45]", "the nest cell"},
+      {"robots.count", "integer", "", "6", "robots in the team"},
+      {"robots.controller", "string", "", "formica.cpfa", "controller plug-in id"},
+      {"layout.type", "string", "", "power_law", "layout plug-in id (see its keys)"},
+      {"evaluation.ticks", "integer", "ticks", "6750", "evaluation length in ticks of 1800/6750 s"},
+      {"evaluation.duration_s", "number", "s", "1800", "evaluation length (instead of ticks)"},
+      {"errors.positional_sigma_cells", "number", "cells", "0",
+       "positional error: Gaussian sigma per axis, in cells"},
+      {"errors.positional_sigma_m", "number", "m", "0",
+       "positional error sigma in metres (converted with the cell size); not with _cells"},
+      {"errors.detection_miss_rate", "number", "probability", "0",
+       "chance to miss a resource, per search step and per neighbour, in [0, 1)"},
+  };
+}
+
+WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
+  WorldSpec w;
+  w.file = root.file();
+  Problems problems;
+  root.RequireMap();
+  problems.Try([&] {
+    root.ExpectKeys({"name", "description", "engine", "arena", "nest", "robots", "layout",
+                     "evaluation", "errors"});
+  });
+
+  // Engine.
+  problems.Try([&] {
+    const ConfigNode n = root.Child("engine");
+    w.engine_id = n.AsString();
+    w.engine = registry.FindEngine(w.engine_id);
+    if (!w.engine) n.Fail("unknown engine '" + w.engine_id + "' (known: " + registry.EngineIds() + ")");
+  });
+  for (const char* k : {"name", "description"}) {
+    problems.Try([&] { root.GetString(k, ""); });
+  }
+
+  // Arena.
+  problems.Try([&] {
+    auto arena = root.Find("arena");
+    if (!arena) return;
+    arena->ExpectKeys({"cells", "size_m"});
+    problems.Try([&] {
+      if (auto c = arena->Find("cells")) {
+        const long long v = c->AsInt();
+        if (v < 3 || v > 10000) c->Fail("must be in [3, 10000] (got " + std::to_string(v) + ")");
+        w.arena.cells = static_cast<int>(v);
+      }
+    });
+    problems.Try([&] {
+      if (auto s = arena->Find("size_m")) {
+        const double v = s->AsDouble();
+        if (v <= 0) s->Fail("must be > 0 (got " + FormatDouble(v) + ")");
+        w.arena.size_m = v;
+      }
+    });
+  });
+  w.arena.nest = Cell{w.arena.cells / 2, w.arena.cells / 2};
+
+  // Nest.
+  problems.Try([&] {
+    auto nest = root.Find("nest");
+    if (!nest) return;
+    nest->ExpectKeys({"cell"});
+    if (auto c = nest->Find("cell")) {
+      const Cell cell = ReadCell(*c);
+      if (!w.arena.InGrid(cell)) {
+        c->Fail("must lie on the arena's lattice 0.." + std::to_string(w.arena.cells - 1) + " (got [" +
+                std::to_string(cell.x) + ", " + std::to_string(cell.y) + "])");
+      }
+      w.arena.nest = cell;
+    }
+  });
+
+  // Robots and controller.
+  w.controller_id = "formica.cpfa";
+  problems.Try([&] {
+    auto robots = root.Find("robots");
+    if (robots) {
+      robots->ExpectKeys({"count", "controller"});
+      problems.Try([&] {
+        if (auto c = robots->Find("count")) {
+          const long long v = c->AsInt();
+          if (v < 1 || v > 100000) c->Fail("must be in [1, 100000] (got " + std::to_string(v) + ")");
+          w.robots = static_cast<int>(v);
+        }
+      });
+      if (auto c = robots->Find("controller")) {
+        w.controller_id = c->AsString();
+        w.controller = registry.FindController(w.controller_id);
+        if (!w.controller) {
+          c->Fail("unknown controller '" + w.controller_id + "' (known: " + registry.ControllerIds() + ")");
+        }
+      }
+    }
+    if (!w.controller) {
+      w.controller = registry.FindController(w.controller_id);
+      if (!w.controller) root.Fail("robots.controller: default controller formica.cpfa is not registered");
+    }
+  });
+
+  // Layout.
+  w.layout_id = "power_law";
+  problems.Try([&] {
+    auto layout = root.Find("layout");
+    ConfigNode node = layout ? *layout : ConfigNode::LoadString("{}", root.file());
+    if (layout) {
+      layout->RequireMap();
+      if (auto t = layout->Find("type")) w.layout_id = t->AsString();
+    }
+    const LayoutPlugin* plugin = registry.FindLayout(w.layout_id);
+    if (!plugin) {
+      (layout && layout->Has("type") ? layout->Child("type") : root)
+          .Fail("unknown layout '" + w.layout_id + "' (known: " + registry.LayoutIds() + ")");
+    }
+    w.layout = plugin->Configure(node);
+  });
+
+  // Evaluation length.
+  problems.Try([&] {
+    auto ev = root.Find("evaluation");
+    if (!ev) return;
+    ev->ExpectKeys({"ticks", "duration_s"});
+    if (ev->Has("ticks") && ev->Has("duration_s")) {
+      ev->Child("duration_s").Fail("set either evaluation.ticks or evaluation.duration_s, not both");
+    }
+    if (auto t = ev->Find("ticks")) {
+      const long long v = t->AsInt();
+      if (v < 1) t->Fail("must be >= 1 (got " + std::to_string(v) + ")");
+      w.duration_s = TicksToSeconds(static_cast<double>(v));
+    }
+    if (auto d = ev->Find("duration_s")) {
+      const double v = d->AsDouble();
+      if (v <= 0) d->Fail("must be > 0 (got " + FormatDouble(v) + ")");
+      w.duration_s = v;
+    }
+  });
+
+  // Error models.
+  problems.Try([&] {
+    auto er = root.Find("errors");
+    if (!er) return;
+    er->ExpectKeys({"positional_sigma_cells", "positional_sigma_m", "detection_miss_rate"});
+    if (er->Has("positional_sigma_cells") && er->Has("positional_sigma_m")) {
+      problems.Add(er->Child("positional_sigma_m")
+                       .Error("set exactly one of errors.positional_sigma_cells and "
+                              "errors.positional_sigma_m, not both"));
+    }
+    problems.Try([&] {
+      if (auto s = er->Find("positional_sigma_cells")) {
+        const double v = s->AsDouble();
+        if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+        w.errors.positional_sigma_cells = v;
+        w.errors.sigma_reading = ErrorSpec::SigmaReading::kCells;
+      }
+    });
+    problems.Try([&] {
+      if (auto s = er->Find("positional_sigma_m")) {
+        const double v = s->AsDouble();
+        if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+        w.errors.positional_sigma_cells = v / w.arena.cell_m();
+        w.errors.sigma_reading = ErrorSpec::SigmaReading::kMetres;
+      }
+    });
+    problems.Try([&] {
+      if (auto d = er->Find("detection_miss_rate")) {
+        const double v = d->AsDouble();
+        if (v < 0 || v >= 1) d->Fail("must be in [0, 1) (got " + FormatDouble(v) + ")");
+        w.errors.detection_miss_rate = v;
+      }
+    });
+  });
+
+  problems.ThrowIfAny();
+  if (w.engine) {
+    for (const ConfigError& e : w.engine->Validate(w)) problems.Add(e);
+  }
+  problems.ThrowIfAny();
+  w.engine_data = w.engine->Prepare(w);
+  return w;
+}
+
+WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
+                        const Registry& registry) {
+  const ConfigNode root = ConfigNode::LoadFile(path, overrides);
+  WorldSpec w = ReadWorldSpec(root, registry);
+  // Identify the input: the file's bytes and the overrides.
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::uint64_t h = Fnv1a(ss.str());
+  for (const ConfigOverride& o : overrides) h = Fnv1a(o.path + "=" + o.value + "\n", h);
+  w.hash = h;
+  w.overrides = overrides;
+  return w;
+}
+
+}  // namespace formica

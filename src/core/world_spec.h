@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// The world description: loaded and validated once, never changed afterwards.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/geometry.h"
+#include "core/plugin.h"
+
+namespace formica {
+
+class Engine;
+class EngineData;
+class Registry;
+
+/// Injected error models (SPEC §3). Both σ readings are kept explicit.
+struct ErrorSpec {
+  /// How the positional σ was given in the file.
+  enum class SigmaReading { kCells, kMetres };
+  SigmaReading sigma_reading = SigmaReading::kCells;
+  double positional_sigma_cells = 0.0;  ///< Gaussian σ per axis, in cells (derived if given in m)
+  double detection_miss_rate = 0.0;     ///< d_e in [0, 1)
+};
+
+/// An immutable world description. The plug-in pointers refer into the Registry
+/// the world was loaded with, which must outlive it.
+struct WorldSpec {
+  std::string file;        ///< where it was loaded from
+  std::uint64_t hash = 0;  ///< FNV-1a of the file's bytes plus the overrides
+  std::vector<ConfigOverride> overrides;
+
+  ArenaGeometry arena;
+  int robots = 6;
+  double duration_s = 1800.0;
+  ErrorSpec errors;
+
+  std::string engine_id;
+  std::string controller_id;
+  std::string layout_id;
+  const Engine* engine = nullptr;
+  const ControllerPlugin* controller = nullptr;
+  std::shared_ptr<const LayoutGenerator> layout;
+  /// What the engine derived from this world at load (Engine::Prepare).
+  std::shared_ptr<const EngineData> engine_data;
+};
+
+/// Reads a world from YAML; reports every problem it finds at once (ConfigErrors)
+/// or a single one (ConfigError).
+WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry);
+
+/// Loads and validates a world file with `--set` overrides applied.
+WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
+                        const Registry& registry);
+
+/// The keys of the world file itself, for `formica plugins` and docs.
+std::vector<KeyDoc> WorldKeys();
+
+}  // namespace formica

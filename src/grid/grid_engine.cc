@@ -1,0 +1,345 @@
+#include "grid/grid_engine.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace formica::grid {
+
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+// A searching robot acts once every this many ticks.
+constexpr long kSearchStepTicks = 4;
+}  // namespace
+
+long TicksOf(const WorldSpec& world) { return std::lround(SecondsToTicks(world.duration_s)); }
+
+GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds)
+    : GridSim(world, genome, seeds, [&] {
+        Rng layout_rng(seeds.layout);
+        return world.layout->Generate(world.arena, layout_rng);
+      }()) {}
+
+GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+                 const Layout& layout)
+    : world_(world),
+      arena_(world.arena),
+      cell_m_(world.arena.cell_m()),
+      half_m_(0.5 * world.arena.size_m),
+      sigma_cells_(world.errors.positional_sigma_cells),
+      miss_rate_(world.errors.detection_miss_rate),
+      ticks_(TicksOf(world)),
+      res_(static_cast<std::size_t>(arena_.cells) * static_cast<std::size_t>(arena_.cells), 0) {
+  for (const Cell& c : layout.resources) res_[Index(c)] = 1;
+
+  // Streams: one motion and one sensor-noise stream per robot, and the controllers' own.
+  const std::size_t n = static_cast<std::size_t>(world.robots);
+  robots_.resize(n);
+  motion_.reserve(n);
+  noise_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    motion_.emplace_back(DeriveSeed(seeds.behaviour, StreamTag::kMotion, i));
+    noise_.emplace_back(DeriveSeed(seeds.behaviour, StreamTag::kSensorNoise, i));
+  }
+  TeamContext ctx;
+  ctx.robots = world.robots;
+  ctx.arena = arena_;
+  ctx.search_step_period_s = TicksToSeconds(kSearchStepTicks);
+  ctx.seed = DeriveSeed(seeds.behaviour, StreamTag::kController);
+  team_ = world.controller->MakeTeam(genome, ctx);
+
+  // Tick 0: everyone at the nest with a uniform heading, on the first trip.
+  for (std::size_t i = 0; i < n; ++i) {
+    GridRobot& r = robots_[i];
+    r.pos = arena_.nest;
+    SetHeading(r, motion_[i].Uniform(0.0, kTwoPi));
+    r.mode = Mode::kDeparting;
+    SetTrip(static_cast<int>(i), team_->Begin(static_cast<int>(i), Observe(r)));
+  }
+}
+
+void GridSim::SetHeading(GridRobot& r, double theta) {
+  r.theta = theta;
+  r.cos_theta = std::cos(theta);
+  r.sin_theta = std::sin(theta);
+}
+
+
+Cell GridSim::Perturb(Cell c, double sigma, const ArenaGeometry& arena, Rng& rng) {
+  if (sigma <= 0) return c;
+  const double hi = arena.cells - 1;
+  auto one = [&](int v) {
+    const double x = std::clamp(v + rng.Normal(0.0, sigma), 0.0, hi);
+    return static_cast<int>(RoundHalfAway(x));
+  };
+  const int x = one(c.x);
+  const int y = one(c.y);
+  return Cell{x, y};
+}
+
+void GridSim::SetTrip(int i, const Trip& trip) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  r.trip = trip.kind;
+  r.target = arena_.WorldToCell(trip.target_W);
+  // Positional error on the way out: pheromone and site-fidelity targets only.
+  if (trip.kind != TripKind::kUninformed) r.target = Perturb(r.target, sigma_cells_, arena_, noise_rng(i));
+}
+
+void KennethWeights(int ax, int ay, double cum[5]) {
+  static constexpr int kCx[5] = {1, 0, 1, 1, -1};
+  static constexpr int kCy[5] = {0, 1, 1, -1, 1};
+  const bool closer[5] = {2 * ax > 1, 2 * ay > 1, ax + ay > 1, ax - ay > 1, ay - ax > 1};
+  const double d0 = std::sqrt(static_cast<double>(ax * ax + ay * ay));
+  double total = 0;
+  for (int j = 0; j < 5; ++j) {
+    const int ex = ax - kCx[j], ey = ay - kCy[j];
+    if (closer[j]) total += d0 - std::sqrt(static_cast<double>(ex * ex + ey * ey));
+    cum[j] = total;
+  }
+}
+
+namespace {
+// The grid's prepared data: Kenneth running sums for every offset of the lattice.
+struct GridData final : EngineData {
+  int cells = 0;
+  std::vector<std::array<double, 5>> cum;  // index ax * cells + ay
+};
+constexpr int kMaxTableCells = 256;  // 2.6 MB; larger lattices compute each move
+}  // namespace
+
+void GridSim::KennethMove(Cell& pos, Cell target, const ArenaGeometry& arena, Rng& rng,
+                          const EngineData* data) {
+  const int dx = target.x - pos.x;
+  const int dy = target.y - pos.y;
+  if (dx == 0 && dy == 0) return;
+  if (dx >= -1 && dx <= 1 && dy >= -1 && dy <= 1) {
+    pos = target;
+    return;
+  }
+  const bool interior = pos.x > 0 && pos.y > 0 && pos.x < arena.cells - 1 && pos.y < arena.cells - 1;
+  if (interior) {
+    // Away from the border every neighbour is on the grid: use the weights of the
+    // offset in the frame where it is >= 0 (from the table, else computed).
+    static constexpr int kCx[5] = {1, 0, 1, 1, -1};
+    static constexpr int kCy[5] = {0, 1, 1, -1, 1};
+    const int fx = dx < 0 ? -1 : 1, fy = dy < 0 ? -1 : 1;
+    const int ax = dx * fx, ay = dy * fy;
+    double local[5];
+    const double* cum = local;
+    const auto* table = static_cast<const GridData*>(data);
+    if (table && ax < table->cells && ay < table->cells) {
+      cum = table->cum[static_cast<std::size_t>(ax) * static_cast<std::size_t>(table->cells) +
+                       static_cast<std::size_t>(ay)].data();
+    } else {
+      KennethWeights(ax, ay, local);
+    }
+    const double u = rng.Uniform() * cum[4];
+    int pick = 0;
+    for (int j = 0; j < 5; ++j) pick += cum[j] <= u ? 1 : 0;
+    // u < total always holds (U < 1); the guard keeps a rounding surprise on the grid.
+    if (pick > 4) {
+      pick = 0;
+      for (int j = 1; j < 5; ++j) pick = cum[j] > cum[j - 1] ? j : pick;
+    }
+    pos.x += kCx[pick] * fx;
+    pos.y += kCy[pick] * fy;
+    return;
+  }
+  // On the border: the in-grid neighbours that are closer, weighted by the reduction.
+  const double d0 = std::sqrt(static_cast<double>(dx * dx + dy * dy));
+  double w[8];
+  int ox[8], oy[8];
+  int k = 0;
+  double total = 0;
+  for (int sy = -1; sy <= 1; ++sy) {
+    for (int sx = -1; sx <= 1; ++sx) {
+      if (sx == 0 && sy == 0) continue;
+      const Cell c{pos.x + sx, pos.y + sy};
+      if (!arena.InGrid(c)) continue;
+      if (2 * (dx * sx + dy * sy) <= sx * sx + sy * sy) continue;  // not closer (exact test)
+      const int ex = dx - sx, ey = dy - sy;
+      const double red = d0 - std::sqrt(static_cast<double>(ex * ex + ey * ey));
+      w[k] = red;
+      ox[k] = sx;
+      oy[k] = sy;
+      total += red;
+      ++k;
+    }
+  }
+  FORMICA_THROW_UNLESS(k > 0, pos.x, pos.y, target.x, target.y);
+  const double u = rng.Uniform() * total;
+  double acc = 0;
+  int pick = k - 1;
+  for (int j = 0; j < k; ++j) {
+    acc += w[j];
+    if (u < acc) {
+      pick = j;
+      break;
+    }
+  }
+  pos.x += ox[pick];
+  pos.y += oy[pick];
+}
+
+int GridSim::CountNeighbours(Cell centre, int robot) {
+  int c = 0;
+  Rng& rng = noise_rng(robot);
+  for (int sy = -1; sy <= 1; ++sy) {
+    for (int sx = -1; sx <= 1; ++sx) {
+      if (sx == 0 && sy == 0) continue;  // the centre's resource was just taken
+      const Cell n{centre.x + sx, centre.y + sy};
+      if (!arena_.InGrid(n)) continue;
+      const bool detected = rng.Uniform() >= miss_rate_;
+      if (detected && res_[Index(n)]) ++c;
+    }
+  }
+  return c;
+}
+
+void GridSim::Depart(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  // Give-up test first: an uninformed search here, without moving.
+  if (team_->GiveUpTravel(i, Observe(r))) {
+    r.mode = Mode::kSearching;
+    return;
+  }
+  KennethMove(r.pos, r.target, arena_, motion_rng(i), world_.engine_data.get());
+  ++travel_steps_;
+  if (r.pos == r.target) {
+    r.mode = Mode::kSearching;
+    team_->Arrived(i, Observe(r));
+  }
+}
+
+void GridSim::Search(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  const SearchAction a = team_->SearchStep(i, Observe(r));
+  if (a.give_up) {
+    r.mode = Mode::kReturning;
+    return;
+  }
+  if (a.turn) SetHeading(r, r.theta + a.turn_rad);
+  // Move one cell along the heading; off the grid, redraw the heading until not.
+  auto ahead = [&r] {
+    return Cell{static_cast<int>(RoundHalfAway(r.pos.x + r.cos_theta)),
+                static_cast<int>(RoundHalfAway(r.pos.y + r.sin_theta))};
+  };
+  Cell next = ahead();
+  while (!arena_.InGrid(next)) {
+    SetHeading(r, motion_rng(i).Uniform(0.0, kTwoPi));
+    ++redraws_;
+    next = ahead();
+  }
+  r.pos = next;
+  ++search_steps_;
+  // Look ahead: only the next cell along the heading is checked.
+  const Cell look = ahead();
+  if (arena_.InGrid(look) && res_[Index(look)]) {
+    if (noise_rng(i).Uniform() >= miss_rate_) {
+      res_[Index(look)] = 0;
+      ++pickups_;
+      r.carrying = true;
+      r.found = look;
+      r.neighbours = CountNeighbours(look, i);
+      r.mode = Mode::kReturning;
+      team_->PickedUp(i, Observe(r), r.neighbours);
+    } else {
+      ++misses_;
+    }
+  }
+  r.last_moved = tick_;
+}
+
+void GridSim::Return(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  KennethMove(r.pos, arena_.nest, arena_, motion_rng(i), world_.engine_data.get());
+  ++return_steps_;
+  if (!(r.pos == arena_.nest)) return;
+  // At the nest: deliver, record the find with positional error, decide the next trip.
+  NestVisit visit;
+  visit.carrying = r.carrying;
+  if (r.carrying) {
+    ++collected_;
+    visit.neighbours = r.neighbours;
+    visit.found_W_est = arena_.CellToWorld(Perturb(r.found, sigma_cells_, arena_, noise_rng(i)));
+    r.carrying = false;
+  }
+  SetTrip(i, team_->AtNest(i, Observe(r), visit));
+  r.mode = Mode::kDeparting;
+}
+
+void GridSim::Step() {
+  const int n = static_cast<int>(robots_.size());
+  for (int i = 0; i < n; ++i) {
+    switch (robots_[static_cast<std::size_t>(i)].mode) {
+      case Mode::kDeparting: Depart(i); break;
+      case Mode::kSearching:
+        // A searching robot acts only once every kSearchStepTicks ticks.
+        if (tick_ - robots_[static_cast<std::size_t>(i)].last_moved >= kSearchStepTicks) Search(i);
+        break;
+      case Mode::kReturning: Return(i); break;
+    }
+  }
+  ++tick_;
+}
+
+void GridSim::Run() {
+  while (tick_ < ticks_) Step();
+}
+
+EvaluationResult GridSim::Result() const {
+  EvaluationResult res;
+  res.collected = collected_;
+  res.metrics = {
+      {"pickups", static_cast<double>(pickups_)},
+      {"detection_misses", static_cast<double>(misses_)},
+      {"travel_steps", static_cast<double>(travel_steps_)},
+      {"search_steps", static_cast<double>(search_steps_)},
+      {"return_steps", static_cast<double>(return_steps_)},
+      {"heading_redraws", static_cast<double>(redraws_)},
+  };
+  team_->AppendMetrics(res.metrics);
+  return res;
+}
+
+std::string GridEngine::description() const {
+  return "the 2013 study's cellular model: one-cell nest, Kenneth travel moves, a search step "
+         "every 4 ticks, look-ahead detection, injected positional and detection error";
+}
+
+std::vector<ConfigError> GridEngine::Validate(const WorldSpec& world) const {
+  std::vector<ConfigError> problems;
+  const double ticks = SecondsToTicks(world.duration_s);
+  if (std::fabs(ticks - std::round(ticks)) > 1e-6) {
+    problems.emplace_back(world.file, "evaluation.duration_s",
+                          "the grid runs whole ticks of 1800/6750 s; " + FormatDouble(world.duration_s) +
+                              " s is " + FormatDouble(ticks) + " ticks");
+  }
+  return problems;
+}
+
+std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world) const {
+  const int n = world.arena.cells;
+  if (n > kMaxTableCells) return nullptr;
+  auto data = std::make_shared<GridData>();
+  data->cells = n;
+  data->cum.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  for (int ax = 0; ax < n; ++ax) {
+    for (int ay = 0; ay < n; ++ay) {
+      KennethWeights(ax, ay, data->cum[static_cast<std::size_t>(ax) * static_cast<std::size_t>(n) +
+                                       static_cast<std::size_t>(ay)].data());
+    }
+  }
+  return data;
+}
+
+EvaluationResult GridEngine::Evaluate(const WorldSpec& world, const Genome& genome,
+                                      const EvaluationSeeds& seeds) const {
+  GridSim sim(world, genome, seeds);
+  sim.Run();
+  return sim.Result();
+}
+
+}  // namespace formica::grid

@@ -1,0 +1,135 @@
+#pragma once
+/// @file
+/// The grid world (SPEC §2-3): the study's cellular model, executed tick by tick.
+
+#include <vector>
+
+#include "core/engine.h"
+
+namespace formica::grid {
+
+/// What a grid robot is doing.
+enum class Mode : std::uint8_t { kDeparting, kSearching, kReturning };
+
+/// The state of one grid robot (exposed for tests).
+struct GridRobot {
+  Cell pos;
+  Cell target;
+  Mode mode = Mode::kDeparting;
+  bool carrying = false;
+  double theta = 0;     ///< search heading, rad; changed only by turns and off-grid redraws
+  double cos_theta = 1;  ///< cached cos(theta), sin(theta): recomputed whenever theta changes
+  double sin_theta = 0;
+  long last_moved = 0;  ///< tick of the last search move (never reset)
+  Cell found;           ///< cell of the carried resource
+  int neighbours = 0;   ///< detected neighbours of the carried resource
+  TripKind trip = TripKind::kUninformed;
+};
+
+/// One evaluation's state, stepped tick by tick. `GridEngine::Evaluate` runs one
+/// to the end; tests drive it step by step and arrange robots and resources.
+class GridSim {
+ public:
+  /// Makes the state at tick 0: layout drawn from the layout seed, every robot at
+  /// the nest with a uniform heading, and each robot's first trip from the controller.
+  GridSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds);
+  /// As above with a given layout (tests) instead of a drawn one.
+  GridSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+          const Layout& layout);
+
+  /// Runs one tick: robots act in the order 0..n-1.
+  void Step();
+  /// Runs until the evaluation's last tick.
+  void Run();
+  /// The result so far (collected, metrics).
+  EvaluationResult Result() const;
+
+  long tick() const { return tick_; }
+  long ticks() const { return ticks_; }
+  int collected() const { return collected_; }
+  const ArenaGeometry& arena() const { return arena_; }
+  std::vector<GridRobot>& robots() { return robots_; }
+  TeamController& team() { return *team_; }
+  bool HasResource(Cell c) const { return res_[Index(c)] != 0; }
+  void SetResource(Cell c, bool present) { res_[Index(c)] = present ? 1 : 0; }
+
+  /// One Kenneth move of `pos` toward `target` (exposed for tests). `data` is the
+  /// world's prepared GridEngine data, or nullptr to compute the weights.
+  static void KennethMove(Cell& pos, Cell target, const ArenaGeometry& arena, Rng& rng,
+                          const EngineData* data = nullptr);
+  /// A cell with positional error σ (cells) applied per axis: round(clip(x + N(0, σ))).
+  static Cell Perturb(Cell c, double sigma_cells, const ArenaGeometry& arena, Rng& rng);
+  /// Number of neighbours of `centre` (3x3 block, centre excluded) that hold a
+  /// resource and are detected, each in-grid cell drawing its own U(0,1) >= d_e.
+  int CountNeighbours(Cell centre, int robot);
+  /// The robot's own random streams (motion; sensor noise).
+  Rng& motion_rng(int robot) { return motion_[static_cast<std::size_t>(robot)]; }
+  Rng& noise_rng(int robot) { return noise_[static_cast<std::size_t>(robot)]; }
+
+  /// Sets a robot's heading (and its cached cosine and sine).
+  static void SetHeading(GridRobot& r, double theta);
+
+ private:
+  std::size_t Index(Cell c) const {
+    return static_cast<std::size_t>(c.y) * static_cast<std::size_t>(arena_.cells) + static_cast<std::size_t>(c.x);
+  }
+  // What the robot knows: the grid has no localisation error of its own.
+  Observation Observe(const GridRobot& r) const {
+    Observation o;
+    o.time_s = TicksToSeconds(static_cast<double>(tick_));
+    o.p_WR_est = Vec2((r.pos.x + 0.5) * cell_m_ - half_m_, (r.pos.y + 0.5) * cell_m_ - half_m_);
+    o.at_nest = r.pos == arena_.nest;
+    return o;
+  }
+  void SetTrip(int i, const Trip& trip);
+  void Depart(int i);
+  void Search(int i);
+  void Return(int i);
+
+  const WorldSpec& world_;
+  ArenaGeometry arena_;
+  double cell_m_, half_m_;  // cell length and half the arena side, metres
+  double sigma_cells_;
+  double miss_rate_;
+  long tick_ = 0;
+  long ticks_;
+  int collected_ = 0;
+  std::vector<std::uint8_t> res_;
+  std::vector<GridRobot> robots_;
+  std::vector<Rng> motion_, noise_;
+  std::unique_ptr<TeamController> team_;
+  // Counters reported as metrics.
+  long travel_steps_ = 0, search_steps_ = 0, return_steps_ = 0, pickups_ = 0, misses_ = 0,
+       redraws_ = 0;
+};
+
+/// The grid engine, id "grid".
+class GridEngine final : public Engine {
+ public:
+  std::string id() const override { return "grid"; }
+  std::string description() const override;
+  std::vector<ConfigError> Validate(const WorldSpec& world) const override;
+  /// Builds the Kenneth move tables (lattices up to 256 cells a side).
+  std::shared_ptr<const EngineData> Prepare(const WorldSpec& world) const override;
+  EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
+                            const EvaluationSeeds& seeds) const override;
+};
+
+/// Rounds half away from zero, as std::lround does, without a library call
+/// (|x| < 2^52).
+inline long RoundHalfAway(double x) {
+  const long i = static_cast<long>(x);  // truncates toward zero
+  const double f = x - static_cast<double>(i);
+  return f >= 0.5 ? i + 1 : (f <= -0.5 ? i - 1 : i);
+}
+
+/// Running sums of the Kenneth weights for an offset (ax, ay) >= 0 to the target,
+/// not adjacent, over the five neighbours that can be closer: (1,0), (0,1),
+/// (1,1), (1,-1), (-1,1). A neighbour s is closer iff 2 (a.s) > |s|^2 (exact in
+/// integers) and then weighs |a| - |a - s|; the others weigh 0.
+void KennethWeights(int ax, int ay, double cum[5]);
+
+/// Number of ticks of a world's evaluation (its duration in ticks).
+long TicksOf(const WorldSpec& world);
+
+}  // namespace formica::grid

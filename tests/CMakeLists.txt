@@ -1,0 +1,25 @@
+# Tests mirror src/ and plugins/. Labels: unit (seconds), integration (runs the
+# formica binary), slow (minutes; run apart with ctest -L slow).
+set(FORMICA_TEST_LIBS formica_builtins)
+
+formica_add_test(core_test
+  SOURCES core/random_test.cc core/config_test.cc core/world_spec_test.cc core/params_test.cc
+          core/stats_test.cc core/parallel_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS unit)
+target_include_directories(core_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(grid_test
+  SOURCES grid/grid_engine_test.cc grid/determinism_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS unit)
+target_include_directories(grid_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(plugins_test
+  SOURCES plugins/cpfa_test.cc plugins/foraging_test.cc plugins/random_walk_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS unit)
+target_include_directories(plugins_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(cli_test
+  SOURCES app/cli_test.cc
+  LIBS ${FORMICA_TEST_LIBS} nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+add_dependencies(cli_test formica)

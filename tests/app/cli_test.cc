@@ -1,0 +1,172 @@
+// The formica command line as a user meets it: exit codes, messages, outputs.
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A scratch folder in the build tree for the current test.
+fs::path Scratch() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path dir = fs::path(FORMICA_BINARY_DIR) / "test-out" / "cli" / info->name();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Outcome RunFormica(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = std::string(FORMICA_BIN) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  Outcome o;
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = Slurp(out);
+  o.err = Slurp(err);
+  return o;
+}
+
+fs::path Write(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const std::string kWorld = std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-grid.yaml";
+const std::string kParams = std::string(FORMICA_SOURCE_DIR) + "/worlds/params/example.yaml";
+
+std::string Evaluate(const std::string& world, const std::string& params, const std::string& extra = "",
+                     int replicates = 4) {
+  return "evaluate --world " + world + " --params " + params + " --replicates " + std::to_string(replicates) +
+         " " + extra;
+}
+
+// Expects exit code 2 and a message containing each of `words`.
+void ExpectBadInput(const Outcome& o, std::initializer_list<std::string> words) {
+  EXPECT_EQ(o.code, 2) << o.err;
+  for (const std::string& w : words) EXPECT_NE(o.err.find(w), std::string::npos) << "missing '" << w << "' in: " << o.err;
+}
+
+// Tests that `evaluate --format json` prints n, mean, sd and ci95 and writes the CSV and manifest.
+TEST(CliTest, EvaluateJsonAndFiles) {
+  const fs::path dir = Scratch();
+  const Outcome o = RunFormica(Evaluate(kWorld, kParams, "--format json --out " + (dir / "run").string()), dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["n"], 4);
+  for (const char* k : {"mean", "sd", "ci95"}) EXPECT_TRUE(j[k].is_number()) << k;
+  EXPECT_GT(j["mean"].get<double>(), 0);
+  const std::string csv = Slurp(dir / "run" / "evaluations.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
+  EXPECT_EQ(csv.rfind("replicate,layout_seed,behaviour_seed,ok,collected", 0), 0u);
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir / "run" / "manifest.json"));
+  EXPECT_EQ(m["seed"], 1);
+  EXPECT_EQ(m["inputs"].size(), 2u);
+  EXPECT_EQ(m["inputs"][0]["fnv1a64"].get<std::string>().size(), 16u);
+}
+
+// Tests that results do not depend on the thread count and repeat exactly.
+TEST(CliTest, SameResultsAnyThreads) {
+  const fs::path dir = Scratch();
+  ASSERT_EQ(RunFormica(Evaluate(kWorld, kParams, "--threads 1 --seed 9 --out " + (dir / "a").string(), 6), dir).code, 0);
+  ASSERT_EQ(RunFormica(Evaluate(kWorld, kParams, "--threads 2 --seed 9 --out " + (dir / "b").string(), 6), dir).code, 0);
+  ASSERT_EQ(RunFormica(Evaluate(kWorld, kParams, "--threads 2 --seed 9 --out " + (dir / "c").string(), 6), dir).code, 0);
+  const std::string a = Slurp(dir / "a" / "evaluations.csv");
+  EXPECT_EQ(a, Slurp(dir / "b" / "evaluations.csv"));
+  EXPECT_EQ(a, Slurp(dir / "c" / "evaluations.csv"));
+}
+
+// Tests that --set overrides a world key (detection error 0.95 collects far less).
+TEST(CliTest, SetOverridesWorld) {
+  const fs::path dir = Scratch();
+  const Outcome clean = RunFormica(Evaluate(kWorld, kParams, "--format json"), dir);
+  const Outcome noisy = RunFormica(Evaluate(kWorld, kParams, "--format json --set errors.detection_miss_rate=0.95"), dir);
+  ASSERT_EQ(clean.code, 0);
+  ASSERT_EQ(noisy.code, 0) << noisy.err;
+  EXPECT_LT(nlohmann::json::parse(noisy.out)["mean"].get<double>(),
+            0.5 * nlohmann::json::parse(clean.out)["mean"].get<double>());
+}
+
+// Tests each kind of bad input: exit 2 with file, line and field.
+TEST(CliTest, BadInputExitsTwoWithLocation) {
+  const fs::path dir = Scratch();
+  ExpectBadInput(RunFormica(Evaluate("/no/such/world.yaml", kParams), dir), {"/no/such/world.yaml", "cannot open"});
+  const fs::path malformed = Write(dir, "malformed.yaml", "engine: grid\narena: {cells: 90\nrobots: 2\n");
+  ExpectBadInput(RunFormica(Evaluate(malformed.string(), kParams), dir), {"malformed.yaml:", "malformed YAML"});
+  const fs::path unknown = Write(dir, "unknown.yaml", "engine: grid\nrobots:\n  cuont: 6\n");
+  ExpectBadInput(RunFormica(Evaluate(unknown.string(), kParams), dir), {"unknown.yaml:3: robots.cuont: unknown key"});
+  const fs::path type = Write(dir, "type.yaml", "engine: grid\nrobots:\n  count: many\n");
+  ExpectBadInput(RunFormica(Evaluate(type.string(), kParams), dir), {"type.yaml:3: robots.count: expected an integer"});
+  const fs::path neg = Write(dir, "neg.yaml", "engine: grid\nerrors:\n  positional_sigma_cells: -2\n");
+  ExpectBadInput(RunFormica(Evaluate(neg.string(), kParams), dir), {"neg.yaml:3: errors.positional_sigma_cells: must be >= 0"});
+  const fs::path nan = Write(dir, "nan.yaml", "engine: grid\nerrors:\n  detection_miss_rate: .nan\n");
+  ExpectBadInput(RunFormica(Evaluate(nan.string(), kParams), dir), {"nan.yaml:3: errors.detection_miss_rate: must be a finite number"});
+  const fs::path both = Write(dir, "both.yaml", "engine: grid\nerrors:\n  positional_sigma_cells: 1\n  positional_sigma_m: 0.1\n");
+  ExpectBadInput(RunFormica(Evaluate(both.string(), kParams), dir), {"both.yaml:4: errors.positional_sigma_m: set exactly one"});
+  ExpectBadInput(RunFormica(Evaluate(kWorld, kParams, "--set errors.detection_miss_rate=-1"), dir),
+                 {"--set errors.detection_miss_rate=-1: errors.detection_miss_rate: must be in [0, 1)"});
+  ExpectBadInput(RunFormica(Evaluate(kWorld, kParams, "--set nonsense"), dir), {"expected key=value"});
+  ExpectBadInput(RunFormica("evaluate --world " + kWorld, dir), {"--params"});
+}
+
+// Tests bad parameter files: negative, NaN, missing gene, unknown gene.
+TEST(CliTest, BadParamsExitTwo) {
+  const fs::path dir = Scratch();
+  std::string good = Slurp(kParams);
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  const fs::path neg = Write(dir, "neg.yaml", with("search_give_up: 0.002", "search_give_up: -0.5"));
+  ExpectBadInput(RunFormica(Evaluate(kWorld, neg.string()), dir), {"neg.yaml:", "search_give_up: must be >= 0"});
+  const fs::path nan = Write(dir, "nan.yaml", with("search_give_up: 0.002", "search_give_up: .nan"));
+  ExpectBadInput(RunFormica(Evaluate(kWorld, nan.string()), dir), {"nan.yaml:", "search_give_up: must be a finite number"});
+  const fs::path missing = Write(dir, "missing.yaml", with("search_give_up: 0.002", ""));
+  ExpectBadInput(RunFormica(Evaluate(kWorld, missing.string()), dir), {"missing.yaml", "search_give_up: missing required field"});
+  const fs::path typo = Write(dir, "typo.yaml", with("search_give_up:", "search_giveup:"));
+  ExpectBadInput(RunFormica(Evaluate(kWorld, typo.string()), dir), {"typo.yaml:", "search_giveup: unknown key"});
+}
+
+// Tests that validate accepts the shipped files and lists every problem of a bad one.
+TEST(CliTest, Validate) {
+  const fs::path dir = Scratch();
+  const Outcome ok = RunFormica("validate " + kWorld + " " + kParams, dir);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("paper-grid.yaml: ok"), std::string::npos);
+  const fs::path bad = Write(dir, "bad.yaml", "engine: grid\nrobots: {count: 0}\nerrors: {detection_miss_rate: 2}\nfoo: 1\n");
+  const Outcome o = RunFormica("validate " + bad.string(), dir);
+  ExpectBadInput(o, {"bad.yaml:2: robots.count", "bad.yaml:3: errors.detection_miss_rate", "bad.yaml:4: foo"});
+}
+
+// Tests that `formica plugins` lists each plug-in and the CPFA's nine parameters with units.
+TEST(CliTest, PluginsListed) {
+  const fs::path dir = Scratch();
+  const Outcome o = RunFormica("plugins", dir);
+  ASSERT_EQ(o.code, 0);
+  for (const char* w : {"grid", "formica.cpfa", "formica.random_walk", "power_law", "clustered", "random",
+                        "travel_give_up", "pheromone_decay_rate", "per tick", "positional_sigma_m"}) {
+    EXPECT_NE(o.out.find(w), std::string::npos) << w;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,62 @@
+// Determinism as a test (Box2D's test_determinism habit): a fixed-seed batch of
+// evaluations hashed, the same for 1 and 2 threads, across runs, and equal to a
+// recorded constant. A deliberate change of the model or of a random stream
+// changes the constant; update it in the same commit and say why.
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/engine.h"
+#include "core/hash.h"
+#include "core/parallel.h"
+#include "tests/test_worlds.h"
+
+namespace formica {
+namespace {
+
+std::uint64_t BatchHash(int threads, const WorldSpec& w, const Genome& g) {
+  const std::size_t n = 24;
+  std::vector<EvaluationResult> results(n);
+  ParallelFor(n, threads, [&](std::size_t i, int) { results[i] = Evaluate(w, g, SeedsForReplicate(2013, i)); });
+  std::uint64_t h = kFnvOffset;
+  for (const EvaluationResult& r : results) {
+    h = Fnv1aValue(r.collected, h);
+    for (const Metric& m : r.metrics) h = Fnv1aValue(m.value, Fnv1a(m.name, h));
+  }
+  return h;
+}
+
+const Genome kGenome{{0.005, 0.005, 0.002, 0.4, 0.15, 0.8, 0.5, 1.5, 0.0005}};
+
+// Tests that a batch gives the same bits on 1 and 2 threads and when repeated.
+TEST(DeterminismTest, SameForAnyThreadCount) {
+  const WorldSpec w = testing::DefaultGridWorld({"errors.positional_sigma_cells=2", "errors.detection_miss_rate=0.2"});
+  const std::uint64_t one = BatchHash(1, w, kGenome);
+  EXPECT_EQ(one, BatchHash(2, w, kGenome));
+  EXPECT_EQ(one, BatchHash(4, w, kGenome));
+  EXPECT_EQ(one, BatchHash(1, w, kGenome));
+}
+
+// Tests that the batch's hash matches the recorded one (catches silent changes
+// of the model, the streams or the distributions between builds and machines).
+TEST(DeterminismTest, MatchesRecordedHash) {
+  const WorldSpec w = testing::DefaultGridWorld({"errors.positional_sigma_cells=2", "errors.detection_miss_rate=0.2"});
+  EXPECT_EQ(BatchHash(2, w, kGenome), 0x2a0a9315c1a10e15ull) << std::hex << BatchHash(2, w, kGenome);
+}
+
+// Tests that layouts depend only on the layout seed: two teams with different
+// behaviour seeds see the same resources.
+TEST(DeterminismTest, LayoutSharedByLayoutSeed) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  Rng a(77), b(77);
+  const Layout la = w.layout->Generate(w.arena, a);
+  const Layout lb = w.layout->Generate(w.arena, b);
+  ASSERT_EQ(la.resources.size(), lb.resources.size());
+  for (std::size_t i = 0; i < la.resources.size(); ++i) EXPECT_EQ(la.resources[i], lb.resources[i]);
+  const EvaluationResult r1 = Evaluate(w, kGenome, EvaluationSeeds{77, 1});
+  const EvaluationResult r2 = Evaluate(w, kGenome, EvaluationSeeds{77, 2});
+  EXPECT_NE(r1.metric("travel_steps"), r2.metric("travel_steps"));  // behaviour differs
+}
+
+}  // namespace
+}  // namespace formica

@@ -1,0 +1,387 @@
+#include "grid/grid_engine.h"
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/test_worlds.h"
+
+namespace formica::grid {
+namespace {
+
+using formica::testing::DefaultGridWorld;
+using formica::testing::ScriptedWorld;
+constexpr double kPi = std::numbers::pi;
+
+// A far-away trip target in world coordinates for cell c.
+Vec2 At(const WorldSpec& w, Cell c) { return w.arena.CellToWorld(c); }
+int Chebyshev(Cell a, Cell b) { return std::max(std::abs(a.x - b.x), std::abs(a.y - b.y)); }
+
+// Tests that a robot next to its target steps onto it, and one on it stays.
+TEST(KennethMoveTest, AdjacentTargetIsEntered) {
+  const ArenaGeometry arena;
+  Rng rng(1);
+  for (Cell t : {Cell{11, 11}, Cell{9, 10}, Cell{10, 11}, Cell{9, 9}}) {
+    Cell p{10, 10};
+    GridSim::KennethMove(p, t, arena, rng);
+    EXPECT_EQ(p, t);
+  }
+  Cell p{10, 10};
+  GridSim::KennethMove(p, Cell{10, 10}, arena, rng);
+  EXPECT_EQ(p, (Cell{10, 10}));
+}
+
+// Tests that a Kenneth move picks only neighbours that strictly reduce the
+// distance, with chance proportional to the reduction: chi-square over 200,000
+// moves from (40,40) toward (60,45); 4 closer neighbours ((1,-1), (1,0), (1,1),
+// (0,1)), so 3 dof, whose 0.999 quantile is 16.27. The prepared table and the direct computation agree draw for draw.
+TEST(KennethMoveTest, ProportionalToReduction) {
+  const WorldSpec w = DefaultGridWorld();
+  const Cell from{40, 40}, to{60, 45};
+  const double d0 = std::hypot(20.0, 5.0);
+  std::map<std::pair<int, int>, double> expected;
+  double total = 0;
+  for (int sx = -1; sx <= 1; ++sx) {
+    for (int sy = -1; sy <= 1; ++sy) {
+      const double red = d0 - std::hypot(20.0 - sx, 5.0 - sy);
+      if ((sx || sy) && red > 0) {
+        expected[{sx, sy}] = red;
+        total += red;
+      }
+    }
+  }
+  ASSERT_EQ(expected.size(), 4u);
+  Rng a(5), b(5);
+  std::map<std::pair<int, int>, int> seen;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    Cell p = from, q = from;
+    GridSim::KennethMove(p, to, w.arena, a, w.engine_data.get());
+    GridSim::KennethMove(q, to, w.arena, b, nullptr);
+    ASSERT_EQ(p, q);
+    seen[{p.x - from.x, p.y - from.y}]++;
+  }
+  double chi2 = 0;
+  for (const auto& [k, v] : seen) {
+    ASSERT_TRUE(expected.count(k)) << "moved to a neighbour that is not closer: " << k.first << "," << k.second;
+    const double e = n * expected[k] / total;
+    chi2 += (v - e) * (v - e) / e;
+  }
+  EXPECT_LT(chi2, 16.27);
+}
+
+// Tests that moves along the border stay on the grid and always get closer.
+TEST(KennethMoveTest, BorderStaysOnGrid) {
+  const ArenaGeometry arena;
+  Rng rng(2);
+  for (int i = 0; i < 2000; ++i) {
+    Cell p{0, 0};
+    const Cell t{0, 30};
+    GridSim::KennethMove(p, t, arena, rng);
+    ASSERT_TRUE(arena.InGrid(p));
+    ASSERT_LT(std::hypot(t.x - p.x, t.y - p.y), 30.0);
+  }
+}
+
+// Tests the start: every robot at the nest, departing, and its tick-0 action is
+// one travel step toward its target, after the give-up test.
+TEST(GridSimTest, StartAndFirstTravelStep) {
+  ScriptedWorld sw(6);
+  std::vector<long> give_up_ticks;
+  sw.script.begin = [&](int, const Observation& o) {
+    EXPECT_TRUE(o.at_nest);
+    EXPECT_EQ(o.time_s, 0.0);
+    return Trip{TripKind::kUninformed, At(sw.world, Cell{80, 45})};
+  };
+  sw.script.give_up_travel = [&](int, const Observation& o) {
+    give_up_ticks.push_back(std::lround(SecondsToTicks(o.time_s)));
+    return false;
+  };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  for (const GridRobot& r : sim.robots()) {
+    EXPECT_EQ(r.pos, (Cell{45, 45}));
+    EXPECT_EQ(r.mode, Mode::kDeparting);
+  }
+  sim.Step();
+  EXPECT_EQ(give_up_ticks, std::vector<long>(6, 0));
+  for (const GridRobot& r : sim.robots()) {
+    EXPECT_EQ(Chebyshev(r.pos, Cell{45, 45}), 1);
+    EXPECT_EQ(r.pos.x, 46);  // the closer neighbours of an eastward target all have x = 46
+  }
+}
+
+// Tests that a travel give-up starts a search where the robot stands, without moving.
+TEST(GridSimTest, TravelGiveUpSearchesWithoutMoving) {
+  ScriptedWorld sw(1);
+  sw.script.begin = [&](int, const Observation&) { return Trip{TripKind::kUninformed, At(sw.world, Cell{80, 80})}; };
+  sw.script.give_up_travel = [](int, const Observation&) { return true; };
+  bool arrived = false;
+  sw.script.arrived = [&](int, const Observation&) { arrived = true; };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  sim.Step();
+  EXPECT_EQ(sim.robots()[0].mode, Mode::kSearching);
+  EXPECT_EQ(sim.robots()[0].pos, (Cell{45, 45}));
+  EXPECT_FALSE(arrived);
+}
+
+// Tests that a trip to the robot's own cell ends on its first tick.
+TEST(GridSimTest, TripToOwnCellEndsAtOnce) {
+  ScriptedWorld sw(1);
+  long arrived_tick = -1;
+  sw.script.arrived = [&](int, const Observation& o) { arrived_tick = std::lround(SecondsToTicks(o.time_s)); };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  sim.Step();
+  EXPECT_EQ(arrived_tick, 0);
+  EXPECT_EQ(sim.robots()[0].mode, Mode::kSearching);
+}
+
+// Tests that a searching robot acts only once every 4 ticks, moving one cell
+// along its heading each time, and that travel never changes the heading.
+TEST(GridSimTest, SearchActsEveryFourthTick) {
+  ScriptedWorld sw(1);
+  std::vector<long> ticks;
+  sw.script.search_step = [&](int, const Observation& o) {
+    ticks.push_back(std::lround(SecondsToTicks(o.time_s)));
+    return SearchAction{};
+  };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  GridSim::SetHeading(sim.robots()[0], 0.0);  // east
+  Cell last = sim.robots()[0].pos;
+  for (int t = 0; t < 41; ++t) {
+    sim.Step();
+    const Cell now = sim.robots()[0].pos;
+    EXPECT_LE(Chebyshev(now, last), 1);
+    last = now;
+  }
+  // last_moved starts at 0: the first search acts at tick 4, then every 4 ticks.
+  EXPECT_EQ(ticks, (std::vector<long>{4, 8, 12, 16, 20, 24, 28, 32, 36, 40}));
+  EXPECT_EQ(sim.robots()[0].pos, (Cell{55, 45}));
+  EXPECT_EQ(sim.robots()[0].theta, 0.0);
+}
+
+// Tests that a turn changes the heading by exactly the controller's angle.
+TEST(GridSimTest, TurnAddsAngle) {
+  ScriptedWorld sw(1);
+  sw.script.search_step = [](int, const Observation&) { return SearchAction{false, true, kPi / 2}; };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  GridSim::SetHeading(sim.robots()[0], 0.0);
+  for (int t = 0; t < 5; ++t) sim.Step();  // one search step at tick 4: turn north, move
+  EXPECT_DOUBLE_EQ(sim.robots()[0].theta, kPi / 2);
+  EXPECT_EQ(sim.robots()[0].pos, (Cell{45, 46}));
+}
+
+// Tests look-ahead detection: a resource ahead of the new cell is found, one
+// beside the path or on the robot's own cell never is.
+TEST(GridSimTest, OnlyTheCellAheadIsChecked) {
+  ScriptedWorld sw(1);
+  int pickups = 0;
+  sw.script.picked_up = [&](int, const Observation&, int) { ++pickups; };
+  // Resources beside the eastward path and on it right under the first step.
+  Layout beside;
+  for (int x = 46; x < 60; ++x) {
+    beside.resources.push_back(Cell{x, 46});
+    beside.resources.push_back(Cell{x, 44});
+  }
+  beside.resources.push_back(Cell{46, 45});  // the first step lands on it; ahead is (47,45)
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, beside);
+  GridSim::SetHeading(sim.robots()[0], 0.0);
+  for (int t = 0; t < 5; ++t) sim.Step();  // one search step: onto (46,45)
+  EXPECT_EQ(pickups, 0);
+  EXPECT_TRUE(sim.HasResource(Cell{46, 45}));
+  for (int t = 0; t < 40; ++t) sim.Step();
+  EXPECT_EQ(pickups, 0);
+  // Now a resource right ahead is found on the next step.
+  const Cell p = sim.robots()[0].pos;
+  sim.SetResource(Cell{p.x + 2, p.y}, true);
+  for (int t = 0; t < 4; ++t) sim.Step();
+  EXPECT_EQ(pickups, 1);
+  EXPECT_FALSE(sim.HasResource(Cell{p.x + 2, p.y}));
+  EXPECT_EQ(sim.robots()[0].mode, Mode::kReturning);
+  EXPECT_TRUE(sim.robots()[0].carrying);
+}
+
+// Tests the neighbour count of a resource in a full 3x3 block: 8 with d_e = 0.
+TEST(GridSimTest, FullBlockCountsEight) {
+  ScriptedWorld sw(1);
+  int counted = -1;
+  sw.script.picked_up = [&](int, const Observation&, int c) { counted = c; };
+  // A full block centred on (47,45): the robot's first search step lands on
+  // (46,45), inside the block, and looks at the centre.
+  Layout block;
+  for (int x = 46; x <= 48; ++x)
+    for (int y = 44; y <= 46; ++y) block.resources.push_back(Cell{x, y});
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, block);
+  GridSim::SetHeading(sim.robots()[0], 0.0);
+  for (int t = 0; t < 5; ++t) sim.Step();
+  EXPECT_EQ(counted, 8);
+  EXPECT_EQ(sim.robots()[0].found, (Cell{47, 45}));
+}
+
+// Tests that the miss chance is a fresh draw per look and per neighbour: with
+// d_e = 0.5, the first-look detection rate over 4000 trials is within 5
+// binomial standard errors (0.04) of 0.5, and a full block's mean count within
+// 5 standard errors (sd of Binomial(8, 0.5) = sqrt(2) over 4000 trials) of 4.
+TEST(GridSimTest, DetectionErrorIsPerLook) {
+  ScriptedWorld sw(1, {"errors.detection_miss_rate=0.5"});
+  int found = 0, counts = 0, trials = 4000, total = 0;
+  sw.script.picked_up = [&](int, const Observation&, int c) {
+    ++found;
+    total += c;
+    ++counts;
+  };
+  for (int k = 0; k < trials; ++k) {
+    Layout block;
+    for (int x = 46; x <= 48; ++x)
+      for (int y = 44; y <= 46; ++y) block.resources.push_back(Cell{x, y});  // centre (47,45)
+    GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, static_cast<std::uint64_t>(k)}, block);
+    GridSim::SetHeading(sim.robots()[0], 0.0);
+    for (int t = 0; t < 5; ++t) sim.Step();  // one look at (47,45)
+  }
+  EXPECT_NEAR(found / double(trials), 0.5, 5 * 0.5 / std::sqrt(double(trials)));
+  EXPECT_NEAR(total / double(counts), 4.0, 5 * std::sqrt(2.0) / std::sqrt(double(counts)));
+}
+
+// Tests that with d_e = 1 nothing is ever found in a full evaluation.
+TEST(GridSimTest, MissRateOneFindsNothing) {
+  // World files take d_e in [0, 1); the engine itself is checked at exactly 1.
+  WorldSpec exact = DefaultGridWorld();
+  const Genome g{{0.01, 0.01, 0.001, 0.5, 0.1, 1, 1, 1, 0.01}};
+  exact.errors.detection_miss_rate = 1.0;
+  const EvaluationResult r = Evaluate(exact, g, EvaluationSeeds{1, 2});
+  EXPECT_EQ(r.collected, 0);
+  EXPECT_EQ(r.metric("pickups"), 0);
+  EXPECT_GT(r.metric("detection_misses"), 0);
+}
+
+// Tests that an off-grid step redraws the heading until the step stays on the grid.
+TEST(GridSimTest, OffGridHeadingRedrawn) {
+  ScriptedWorld sw(1, {"nest.cell=[0, 45]"});
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  GridSim::SetHeading(sim.robots()[0], kPi);  // west, off the grid
+  for (int t = 0; t < 5; ++t) sim.Step();
+  const GridRobot& r = sim.robots()[0];
+  EXPECT_TRUE(sim.arena().InGrid(r.pos));
+  EXPECT_NE(r.pos, (Cell{0, 45}));
+  EXPECT_GE(std::lround(r.cos_theta), 0);  // the kept heading points back into the grid
+  EXPECT_EQ(sim.Result().metric("heading_redraws") > 0, true);
+}
+
+// Tests the nest: a returning robot delivers, the nest logic runs in the same
+// tick, and its first travel step (with the give-up test) comes on the next tick.
+TEST(GridSimTest, DeliveryAndNestLogicSameTick) {
+  ScriptedWorld sw(1);
+  long nest_tick = -1, first_travel = -1;
+  bool delivered = false;
+  int phase = 0;
+  sw.script.give_up_travel = [&](int, const Observation& o) {
+    if (phase == 1 && first_travel < 0) first_travel = std::lround(SecondsToTicks(o.time_s));
+    return false;
+  };
+  sw.script.at_nest = [&](int, const Observation& o, const NestVisit& v) {
+    nest_tick = std::lround(SecondsToTicks(o.time_s));
+    delivered = v.carrying;
+    phase = 1;
+    return Trip{TripKind::kUninformed, At(sw.world, Cell{45, 80})};
+  };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  sim.Step();  // tick 0: arrives (own cell), searching
+  GridRobot& r = sim.robots()[0];
+  r.mode = Mode::kReturning;
+  r.carrying = true;
+  r.found = Cell{47, 45};
+  r.pos = Cell{46, 46};
+  sim.Step();  // tick 1: steps onto the nest, delivers, decides
+  EXPECT_EQ(nest_tick, 1);
+  EXPECT_TRUE(delivered);
+  EXPECT_EQ(sim.collected(), 1);
+  EXPECT_EQ(r.mode, Mode::kDeparting);
+  sim.Step();
+  EXPECT_EQ(first_travel, 2);
+}
+
+// Tests that a robot that gives up searching on the nest runs the nest logic on the next tick.
+TEST(GridSimTest, GiveUpOnNestRunsNestNextTick) {
+  ScriptedWorld sw(1);
+  sw.script.search_step = [](int, const Observation&) { return SearchAction{true, false, 0}; };
+  long nest_tick = -1;
+  sw.script.at_nest = [&](int, const Observation& o, const NestVisit& v) {
+    EXPECT_FALSE(v.carrying);
+    if (nest_tick < 0) nest_tick = std::lround(SecondsToTicks(o.time_s));
+    return Trip{TripKind::kUninformed, At(sw.world, Cell{45, 80})};
+  };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  for (int t = 0; t < 6; ++t) sim.Step();  // gives up at tick 4 on the nest
+  EXPECT_EQ(nest_tick, 5);
+}
+
+// Tests where positional error goes: to the found location recorded at the nest
+// and to pheromone and site-fidelity targets, never to edge targets or the nest.
+// With sigma = 3 cells, the perturbed offsets' sd over 3000 draws is within 10%
+// of 3 (the sd's standard error is 3/sqrt(2n) = 1.3%).
+TEST(GridSimTest, PositionalErrorWhereSpecSays) {
+  ScriptedWorld sw(1, {"errors.positional_sigma_cells=3"});
+  const Cell site{30, 60};
+  TripKind next = TripKind::kUninformed;
+  std::vector<Vec2> recorded;
+  sw.script.at_nest = [&](int, const Observation&, const NestVisit& v) {
+    if (v.carrying) recorded.push_back(v.found_W_est);
+    return Trip{next, At(sw.world, site)};
+  };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  sim.Step();
+  GridRobot& r = sim.robots()[0];
+  std::vector<double> target_dx, found_dx;
+  for (TripKind kind : {TripKind::kUninformed, TripKind::kSiteFidelity, TripKind::kPheromone}) {
+    next = kind;
+    target_dx.clear();
+    recorded.clear();
+    for (int k = 0; k < 3000; ++k) {
+      r.mode = Mode::kReturning;
+      r.carrying = true;
+      r.found = site;
+      r.pos = Cell{46, 45};
+      sim.Step();
+      ASSERT_EQ(sim.robots()[0].mode, Mode::kDeparting);  // reached the exact nest cell
+      target_dx.push_back(r.target.x - site.x);
+    }
+    double ss = 0, sf = 0;
+    for (double d : target_dx) ss += d * d;
+    for (const Vec2& p : recorded) {
+      const double d = sim.arena().WorldToCell(p).x - site.x;
+      sf += d * d;
+    }
+    EXPECT_NEAR(std::sqrt(sf / recorded.size()), 3.0, 0.3);  // recorded find: always perturbed
+    if (kind == TripKind::kUninformed) {
+      EXPECT_EQ(ss, 0.0);  // edge/uninformed targets are never perturbed
+    } else {
+      EXPECT_NEAR(std::sqrt(ss / target_dx.size()), 3.0, 0.3);
+    }
+  }
+}
+
+// Tests that with sigma = 0 nothing is perturbed at all.
+TEST(GridSimTest, NoErrorNoPerturbation) {
+  Rng rng(1);
+  const ArenaGeometry arena;
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(GridSim::Perturb(Cell{3, 88}, 0.0, arena, rng), (Cell{3, 88}));
+  // Clipping keeps perturbed cells on the lattice.
+  for (int i = 0; i < 1000; ++i) EXPECT_TRUE(arena.InGrid(GridSim::Perturb(Cell{0, 89}, 20.0, arena, rng)));
+}
+
+// Tests that the CPFA in the paper world collects resources and that an
+// evaluation lasts exactly 6750 ticks.
+TEST(GridSimTest, PaperWorldCollects) {
+  const WorldSpec w = DefaultGridWorld();
+  const Genome g{{0.005, 0.005, 0.002, 0.4, 0.15, 0.8, 0.5, 1.5, 0.0005}};
+  GridSim sim(w, g, EvaluationSeeds{3, 4});
+  sim.Run();
+  EXPECT_EQ(sim.tick(), 6750);
+  EXPECT_GT(sim.collected(), 50);
+  EXPECT_LE(sim.collected(), 256);
+}
+
+}  // namespace
+}  // namespace formica::grid
