@@ -61,9 +61,28 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
 }
 
 void GridSim::SetHeading(GridRobot& r, double theta) {
+  // Kept in [-pi, pi]: the same direction, and cos/sin stay on libm's fast path.
+  if (theta > std::numbers::pi || theta < -std::numbers::pi) {
+    theta = std::remainder(theta, kTwoPi);
+  }
   r.theta = theta;
-  r.cos_theta = std::cos(theta);
-  r.sin_theta = std::sin(theta);
+  // round(cos θ) is 1 for |θ| <= π/3, -1 for |θ| >= 2π/3, else 0; round(sin θ) is
+  // sign(θ) for π/6 <= |θ| <= 5π/6, else 0. Integer cells plus these offsets equal
+  // the rounded sums exactly unless cos or sin is within rounding of ±1/2, so
+  // within 1e-9 rad of those headings the formula is evaluated as written.
+  constexpr double kPi = std::numbers::pi;
+  constexpr double kNear = 1e-9;
+  const double a = std::fabs(theta);
+  const bool near = std::fabs(a - kPi / 3) < kNear || std::fabs(a - 2 * kPi / 3) < kNear ||
+                    std::fabs(a - kPi / 6) < kNear || std::fabs(a - 5 * kPi / 6) < kNear;
+  r.exact_step = near;
+  if (near) {
+    r.cos_theta = std::cos(theta);
+    r.sin_theta = std::sin(theta);
+    return;
+  }
+  r.step_x = a < kPi / 3 ? 1 : (a > 2 * kPi / 3 ? -1 : 0);
+  r.step_y = (a > kPi / 6 && a < 5 * kPi / 6) ? (theta > 0 ? 1 : -1) : 0;
 }
 
 
@@ -109,44 +128,56 @@ struct GridData final : EngineData {
 constexpr int kMaxTableCells = 256;  // 2.6 MB; larger lattices compute each move
 }  // namespace
 
+namespace {
+// The border case of a Kenneth move (rare): the in-grid neighbours that are
+// closer, weighted by the reduction. Out of line to keep the common path small.
+[[gnu::noinline]] void KennethMoveOnBorder(Cell& pos, int dx, int dy, const ArenaGeometry& arena,
+                                           Rng& rng);
+}  // namespace
+
 void GridSim::KennethMove(Cell& pos, Cell target, const ArenaGeometry& arena, Rng& rng,
                           const EngineData* data) {
   const int dx = target.x - pos.x;
   const int dy = target.y - pos.y;
   if (dx == 0 && dy == 0) return;
-  if (dx >= -1 && dx <= 1 && dy >= -1 && dy <= 1) {
-    pos = target;
+  if (static_cast<unsigned>(dx + 1) <= 2u && static_cast<unsigned>(dy + 1) <= 2u) {
+    pos = target;  // an in-grid 8-neighbour: step onto it
     return;
   }
-  const bool interior = pos.x > 0 && pos.y > 0 && pos.x < arena.cells - 1 && pos.y < arena.cells - 1;
-  if (interior) {
-    // Away from the border every neighbour is on the grid: use the weights of the
-    // offset in the frame where it is >= 0 (from the table, else computed).
-    static constexpr int kCx[5] = {1, 0, 1, 1, -1};
-    static constexpr int kCy[5] = {0, 1, 1, -1, 1};
-    const int fx = dx < 0 ? -1 : 1, fy = dy < 0 ? -1 : 1;
-    const int ax = dx * fx, ay = dy * fy;
-    double local[5];
-    const double* cum = local;
-    const auto* table = static_cast<const GridData*>(data);
-    if (table && ax < table->cells && ay < table->cells) {
-      cum = table->cum[static_cast<std::size_t>(ax) * static_cast<std::size_t>(table->cells) +
-                       static_cast<std::size_t>(ay)].data();
-    } else {
-      KennethWeights(ax, ay, local);
-    }
-    const double u = rng.Uniform() * cum[4];
-    int pick = 0;
-    for (int j = 0; j < 5; ++j) pick += cum[j] <= u ? 1 : 0;
-    // u < total always holds (U < 1); the guard keeps a rounding surprise on the grid.
-    if (pick > 4) {
-      pick = 0;
-      for (int j = 1; j < 5; ++j) pick = cum[j] > cum[j - 1] ? j : pick;
-    }
-    pos.x += kCx[pick] * fx;
-    pos.y += kCy[pick] * fy;
+  // Away from the border every neighbour is on the grid: use the weights of the
+  // offset in the frame where it is >= 0 (from the table, else computed).
+  const unsigned inner = static_cast<unsigned>(arena.cells - 2);
+  if (static_cast<unsigned>(pos.x - 1) >= inner || static_cast<unsigned>(pos.y - 1) >= inner) {
+    KennethMoveOnBorder(pos, dx, dy, arena, rng);
     return;
   }
+  static constexpr int kCx[5] = {1, 0, 1, 1, -1};
+  static constexpr int kCy[5] = {0, 1, 1, -1, 1};
+  const int fx = dx < 0 ? -1 : 1, fy = dy < 0 ? -1 : 1;
+  const int ax = dx * fx, ay = dy * fy;
+  double local[5];
+  const double* cum = local;
+  const auto* table = static_cast<const GridData*>(data);
+  if (table && ax < table->cells && ay < table->cells) {
+    cum = table->cum[static_cast<std::size_t>(ax) * static_cast<std::size_t>(table->cells) +
+                     static_cast<std::size_t>(ay)].data();
+  } else {
+    KennethWeights(ax, ay, local);
+  }
+  const double u = rng.Uniform() * cum[4];
+  int pick = 0;
+  for (int j = 0; j < 5; ++j) pick += cum[j] <= u ? 1 : 0;
+  // u < total always holds (U < 1); the guard keeps a rounding surprise on the grid.
+  if (pick > 4) {
+    pick = 0;
+    for (int j = 1; j < 5; ++j) pick = cum[j] > cum[j - 1] ? j : pick;
+  }
+  pos.x += kCx[pick] * fx;
+  pos.y += kCy[pick] * fy;
+}
+
+namespace {
+void KennethMoveOnBorder(Cell& pos, int dx, int dy, const ArenaGeometry& arena, Rng& rng) {
   // On the border: the in-grid neighbours that are closer, weighted by the reduction.
   const double d0 = std::sqrt(static_cast<double>(dx * dx + dy * dy));
   double w[8];
@@ -168,7 +199,7 @@ void GridSim::KennethMove(Cell& pos, Cell target, const ArenaGeometry& arena, Rn
       ++k;
     }
   }
-  FORMICA_THROW_UNLESS(k > 0, pos.x, pos.y, target.x, target.y);
+  FORMICA_THROW_UNLESS(k > 0, pos.x, pos.y, dx, dy);
   const double u = rng.Uniform() * total;
   double acc = 0;
   int pick = k - 1;
@@ -182,6 +213,7 @@ void GridSim::KennethMove(Cell& pos, Cell target, const ArenaGeometry& arena, Rn
   pos.x += ox[pick];
   pos.y += oy[pick];
 }
+}  // namespace
 
 int GridSim::CountNeighbours(Cell centre, int robot) {
   int c = 0;
@@ -222,20 +254,16 @@ void GridSim::Search(int i) {
   }
   if (a.turn) SetHeading(r, r.theta + a.turn_rad);
   // Move one cell along the heading; off the grid, redraw the heading until not.
-  auto ahead = [&r] {
-    return Cell{static_cast<int>(RoundHalfAway(r.pos.x + r.cos_theta)),
-                static_cast<int>(RoundHalfAway(r.pos.y + r.sin_theta))};
-  };
-  Cell next = ahead();
+  Cell next = Ahead(r, r.pos);
   while (!arena_.InGrid(next)) {
     SetHeading(r, motion_rng(i).Uniform(0.0, kTwoPi));
     ++redraws_;
-    next = ahead();
+    next = Ahead(r, r.pos);
   }
   r.pos = next;
   ++search_steps_;
   // Look ahead: only the next cell along the heading is checked.
-  const Cell look = ahead();
+  const Cell look = Ahead(r, r.pos);
   if (arena_.InGrid(look) && res_[Index(look)]) {
     if (noise_rng(i).Uniform() >= miss_rate_) {
       res_[Index(look)] = 0;

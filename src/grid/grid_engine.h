@@ -8,6 +8,14 @@
 
 namespace formica::grid {
 
+/// Rounds half away from zero, as std::lround does, without a library call
+/// (|x| < 2^52).
+inline long RoundHalfAway(double x) {
+  const long i = static_cast<long>(x);  // truncates toward zero
+  const double f = x - static_cast<double>(i);  // exact
+  return i + static_cast<long>(f >= 0.5) - static_cast<long>(f <= -0.5);  // branch-free
+}
+
 /// What a grid robot is doing.
 enum class Mode : std::uint8_t { kDeparting, kSearching, kReturning };
 
@@ -17,9 +25,15 @@ struct GridRobot {
   Cell target;
   Mode mode = Mode::kDeparting;
   bool carrying = false;
-  double theta = 0;     ///< search heading, rad; changed only by turns and off-grid redraws
-  double cos_theta = 1;  ///< cached cos(theta), sin(theta): recomputed whenever theta changes
-  double sin_theta = 0;
+  double theta = 0;     ///< search heading, rad, in [-pi, pi]; changed only by turns and off-grid redraws
+  /// One search step along theta moves by (round(x + cos θ), round(y + sin θ)).
+  /// Away from the headings where cos or sin is ±1/2 this is x + step_x, y + step_y
+  /// exactly (set by SetHeading from theta alone); near them (`exact_step`) the
+  /// formula is evaluated with the cached cos_theta, sin_theta.
+  int step_x = 1, step_y = 0;
+  bool exact_step = false;
+  double cos_theta = 1;  ///< cos(theta); valid only when exact_step
+  double sin_theta = 0;  ///< sin(theta); valid only when exact_step
   long last_moved = 0;  ///< tick of the last search move (never reset)
   Cell found;           ///< cell of the carried resource
   int neighbours = 0;   ///< detected neighbours of the carried resource
@@ -66,8 +80,15 @@ class GridSim {
   Rng& motion_rng(int robot) { return motion_[static_cast<std::size_t>(robot)]; }
   Rng& noise_rng(int robot) { return noise_[static_cast<std::size_t>(robot)]; }
 
-  /// Sets a robot's heading (and its cached cosine and sine).
+  /// Sets a robot's heading (and its cached step offsets).
   static void SetHeading(GridRobot& r, double theta);
+  /// The cell one step from `from` along the robot's heading:
+  /// (round(x + cos θ), round(y + sin θ)), rounding half away from zero.
+  static Cell Ahead(const GridRobot& r, Cell from) {
+    if (!r.exact_step) return Cell{from.x + r.step_x, from.y + r.step_y};
+    return Cell{static_cast<int>(RoundHalfAway(from.x + r.cos_theta)),
+                static_cast<int>(RoundHalfAway(from.y + r.sin_theta))};
+  }
 
  private:
   std::size_t Index(Cell c) const {
@@ -115,13 +136,6 @@ class GridEngine final : public Engine {
                             const EvaluationSeeds& seeds) const override;
 };
 
-/// Rounds half away from zero, as std::lround does, without a library call
-/// (|x| < 2^52).
-inline long RoundHalfAway(double x) {
-  const long i = static_cast<long>(x);  // truncates toward zero
-  const double f = x - static_cast<double>(i);
-  return f >= 0.5 ? i + 1 : (f <= -0.5 ? i - 1 : i);
-}
 
 /// Running sums of the Kenneth weights for an offset (ax, ay) >= 0 to the target,
 /// not adjacent, over the five neighbours that can be closer: (1,0), (0,1),

@@ -256,6 +256,29 @@ TEST(GridSimTest, MissRateOneFindsNothing) {
   EXPECT_GT(r.metric("detection_misses"), 0);
 }
 
+// Tests that the step offsets derived from the heading alone equal the rounded
+// sums (round(x + cos θ), round(y + sin θ)) for every cell coordinate, over a
+// million headings including those within 1e-12 of the ±1/2 boundaries.
+TEST(GridSimTest, StepOffsetsMatchRoundedSums) {
+  Rng rng(8);
+  std::vector<double> thetas;
+  for (int k = 0; k < 1000000; ++k) thetas.push_back(rng.Uniform(-kPi, kPi));
+  for (double b : {kPi / 6, kPi / 3, 2 * kPi / 3, 5 * kPi / 6}) {
+    for (double e : {-1e-12, -1e-15, 0.0, 1e-15, 1e-12, 2e-9, -2e-9}) {
+      thetas.push_back(b + e);
+      thetas.push_back(-b - e);
+    }
+  }
+  for (double t : thetas) {
+    GridRobot r;
+    GridSim::SetHeading(r, t);
+    for (int x : {0, 1, 44, 88, 89}) {
+      const Cell want{static_cast<int>(std::lround(x + std::cos(t))), static_cast<int>(std::lround(x + std::sin(t)))};
+      ASSERT_EQ(GridSim::Ahead(r, Cell{x, x}), want) << "theta " << t << " x " << x;
+    }
+  }
+}
+
 // Tests that an off-grid step redraws the heading until the step stays on the grid.
 TEST(GridSimTest, OffGridHeadingRedrawn) {
   ScriptedWorld sw(1, {"nest.cell=[0, 45]"});
@@ -265,7 +288,7 @@ TEST(GridSimTest, OffGridHeadingRedrawn) {
   const GridRobot& r = sim.robots()[0];
   EXPECT_TRUE(sim.arena().InGrid(r.pos));
   EXPECT_NE(r.pos, (Cell{0, 45}));
-  EXPECT_GE(std::lround(r.cos_theta), 0);  // the kept heading points back into the grid
+  EXPECT_GE(std::lround(std::cos(r.theta)), 0);  // the kept heading points back into the grid
   EXPECT_EQ(sim.Result().metric("heading_redraws") > 0, true);
 }
 
