@@ -3,3 +3,8 @@ add_executable(grid_bench grid_bench.cc)
 target_link_libraries(grid_bench PRIVATE formica_builtins benchmark::benchmark)
 target_compile_definitions(grid_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(grid_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(evolve_bench evolve_bench.cc)
+target_link_libraries(evolve_bench PRIVATE formica_builtins formica_ga)
+target_compile_definitions(evolve_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(evolve_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -23,3 +23,8 @@ formica_add_test(cli_test
   LIBS ${FORMICA_TEST_LIBS} nlohmann_json::nlohmann_json LABELS integration)
 target_compile_definitions(cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
 add_dependencies(cli_test formica)
+
+formica_add_test(ga_test
+  SOURCES ga/ga_test.cc
+  LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)
+target_include_directories(ga_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

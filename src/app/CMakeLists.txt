@@ -3,8 +3,8 @@ add_library(formica_builtins builtins.cc)
 target_link_libraries(formica_builtins PUBLIC formica_core formica_grid formica_cpfa
                       formica_foraging formica_random_walk)
 
-add_library(formica_app cmd_evaluate.cc cmd_plugins.cc cmd_validate.cc manifest.cc)
-target_link_libraries(formica_app PUBLIC formica_builtins CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_library(formica_app cmd_evaluate.cc cmd_evolve.cc cmd_plugins.cc cmd_validate.cc manifest.cc)
+target_link_libraries(formica_app PUBLIC formica_builtins formica_ga CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(formica_app PRIVATE FORMICA_VERSION="${FORMICA_GIT_VERSION}")
 
 add_executable(formica main.cc)

@@ -29,6 +29,27 @@ struct EvaluateOptions {
 void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o);
 int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv);
 
+/// Options of `formica evolve`.
+struct EvolveOptions {
+  std::string world;
+  int population = 100;
+  int generations = 100;
+  int evaluations = 8;
+  std::string optimizer = "ga";
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::vector<std::string> sets;
+  double crossover_rate = 0.10;
+  double mutation_rate = 0.10;
+  double mutation_sd = 0.05;
+  double sigma0 = 0.3;
+  std::string out;
+  bool resume = false;
+};
+
+void AddEvolveOptions(CLI::App& app, EvolveOptions& o);
+int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+
 /// `formica validate PATH...`: reports every problem of each file.
 int RunValidate(const std::vector<std::string>& paths, const Registry& registry);
 

@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
   CLI::App* evaluate = app.add_subcommand("evaluate", "evaluate a parameter set on N layouts");
   app::AddEvaluateOptions(*evaluate, eval);
 
+  app::EvolveOptions evo;
+  CLI::App* evolve = app.add_subcommand("evolve", "evolve controller parameters (the study's GA or CMA-ES)");
+  app::AddEvolveOptions(*evolve, evo);
+
   std::vector<std::string> validate_paths;
   CLI::App* validate = app.add_subcommand("validate", "check world or parameter files; list every problem");
   validate->add_option("paths", validate_paths, "files to check")->required();
@@ -41,6 +45,7 @@ int main(int argc, char** argv) {
   try {
     const Registry registry = BuiltinRegistry();
     if (*evaluate) return app::RunEvaluate(eval, registry, args);
+    if (*evolve) return app::RunEvolve(evo, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
     if (*plugins) return app::RunPlugins(registry);
   } catch (const ConfigErrors& e) {

@@ -268,3 +268,15 @@ std::string FormatDouble(double v) {
 }
 
 }  // namespace formica
+
+namespace formica {
+std::optional<double> ParseDouble(std::string_view text) {
+  double v = 0;
+  const char* b = text.data();
+  const char* e = text.data() + text.size();
+  if (b != e && *b == '+') ++b;
+  auto [ptr, ec] = std::from_chars(b, e, v);
+  if (ec != std::errc() || ptr != e) return std::nullopt;
+  return v;
+}
+}  // namespace formica

@@ -103,4 +103,7 @@ class ConfigNode {
 /// Formats a double the shortest way that reads back to the same bits.
 std::string FormatDouble(double v);
 
+/// Parses a whole string as a double (exactly, subnormals included); nullopt if it is not one.
+std::optional<double> ParseDouble(std::string_view text);
+
 }  // namespace formica

@@ -1,5 +1,8 @@
 #include "core/random.h"
 
+#include <sstream>
+#include <stdexcept>
+
 namespace formica::internal {
 
 namespace {
@@ -37,3 +40,20 @@ const ZigguratTables& Ziggurat() {
 }
 
 }  // namespace formica::internal
+
+namespace formica {
+
+std::string Rng::SaveState() const { return std::to_string(seed_) + " " + std::to_string(draws_); }
+
+void Rng::LoadState(const std::string& text) {
+  std::istringstream is(text);
+  std::uint64_t seed = 0, draws = 0;
+  std::string rest;
+  if (!(is >> seed >> draws) || (is >> rest)) throw std::invalid_argument("malformed random generator state");
+  engine_ = Engine(seed);
+  engine_.discard(draws);
+  seed_ = seed;
+  draws_ = draws;
+}
+
+}  // namespace formica

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string>
 
 #include <pcg_random.hpp>
 
@@ -61,10 +62,13 @@ __extension__ typedef unsigned __int128 Uint128;  // GCC/Clang built-in
 /// One random stream (PCG64) with portable distributions.
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed = 0) : engine_(Mix64(seed), Mix64(seed ^ 0x5851F42D4C957F2Dull)) {}
+  explicit Rng(std::uint64_t seed = 0) : engine_(Engine(seed)), seed_(seed) {}
 
   /// Raw 64 random bits.
-  std::uint64_t Next() { return engine_(); }
+  std::uint64_t Next() {
+    ++draws_;
+    return engine_();
+  }
 
   /// Uniform on [0, 1) with 53 bits of resolution.
   double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
@@ -99,8 +103,18 @@ class Rng {
   /// Exponential with the given rate (mean 1/rate), rate > 0.
   double Exponential(double rate) { return -std::log1p(-Uniform()) / rate; }
 
+  /// The generator's complete state as text (for checkpoints): its seed and the
+  /// number of draws made, from which PCG jumps back to the same point.
+  std::string SaveState() const;
+  /// Restores a state written by SaveState; throws std::invalid_argument if malformed.
+  void LoadState(const std::string& text);
+
  private:
+  static pcg64 Engine(std::uint64_t seed) { return pcg64(Mix64(seed), Mix64(seed ^ 0x5851F42D4C957F2Dull)); }
+
   pcg64 engine_;
+  std::uint64_t seed_ = 0;
+  std::uint64_t draws_ = 0;
 };
 
 inline double Rng::Normal() {

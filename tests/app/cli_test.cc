@@ -1,5 +1,12 @@
 // The formica command line as a user meets it: exit codes, messages, outputs.
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+#include <vector>
 
 #include <filesystem>
 #include <fstream>
@@ -167,6 +174,83 @@ TEST(CliTest, PluginsListed) {
                         "travel_give_up", "pheromone_decay_rate", "per tick", "positional_sigma_m"}) {
     EXPECT_NE(o.out.find(w), std::string::npos) << w;
   }
+}
+
+// Starts formica with `args` (no shell), output discarded; returns its pid.
+pid_t Spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(FORMICA_BIN));
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(FORMICA_BIN, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+std::vector<std::string> EvolveArgs(const fs::path& out) {
+  return {"evolve", "--world", kWorld, "--population", "20", "--generations", "20", "--evaluations", "2",
+          "--threads", "1", "--seed", "3", "--out", out.string()};
+}
+
+int Lines(const fs::path& p) {
+  const std::string s = Slurp(p);
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+
+// Tests that a run killed with SIGKILL at a quarter, half and three quarters of
+// its time, then resumed, writes byte-identical generations.csv and best.yaml
+// to an uninterrupted run; at least one kill must land mid-run.
+TEST(CliTest, KillNineAndResumeIsIdentical) {
+  const fs::path dir = Scratch();
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t whole = Spawn(EvolveArgs(dir / "whole"));
+  int status = 0;
+  waitpid(whole, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const auto total = std::chrono::steady_clock::now() - t0;
+  const std::string csv = Slurp(dir / "whole" / "generations.csv");
+  const std::string best = Slurp(dir / "whole" / "best.yaml");
+  ASSERT_EQ(Lines(dir / "whole" / "generations.csv"), 21);
+  int mid_run = 0;
+  for (int quarter = 1; quarter <= 3; ++quarter) {
+    const fs::path out = dir / ("killed" + std::to_string(quarter));
+    const pid_t pid = Spawn(EvolveArgs(out));
+    std::this_thread::sleep_for(total * quarter / 4);
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    const int done = fs::exists(out / "generations.csv") ? Lines(out / "generations.csv") - 1 : 0;
+    mid_run += done > 0 && done < 20;
+    std::vector<std::string> resume = EvolveArgs(out);
+    resume.push_back("--resume");
+    const pid_t again = Spawn(resume);
+    waitpid(again, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "resume after " << done << " generations";
+    EXPECT_EQ(Slurp(out / "generations.csv"), csv) << "killed after " << done << " generations";
+    EXPECT_EQ(Slurp(out / "best.yaml"), best) << "killed after " << done << " generations";
+  }
+  EXPECT_GE(mid_run, 1);
+}
+
+// Tests that evolve refuses to overwrite a run and refuses a corrupt checkpoint
+// (exit 2, the files left as they were).
+TEST(CliTest, EvolveGuardsItsFolder) {
+  const fs::path dir = Scratch();
+  const std::string args = "evolve --world " + kWorld + " --population 6 --generations 2 --evaluations 1 --out " + (dir / "run").string();
+  ASSERT_EQ(RunFormica(args, dir).code, 0);
+  const std::string csv = Slurp(dir / "run" / "generations.csv");
+  ExpectBadInput(RunFormica(args, dir), {"holds a run already", "--resume"});
+  ExpectBadInput(RunFormica(args + " --resume --seed 5", dir), {"checkpoint: seed", "seed = 1"});
+  std::string ck = Slurp(dir / "run" / "checkpoint");
+  ck.resize(ck.size() - 10);
+  std::ofstream(dir / "run" / "checkpoint") << ck;
+  ExpectBadInput(RunFormica(args + " --resume", dir), {"corrupt checkpoint"});
+  EXPECT_EQ(Slurp(dir / "run" / "generations.csv"), csv);
 }
 
 }  // namespace

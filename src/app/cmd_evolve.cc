@@ -1,0 +1,109 @@
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "app/manifest.h"
+#include "core/io.h"
+#include "ga/evolution.h"
+
+namespace formica::app {
+
+namespace {
+
+// One progress line on a terminal, rewritten in place; nothing when not a terminal.
+class Progress final : public ga::EvolutionObserver {
+ public:
+  explicit Progress(int evaluations) : evaluations_(evaluations), on_(::isatty(STDERR_FILENO) != 0) {}
+  void OnGeneration(const ga::GenerationRecord& r, int generations, double rate, double left) override {
+    if (!on_) return;
+    std::fprintf(stderr, "\rgeneration %d/%d  best %.1f  mean %.1f (per evaluation)  %.0f evaluations/s  %dm%02ds left  ",
+                 r.generation, generations, r.best / evaluations_, r.mean / evaluations_, rate,
+                 static_cast<int>(left) / 60, static_cast<int>(left) % 60);
+    if (r.generation == generations) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  int evaluations_;
+  bool on_;
+};
+
+}  // namespace
+
+void AddEvolveOptions(CLI::App& app, EvolveOptions& o) {
+  app.add_option("--world", o.world, "world file (YAML)")->required();
+  app.add_option("--population", o.population, "teams per generation")->check(CLI::Range(2, 1000000));
+  app.add_option("--generations", o.generations, "generations")->check(CLI::Range(1, 1000000));
+  app.add_option("--evaluations", o.evaluations, "layouts per team per generation")->check(CLI::Range(1, 100000));
+  app.add_option("--optimizer", o.optimizer, "ga (the study's) or cmaes")->check(CLI::IsMember({"ga", "cmaes"}));
+  app.add_option("--seed", o.seed, "master seed");
+  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  app.add_option("--set", o.sets, "override a world key, e.g. errors.detection_miss_rate=0.4");
+  app.add_option("--crossover-rate", o.crossover_rate, "GA: chance a gene comes from parent 2")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--mutation-rate", o.mutation_rate, "GA: chance a gene mutates")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--mutation-sd", o.mutation_sd, "GA: mutation sd relative to |v|")->check(CLI::Range(0.0, 100.0));
+  app.add_option("--sigma0", o.sigma0, "CMA-ES: initial step, fraction of each gene's range")->check(CLI::Range(1e-6, 10.0));
+  app.add_option("--out", o.out, "output folder")->required();
+  app.add_flag("--resume", o.resume, "continue the run whose checkpoint is in --out");
+}
+
+int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
+  std::vector<ConfigOverride> overrides;
+  for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
+  const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
+  if (o.optimizer == "cmaes" && o.population < 5) {
+    throw ConfigError("--population", "population", "CMA-ES needs at least 5 (got " + std::to_string(o.population) + ")");
+  }
+
+  ga::EvolutionOptions eo;
+  eo.world_file = o.world;
+  eo.optimizer = o.optimizer;
+  eo.generations = o.generations;
+  eo.evaluations = o.evaluations;
+  eo.settings.population = o.population;
+  eo.settings.seed = o.seed;
+  eo.settings.crossover_rate = o.crossover_rate;
+  eo.settings.mutation_rate = o.mutation_rate;
+  eo.settings.mutation_sd = o.mutation_sd;
+  eo.settings.cmaes_sigma0 = o.sigma0;
+  eo.out_dir = o.out;
+  eo.resume = o.resume;
+  if (o.resume && !std::filesystem::exists(std::filesystem::path(o.out) / "checkpoint")) {
+    std::cerr << "formica evolve: no checkpoint in " << o.out << "; starting a new run\n";
+  }
+
+  ga::ThreadEvaluator evaluator(o.threads);
+  Progress progress(o.evaluations);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ga::GenerationRecord last = ga::RunEvolution(eo, world, evaluator, &progress);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json extra;
+  extra["subcommand"] = "evolve";
+  extra["optimizer"] = o.optimizer;
+  extra["population"] = o.population;
+  extra["generations"] = o.generations;
+  extra["evaluations"] = o.evaluations;
+  extra["threads"] = evaluator.parallelism();
+  extra["overrides"] = o.sets;
+  extra["resumed"] = o.resume;
+  extra["wall_s_this_invocation"] = wall_s;
+  WriteFileAtomic(o.out + "/manifest.json",
+                  MakeManifest(argv, o.seed, {{"world", o.world}}, extra).dump(2) + "\n");
+
+  if (last.generation == 0) {
+    std::cout << "run in " << o.out << " was already complete\n";
+  } else {
+    std::cout << "generation " << last.generation << ": best " << last.best / o.evaluations << ", mean "
+              << last.mean / o.evaluations << " resources per evaluation (" << wall_s << " s)\n";
+  }
+  std::cout << "results in " << o.out << ": generations.csv, best.yaml, mean.yaml, manifest.json\n";
+  return 0;
+}
+
+}  // namespace formica::app

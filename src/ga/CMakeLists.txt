@@ -1,0 +1,4 @@
+# formica_ga: genomes from declared parameters, the study's GA, CMA-ES (pagmo2),
+# the optimiser interface, batch evaluation and the resumable evolution driver.
+add_library(formica_ga cmaes_optimizer.cc evaluator.cc evolution.cc optimizer.cc study_ga.cc)
+target_link_libraries(formica_ga PUBLIC formica_core PRIVATE Pagmo::pagmo Boost::serialization)

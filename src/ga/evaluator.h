@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// Batch evaluation: many (genome, seeds) tasks, results keyed by task so the
+/// order in which workers finish never matters. Threads now; MPI plugs in here.
+
+#include <vector>
+
+#include "core/engine.h"
+
+namespace formica::ga {
+
+/// One evaluation to run: which genome, with which seeds.
+struct EvaluationTask {
+  std::size_t genome = 0;
+  EvaluationSeeds seeds;
+};
+
+class BatchEvaluator {
+ public:
+  virtual ~BatchEvaluator() = default;
+  /// Runs every task; element i of the result belongs to tasks[i].
+  virtual std::vector<EvaluationResult> EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
+                                                    const std::vector<EvaluationTask>& tasks) = 0;
+  /// Number of evaluations run at once.
+  virtual int parallelism() const = 0;
+};
+
+/// Evaluates on a pool of threads that take tasks from a shared counter.
+class ThreadEvaluator final : public BatchEvaluator {
+ public:
+  /// `threads` = 0 uses every core.
+  explicit ThreadEvaluator(int threads);
+  std::vector<EvaluationResult> EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
+                                            const std::vector<EvaluationTask>& tasks) override;
+  int parallelism() const override { return threads_; }
+
+ private:
+  int threads_;
+};
+
+}  // namespace formica::ga

@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// The evolution driver: generations of an optimiser evaluated on shared
+/// layouts, logged, checkpointed after every generation and resumable, with
+/// byte-identical outputs whether or not the run was interrupted.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/engine.h"
+#include "core/world_spec.h"
+#include "ga/evaluator.h"
+#include "ga/optimizer.h"
+
+namespace formica::ga {
+
+/// What `formica evolve` was asked to do.
+struct EvolutionOptions {
+  std::string world_file;   ///< as given (recorded in outputs)
+  std::string optimizer = "ga";
+  int generations = 100;
+  int evaluations = 8;      ///< layouts per team per generation (shared by all teams)
+  OptimizerSettings settings;
+  std::string out_dir;
+  bool resume = false;
+};
+
+/// One generation's summary, measured before breeding.
+struct GenerationRecord {
+  int generation = 0;       ///< 1-based
+  long evaluations = 0;     ///< evaluations spent so far
+  double best = 0, mean = 0, sd = 0;  ///< fitness over teams (sum over the E evaluations)
+  int failed = 0;           ///< evaluations that failed (counted as 0 collected)
+  Genome best_genome, mean_genome;
+};
+
+/// Told after each generation (e.g. to draw progress).
+class EvolutionObserver {
+ public:
+  virtual ~EvolutionObserver() = default;
+  virtual void OnGeneration(const GenerationRecord& record, int generations, double evaluations_per_s,
+                            double seconds_left) = 0;
+};
+
+/// The seeds of team `team`'s evaluation `e` in generation `g` (0-based): the
+/// layout seed depends on (seed, g, e) only, so every team sees the same layouts.
+EvaluationSeeds GenerationSeeds(std::uint64_t seed, int g, int team, int e);
+
+/// Runs (or resumes) an evolution, writing into options.out_dir:
+/// generations.csv, best.yaml, mean.yaml, checkpoint (after every generation,
+/// atomically) and timing.log. Throws ConfigError (exit code 2) when the folder
+/// holds another run, or its checkpoint is corrupt or does not match the options.
+/// Returns the last generation's record.
+GenerationRecord RunEvolution(const EvolutionOptions& options, const WorldSpec& world, BatchEvaluator& evaluator,
+                              EvolutionObserver* observer = nullptr);
+
+/// The CSV columns of generations.csv for a controller's parameters.
+std::string GenerationsHeader(const std::vector<ParameterSpec>& specs);
+
+}  // namespace formica::ga

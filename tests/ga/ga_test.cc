@@ -1,0 +1,329 @@
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "core/io.h"
+#include "cpfa/cpfa_controller.h"
+#include "ga/cmaes_optimizer.h"
+#include "ga/evolution.h"
+#include "ga/study_ga.h"
+#include "tests/test_worlds.h"
+
+namespace formica::ga {
+namespace {
+
+namespace fs = std::filesystem;
+const std::vector<ParameterSpec>& Specs() { return cpfa::CpfaParams::Specs(); }
+
+OptimizerSettings Settings(int population, std::uint64_t seed = 1) {
+  OptimizerSettings s;
+  s.population = population;
+  s.seed = seed;
+  return s;
+}
+
+fs::path Scratch(const std::string& name) {
+  fs::path d = fs::path(FORMICA_BINARY_DIR) / "test-out" / "ga" / name;
+  fs::remove_all(d);
+  return d;
+}
+
+// Tests the tournament rule: the larger fitness wins, a tie goes to the second drawn.
+TEST(StudyGaTest, TournamentRule) {
+  const std::vector<double> f{3, 5, 5};
+  EXPECT_EQ(TournamentWinner(0, 1, f), 1u);
+  EXPECT_EQ(TournamentWinner(1, 0, f), 1u);
+  EXPECT_EQ(TournamentWinner(1, 2, f), 2u);  // tie: second drawn
+  EXPECT_EQ(TournamentWinner(2, 1, f), 1u);
+}
+
+// Tests that a tournament draws two distinct teams: of two teams the fitter
+// always wins (a pair drawn twice from the same team would let the weaker win).
+TEST(StudyGaTest, TournamentPairsAreDistinct) {
+  StudyGa ga(Specs(), Settings(2));
+  for (int i = 0; i < 5000; ++i) EXPECT_EQ(ga.Tournament({1.0, 0.0}), 0u);
+}
+
+// Tests independent assortment: a gene comes from parent 2 about 10% of the
+// time (180,000 genes; 5 binomial standard errors = 0.0035).
+TEST(StudyGaTest, CrossoverTakesParentTwoTenPercent) {
+  OptimizerSettings s = Settings(10);
+  s.mutation_rate = 0;
+  StudyGa ga(Specs(), s);
+  const Genome p1{std::vector<double>(9, 1.0)}, p2{std::vector<double>(9, 2.0)};
+  int from2 = 0, n = 0;
+  for (int i = 0; i < 20000; ++i) {
+    for (double v : ga.Breed(p1, p2).values) {
+      from2 += v == 2.0;
+      ++n;
+    }
+  }
+  EXPECT_NEAR(from2 / double(n), 0.10, 5 * std::sqrt(0.09 / n));
+}
+
+// Tests relative mutation: a mutated gene v gets N(0, 0.05|v|) added (the sd of
+// 20,000 mutants of 10 is within 5% of 0.5), a gene at 0 never changes, and
+// about 10% of genes mutate.
+TEST(StudyGaTest, MutationIsRelativeAndKeepsZero) {
+  OptimizerSettings s = Settings(10);
+  s.crossover_rate = 0;
+  s.mutation_rate = 1.0;
+  StudyGa all(Specs(), s);
+  Genome p{std::vector<double>(9, 10.0)};
+  p.values[4] = 0.0;
+  double ss = 0;
+  int n = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Genome c = all.Breed(p, p);
+    EXPECT_EQ(c.values[4], 0.0);
+    ss += (c.values[0] - 10) * (c.values[0] - 10);
+    ++n;
+  }
+  EXPECT_NEAR(std::sqrt(ss / n), 0.5, 0.025);
+  s.mutation_rate = 0.1;
+  StudyGa some(Specs(), s);
+  int changed = 0, genes = 0;
+  for (int i = 0; i < 20000; ++i) {
+    for (double v : some.Breed(p, p).values) {
+      changed += v != 10.0 && v != 0.0;
+      ++genes;
+    }
+  }
+  EXPECT_NEAR(changed / (genes * 8.0 / 9.0), 0.10, 5 * std::sqrt(0.09 / (genes * 8.0 / 9.0)));
+}
+
+// Tests no elitism: the best team's exact genome is often absent from the next
+// generation (in most of 20 seeded trials), and the population size is kept.
+TEST(StudyGaTest, NoElitismBestCanBeLost) {
+  int lost = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    StudyGa ga(Specs(), Settings(100, seed));
+    std::vector<double> fitness(100, 1.0);
+    fitness[17] = 100.0;
+    const Genome best = ga.population()[17];
+    ga.Tell(fitness);
+    ASSERT_EQ(ga.population().size(), 100u);
+    bool found = false;
+    for (const Genome& g : ga.population()) found = found || g == best;
+    lost += !found;
+  }
+  EXPECT_GE(lost, 10);
+}
+
+// Tests that the first population follows the declared initial distributions
+// (means of U(0,1) and Exp(rate 10) genes over 5,000 teams within 5 standard errors).
+TEST(StudyGaTest, InitialPopulation) {
+  StudyGa ga(Specs(), Settings(5000));
+  double p_st = 0, decay = 0;
+  for (const Genome& g : ga.population()) {
+    p_st += g.values[0];
+    decay += g.values[8];
+  }
+  EXPECT_NEAR(p_st / 5000, 0.5, 5 * std::sqrt(1 / 12.0 / 5000));
+  EXPECT_NEAR(decay / 5000, 0.1, 5 * 0.1 / std::sqrt(5000.0));
+}
+
+// Tests that an optimiser's saved state continues exactly like the original.
+TEST(OptimizerTest, StateRoundTripContinuesIdentically) {
+  for (const std::string id : {"ga", "cmaes"}) {
+    auto a = MakeOptimizer(id, Specs(), Settings(12, 3));
+    std::vector<double> f(12);
+    for (int g = 0; g < 3; ++g) {
+      for (std::size_t i = 0; i < f.size(); ++i) f[i] = std::fmod(a->population()[i].values[0] * 97.0 + i, 13.0);
+      a->Tell(f);
+    }
+    auto b = MakeOptimizer(id, Specs(), Settings(12, 3));
+    b->LoadState(a->SaveState());
+    for (int g = 0; g < 3; ++g) {
+      ASSERT_EQ(a->population(), b->population()) << id << " generation " << g;
+      for (std::size_t i = 0; i < f.size(); ++i) f[i] = std::fmod(a->population()[i].values[1] * 31.0 + i, 7.0);
+      a->Tell(f);
+      b->Tell(f);
+    }
+    EXPECT_EQ(a->SaveState(), b->SaveState()) << id;
+    EXPECT_THROW(b->LoadState("nonsense"), std::runtime_error);
+  }
+}
+
+// Tests that CMA-ES keeps its samples inside the search box.
+TEST(OptimizerTest, CmaesStaysInBox) {
+  CmaesOptimizer opt(Specs(), Settings(10, 5));
+  std::vector<double> f(10);
+  for (int g = 0; g < 5; ++g) {
+    for (const Genome& x : opt.population()) {
+      for (std::size_t j = 0; j < x.values.size(); ++j) {
+        ASSERT_GE(x.values[j], 0.0);
+        ASSERT_LE(x.values[j], opt.upper()[j]);
+      }
+    }
+    for (std::size_t i = 0; i < f.size(); ++i) f[i] = -std::abs(opt.population()[i].values[2] - 0.1);
+    opt.Tell(f);
+  }
+}
+
+// Tests that generation seeds share layouts across teams and differ by generation and evaluation.
+TEST(EvolutionTest, LayoutsSharedWithinGeneration) {
+  EXPECT_EQ(GenerationSeeds(1, 4, 0, 2).layout, GenerationSeeds(1, 4, 99, 2).layout);
+  EXPECT_NE(GenerationSeeds(1, 4, 0, 2).behaviour, GenerationSeeds(1, 4, 99, 2).behaviour);
+  EXPECT_NE(GenerationSeeds(1, 4, 0, 2).layout, GenerationSeeds(1, 5, 0, 2).layout);
+  EXPECT_NE(GenerationSeeds(1, 4, 0, 2).layout, GenerationSeeds(1, 4, 0, 3).layout);
+}
+
+EvolutionOptions Small(const fs::path& dir, const std::string& optimizer = "ga") {
+  EvolutionOptions o;
+  o.world_file = "test-world.yaml";
+  o.optimizer = optimizer;
+  o.generations = 6;
+  o.evaluations = 2;
+  o.settings = Settings(10, 7);
+  o.out_dir = dir.string();
+  return o;
+}
+
+// Tests that a small run's outputs are byte-identical for 1 and 2 threads and when repeated.
+TEST(EvolutionTest, SameFilesAnyThreadCount) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  for (const std::string opt : {"ga", "cmaes"}) {
+    std::string csv, best;
+    for (int threads : {1, 2, 2}) {
+      const fs::path dir = Scratch("threads-" + opt + std::to_string(threads) + (csv.empty() ? "a" : "b"));
+      ThreadEvaluator ev(threads);
+      RunEvolution(Small(dir, opt), w, ev);
+      const std::string c = ReadFile((dir / "generations.csv").string());
+      const std::string b = ReadFile((dir / "best.yaml").string());
+      if (csv.empty()) {
+        csv = c;
+        best = b;
+        EXPECT_EQ(std::count(c.begin(), c.end(), '\n'), 7);
+      } else {
+        EXPECT_EQ(c, csv) << opt;
+        EXPECT_EQ(b, best) << opt;
+      }
+    }
+  }
+}
+
+// Tests that a logged genome matches its fitness: re-evaluating generation 1's
+// best genome on that generation's layouts gives the logged best fitness.
+TEST(EvolutionTest, LoggedGenomeMatchesFitness) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  const fs::path dir = Scratch("matches");
+  ThreadEvaluator ev(2);
+  EvolutionOptions o = Small(dir);
+  o.generations = 1;
+  const GenerationRecord r = RunEvolution(o, w, ev);
+  // The best team's index is unknown here, but its genome is logged: try every team index.
+  double best_refit = -1;
+  for (int team = 0; team < o.settings.population; ++team) {
+    double f = 0;
+    for (int e = 0; e < o.evaluations; ++e) f += Evaluate(w, r.best_genome, GenerationSeeds(o.settings.seed, 0, team, e)).collected;
+    if (f == r.best) best_refit = f;
+  }
+  EXPECT_EQ(best_refit, r.best);
+}
+
+// Tests that an existing run is not overwritten without --resume, and that a
+// mismatched or corrupt checkpoint is refused with nothing overwritten.
+TEST(EvolutionTest, CheckpointGuards) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  const fs::path dir = Scratch("guards");
+  ThreadEvaluator ev(1);
+  EvolutionOptions o = Small(dir);
+  o.generations = 2;
+  RunEvolution(o, w, ev);
+  const std::string csv = ReadFile((dir / "generations.csv").string());
+  EXPECT_THROW(RunEvolution(o, w, ev), ConfigError);
+  EvolutionOptions other = o;
+  other.resume = true;
+  other.settings.seed = 8;
+  try {
+    RunEvolution(other, w, ev);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "seed");
+  }
+  // Flip one byte in the checkpoint.
+  std::string ck = ReadFile((dir / "checkpoint").string());
+  ck[ck.size() / 2] ^= 1;
+  WriteFileAtomic((dir / "checkpoint").string(), ck);
+  o.resume = true;
+  try {
+    RunEvolution(o, w, ev);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupt"), std::string::npos);
+  }
+  EXPECT_EQ(ReadFile((dir / "generations.csv").string()), csv);
+}
+
+// Stops a run by throwing after a given generation (its files are written by then).
+struct StopAfter final : EvolutionObserver {
+  int stop;
+  explicit StopAfter(int s) : stop(s) {}
+  void OnGeneration(const GenerationRecord& r, int, double, double) override {
+    if (r.generation == stop) throw std::runtime_error("stopped");
+  }
+};
+
+// Tests that a run stopped after any generation and resumed writes the same
+// generations.csv, best.yaml and mean.yaml as an uninterrupted run.
+TEST(EvolutionTest, ResumeAfterEachGenerationIsIdentical) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  ThreadEvaluator ev(2);
+  for (const std::string opt : {"ga", "cmaes"}) {
+    const fs::path whole = Scratch("whole-" + opt);
+    RunEvolution(Small(whole, opt), w, ev);
+    for (int stop = 1; stop < 6; ++stop) {
+      const fs::path dir = Scratch("resume-" + opt + std::to_string(stop));
+      StopAfter stopper(stop);
+      EXPECT_THROW(RunEvolution(Small(dir, opt), w, ev, &stopper), std::runtime_error);
+      EvolutionOptions again = Small(dir, opt);
+      again.resume = true;
+      RunEvolution(again, w, ev);
+      for (const char* f : {"generations.csv", "best.yaml", "mean.yaml"}) {
+        EXPECT_EQ(ReadFile((dir / f).string()), ReadFile((whole / f).string())) << opt << " stop " << stop << " " << f;
+      }
+    }
+  }
+}
+
+// Tests that the GA learns on the error-free paper world: the mean fitness of
+// the last generations is well above the random first generation's.
+TEST(EvolutionTest, GaLearns) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  const fs::path dir = Scratch("learns");
+  ThreadEvaluator ev(2);
+  EvolutionOptions o = Small(dir);
+  o.generations = 15;
+  o.settings.population = 30;
+  RunEvolution(o, w, ev);
+  const std::string csv = ReadFile((dir / "generations.csv").string());
+  std::vector<double> means;
+  std::istringstream is(csv);
+  std::string line;
+  std::getline(is, line);
+  while (std::getline(is, line)) {
+    std::istringstream ls(line);
+    std::string cell;
+    for (int k = 0; k < 4; ++k) std::getline(ls, cell, ',');
+    means.push_back(std::stod(cell));
+  }
+  ASSERT_EQ(means.size(), 15u);
+  EXPECT_GT((means[12] + means[13] + means[14]) / 3, 2.0 * means[0]);
+}
+
+// Tests that the GA evolves a controller other than the CPFA (the baseline's two parameters).
+TEST(EvolutionTest, EvolvesAnyController) {
+  const WorldSpec w = testing::DefaultGridWorld({"robots.controller=formica.random_walk"});
+  const fs::path dir = Scratch("random-walk");
+  ThreadEvaluator ev(2);
+  const GenerationRecord r = RunEvolution(Small(dir), w, ev);
+  EXPECT_EQ(r.best_genome.values.size(), 2u);
+  EXPECT_NE(ReadFile((dir / "best.yaml").string()).find("turn_sigma"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace formica::ga
