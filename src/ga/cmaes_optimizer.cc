@@ -16,6 +16,7 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "core/random.h"
+#include "ga/state_text.h"
 
 namespace formica::ga {
 
@@ -53,17 +54,6 @@ struct ExchangeProblem {
 double UpperBound(const InitialDistribution& d) {
   if (d.kind == InitialDistribution::Kind::kUniform) return d.b;
   return -std::log(0.01) / d.a;  // 0.99 quantile of Exp(rate a)
-}
-
-std::vector<double> Split(const std::string& line) {
-  std::istringstream is(line);
-  std::vector<double> v;
-  for (std::string t; is >> t;) {
-    const auto d = ParseDouble(t);
-    if (!d) throw std::runtime_error("CMA-ES state: bad number '" + t + "'");
-    v.push_back(*d);
-  }
-  return v;
 }
 
 }  // namespace
@@ -141,15 +131,14 @@ std::string CmaesOptimizer::SaveState() const {
   }
   const std::size_t evaluated = impl_->pop ? impl_->pop->size() : 0;
   os << "evaluated " << evaluated << "\n";
+  std::vector<Genome> xf;  // each evaluated point with its (minimised) fitness last
   for (std::size_t i = 0; i < evaluated; ++i) {
-    for (double v : impl_->pop->get_x()[i]) os << FormatDouble(v) << " ";
-    os << FormatDouble(impl_->pop->get_f()[i][0]) << "\n";
+    xf.push_back(Genome{impl_->pop->get_x()[i]});
+    xf.back().values.push_back(impl_->pop->get_f()[i][0]);
   }
+  internal::WriteRows(os, xf);
   os << "pending " << population_.size() << "\n";
-  for (const Genome& g : population_) {
-    for (std::size_t j = 0; j < g.values.size(); ++j) os << (j ? " " : "") << FormatDouble(g.values[j]);
-    os << "\n";
-  }
+  internal::WriteRows(os, population_);
   return os.str();
 }
 
@@ -171,31 +160,19 @@ void CmaesOptimizer::LoadState(const std::string& state) {
   }
   std::size_t evaluated = 0, pending = 0;
   if (!(is >> word >> evaluated) || word != "evaluated") throw std::runtime_error("CMA-ES state: missing population");
-  std::getline(is, word);
   std::optional<pagmo::population> pop;
   if (evaluated > 0) {
     pop.emplace(pagmo::problem(impl_->udp));
-    for (std::size_t i = 0; i < evaluated; ++i) {
-      std::string line;
-      std::getline(is, line);
-      std::vector<double> xf = Split(line);
-      if (xf.size() != specs_.size() + 1) throw std::runtime_error("CMA-ES state: population row has the wrong size");
-      const double f = xf.back();
-      xf.pop_back();
-      pop->push_back(xf, {f});
+    for (Genome& row : internal::ReadRows(is, evaluated, specs_.size() + 1, "CMA-ES")) {
+      const double f = row.values.back();
+      row.values.pop_back();
+      pop->push_back(row.values, {f});
     }
   }
   if (!(is >> word >> pending) || word != "pending" || pending != static_cast<std::size_t>(settings_.population)) {
     throw std::runtime_error("CMA-ES state: population size does not match");
   }
-  std::getline(is, word);
-  std::vector<Genome> next(pending);
-  for (Genome& g : next) {
-    std::string line;
-    std::getline(is, line);
-    g.values = Split(line);
-    if (g.values.size() != specs_.size()) throw std::runtime_error("CMA-ES state: genome has the wrong size");
-  }
+  std::vector<Genome> next = internal::ReadRows(is, pending, specs_.size(), "CMA-ES");
   impl_->algo = algo;
   impl_->pop = std::move(pop);
   population_ = std::move(next);

@@ -6,6 +6,7 @@
 
 #include "core/config.h"
 #include "core/error.h"
+#include "ga/state_text.h"
 
 namespace formica::ga {
 
@@ -55,10 +56,7 @@ std::string StudyGa::SaveState() const {
   std::ostringstream os;
   os << "rng " << rng_.SaveState() << "\n";
   os << "population " << population_.size() << " " << specs_.size() << "\n";
-  for (const Genome& g : population_) {
-    for (std::size_t j = 0; j < g.values.size(); ++j) os << (j ? " " : "") << FormatDouble(g.values[j]);
-    os << "\n";
-  }
+  internal::WriteRows(os, population_);
   return os.str();
 }
 
@@ -75,17 +73,7 @@ void StudyGa::LoadState(const std::string& state) {
     throw std::runtime_error("GA state: population does not match (" + std::to_string(n) + " x " +
                              std::to_string(genes) + ")");
   }
-  std::vector<Genome> pop(n);
-  for (Genome& g : pop) {
-    g.values.resize(genes);
-    for (double& v : g.values) {
-      std::string t;
-      if (!(is >> t)) throw std::runtime_error("GA state: truncated population");
-      const auto parsed = ParseDouble(t);
-      if (!parsed) throw std::runtime_error("GA state: bad number '" + t + "'");
-      v = *parsed;
-    }
-  }
+  std::vector<Genome> pop = internal::ReadRows(is, n, genes, "GA");
   rng_ = rng;
   population_ = std::move(pop);
 }
