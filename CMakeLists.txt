@@ -55,6 +55,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/grid)
 add_subdirectory(plugins)
 add_subdirectory(src/ga)
+add_subdirectory(src/experiments)
 add_subdirectory(src/app)
 
 if(FORMICA_BUILD_TESTS)

@@ -28,3 +28,21 @@ formica_add_test(ga_test
   SOURCES ga/ga_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)
 target_include_directories(ga_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(experiments_test
+  SOURCES experiments/experiment_test.cc
+  LIBS ${FORMICA_TEST_LIBS} formica_experiments LABELS unit)
+target_include_directories(experiments_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(experiment_cli_test
+  SOURCES app/experiment_cli_test.cc
+  LIBS GTest::gtest LABELS integration)
+target_compile_definitions(experiment_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+add_dependencies(experiment_cli_test formica)
+
+# The same file's slow part (the paper experiment's quick budget with figures).
+formica_add_test(experiment_quick_test
+  SOURCES app/experiment_cli_test.cc
+  LIBS GTest::gtest LABELS slow)
+target_compile_definitions(experiment_quick_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>" FORMICA_SLOW_TESTS=1)
+add_dependencies(experiment_quick_test formica)

@@ -50,6 +50,19 @@ struct EvolveOptions {
 void AddEvolveOptions(CLI::App& app, EvolveOptions& o);
 int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv);
 
+/// Options of `formica experiment`.
+struct ExperimentOptions {
+  std::string file;
+  std::string out;
+  int threads = 0;
+  bool resume = false;
+  bool quick = false;
+  bool no_figures = false;
+};
+
+void AddExperimentOptions(CLI::App& app, ExperimentOptions& o);
+int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+
 /// `formica validate PATH...`: reports every problem of each file.
 int RunValidate(const std::vector<std::string>& paths, const Registry& registry);
 

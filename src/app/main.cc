@@ -23,6 +23,11 @@ int main(int argc, char** argv) {
   CLI::App* evolve = app.add_subcommand("evolve", "evolve controller parameters (the study's GA or CMA-ES)");
   app::AddEvolveOptions(*evolve, evo);
 
+  app::ExperimentOptions exp;
+  CLI::App* experiment = app.add_subcommand("experiment", "run an experiment file: GA replicates per condition, "
+                                            "re-evaluation, parameter swapping, tables, figures, report");
+  app::AddExperimentOptions(*experiment, exp);
+
   std::vector<std::string> validate_paths;
   CLI::App* validate = app.add_subcommand("validate", "check world or parameter files; list every problem");
   validate->add_option("paths", validate_paths, "files to check")->required();
@@ -46,6 +51,7 @@ int main(int argc, char** argv) {
     const Registry registry = BuiltinRegistry();
     if (*evaluate) return app::RunEvaluate(eval, registry, args);
     if (*evolve) return app::RunEvolve(evo, registry, args);
+    if (*experiment) return app::RunExperimentCommand(exp, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
     if (*plugins) return app::RunPlugins(registry);
   } catch (const ConfigErrors& e) {

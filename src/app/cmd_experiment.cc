@@ -1,0 +1,44 @@
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "app/manifest.h"
+#include "core/io.h"
+#include "experiments/runner.h"
+
+#ifndef FORMICA_SCRIPTS_DIR
+#define FORMICA_SCRIPTS_DIR ""
+#endif
+
+namespace formica::app {
+
+void AddExperimentOptions(CLI::App& app, ExperimentOptions& o) {
+  app.add_option("file", o.file, "experiment file (YAML)")->required();
+  app.add_option("--out", o.out, "output folder")->required();
+  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  app.add_flag("--resume", o.resume, "continue the experiment in --out");
+  app.add_flag("--quick", o.quick, "use the file's quick: budget (the whole pipeline in minutes)");
+  app.add_flag("--no-figures", o.no_figures, "write tables only (no matplotlib needed)");
+}
+
+int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
+  const experiments::ExperimentSpec spec = experiments::LoadExperiment(o.file, o.quick, registry);
+  experiments::RunOptions ro;
+  ro.out = o.out;
+  ro.threads = o.threads;
+  ro.resume = o.resume;
+  if (!o.no_figures) ro.plot_script = std::string(FORMICA_SCRIPTS_DIR) + "/plot_experiment.py";
+  const auto t0 = std::chrono::steady_clock::now();
+  experiments::RunExperiment(spec, ro, std::cout);
+  nlohmann::json extra;
+  extra["subcommand"] = "experiment";
+  extra["quick"] = o.quick;
+  extra["resumed"] = o.resume;
+  extra["wall_s_this_invocation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  WriteFileAtomic(o.out + "/manifest.json",
+                  MakeManifest(argv, spec.seed, {{"experiment", o.file}, {"world", spec.world_file}}, extra).dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace formica::app

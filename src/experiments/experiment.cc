@@ -1,0 +1,173 @@
+#include "experiments/experiment.h"
+
+#include <filesystem>
+#include <set>
+
+#include "core/hash.h"
+#include "core/io.h"
+
+namespace formica::experiments {
+
+namespace {
+
+// A sweep value as a short, stable text (45, 0.4, ...).
+std::string ValueText(const ConfigNode& n) { return n.AsString(); }
+
+// Loads a condition's world, relocating its errors to the condition's line.
+WorldSpec ConditionWorld(const ExperimentSpec& spec, const ConfigNode& at, const std::vector<ConfigOverride>& sets,
+                         const Registry& registry) {
+  try {
+    return LoadWorldFile(spec.world_file, sets, registry);
+  } catch (const ConfigErrors& es) {
+    at.Fail("this condition's world is invalid: " + es.errors().front().message() + " (" + es.errors().front().field() + ")");
+  } catch (const ConfigError& e) {
+    at.Fail("this condition's world is invalid: " + e.field() + ": " + e.message());
+  }
+}
+
+}  // namespace
+
+const Condition& ExperimentSpec::condition(const std::string& n) const {
+  for (const Condition& c : conditions) {
+    if (c.name == n) return c;
+  }
+  throw std::out_of_range("no condition named " + n);
+}
+
+std::uint64_t ReplicateSeed(const ExperimentSpec& spec, const std::string& condition, int r) {
+  return DeriveSeed(DeriveSeed(spec.seed, Fnv1a(condition)), static_cast<std::uint64_t>(r));
+}
+
+EvaluationSeeds ValidationSeeds(const ExperimentSpec& spec, int i) {
+  return SeedsForReplicate(DeriveSeed(spec.seed, Fnv1a("validation")), static_cast<std::uint64_t>(i));
+}
+
+EvaluationSeeds SwapSeeds(const ExperimentSpec& spec, int i) {
+  return SeedsForReplicate(DeriveSeed(spec.seed, Fnv1a("swap")), static_cast<std::uint64_t>(i));
+}
+
+ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registry& registry) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  root.ExpectKeys({"name", "description", "world", "seed", "replicates", "ga", "validation_layouts",
+                   "swap_layouts", "baseline", "swap_worlds", "curves", "conditions", "quick"});
+  ExperimentSpec s;
+  s.file = path;
+  s.name = root.GetString("name", std::filesystem::path(path).stem().string());
+  // The world, relative to the experiment file.
+  {
+    const ConfigNode w = root.Child("world");
+    std::filesystem::path p(w.AsString());
+    if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
+    s.world_file = p.lexically_normal().string();
+    if (!std::filesystem::exists(s.world_file)) w.Fail("no such world file: " + s.world_file);
+  }
+  // Budgets.
+  auto positive = [](const ConfigNode& n, long long max) {
+    const long long v = n.AsInt();
+    if (v < 1 || v > max) n.Fail("must be in [1, " + std::to_string(max) + "] (got " + std::to_string(v) + ")");
+    return static_cast<int>(v);
+  };
+  auto budgets = [&](const ConfigNode& n, bool is_quick) {
+    if (auto v = n.Find("replicates")) s.replicates = positive(*v, 10000);
+    if (auto v = n.Find("validation_layouts")) s.validation_layouts = positive(*v, 1000000);
+    if (auto v = n.Find("swap_layouts")) s.swap_layouts = positive(*v, 1000000);
+    if (auto ga = is_quick ? std::optional<ConfigNode>(n) : n.Find("ga")) {
+      if (!is_quick) ga->ExpectKeys({"optimizer", "population", "generations", "evaluations", "crossover_rate",
+                                    "mutation_rate", "mutation_sd"});
+      if (auto v = ga->Find("population")) s.settings.population = positive(*v, 1000000);
+      if (auto v = ga->Find("generations")) s.generations = positive(*v, 1000000);
+      if (auto v = ga->Find("evaluations")) s.evaluations = positive(*v, 100000);
+      if (is_quick) return;
+      if (auto v = ga->Find("optimizer")) {
+        s.optimizer = v->AsString();
+        if (s.optimizer != "ga" && s.optimizer != "cmaes") v->Fail("unknown optimizer (known: ga, cmaes)");
+      }
+      for (auto [key, field] : {std::pair{"crossover_rate", &s.settings.crossover_rate},
+                                {"mutation_rate", &s.settings.mutation_rate}, {"mutation_sd", &s.settings.mutation_sd}}) {
+        if (auto v = ga->Find(key)) {
+          *field = v->AsDouble();
+          if (*field < 0 || *field > 1) v->Fail("must be in [0, 1]");
+        }
+      }
+    }
+  };
+  if (auto v = root.Find("seed")) s.seed = static_cast<std::uint64_t>(v->AsInt());
+  budgets(root, false);
+  if (quick) {
+    if (auto q = root.Find("quick")) {
+      q->ExpectKeys({"replicates", "population", "generations", "evaluations", "validation_layouts", "swap_layouts"});
+      budgets(*q, true);
+    }
+  }
+  if (s.optimizer == "cmaes" && s.settings.population < 5) root.Child("ga").Fail("CMA-ES needs a population of at least 5");
+
+  // Conditions: named ones and sweeps over one world key.
+  const ConfigNode list = root.Child("conditions");
+  const std::vector<ConfigNode> items = list.Elements();
+  if (items.empty()) list.Fail("needs at least one condition");
+  std::set<std::string> names;
+  auto add = [&](const ConfigNode& at, std::string name, std::vector<ConfigOverride> sets) {
+    if (!names.insert(name).second) at.Fail("duplicate condition name '" + name + "'");
+    // Both sigma readings in one condition is ambiguous: refuse it here, at the condition.
+    bool cells = false, metres = false;
+    for (const ConfigOverride& o : sets) {
+      cells = cells || o.path == "errors.positional_sigma_cells";
+      metres = metres || o.path == "errors.positional_sigma_m";
+    }
+    if (cells && metres) at.Fail("sets both errors.positional_sigma_cells and errors.positional_sigma_m; choose one reading");
+    Condition c{std::move(name), sets, ConditionWorld(s, at, sets, registry)};
+    s.conditions.push_back(std::move(c));
+  };
+  for (const ConfigNode& item : items) {
+    item.RequireMap();
+    if (item.Has("sweep")) {
+      item.ExpectKeys({"sweep", "values", "set"});
+      const std::string key = item.Child("sweep").AsString();
+      const ConfigNode values = item.Child("values");
+      const std::vector<ConfigNode> vs = values.Elements();
+      if (vs.empty()) values.Fail("an empty sweep: give at least one value");
+      std::vector<ConfigOverride> common;
+      if (auto set = item.Find("set")) {
+        for (const std::string& k : set->Keys()) common.push_back({k, set->Child(k).AsString()});
+      }
+      const std::string short_key = key.substr(key.rfind('.') + 1);
+      for (const ConfigNode& v : vs) {
+        std::vector<ConfigOverride> sets = common;
+        sets.push_back({key, ValueText(v)});
+        add(v, short_key + "=" + ValueText(v), sets);
+      }
+    } else {
+      item.ExpectKeys({"name", "set"});
+      std::vector<ConfigOverride> sets;
+      if (auto set = item.Find("set")) {
+        set->RequireMap();
+        for (const std::string& k : set->Keys()) sets.push_back({k, set->Child(k).AsString()});
+      }
+      add(item, item.Child("name").AsString(), sets);
+    }
+  }
+
+  // The swap and the curves name conditions.
+  auto known = [&](const ConfigNode& n) {
+    const std::string v = n.AsString();
+    if (!names.count(v)) n.Fail("no condition named '" + v + "'");
+    return v;
+  };
+  s.baseline = root.Has("baseline") ? known(root.Child("baseline")) : s.conditions.front().name;
+  if (auto sw = root.Find("swap_worlds")) {
+    for (const ConfigNode& n : sw->Elements()) s.swap_worlds.push_back(known(n));
+  } else {
+    for (const Condition& c : s.conditions) {
+      if (c.name != s.baseline) s.swap_worlds.push_back(c.name);
+    }
+  }
+  if (auto cv = root.Find("curves")) {
+    for (const ConfigNode& n : cv->Elements()) s.curves.push_back(known(n));
+  } else {
+    for (const Condition& c : s.conditions) s.curves.push_back(c.name);
+  }
+  s.hash = Fnv1a(ReadFile(s.world_file), Fnv1a(ReadFile(path)));
+  return s;
+}
+
+}  // namespace formica::experiments

@@ -1,0 +1,240 @@
+#include "experiments/runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/hash.h"
+#include "core/io.h"
+#include "core/stats.h"
+#include "ga/evolution.h"
+
+namespace formica::experiments {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string F(double v) { return FormatDouble(v); }
+
+
+// What one replicate left behind.
+struct Replicate {
+  Genome mean_genome;               // the final generation's per-gene mean genome
+  std::vector<std::vector<double>> rows;  // generations.csv without its header
+  std::vector<double> validation;   // collected on each validation layout
+};
+
+std::vector<std::vector<double>> ReadCsv(const std::string& path) {
+  std::istringstream is(ReadFile(path));
+  std::string line;
+  std::getline(is, line);  // header
+  std::vector<std::vector<double>> rows;
+  while (std::getline(is, line)) {
+    std::vector<double> row;
+    std::istringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) row.push_back(ParseDouble(cell).value_or(0.0));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Collected on each of `n` layouts, for one genome in one world.
+std::vector<double> Collect(const WorldSpec& w, const Genome& g, EvaluationSeeds (*seeds)(const ExperimentSpec&, int),
+                            const ExperimentSpec& spec, int n, int threads) {
+  ga::ThreadEvaluator ev(threads);
+  std::vector<ga::EvaluationTask> tasks;
+  for (int i = 0; i < n; ++i) tasks.push_back({0, seeds(spec, i)});
+  std::vector<double> out;
+  for (const EvaluationResult& r : ev.EvaluateAll(w, {g}, tasks)) out.push_back(r.ok ? r.collected : 0.0);
+  return out;
+}
+
+}  // namespace
+
+void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream& log) {
+  const fs::path dir(o.out);
+  const fs::path stamp = dir / "experiment.id";
+  // What the GA runs depend on (each run also checks its own checkpoint); the
+  // re-evaluations and the report are recomputed on every invocation.
+  const std::string id = "experiment " + spec.name + " seed " + std::to_string(spec.seed) + " replicates " +
+                         std::to_string(spec.replicates) + " optimizer " + spec.optimizer + " population " +
+                         std::to_string(spec.settings.population) + " generations " +
+                         std::to_string(spec.generations) + " evaluations " + std::to_string(spec.evaluations) + "\n";
+  // Guard the folder: a new experiment needs an empty one; --resume needs the same experiment.
+  if (fs::exists(stamp)) {
+    if (!o.resume) throw ConfigError(stamp.string(), "--out", "this folder holds an experiment; pass --resume or choose another --out");
+    if (ReadFile(stamp.string()) != id) {
+      throw ConfigError(stamp.string(), "--resume", "this folder holds a different experiment (or other budgets): " + ReadFile(stamp.string()));
+    }
+  }
+  fs::create_directories(dir / "tables");
+  fs::create_directories(dir / "genomes");
+  WriteFileAtomic(stamp.string(), id);
+  const auto& specs = spec.conditions.front().world.controller->parameters();
+
+  // 1. The GA replicates of every condition (each resumable on its own).
+  std::map<std::string, std::vector<Replicate>> reps;
+  for (const Condition& c : spec.conditions) {
+    for (int r = 0; r < spec.replicates; ++r) {
+      const fs::path rdir = dir / "runs" / c.name / ("rep" + std::to_string(r));
+      ga::EvolutionOptions eo;
+      eo.world_file = spec.world_file;
+      eo.optimizer = spec.optimizer;
+      eo.generations = spec.generations;
+      eo.evaluations = spec.evaluations;
+      eo.settings = spec.settings;
+      eo.settings.seed = ReplicateSeed(spec, c.name, r);
+      eo.out_dir = rdir.string();
+      eo.resume = true;
+      const auto t0 = std::chrono::steady_clock::now();
+      ga::ThreadEvaluator ev(o.threads);
+      const ga::GenerationRecord last = ga::RunEvolution(eo, c.world, ev);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (last.generation > 0) {
+        std::ostringstream line;
+        line << "condition " << c.name << " replicate " << r + 1 << "/" << spec.replicates << ": final mean "
+             << std::fixed << std::setprecision(2) << last.mean / spec.evaluations << " per evaluation ("
+             << std::setprecision(1) << s << " s)\n";
+        log << line.str() << std::flush;
+      }
+      Replicate rep;
+      rep.mean_genome = LoadGenomeFile((rdir / "mean.yaml").string(), specs, c.world.controller_id);
+      rep.rows = ReadCsv((rdir / "generations.csv").string());
+      reps[c.name].push_back(std::move(rep));
+    }
+  }
+
+  // 2. Re-evaluate each replicate's final mean genome on the same fresh layouts.
+  std::ostringstream validation, resources, parameters, generations, conditions;
+  validation << "condition,replicate,mean,sd\n";
+  resources << "condition,positional_sigma_cells,sigma_reading,detection_miss_rate,replicates,mean,sd,ci95\n";
+  conditions << "condition,positional_sigma_cells,sigma_reading,detection_miss_rate,overrides\n";
+  std::map<std::string, int> best_rep;
+  for (const Condition& c : spec.conditions) {
+    std::vector<double> means;
+    int best = 0;
+    for (int r = 0; r < spec.replicates; ++r) {
+      Replicate& rep = reps[c.name][static_cast<std::size_t>(r)];
+      rep.validation = Collect(c.world, rep.mean_genome, ValidationSeeds, spec, spec.validation_layouts, o.threads);
+      const Summary s = Summarize(rep.validation);
+      validation << c.name << "," << r << "," << F(s.mean) << "," << F(s.sd) << "\n";
+      means.push_back(s.mean);
+      if (s.mean > means[static_cast<std::size_t>(best)]) best = r;
+    }
+    best_rep[c.name] = best;
+    const Summary s = Summarize(means);
+    const char* reading = c.world.errors.sigma_reading == ErrorSpec::SigmaReading::kCells ? "cells" : "metres";
+    resources << c.name << "," << F(c.world.errors.positional_sigma_cells) << "," << reading << ","
+              << F(c.world.errors.detection_miss_rate) << "," << s.n << "," << F(s.mean) << "," << F(s.sd) << ","
+              << (std::isfinite(s.ci95) ? F(s.ci95) : "") << "\n";
+    std::string sets;
+    for (const ConfigOverride& ov : c.sets) sets += (sets.empty() ? "" : " ") + ov.path + "=" + ov.value;
+    conditions << c.name << "," << F(c.world.errors.positional_sigma_cells) << "," << reading << ","
+               << F(c.world.errors.detection_miss_rate) << "," << sets << "\n";
+    // The genome the swap uses: the replicate whose genome did best on the validation layouts.
+    WriteFileAtomic((dir / "genomes" / (c.name + ".yaml")).string(),
+                    GenomeToYaml(specs, reps[c.name][static_cast<std::size_t>(best)].mean_genome, c.world.controller_id,
+                                 "Final mean genome of replicate " + std::to_string(best) + " of condition " + c.name +
+                                     " (the best of " + std::to_string(spec.replicates) +
+                                     " replicates on the validation layouts)"));
+  }
+
+  // 3. Evolved parameters per condition (final mean genomes, spread over replicates),
+  //    and the per-generation curves averaged over replicates.
+  parameters << "condition,parameter,mean,sd,ci95\n";
+  generations << "condition,generation,best_per_eval,best_ci95,mean_per_eval,mean_ci95";
+  for (const ParameterSpec& p : specs) generations << "," << p.name;
+  generations << "\n";
+  for (const Condition& c : spec.conditions) {
+    const auto& rs = reps[c.name];
+    for (std::size_t j = 0; j < specs.size(); ++j) {
+      std::vector<double> v;
+      for (const Replicate& r : rs) v.push_back(r.mean_genome.values[j]);
+      const Summary s = Summarize(v);
+      parameters << c.name << "," << specs[j].name << "," << F(s.mean) << "," << F(s.sd) << ","
+                 << (std::isfinite(s.ci95) ? F(s.ci95) : "") << "\n";
+    }
+    // generations.csv columns: 5 best_per_eval, 6 mean_per_eval, 9 + n + j mean genome gene j.
+    for (std::size_t g = 0; g < rs.front().rows.size(); ++g) {
+      std::vector<double> best, mean;
+      for (const Replicate& r : rs) {
+        best.push_back(r.rows[g][5]);
+        mean.push_back(r.rows[g][6]);
+      }
+      const Summary sb = Summarize(best), sm = Summarize(mean);
+      generations << c.name << "," << g + 1 << "," << F(sb.mean) << "," << (std::isfinite(sb.ci95) ? F(sb.ci95) : "")
+                  << "," << F(sm.mean) << "," << (std::isfinite(sm.ci95) ? F(sm.ci95) : "");
+      for (std::size_t j = 0; j < specs.size(); ++j) {
+        double sum = 0;
+        for (const Replicate& r : rs) sum += r.rows[g][9 + specs.size() + j];
+        generations << "," << F(sum / static_cast<double>(rs.size()));
+      }
+      generations << "\n";
+    }
+  }
+
+  // 4. Parameter swapping: in each error world, the baseline's genome and the
+  //    world's own genome on the same layouts (the same seeds for both).
+  std::ostringstream swap, swap_raw;
+  swap << "world,baseline,n,mean_baseline_genome,sd_baseline_genome,mean_evolved_genome,sd_evolved_genome,"
+          "pct_difference,t,dof,p,welch_t,welch_dof,welch_p,paired_t,paired_dof,paired_p\n";
+  swap_raw << "world,layout,baseline_genome,evolved_genome\n";
+  const Genome& base = reps[spec.baseline][static_cast<std::size_t>(best_rep[spec.baseline])].mean_genome;
+  for (const std::string& wname : spec.swap_worlds) {
+    const Condition& c = spec.condition(wname);
+    const Genome& own = reps[c.name][static_cast<std::size_t>(best_rep[c.name])].mean_genome;
+    const std::vector<double> a = Collect(c.world, base, SwapSeeds, spec, spec.swap_layouts, o.threads);
+    const std::vector<double> b = Collect(c.world, own, SwapSeeds, spec, spec.swap_layouts, o.threads);
+    for (std::size_t i = 0; i < a.size(); ++i) swap_raw << c.name << "," << i << "," << F(a[i]) << "," << F(b[i]) << "\n";
+    const Summary sa = Summarize(a), sb = Summarize(b);
+    const bool testable = a.size() >= 2;
+    const TTest st = testable ? StudentTTest(b, a) : TTest{}, wt = testable ? WelchTTest(b, a) : TTest{},
+                pt = testable ? PairedTTest(b, a) : TTest{};
+    const double pct = sa.mean != 0 ? 100.0 * (sb.mean - sa.mean) / sa.mean : 0.0;
+    swap << c.name << "," << spec.baseline << "," << a.size() << "," << F(sa.mean) << "," << F(sa.sd) << "," << F(sb.mean)
+         << "," << F(sb.sd) << "," << F(pct) << "," << F(st.t) << "," << F(st.dof) << "," << F(st.p) << "," << F(wt.t)
+         << "," << F(wt.dof) << "," << F(wt.p) << "," << F(pt.t) << "," << F(pt.dof) << "," << F(pt.p) << "\n";
+  }
+
+  // 5. Tables (atomic), figures (a script) and the report.
+  const fs::path t = dir / "tables";
+  WriteFileAtomic((t / "conditions.csv").string(), conditions.str());
+  WriteFileAtomic((t / "validation.csv").string(), validation.str());
+  WriteFileAtomic((t / "resources_vs_error.csv").string(), resources.str());
+  WriteFileAtomic((t / "parameters.csv").string(), parameters.str());
+  WriteFileAtomic((t / "generations.csv").string(), generations.str());
+  WriteFileAtomic((t / "swap.csv").string(), swap.str());
+  WriteFileAtomic((t / "swap_layouts.csv").string(), swap_raw.str());
+  nlohmann::json meta;
+  meta["name"] = spec.name;
+  meta["experiment_file"] = spec.file;
+  meta["world_file"] = spec.world_file;
+  meta["seed"] = spec.seed;
+  meta["replicates"] = spec.replicates;
+  meta["optimizer"] = spec.optimizer;
+  meta["population"] = spec.settings.population;
+  meta["generations"] = spec.generations;
+  meta["evaluations"] = spec.evaluations;
+  meta["validation_layouts"] = spec.validation_layouts;
+  meta["swap_layouts"] = spec.swap_layouts;
+  meta["baseline"] = spec.baseline;
+  meta["swap_worlds"] = spec.swap_worlds;
+  meta["curves"] = spec.curves;
+  WriteFileAtomic((t / "experiment.json").string(), meta.dump(2) + "\n");
+  if (!o.plot_script.empty()) {
+    // Debian's python3 (with python3-matplotlib) where it exists, else whatever python3 is first.
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + o.plot_script + "' '" + dir.string() + "'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("the figure script failed: " + cmd);
+  }
+  log << "tables in " << t.string() << "; report " << (dir / "report.md").string() << "\n";
+}
+
+}  // namespace formica::experiments

@@ -1,0 +1,25 @@
+#pragma once
+/// @file
+/// Runs an experiment: every condition's GA replicates (resumable), then the
+/// re-evaluation of the evolved genomes, the evolved parameters, the parameter
+/// swap with t-tests, CSV tables, figures and a report.
+
+#include <ostream>
+#include <string>
+
+#include "experiments/experiment.h"
+
+namespace formica::experiments {
+
+struct RunOptions {
+  std::string out;
+  int threads = 0;
+  bool resume = false;
+  std::string plot_script;  ///< path of scripts/plot_experiment.py ("" = no figures)
+};
+
+/// Runs (or resumes) the experiment into options.out; progress lines go to `log`.
+/// Throws ConfigError (exit 2) if the folder holds another experiment.
+void RunExperiment(const ExperimentSpec& spec, const RunOptions& options, std::ostream& log);
+
+}  // namespace formica::experiments

@@ -1,0 +1,36 @@
+# The experiments of the 2013 study (SPEC §5): GA replicates evolved in each
+# error world, re-evaluated on fresh layouts, and parameter swapping.
+#   formica experiment worlds/experiments/paper.yaml --out runs/paper          # study size
+#   formica experiment worlds/experiments/paper.yaml --quick --out runs/quick  # minutes
+#
+# Positional sigma uses the study code's reading: the quoted number used
+# directly as cells (errors.positional_sigma_cells). Use errors.positional_sigma_m
+# for the literal metres reading (0.45 for "45 cm").
+name: paper
+world: ../paper-grid.yaml
+seed: 1
+replicates: 10              # GA runs per condition (the study used 10)
+ga:
+  optimizer: ga
+  population: 100
+  generations: 100
+  evaluations: 8
+validation_layouts: 100     # fresh layouts each replicate's final mean genome is re-evaluated on
+swap_layouts: 100           # layouts of the parameter-swap test
+baseline: no-error          # the genome swapped into every error world
+curves: [no-error, positional_sigma_cells=45, positional_sigma_cells=100, detection_miss_rate=0.4, detection_miss_rate=0.8]
+conditions:
+  - name: no-error
+  - sweep: errors.positional_sigma_cells
+    values: [15, 30, 45, 60, 75, 90, 100]
+  - sweep: errors.detection_miss_rate
+    values: [0.2, 0.4, 0.6, 0.8]
+  - name: combined
+    set: {errors.positional_sigma_cells: 45, errors.detection_miss_rate: 0.4}
+quick:
+  replicates: 2
+  population: 12
+  generations: 6
+  evaluations: 2
+  validation_layouts: 10
+  swap_layouts: 10
