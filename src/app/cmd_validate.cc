@@ -2,6 +2,7 @@
 
 #include "app/commands.h"
 #include "core/world_spec.h"
+#include "experiments/experiment.h"
 
 namespace formica::app {
 
@@ -27,9 +28,14 @@ int RunValidate(const std::vector<std::string>& paths, const Registry& registry)
   for (const std::string& path : paths) {
     problems += Report(path, [&] {
       const ConfigNode root = ConfigNode::LoadFile(path);
-      // A world file names its engine; anything else is read as a parameter file.
+      // A world file names its engine, an experiment file its conditions;
+      // anything else is read as a parameter file.
       if (root.IsMap() && root.Has("engine")) {
         ReadWorldSpec(root, registry);
+        return;
+      }
+      if (root.IsMap() && root.Has("conditions")) {
+        experiments::LoadExperiment(path, false, registry);
         return;
       }
       std::string controller = "formica.cpfa";

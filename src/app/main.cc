@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app::AddExperimentOptions(*experiment, exp);
 
   std::vector<std::string> validate_paths;
-  CLI::App* validate = app.add_subcommand("validate", "check world or parameter files; list every problem");
+  CLI::App* validate = app.add_subcommand("validate", "check world, parameter or experiment files; list every problem");
   validate->add_option("paths", validate_paths, "files to check")->required();
 
   CLI::App* plugins = app.add_subcommand("plugins", "list plug-ins with their keys, units and defaults");

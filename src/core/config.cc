@@ -32,9 +32,11 @@ void ApplyOverride(YAML::Node root, const ConfigOverride& o, const std::string& 
   cur.reset(root);
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (!cur.IsMap()) {
+      std::string parent;
+      for (std::size_t k = 0; k < i; ++k) parent += (k ? "." : "") + parts[k];
       throw ConfigError("--set " + o.path + "=" + o.value, o.path,
-                        "cannot set a key inside '" + parts[i - (i > 0 ? 1 : 0)] +
-                            "' of " + file + ": it is not a mapping");
+                        "'" + (parent.empty() ? std::string("the file") : parent) + "' in " + file +
+                            " is not a mapping, so it has no key '" + parts[i] + "'");
     }
     YAML::Node next = cur[parts[i]];
     if (!next.IsDefined() || next.IsNull()) {

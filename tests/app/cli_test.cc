@@ -157,7 +157,8 @@ TEST(CliTest, BadParamsExitTwo) {
 // Tests that validate accepts the shipped files and lists every problem of a bad one.
 TEST(CliTest, Validate) {
   const fs::path dir = Scratch();
-  const Outcome ok = RunFormica("validate " + kWorld + " " + kParams, dir);
+  const Outcome ok = RunFormica("validate " + kWorld + " " + kParams + " " + FORMICA_SOURCE_DIR +
+                                "/worlds/experiments/paper.yaml", dir);
   EXPECT_EQ(ok.code, 0) << ok.err;
   EXPECT_NE(ok.out.find("paper-grid.yaml: ok"), std::string::npos);
   const fs::path bad = Write(dir, "bad.yaml", "engine: grid\nrobots: {count: 0}\nerrors: {detection_miss_rate: 2}\nfoo: 1\n");

@@ -9,6 +9,7 @@
 #include "core/engine.h"
 #include "core/hash.h"
 #include "core/parallel.h"
+#include "grid/grid_engine.h"
 #include "tests/test_worlds.h"
 
 namespace formica {
@@ -45,17 +46,26 @@ TEST(DeterminismTest, MatchesRecordedHash) {
 }
 
 // Tests that layouts depend only on the layout seed: two teams with different
-// behaviour seeds see the same resources.
+// behaviour seeds start on the same resources, and behave differently.
 TEST(DeterminismTest, LayoutSharedByLayoutSeed) {
   const WorldSpec w = testing::DefaultGridWorld();
-  Rng a(77), b(77);
-  const Layout la = w.layout->Generate(w.arena, a);
-  const Layout lb = w.layout->Generate(w.arena, b);
-  ASSERT_EQ(la.resources.size(), lb.resources.size());
-  for (std::size_t i = 0; i < la.resources.size(); ++i) EXPECT_EQ(la.resources[i], lb.resources[i]);
-  const EvaluationResult r1 = Evaluate(w, kGenome, EvaluationSeeds{77, 1});
-  const EvaluationResult r2 = Evaluate(w, kGenome, EvaluationSeeds{77, 2});
-  EXPECT_NE(r1.metric("travel_steps"), r2.metric("travel_steps"));  // behaviour differs
+  grid::GridSim a(w, kGenome, EvaluationSeeds{77, 1});
+  grid::GridSim b(w, kGenome, EvaluationSeeds{77, 2});
+  grid::GridSim c(w, kGenome, EvaluationSeeds{78, 1});
+  int same = 0, differ = 0, resources = 0;
+  for (int x = 0; x < 90; ++x) {
+    for (int y = 0; y < 90; ++y) {
+      same += a.HasResource(Cell{x, y}) == b.HasResource(Cell{x, y});
+      differ += a.HasResource(Cell{x, y}) != c.HasResource(Cell{x, y});
+      resources += a.HasResource(Cell{x, y});
+    }
+  }
+  EXPECT_EQ(resources, 256);
+  EXPECT_EQ(same, 90 * 90);
+  EXPECT_GT(differ, 0);
+  a.Run();
+  b.Run();
+  EXPECT_NE(a.Result().metric("travel_steps"), b.Result().metric("travel_steps"));
 }
 
 }  // namespace
