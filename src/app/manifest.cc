@@ -17,11 +17,6 @@ namespace formica {
 std::string FormicaVersion() { return FORMICA_VERSION; }
 
 namespace {
-std::string Hex(std::uint64_t v) {
-  std::ostringstream os;
-  os << std::hex << std::setw(16) << std::setfill('0') << v;
-  return os.str();
-}
 std::string NowUtc() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};
@@ -44,7 +39,7 @@ nlohmann::json MakeManifest(const std::vector<std::string>& argv, std::uint64_t 
     nlohmann::json e;
     e["role"] = i.role;
     e["path"] = i.path;
-    e["fnv1a64"] = Hex(Fnv1a(ReadFile(i.path)));
+    e["fnv1a64"] = Hex64(Fnv1a(ReadFile(i.path)));
     in.push_back(e);
   }
   m["inputs"] = in;

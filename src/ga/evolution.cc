@@ -19,18 +19,13 @@ namespace fs = std::filesystem;
 
 constexpr const char* kMagic = "formica-checkpoint 1";
 
-std::string Hex(std::uint64_t v) {
-  std::ostringstream os;
-  os << std::hex << std::setw(16) << std::setfill('0') << v;
-  return os.str();
-}
 
 // The settings a checkpoint must agree with, as "key value" lines.
 std::vector<std::pair<std::string, std::string>> Identity(const EvolutionOptions& o, const WorldSpec& w) {
   std::string genes;
   for (const ParameterSpec& s : w.controller->parameters()) genes += (genes.empty() ? "" : ",") + s.name;
   return {
-      {"world_hash", Hex(w.hash)},
+      {"world_hash", Hex64(w.hash)},
       {"controller", w.controller_id},
       {"genes", genes},
       {"optimizer", o.optimizer},
@@ -66,14 +61,14 @@ std::string Serialize(const Checkpoint& c) {
   s += "next_generation " + std::to_string(c.next_generation) + "\n";
   s += Section("csv", c.csv);
   s += Section("state", c.state);
-  return s + "seal " + Hex(Fnv1a(s)) + "\n";
+  return s + "seal " + Hex64(Fnv1a(s)) + "\n";
 }
 
 Checkpoint Parse(const std::string& path, const std::string& text) {
   auto corrupt = [&](const std::string& why) { return ConfigError(path, "checkpoint", "corrupt checkpoint: " + why); };
   // The seal first: any change or truncation shows there.
   const auto seal_at = text.rfind("seal ");
-  if (seal_at == std::string::npos || text.substr(seal_at) != "seal " + Hex(Fnv1a(text.substr(0, seal_at))) + "\n") {
+  if (seal_at == std::string::npos || text.substr(seal_at) != "seal " + Hex64(Fnv1a(text.substr(0, seal_at))) + "\n") {
     throw corrupt("its seal does not match its contents (truncated or edited)");
   }
   std::istringstream is(text.substr(0, seal_at));
@@ -135,6 +130,26 @@ std::string GenomeFile(const WorldSpec& w, const Genome& g, const std::string& w
     << FormatDouble(r.mean) << " (sums over " << o.evaluations << " evaluations; per evaluation "
     << FormatDouble(r.best / o.evaluations) << " and " << FormatDouble(r.mean / o.evaluations) << ").";
   return GenomeToYaml(w.controller->parameters(), g, w.controller_id, h.str());
+}
+
+// The record of the CSV's last row (the inverse of Row).
+GenerationRecord LastRecord(const std::string& csv, std::size_t genes) {
+  const auto end = csv.find_last_not_of('\n');
+  const auto start = csv.rfind('\n', end) + 1;
+  std::vector<double> v;
+  std::istringstream ls(csv.substr(start, end + 1 - start));
+  for (std::string cell; std::getline(ls, cell, ',');) v.push_back(ParseDouble(cell).value_or(0.0));
+  FORMICA_THROW_UNLESS(v.size() == 9 + 2 * genes, v.size(), genes);
+  GenerationRecord r;
+  r.generation = static_cast<int>(v[0]);
+  r.evaluations = static_cast<long>(v[1]);
+  r.best = v[2];
+  r.mean = v[3];
+  r.sd = v[4];
+  r.failed = static_cast<int>(v[8]);
+  r.best_genome.values.assign(v.begin() + 9, v.begin() + 9 + static_cast<long>(genes));
+  r.mean_genome.values.assign(v.begin() + 9 + static_cast<long>(genes), v.end());
+  return r;
 }
 
 // Summarises one evaluated generation.
@@ -278,8 +293,13 @@ GenerationRecord RunEvolution(const EvolutionOptions& o, const WorldSpec& world,
     }
   }
   if (first == o.generations) {
-    // Already finished: rebuild the outputs from the checkpoint only.
+    // Already finished (perhaps killed between writing the checkpoint and the
+    // other files): rebuild every output from the checkpoint's last row.
+    last = LastRecord(ck.csv, specs.size());
     WriteFileAtomic((dir / "generations.csv").string(), ck.csv);
+    WriteFileAtomic((dir / "best.yaml").string(), GenomeFile(world, last.best_genome, "Best genome", last, o, ck.world_file));
+    WriteFileAtomic((dir / "mean.yaml").string(), GenomeFile(world, last.mean_genome, "Per-gene mean genome", last, o, ck.world_file));
+    last.generation = 0;  // nothing was run
   }
   return last;
 }

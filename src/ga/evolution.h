@@ -51,7 +51,7 @@ EvaluationSeeds GenerationSeeds(std::uint64_t seed, int g, int team, int e);
 /// generations.csv, best.yaml, mean.yaml, checkpoint (after every generation,
 /// atomically) and timing.log. Throws ConfigError (exit code 2) when the folder
 /// holds another run, or its checkpoint is corrupt or does not match the options.
-/// Returns the last generation's record.
+/// Returns the last generation's record (generation 0 if the run was already complete).
 GenerationRecord RunEvolution(const EvolutionOptions& options, const WorldSpec& world, BatchEvaluator& evaluator,
                               EvolutionObserver* observer = nullptr);
 

@@ -290,6 +290,24 @@ TEST(EvolutionTest, ResumeAfterEachGenerationIsIdentical) {
   }
 }
 
+// Tests that a run killed after its final checkpoint but before its genome files
+// were written recovers them on --resume (simulated by deleting them).
+TEST(EvolutionTest, CompleteRunRebuildsItsFiles) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  const fs::path dir = Scratch("rebuild");
+  ThreadEvaluator ev(1);
+  EvolutionOptions o = Small(dir);
+  o.generations = 2;
+  RunEvolution(o, w, ev);
+  const std::string best = ReadFile((dir / "best.yaml").string()), mean = ReadFile((dir / "mean.yaml").string());
+  fs::remove(dir / "best.yaml");
+  WriteFileAtomic((dir / "mean.yaml").string(), "stale");
+  o.resume = true;
+  EXPECT_EQ(RunEvolution(o, w, ev).generation, 0);
+  EXPECT_EQ(ReadFile((dir / "best.yaml").string()), best);
+  EXPECT_EQ(ReadFile((dir / "mean.yaml").string()), mean);
+}
+
 // Tests that the GA learns on the error-free paper world: the mean fitness of
 // the last generations is well above the random first generation's.
 TEST(EvolutionTest, GaLearns) {
