@@ -68,16 +68,16 @@ def fitness_figure(rows, cond, path):
 
 
 def sweep_figure(res, cond_of, x_key, fixed_key, xlabel, path, title):
-    pts = []
-    for r in res:
-        if num(r[fixed_key]) == 0:
-            pts.append((num(r[x_key]), num(r["mean"]), num(r["ci95"]), r["condition"]))
-    pts.sort()
     fig, ax = plt.subplots(figsize=(6, 4))
-    xs = [p[0] for p in pts]
-    ys = [p[1] for p in pts]
-    err = [0 if math.isnan(p[2]) else p[2] for p in pts]
-    ax.errorbar(xs, ys, yerr=err, marker="o", capsize=4)
+    for col, label in (("", "final mean genome"), ("best_genome_", "final best genome")):
+        pts = []
+        for r in res:
+            if num(r[fixed_key]) == 0:
+                pts.append((num(r[x_key]), num(r[col + "mean"]), num(r[col + "ci95"])))
+        pts.sort()
+        err = [0 if math.isnan(p[2]) else p[2] for p in pts]
+        ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=err, marker="o", capsize=4, label=label)
+    ax.legend()
     ax.set_xlabel(xlabel)
     ax.set_ylabel("resources collected per evaluation")
     ax.set_title(title)
@@ -182,8 +182,8 @@ def main():
         f"Experiment file `{meta['experiment_file']}`, world `{meta['world_file']}`, seed {meta['seed']}. "
         f"{meta['replicates']} {meta['optimizer'].upper()} replicates per condition, each {meta['population']} teams x "
         f"{meta['generations']} generations x {meta['evaluations']} layouts. Each replicate's final mean genome is "
-        f"re-evaluated on the same {meta['validation_layouts']} fresh layouts in its own world; the tables below give "
-        "the mean and 95% interval over replicates. Swap test: in each error world, the genome evolved in "
+        f"re-evaluated on the same {meta['validation_layouts']} fresh layouts in its own world, and so is its final best "
+        "genome; the tables below give the mean and 95% interval over replicates. Swap test: in each error world, the genome evolved in "
         f"`{meta['baseline']}` and the genome evolved in that world (each the replicate best on the validation layouts) "
         f"on the same {meta['swap_layouts']} layouts; two-sample t-test with pooled variance (Welch and paired in "
         "tables/swap.csv).",
@@ -191,8 +191,9 @@ def main():
         "## Resources collected versus error",
         "",
         table(res, [("condition", "condition"), ("σ (cells)", "positional_sigma_cells"), ("reading", "sigma_reading"),
-                    ("d_e", "detection_miss_rate"), ("replicates", "replicates"), ("mean", "mean"), ("95% ±", "ci95")],
-              {"mean": two, "ci95": two}),
+                    ("d_e", "detection_miss_rate"), ("replicates", "replicates"), ("mean genome", "mean"),
+                    ("95% ±", "ci95"), ("best genome", "best_genome_mean"), ("95% ± ", "best_genome_ci95")],
+              {"mean": two, "ci95": two, "best_genome_mean": two, "best_genome_ci95": two}),
         "",
         "![](figures/resources_vs_positional_error.png)",
         "",

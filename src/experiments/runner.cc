@@ -27,6 +27,7 @@ std::string F(double v) { return FormatDouble(v); }
 // What one replicate left behind.
 struct Replicate {
   Genome mean_genome;               // the final generation's per-gene mean genome
+  Genome best_genome;               // the final generation's best genome
   std::vector<std::vector<double>> rows;  // generations.csv without its header
   std::vector<double> validation;   // collected on each validation layout
 };
@@ -106,6 +107,7 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
       }
       Replicate rep;
       rep.mean_genome = LoadGenomeFile((rdir / "mean.yaml").string(), specs, c.world.controller_id);
+      rep.best_genome = LoadGenomeFile((rdir / "best.yaml").string(), specs, c.world.controller_id);
       rep.rows = ReadCsv((rdir / "generations.csv").string());
       reps[c.name].push_back(std::move(rep));
     }
@@ -113,27 +115,34 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
 
   // 2. Re-evaluate each replicate's final mean genome on the same fresh layouts.
   std::ostringstream validation, resources, parameters, generations, conditions;
-  validation << "condition,replicate,mean,sd\n";
-  resources << "condition,positional_sigma_cells,sigma_reading,detection_miss_rate,replicates,mean,sd,ci95\n";
+  validation << "condition,replicate,mean,sd,best_genome_mean,best_genome_sd\n";
+  resources << "condition,positional_sigma_cells,sigma_reading,detection_miss_rate,replicates,mean,sd,ci95,"
+               "best_genome_mean,best_genome_sd,best_genome_ci95\n";
   conditions << "condition,positional_sigma_cells,sigma_reading,detection_miss_rate,overrides\n";
   std::map<std::string, int> best_rep;
   for (const Condition& c : spec.conditions) {
-    std::vector<double> means;
+    std::vector<double> means, best_means;
     int best = 0;
     for (int r = 0; r < spec.replicates; ++r) {
       Replicate& rep = reps[c.name][static_cast<std::size_t>(r)];
       rep.validation = Collect(c.world, rep.mean_genome, ValidationSeeds, spec, spec.validation_layouts, o.threads);
       const Summary s = Summarize(rep.validation);
-      validation << c.name << "," << r << "," << F(s.mean) << "," << F(s.sd) << "\n";
+      const Summary sb =
+          Summarize(Collect(c.world, rep.best_genome, ValidationSeeds, spec, spec.validation_layouts, o.threads));
+      validation << c.name << "," << r << "," << F(s.mean) << "," << F(s.sd) << "," << F(sb.mean) << "," << F(sb.sd)
+                 << "\n";
       means.push_back(s.mean);
+      best_means.push_back(sb.mean);
       if (s.mean > means[static_cast<std::size_t>(best)]) best = r;
     }
     best_rep[c.name] = best;
     const Summary s = Summarize(means);
+    const Summary sbest = Summarize(best_means);
     const char* reading = c.world.errors.sigma_reading == ErrorSpec::SigmaReading::kCells ? "cells" : "metres";
     resources << c.name << "," << F(c.world.errors.positional_sigma_cells) << "," << reading << ","
               << F(c.world.errors.detection_miss_rate) << "," << s.n << "," << F(s.mean) << "," << F(s.sd) << ","
-              << (std::isfinite(s.ci95) ? F(s.ci95) : "") << "\n";
+              << (std::isfinite(s.ci95) ? F(s.ci95) : "") << "," << F(sbest.mean) << "," << F(sbest.sd) << ","
+              << (std::isfinite(sbest.ci95) ? F(sbest.ci95) : "") << "\n";
     std::string sets;
     for (const ConfigOverride& ov : c.sets) sets += (sets.empty() ? "" : " ") + ov.path + "=" + ov.value;
     conditions << c.name << "," << F(c.world.errors.positional_sigma_cells) << "," << reading << ","
