@@ -206,8 +206,9 @@ TEST(EvolutionTest, SameFilesAnyThreadCount) {
   }
 }
 
-// Tests that a logged genome matches its fitness: re-evaluating generation 1's
-// best genome on that generation's layouts gives the logged best fitness.
+// Tests that a logged genome matches its fitness: generation 1's best genome,
+// found in the GA's (reproducible) first population, re-evaluated with that
+// team's seeds gives exactly the logged best fitness.
 TEST(EvolutionTest, LoggedGenomeMatchesFitness) {
   const WorldSpec w = testing::DefaultGridWorld();
   const fs::path dir = Scratch("matches");
@@ -215,14 +216,16 @@ TEST(EvolutionTest, LoggedGenomeMatchesFitness) {
   EvolutionOptions o = Small(dir);
   o.generations = 1;
   const GenerationRecord r = RunEvolution(o, w, ev);
-  // The best team's index is unknown here, but its genome is logged: try every team index.
-  double best_refit = -1;
-  for (int team = 0; team < o.settings.population; ++team) {
-    double f = 0;
-    for (int e = 0; e < o.evaluations; ++e) f += Evaluate(w, r.best_genome, GenerationSeeds(o.settings.seed, 0, team, e)).collected;
-    if (f == r.best) best_refit = f;
+  const StudyGa first(Specs(), o.settings);
+  int team = -1;
+  for (std::size_t t = 0; t < first.population().size(); ++t) {
+    if (first.population()[t] == r.best_genome) team = static_cast<int>(t);
   }
-  EXPECT_EQ(best_refit, r.best);
+  ASSERT_GE(team, 0);
+  double f = 0;
+  for (int e = 0; e < o.evaluations; ++e) f += Evaluate(w, r.best_genome, GenerationSeeds(o.settings.seed, 0, team, e)).collected;
+  EXPECT_EQ(f, r.best);
+  EXPECT_GT(r.best, 0);
 }
 
 // Tests that an existing run is not overwritten without --resume, and that a
