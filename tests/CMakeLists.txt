@@ -22,6 +22,7 @@ formica_add_test(cli_test
   SOURCES app/cli_test.cc
   LIBS ${FORMICA_TEST_LIBS} nlohmann_json::nlohmann_json LABELS integration)
 target_compile_definitions(cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(cli_test formica)
 
 formica_add_test(ga_test
@@ -38,6 +39,7 @@ formica_add_test(experiment_cli_test
   SOURCES app/experiment_cli_test.cc
   LIBS GTest::gtest LABELS integration)
 target_compile_definitions(experiment_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+target_include_directories(experiment_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(experiment_cli_test formica)
 
 # The same file's slow part (the paper experiment's quick budget with figures).
@@ -45,4 +47,5 @@ formica_add_test(experiment_quick_test
   SOURCES app/experiment_cli_test.cc
   LIBS GTest::gtest LABELS slow)
 target_compile_definitions(experiment_quick_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>" FORMICA_SLOW_TESTS=1)
+target_include_directories(experiment_quick_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(experiment_quick_test formica)

@@ -14,6 +14,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "tests/app/cli_support.h"
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -25,21 +27,9 @@ struct Outcome {
   std::string out, err;
 };
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-// A scratch folder in the build tree for the current test.
-fs::path Scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = fs::path(FORMICA_BINARY_DIR) / "test-out" / "cli" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path Scratch() { return formica::testing::Scratch("cli"); }
+using formica::testing::Slurp;
 
 Outcome RunFormica(const std::string& args, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";

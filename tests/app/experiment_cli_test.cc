@@ -13,24 +13,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/app/cli_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-fs::path Scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = fs::path(FORMICA_BINARY_DIR) / "test-out" / "experiment-cli" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path Scratch() { return formica::testing::Scratch("experiment-cli"); }
+using formica::testing::Slurp;
 
 // Runs formica with `args`; returns the exit code (-1 if killed), stderr in `err`.
 int RunFormica(const std::vector<std::string>& args, std::string* err = nullptr, int kill_after_ms = -1) {
