@@ -11,7 +11,7 @@
 #include "app/manifest.h"
 #include "core/engine.h"
 #include "core/io.h"
-#include "core/parallel.h"
+#include "ga/evaluator.h"
 #include "core/stats.h"
 #include "core/world_spec.h"
 
@@ -36,13 +36,14 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
   const Genome genome =
       LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id);
 
-  // Run the replicates; each writes its own slot, so the thread count never matters.
+  // Run the replicates through the batch evaluator; results are keyed by task,
+  // so the thread count never matters.
   const auto n = static_cast<std::size_t>(o.replicates);
-  std::vector<EvaluationResult> results(n);
+  std::vector<ga::EvaluationTask> tasks;
+  for (std::size_t i = 0; i < n; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, i)});
+  ga::ThreadEvaluator evaluator(o.threads);
   const auto t0 = std::chrono::steady_clock::now();
-  ParallelFor(n, o.threads, [&](std::size_t i, int) {
-    results[i] = Evaluate(world, genome, SeedsForReplicate(o.seed, i));
-  });
+  const std::vector<EvaluationResult> results = evaluator.EvaluateAll(world, {genome}, tasks);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::vector<double> collected;
@@ -70,7 +71,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
     nlohmann::json extra;
     extra["subcommand"] = "evaluate";
     extra["replicates"] = o.replicates;
-    extra["threads"] = o.threads == 0 ? HardwareThreads() : o.threads;
+    extra["threads"] = evaluator.parallelism();
     extra["overrides"] = o.sets;
     extra["wall_s"] = wall_s;
     const nlohmann::json manifest =

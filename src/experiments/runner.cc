@@ -28,21 +28,17 @@ std::string F(double v) { return FormatDouble(v); }
 struct Replicate {
   Genome mean_genome;               // the final generation's per-gene mean genome
   Genome best_genome;               // the final generation's best genome
-  std::vector<std::vector<double>> rows;  // generations.csv without its header
+  std::vector<ga::GenerationRecord> rows;  // generations.csv, one record per generation
   std::vector<double> validation;   // collected on each validation layout
 };
 
-std::vector<std::vector<double>> ReadCsv(const std::string& path) {
+// The records of a run's generations.csv (header skipped).
+std::vector<ga::GenerationRecord> ReadGenerations(const std::string& path, std::size_t genes) {
   std::istringstream is(ReadFile(path));
   std::string line;
   std::getline(is, line);  // header
-  std::vector<std::vector<double>> rows;
-  while (std::getline(is, line)) {
-    std::vector<double> row;
-    std::istringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) row.push_back(ParseDouble(cell).value_or(0.0));
-    rows.push_back(row);
-  }
+  std::vector<ga::GenerationRecord> rows;
+  while (std::getline(is, line)) rows.push_back(ga::ParseGenerationRow(line, genes));
   return rows;
 }
 
@@ -108,7 +104,7 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
       Replicate rep;
       rep.mean_genome = LoadGenomeFile((rdir / "mean.yaml").string(), specs, c.world.controller_id);
       rep.best_genome = LoadGenomeFile((rdir / "best.yaml").string(), specs, c.world.controller_id);
-      rep.rows = ReadCsv((rdir / "generations.csv").string());
+      rep.rows = ReadGenerations((rdir / "generations.csv").string(), specs.size());
       reps[c.name].push_back(std::move(rep));
     }
   }
@@ -170,19 +166,18 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
       parameters << c.name << "," << specs[j].name << "," << F(s.mean) << "," << F(s.sd) << ","
                  << (std::isfinite(s.ci95) ? F(s.ci95) : "") << "\n";
     }
-    // generations.csv columns: 5 best_per_eval, 6 mean_per_eval, 9 + n + j mean genome gene j.
     for (std::size_t g = 0; g < rs.front().rows.size(); ++g) {
       std::vector<double> best, mean;
       for (const Replicate& r : rs) {
-        best.push_back(r.rows[g][5]);
-        mean.push_back(r.rows[g][6]);
+        best.push_back(r.rows[g].best / spec.evaluations);
+        mean.push_back(r.rows[g].mean / spec.evaluations);
       }
       const Summary sb = Summarize(best), sm = Summarize(mean);
       generations << c.name << "," << g + 1 << "," << F(sb.mean) << "," << (std::isfinite(sb.ci95) ? F(sb.ci95) : "")
                   << "," << F(sm.mean) << "," << (std::isfinite(sm.ci95) ? F(sm.ci95) : "");
       for (std::size_t j = 0; j < specs.size(); ++j) {
         double sum = 0;
-        for (const Replicate& r : rs) sum += r.rows[g][9 + specs.size() + j];
+        for (const Replicate& r : rs) sum += r.rows[g].mean_genome.values[j];
         generations << "," << F(sum / static_cast<double>(rs.size()));
       }
       generations << "\n";

@@ -132,24 +132,11 @@ std::string GenomeFile(const WorldSpec& w, const Genome& g, const std::string& w
   return GenomeToYaml(w.controller->parameters(), g, w.controller_id, h.str());
 }
 
-// The record of the CSV's last row (the inverse of Row).
+// The record of the CSV's last row.
 GenerationRecord LastRecord(const std::string& csv, std::size_t genes) {
   const auto end = csv.find_last_not_of('\n');
   const auto start = csv.rfind('\n', end) + 1;
-  std::vector<double> v;
-  std::istringstream ls(csv.substr(start, end + 1 - start));
-  for (std::string cell; std::getline(ls, cell, ',');) v.push_back(ParseDouble(cell).value_or(0.0));
-  FORMICA_THROW_UNLESS(v.size() == 9 + 2 * genes, v.size(), genes);
-  GenerationRecord r;
-  r.generation = static_cast<int>(v[0]);
-  r.evaluations = static_cast<long>(v[1]);
-  r.best = v[2];
-  r.mean = v[3];
-  r.sd = v[4];
-  r.failed = static_cast<int>(v[8]);
-  r.best_genome.values.assign(v.begin() + 9, v.begin() + 9 + static_cast<long>(genes));
-  r.mean_genome.values.assign(v.begin() + 9 + static_cast<long>(genes), v.end());
-  return r;
+  return ParseGenerationRow(csv.substr(start, end + 1 - start), genes);
 }
 
 // Summarises one evaluated generation.
@@ -189,6 +176,26 @@ EvaluationSeeds GenerationSeeds(std::uint64_t seed, int g, int team, int e) {
       DeriveSeed(DeriveSeed(DeriveSeed(seed, StreamTag::kBehaviour), G), static_cast<std::uint64_t>(team)),
       static_cast<std::uint64_t>(e));
   return EvaluationSeeds{layout, behaviour};
+}
+
+GenerationRecord ParseGenerationRow(const std::string& line, std::size_t genes) {
+  std::vector<double> v;
+  std::istringstream ls(line);
+  for (std::string cell; std::getline(ls, cell, ',');) v.push_back(ParseDouble(cell).value_or(0.0));
+  if (v.size() != 9 + 2 * genes) {
+    throw std::runtime_error("generations.csv row has " + std::to_string(v.size()) + " columns, expected " +
+                             std::to_string(9 + 2 * genes));
+  }
+  GenerationRecord r;
+  r.generation = static_cast<int>(v[0]);
+  r.evaluations = static_cast<long>(v[1]);
+  r.best = v[2];
+  r.mean = v[3];
+  r.sd = v[4];
+  r.failed = static_cast<int>(v[8]);
+  r.best_genome.values.assign(v.begin() + 9, v.begin() + 9 + static_cast<long>(genes));
+  r.mean_genome.values.assign(v.begin() + 9 + static_cast<long>(genes), v.end());
+  return r;
 }
 
 std::string GenerationsHeader(const std::vector<ParameterSpec>& specs) {

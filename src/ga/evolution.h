@@ -55,6 +55,10 @@ EvaluationSeeds GenerationSeeds(std::uint64_t seed, int g, int team, int e);
 GenerationRecord RunEvolution(const EvolutionOptions& options, const WorldSpec& world, BatchEvaluator& evaluator,
                               EvolutionObserver* observer = nullptr);
 
+/// Reads one data row of generations.csv back into its record (the inverse of
+/// how RunEvolution writes it); throws std::runtime_error if the row does not fit.
+GenerationRecord ParseGenerationRow(const std::string& line, std::size_t genes);
+
 /// The CSV columns of generations.csv for a controller's parameters.
 std::string GenerationsHeader(const std::vector<ParameterSpec>& specs);
 
