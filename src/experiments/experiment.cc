@@ -4,7 +4,6 @@
 #include <set>
 
 #include "core/hash.h"
-#include "core/io.h"
 
 namespace formica::experiments {
 
@@ -166,7 +165,6 @@ ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registr
   } else {
     for (const Condition& c : s.conditions) s.curves.push_back(c.name);
   }
-  s.hash = Fnv1a(ReadFile(s.world_file), Fnv1a(ReadFile(path)));
   return s;
 }
 

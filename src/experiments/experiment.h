@@ -39,7 +39,6 @@ struct ExperimentSpec {
   std::vector<std::string> swap_worlds;  ///< conditions the swap is run in
   std::vector<std::string> curves;       ///< conditions whose F(c) curves are drawn
   std::vector<Condition> conditions;
-  std::uint64_t hash = 0;  ///< FNV-1a of the experiment file and its world
 
   const Condition& condition(const std::string& name) const;
 };

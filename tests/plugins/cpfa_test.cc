@@ -145,7 +145,6 @@ TEST(CpfaTest, LayingChanceAndJustLaidEligible) {
   const double expect = F(1, 0.4);
   EXPECT_NEAR(s.laid, expect, Tol(expect, n));
   EXPECT_NEAR(s.pheromone, expect, Tol(expect, n));  // followed exactly when laid
-  CpfaTeam team(p, Context());
   p.pheromone_laying_rate = 100;
   CpfaTeam sure(p, Context());
   const Trip t = sure.AtNest(0, At(5), Carrying(0, Vec2(-2, 1)));
