@@ -35,6 +35,26 @@ find_package(Pagmo REQUIRED)
 find_package(Threads REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 
+# Bullet in double precision. Debian ships both builds; `pkg-config bullet` and the
+# plain BulletConfig.cmake give the float one, and mixing the two corrupts memory,
+# so the float64 config is asked for by name and its definition checked.
+find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
+if(NOT BULLET_DEFINITIONS MATCHES "BT_USE_DOUBLE_PRECISION")
+  message(FATAL_ERROR "Bullet config ${Bullet_CONFIG} is not the double-precision build")
+endif()
+add_library(formica_bullet INTERFACE)
+target_compile_definitions(formica_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+target_include_directories(formica_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+foreach(lib BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
+  find_library(FORMICA_LIB_${lib} ${lib} PATHS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS} NO_DEFAULT_PATH REQUIRED)
+  target_link_libraries(formica_bullet INTERFACE ${FORMICA_LIB_${lib}})
+endforeach()
+
+# URDF parsing (urdfdom) and an XML pre-check (tinyxml2), through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+
 # Version string for manifests: git describe when available.
 execute_process(COMMAND git describe --always --dirty --tags
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -53,6 +73,7 @@ endif()
 
 add_subdirectory(src/core)
 add_subdirectory(src/grid)
+add_subdirectory(src/physics)
 add_subdirectory(plugins)
 add_subdirectory(src/ga)
 add_subdirectory(src/experiments)

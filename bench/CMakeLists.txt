@@ -8,3 +8,8 @@ add_executable(evolve_bench evolve_bench.cc)
 target_link_libraries(evolve_bench PRIVATE formica_builtins formica_ga)
 target_compile_definitions(evolve_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(evolve_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(physics_bench physics_bench.cc)
+target_link_libraries(physics_bench PRIVATE formica_builtins)
+target_compile_definitions(physics_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(physics_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

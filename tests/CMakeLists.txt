@@ -49,3 +49,13 @@ formica_add_test(experiment_quick_test
 target_compile_definitions(experiment_quick_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>" FORMICA_SLOW_TESTS=1)
 target_include_directories(experiment_quick_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(experiment_quick_test formica)
+
+formica_add_test(urdf_test
+  SOURCES physics/urdf_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS unit)
+target_include_directories(urdf_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(physics_test
+  SOURCES physics/physics_test.cc
+  LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)
+target_include_directories(physics_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -1,6 +1,6 @@
 # formica_builtins: registers every built-in plug-in; formica_app: the subcommands.
 add_library(formica_builtins builtins.cc)
-target_link_libraries(formica_builtins PUBLIC formica_core formica_grid formica_cpfa
+target_link_libraries(formica_builtins PUBLIC formica_core formica_grid formica_physics formica_cpfa
                       formica_foraging formica_random_walk)
 
 add_library(formica_app cmd_evaluate.cc cmd_evolve.cc cmd_experiment.cc cmd_plugins.cc cmd_validate.cc manifest.cc)

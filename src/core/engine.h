@@ -51,9 +51,15 @@ class Engine {
   virtual std::string description() const = 0;
   /// Engine-specific checks of a loaded world; returns the problems found.
   virtual std::vector<ConfigError> Validate(const WorldSpec& world) const = 0;
-  /// Derives the engine's data for a validated world (nullptr if it needs none).
-  virtual std::shared_ptr<const EngineData> Prepare(const WorldSpec& world) const {
+  /// Top-level sections of a world file that this engine reads itself (e.g. the
+  /// physics engine's `physics`, `robot`, `sensing`); other engines refuse them.
+  virtual std::vector<std::string> WorldSections() const { return {}; }
+  /// Derives the engine's data for a validated world (nullptr if it needs none),
+  /// reading its own sections from `root`. Throws ConfigError(s) for bad input.
+  virtual std::shared_ptr<const EngineData> Prepare(const WorldSpec& world,
+                                                    const ConfigNode& root) const {
     (void)world;
+    (void)root;
     return nullptr;
   }
   /// Runs one evaluation. Thread-safe: it touches no shared mutable state.

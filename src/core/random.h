@@ -50,6 +50,10 @@ enum class StreamTag : std::uint64_t {
   kMotion = 4,
   kSensorNoise = 5,
   kGa = 6,
+  kEncoder = 7,   ///< physics: wheel encoder noise
+  kCompass = 8,   ///< physics: compass bias and noise
+  kRange = 9,     ///< physics: range sensor noise
+  kDetector = 10, ///< physics: detector miss draws
 };
 
 /// Derives a seed for a stream of the given purpose and index (e.g. robot i).

@@ -72,17 +72,20 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   w.file = root.file();
   Problems problems;
   root.RequireMap();
-  problems.Try([&] {
-    root.ExpectKeys({"name", "description", "engine", "arena", "nest", "robots", "layout",
-                     "evaluation", "errors"});
-  });
-
-  // Engine.
+  // Engine (first: it names the extra sections the file may hold).
   problems.Try([&] {
     const ConfigNode n = root.Child("engine");
     w.engine_id = n.AsString();
     w.engine = registry.FindEngine(w.engine_id);
     if (!w.engine) n.Fail("unknown engine '" + w.engine_id + "' (known: " + registry.EngineIds() + ")");
+  });
+  problems.Try([&] {
+    std::vector<std::string> keys = {"name",   "description", "engine",     "arena", "nest",
+                                      "robots", "layout",      "evaluation", "errors"};
+    if (w.engine) {
+      for (const std::string& k : w.engine->WorldSections()) keys.push_back(k);
+    }
+    root.ExpectKeys(keys);
   });
   for (const char* k : {"name", "description"}) {
     problems.Try([&] { root.GetString(k, ""); });
@@ -229,7 +232,8 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     for (const ConfigError& e : w.engine->Validate(w)) problems.Add(e);
   }
   problems.ThrowIfAny();
-  w.engine_data = w.engine->Prepare(w);
+  problems.Try([&] { w.engine_data = w.engine->Prepare(w, root); });
+  problems.ThrowIfAny();
   return w;
 }
 

@@ -348,7 +348,8 @@ std::vector<ConfigError> GridEngine::Validate(const WorldSpec& world) const {
   return problems;
 }
 
-std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world) const {
+std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world,
+                                                     const ConfigNode& /*root*/) const {
   const int n = world.arena.cells;
   if (n > kMaxTableCells) return nullptr;
   auto data = std::make_shared<GridData>();

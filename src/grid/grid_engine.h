@@ -131,7 +131,8 @@ class GridEngine final : public Engine {
   std::string description() const override;
   std::vector<ConfigError> Validate(const WorldSpec& world) const override;
   /// Builds the Kenneth move tables (lattices up to 256 cells a side).
-  std::shared_ptr<const EngineData> Prepare(const WorldSpec& world) const override;
+  std::shared_ptr<const EngineData> Prepare(const WorldSpec& world,
+                                            const ConfigNode& root) const override;
   EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
                             const EvaluationSeeds& seeds) const override;
 };

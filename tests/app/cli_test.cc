@@ -244,4 +244,34 @@ TEST(CliTest, EvolveGuardsItsFolder) {
   EXPECT_EQ(Slurp(dir / "run" / "generations.csv"), csv);
 }
 
+// Tests that `validate` reads a URDF: the iAnt model passes with exit code 0.
+TEST(CliTest, ValidateUrdfOk) {
+  const fs::path dir = Scratch();
+  const std::string iant = std::string(FORMICA_SOURCE_DIR) + "/models/iant/iant.urdf";
+  const Outcome o = RunFormica("validate " + iant, dir);
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find(iant + ": ok"), std::string::npos) << o.out;
+  EXPECT_EQ(o.err, "");
+}
+
+// Tests that `validate` lists every problem of a broken URDF, each as file:line: element,
+// and exits with code 2.
+TEST(CliTest, ValidateUrdfBroken) {
+  const fs::path dir = Scratch();
+  const fs::path bad = Write(dir, "bad.urdf",
+                             "<?xml version=\"1.0\"?>\n"
+                             "<robot name=\"bad\">\n"
+                             "  <link name=\"base\">\n"
+                             "    <inertial><mass value=\"0\"/>\n"
+                             "      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n"
+                             "  </link>\n"
+                             "  <joint name=\"j\" type=\"hinge\"><parent link=\"base\"/><child link=\"ghost\"/></joint>\n"
+                             "</robot>\n");
+  const Outcome o = RunFormica("validate " + bad.string(), dir);
+  ExpectBadInput(o, {bad.string() + ":4: link[base]/inertial/mass: value=0 must be > 0",
+                     bad.string() + ":7: joint[j]: unknown type 'hinge'",
+                     bad.string() + ":7: joint[j]/child: link 'ghost' is not defined"});
+  EXPECT_EQ(o.out.find(": ok"), std::string::npos) << o.out;
+}
+
 }  // namespace

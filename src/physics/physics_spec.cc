@@ -1,0 +1,276 @@
+#include "physics/physics_spec.h"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <numbers>
+
+namespace formica::physics {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kInf = INFINITY;
+
+// One numeric key: where it lives, its range, and how it maps to the spec.
+struct NumberKey {
+  const char* section;
+  const char* key;
+  const char* unit;
+  double lo, hi;       // accepted closed range [lo, hi] unless open_lo
+  bool open_lo;        // lo itself is refused (e.g. > 0)
+  double scale;        // file value * scale = spec value (degrees -> radians)
+  double PhysicsSpec::*field;
+  const char* description;
+};
+
+const std::vector<NumberKey>& NumberKeys() {
+  static const std::vector<NumberKey> keys = {
+      {"physics", "time_step_s", "s", 0, 0.1, true, 1, &PhysicsSpec::time_step_s, "fixed physics time step"},
+      {"physics", "joint_erp", "", 0, 1, true, 1, &PhysicsSpec::joint_erp, "share of a joint's error corrected per step"},
+      {"physics", "contact_erp", "", 0, 1, true, 1, &PhysicsSpec::contact_erp, "share of a contact's penetration corrected per step"},
+      {"physics", "gravity_m_s2", "m/s^2", 0, 100, true, 1, &PhysicsSpec::gravity_m_s2, "gravity"},
+      {"physics", "nest_radius_m", "m", 0, kInf, true, 1, &PhysicsSpec::nest_radius_m, "radius of the nest disc at the nest cell's centre"},
+      {"physics", "fence_height_m", "m", 0, 10, true, 1, &PhysicsSpec::fence_height_m, "height of the arena fence"},
+      {"physics", "floor_friction", "", 0, 10, false, 1, &PhysicsSpec::floor_friction, "Coulomb friction of the floor"},
+      {"physics", "tag.size_m", "m", 0, 1, true, 1, nullptr, "side of a square tag"},
+      {"physics", "tag.thickness_m", "m", 0, 0.1, true, 1, nullptr, "thickness of a tag"},
+      {"physics", "tag.mass_kg", "kg", 0, 10, true, 1, nullptr, "mass of a tag"},
+      {"physics", "tag.friction", "", 0, 10, false, 1, nullptr, "Coulomb friction of a tag"},
+      {"physics", "tag.margin_m", "m", 0, 0.01, true, 1, nullptr, "Bullet collision margin of a tag (inside the box)"},
+      {"robot", "wheel_friction", "", 0, 10, true, 1, &PhysicsSpec::wheel_friction, "Coulomb friction of the wheels"},
+      {"robot", "body_friction", "", 0, 10, false, 1, &PhysicsSpec::body_friction, "friction of the chassis and its passive caster"},
+      {"robot", "travel_speed_m_s", "m/s", 0, 10, true, 1, &PhysicsSpec::travel_speed_m_s, "speed on trips out and back"},
+      {"robot", "search_speed_m_s", "m/s", 0, 10, true, 1, &PhysicsSpec::search_speed_m_s, "speed of search steps"},
+      {"robot", "turn_speed_rad_s", "rad/s", 0, 50, true, 1, &PhysicsSpec::turn_speed_rad_s, "rate of turns in place"},
+      {"robot", "gripper_reach_m", "m", 0, 1, true, 1, &PhysicsSpec::gripper_reach_m, "greatest distance from the carry point to a tag it can take"},
+      {"robot", "control_rate_hz", "Hz", 0, 1000, true, 1, &PhysicsSpec::control_rate_hz, "rate of the controller and the sensors"},
+      {"robot", "approach_timeout_s", "s", 0, kInf, true, 1, &PhysicsSpec::approach_timeout_s, "time allowed to reach a seen tag"},
+      {"robot", "beacon_range_m", "m", 0, kInf, false, 1, &PhysicsSpec::beacon_range_m, "range of the nest beacon a returning robot homes on"},
+      {"robot", "heading_gain", "1/s", 0, 100, true, 1, &PhysicsSpec::heading_gain, "turn rate per radian of heading error while driving"},
+      {"sensing", "camera.hfov_deg", "deg", 1, 170, false, kDeg, &PhysicsSpec::camera_hfov_rad, "horizontal field of view of the down camera"},
+      {"sensing", "footprint.miss_rate", "probability", 0, 1, false, 1, &PhysicsSpec::footprint_miss_rate, "chance to miss a tag each time it enters the footprint, in [0, 1)"},
+      {"sensing", "encoder.ticks_per_rev", "", 0, 1e9, false, 1, &PhysicsSpec::encoder_ticks_per_rev, "encoder resolution (0: exact)"},
+      {"sensing", "encoder.slip_sigma", "", 0, 1, false, 1, &PhysicsSpec::encoder_slip_sigma, "relative sd of each wheel's measured distance per update"},
+      {"sensing", "compass.sigma_deg", "deg", 0, 180, false, kDeg, &PhysicsSpec::compass_sigma_rad, "compass white noise per reading"},
+      {"sensing", "compass.bias_sigma_deg", "deg", 0, 180, false, kDeg, &PhysicsSpec::compass_bias_sigma_rad, "sd of each robot's constant compass bias"},
+      {"sensing", "range.max_m", "m", 0, 10, true, 1, &PhysicsSpec::range_max_m, "range of the obstacle sensor's rays"},
+      {"sensing", "range.sigma_m", "m", 0, 1, false, 1, &PhysicsSpec::range_sigma_m, "sd of each range reading"},
+      {"sensing", "range.fov_deg", "deg", 0, 180, false, kDeg, &PhysicsSpec::range_fov_rad, "angle between the outer rays (3 rays)"},
+      {"sensing", "range.avoid_distance_m", "m", 0, 10, true, 1, &PhysicsSpec::avoid_distance_m, "a robot turns away from an obstacle nearer than this"},
+  };
+  return keys;
+}
+
+double* TagField(PhysicsSpec& s, const std::string& key) {
+  if (key == "tag.size_m") return &s.tag.size_m;
+  if (key == "tag.thickness_m") return &s.tag.thickness_m;
+  if (key == "tag.mass_kg") return &s.tag.mass_kg;
+  if (key == "tag.friction") return &s.tag.friction;
+  if (key == "tag.margin_m") return &s.tag.margin_m;
+  return nullptr;
+}
+
+std::string Fmt(double v) { return FormatDouble(v); }
+
+}  // namespace
+
+double PhysicsSpec::camera_vfov_rad() const {
+  return 2 * std::atan(std::tan(0.5 * camera_hfov_rad) * camera_height / camera_width);
+}
+
+std::vector<KeyDoc> PhysicsKeys() {
+  std::vector<KeyDoc> docs;
+  const PhysicsSpec d;
+  for (const NumberKey& k : NumberKeys()) {
+    PhysicsSpec tmp;
+    const double* f = k.field ? &(tmp.*(k.field)) : TagField(tmp, k.key);
+    docs.push_back({std::string(k.section) + "." + k.key, "number", k.unit, Fmt(*f / k.scale), k.description});
+  }
+  docs.push_back({"physics.solver_iterations", "integer", "", "10", "sequential-impulse solver iterations"});
+  docs.push_back({"robot.model", "string", "", "required", "the robot's URDF, relative to the world file"});
+  docs.push_back({"robot.left_wheel_joint", "string", "", d.left_wheel_joint, "the left driven wheel's continuous joint"});
+  docs.push_back({"robot.right_wheel_joint", "string", "", d.right_wheel_joint, "the right driven wheel's continuous joint"});
+  docs.push_back({"robot.camera_link", "string", "", d.camera_link, "the down camera's link (+x is the optical axis)"});
+  docs.push_back({"robot.carry_link", "string", "", d.carry_link, "where a carried tag is held"});
+  docs.push_back({"sensing.detector", "string", "", "footprint", "footprint: a tag whose centre lies in the camera's ground footprint is seen"});
+  docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest) or perfect"});
+  docs.push_back({"sensing.camera.width", "integer", "px", "160", "down camera image width"});
+  docs.push_back({"sensing.camera.height", "integer", "px", "120", "down camera image height"});
+  return docs;
+}
+
+PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
+  PhysicsSpec s;
+  std::vector<ConfigError> problems;
+  auto attempt = [&](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const ConfigErrors& es) {
+      for (const ConfigError& e : es.errors()) problems.push_back(e);
+    } catch (const ConfigError& e) {
+      problems.push_back(e);
+    }
+  };
+
+  // The sections and their sub-mappings accept only the keys listed.
+  auto keys_of = [](const std::string& section, const std::string& sub) {
+    std::vector<std::string> out;
+    for (const NumberKey& k : NumberKeys()) {
+      if (section != k.section) continue;
+      const std::string key = k.key;
+      const auto dot = key.find('.');
+      if (sub.empty()) {
+        const std::string head = dot == std::string::npos ? key : key.substr(0, dot);
+        if (std::find(out.begin(), out.end(), head) == out.end()) out.push_back(head);
+      } else if (dot != std::string::npos && key.substr(0, dot) == sub) {
+        out.push_back(key.substr(dot + 1));
+      }
+    }
+    return out;
+  };
+  std::optional<ConfigNode> sections[3] = {root.Find("physics"), root.Find("robot"), root.Find("sensing")};
+  const char* names[3] = {"physics", "robot", "sensing"};
+  for (int i = 0; i < 3; ++i) {
+    if (!sections[i]) continue;
+    attempt([&] {
+      sections[i]->RequireMap();
+      std::vector<std::string> allowed = keys_of(names[i], "");
+      if (i == 0) allowed.push_back("solver_iterations");
+      if (i == 1) {
+        for (const char* k : {"model", "left_wheel_joint", "right_wheel_joint", "camera_link", "carry_link"}) {
+          allowed.push_back(k);
+        }
+      }
+      if (i == 2) {
+        allowed.push_back("detector");
+        allowed.push_back("localisation");
+      }
+      sections[i]->ExpectKeys(allowed);
+      for (const std::string& key : sections[i]->Keys()) {
+        const ConfigNode sub = sections[i]->Child(key);
+        if (!sub.IsMap()) continue;
+        attempt([&] {
+          std::vector<std::string> sub_allowed = keys_of(names[i], key);
+          if (i == 2 && key == "camera") {
+            sub_allowed.push_back("width");
+            sub_allowed.push_back("height");
+          }
+          sub.ExpectKeys(sub_allowed);
+        });
+      }
+    });
+  }
+
+  // Numbers, each range-checked.
+  for (const NumberKey& k : NumberKeys()) {
+    const int i = std::string(k.section) == "physics" ? 0 : (std::string(k.section) == "robot" ? 1 : 2);
+    if (!sections[i] || !sections[i]->IsMap()) continue;
+    attempt([&] {
+      const std::string key = k.key;
+      const auto dot = key.find('.');
+      std::optional<ConfigNode> n;
+      if (dot == std::string::npos) {
+        n = sections[i]->Find(key);
+      } else if (auto sub = sections[i]->Find(key.substr(0, dot)); sub && sub->IsMap()) {
+        n = sub->Find(key.substr(dot + 1));
+      }
+      if (!n) return;
+      const double v = n->AsDouble();
+      const bool below = k.open_lo ? v <= k.lo : v < k.lo;
+      bool above = v > k.hi;
+      if (std::string(k.key) == "footprint.miss_rate") above = v >= 1;
+      if (below || above) {
+        n->Fail(std::string("must be ") + (k.open_lo ? "> " : ">= ") + Fmt(k.lo) +
+                (std::isinf(k.hi) ? std::string() : std::string(" and ") + (std::string(k.key) == "footprint.miss_rate" ? "< " : "<= ") + Fmt(k.hi)) +
+                " (got " + Fmt(v) + ")");
+      }
+      double* f = k.field ? &(s.*(k.field)) : TagField(s, key);
+      *f = v * k.scale;
+    });
+  }
+
+  if (sections[0] && sections[0]->IsMap()) {
+    attempt([&] {
+      if (auto n = sections[0]->Find("solver_iterations")) {
+        const long long v = n->AsInt();
+        if (v < 1 || v > 1000) n->Fail("must be in [1, 1000] (got " + std::to_string(v) + ")");
+        s.solver_iterations = static_cast<int>(v);
+      }
+    });
+    attempt([&] {
+      if (s.tag.margin_m >= 0.5 * s.tag.thickness_m) {
+        sections[0]->Fail("physics.tag.margin_m (" + Fmt(s.tag.margin_m) +
+                          ") must be below half the tag's thickness (" + Fmt(0.5 * s.tag.thickness_m) + ")");
+      }
+    });
+  }
+
+  // Robot: the model file (relative to the world file) and the names in it.
+  if (!sections[1]) {
+    problems.push_back(root.Error("robot: missing required section (robot.model names the URDF)"));
+  } else if (sections[1]->IsMap()) {
+    attempt([&] {
+      const ConfigNode m = sections[1]->Child("model");
+      std::filesystem::path p = m.AsString();
+      if (p.is_relative()) p = std::filesystem::path(root.file()).parent_path() / p;
+      s.model_file = p.lexically_normal().string();
+      if (!std::filesystem::is_regular_file(s.model_file)) {
+        m.Fail("robot model '" + s.model_file + "' does not exist");
+      }
+    });
+    for (auto [key, field] : {std::pair{"left_wheel_joint", &s.left_wheel_joint},
+                              std::pair{"right_wheel_joint", &s.right_wheel_joint},
+                              std::pair{"camera_link", &s.camera_link},
+                              std::pair{"carry_link", &s.carry_link}}) {
+      attempt([&, key = key, field = field] { *field = sections[1]->GetString(key, *field); });
+    }
+  }
+
+  if (sections[2] && sections[2]->IsMap()) {
+    attempt([&] {
+      if (auto n = sections[2]->Find("detector")) {
+        const std::string v = n->AsString();
+        if (v == "footprint") {
+          s.detector = Detector::kFootprint;
+        } else if (v == "camera") {
+          n->Fail("the camera detector needs the renderer and the tag detector, which this build "
+                  "does not have yet; use footprint");
+        } else {
+          n->Fail("unknown detector '" + v + "' (known: footprint, camera)");
+        }
+      }
+    });
+    attempt([&] {
+      if (auto n = sections[2]->Find("localisation")) {
+        const std::string v = n->AsString();
+        if (v == "odometry") {
+          s.localisation = Localisation::kOdometry;
+        } else if (v == "perfect") {
+          s.localisation = Localisation::kPerfect;
+        } else {
+          n->Fail("unknown localisation '" + v + "' (known: odometry, perfect)");
+        }
+      }
+    });
+    attempt([&] {
+      auto cam = sections[2]->Find("camera");
+      if (!cam || !cam->IsMap()) return;
+      for (auto [key, field] : {std::pair{"width", &s.camera_width}, std::pair{"height", &s.camera_height}}) {
+        attempt([&, key = key, field = field] {
+          if (auto n = cam->Find(key)) {
+            const long long v = n->AsInt();
+            if (v < 2 || v > 8192) n->Fail("must be in [2, 8192] (got " + std::to_string(v) + ")");
+            *field = static_cast<int>(v);
+          }
+        });
+      }
+    });
+  }
+
+  if (problems.size() == 1) throw problems.front();
+  if (!problems.empty()) throw ConfigErrors(problems);
+  return s;
+}
+
+}  // namespace formica::physics

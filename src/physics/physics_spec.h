@@ -1,0 +1,84 @@
+#pragma once
+/// @file
+/// The physics world's own configuration (the `physics`, `robot` and `sensing`
+/// sections of a world file), read and checked once at load.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/plugin.h"
+#include "physics/robot_model.h"
+
+namespace formica::physics {
+
+/// How a robot sees resources.
+enum class Detector { kFootprint, kCamera };
+/// Where a robot's pose estimate comes from.
+enum class Localisation { kOdometry, kPerfect };
+
+struct TagSpec {
+  double size_m = 0.05;       ///< side of the square tag
+  double thickness_m = 0.005;
+  double mass_kg = 0.01;
+  double friction = 0.6;
+  double margin_m = 0.0005;   ///< Bullet collision margin (inside the box)
+};
+
+struct PhysicsSpec {
+  // Simulation.
+  double time_step_s = 1.0 / 60.0;
+  int solver_iterations = 10;
+  double joint_erp = 0.8;    ///< error reduction of joints per step
+  double contact_erp = 0.2;  ///< error reduction of contacts per step
+  double gravity_m_s2 = 9.81;
+  double nest_radius_m = 0.25;
+  double fence_height_m = 0.15;
+  double floor_friction = 1.0;
+  TagSpec tag;
+
+  // Robot.
+  std::string model_file;  ///< the URDF, absolute or relative to the working directory
+  std::string left_wheel_joint = "left_wheel_joint";
+  std::string right_wheel_joint = "right_wheel_joint";
+  std::string camera_link = "camera_link";
+  std::string carry_link = "carry_point";
+  double wheel_friction = 1.0;
+  double body_friction = 0.02;  ///< chassis and caster: a passive caster slides
+  double travel_speed_m_s = 0.417;
+  double search_speed_m_s = 0.104;
+  double turn_speed_rad_s = 2.0;
+  double gripper_reach_m = 0.05;
+  double control_rate_hz = 10.0;
+  double approach_timeout_s = 8.0;
+  double beacon_range_m = 1.0;   ///< within this of the nest a returning robot homes on the nest beacon
+  double heading_gain = 3.0;     ///< rad/s of turn per rad of heading error while driving
+
+  // Sensing.
+  Detector detector = Detector::kFootprint;
+  Localisation localisation = Localisation::kOdometry;
+  int camera_width = 160, camera_height = 120;
+  double camera_hfov_rad = 62.0 * 3.14159265358979323846 / 180.0;
+  double footprint_miss_rate = 0.0;  ///< chance to miss a tag each time it enters the footprint
+  double encoder_ticks_per_rev = 0;  ///< 0: exact angles; else angles are quantised
+  double encoder_slip_sigma = 0.0;   ///< relative sd of each wheel's distance per update
+  double compass_sigma_rad = 0.0;    ///< white noise per reading
+  double compass_bias_sigma_rad = 0.0;  ///< sd of a per-robot constant bias
+  double range_max_m = 0.4;
+  double range_sigma_m = 0.0;
+  double range_fov_rad = 60.0 * 3.14159265358979323846 / 180.0;  ///< spread of the 3 rays
+  double avoid_distance_m = 0.25;
+
+  /// Wheel radius, track and the camera/carry poses, derived from the model.
+  double camera_vfov_rad() const;
+};
+
+/// Reads the engine's sections of `root` (each optional; defaults above) and the
+/// robot model. Throws ConfigErrors listing every problem.
+PhysicsSpec ReadPhysicsSpec(const ConfigNode& root);
+
+/// The keys of those sections, for `formica plugins` and docs.
+std::vector<KeyDoc> PhysicsKeys();
+
+}  // namespace formica::physics

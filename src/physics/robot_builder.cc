@@ -1,0 +1,324 @@
+#include "physics/robot_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Eigenvalues>
+#include <btBulletDynamicsCommon.h>
+
+#include "physics/frames.h"
+
+namespace formica::physics {
+
+namespace {
+
+std::string At(const RobotModel& m, int line) {
+  return line > 0 ? m.file + ":" + std::to_string(line) : m.file;
+}
+
+// Lowest z (in frame R) of a shape placed at X_RS.
+double LowestZ(const Shape& s, const Eigen::Isometry3d& X_RS) {
+  const Eigen::Vector3d c = X_RS.translation();
+  const Eigen::Matrix3d R = X_RS.linear();
+  switch (s.kind) {
+    case Shape::Kind::kSphere: return c.z() - s.radius;
+    case Shape::Kind::kCylinder: {
+      const double az = std::fabs(R(2, 2));  // z component of the cylinder axis
+      return c.z() - az * 0.5 * s.length - s.radius * std::sqrt(std::max(0.0, 1 - az * az));
+    }
+    case Shape::Kind::kBox: {
+      const Eigen::Vector3d h = 0.5 * s.box_size;
+      return c.z() - (std::fabs(R(2, 0)) * h.x() + std::fabs(R(2, 1)) * h.y() + std::fabs(R(2, 2)) * h.z());
+    }
+    case Shape::Kind::kMesh: break;
+  }
+  return c.z();
+}
+
+// Greatest extent of a shape along direction u (unit) in frame R.
+double Extent(const Shape& s, const Eigen::Isometry3d& X_RS, const Eigen::Vector3d& u) {
+  const double c = u.dot(X_RS.translation());
+  const Eigen::Vector3d ul = X_RS.linear().transpose() * u;  // u in the shape frame
+  switch (s.kind) {
+    case Shape::Kind::kSphere: return c + s.radius;
+    case Shape::Kind::kCylinder: {
+      const double az = std::fabs(ul.z());
+      return c + az * 0.5 * s.length + s.radius * std::sqrt(std::max(0.0, 1 - az * az));
+    }
+    case Shape::Kind::kBox: {
+      const Eigen::Vector3d h = 0.5 * s.box_size;
+      return c + std::fabs(ul.x()) * h.x() + std::fabs(ul.y()) * h.y() + std::fabs(ul.z()) * h.z();
+    }
+    case Shape::Kind::kMesh: break;
+  }
+  return c;
+}
+
+}  // namespace
+
+RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
+  std::vector<ConfigError> problems;
+  RobotPlan plan;
+
+  // Each link belongs to the body of its nearest ancestor-or-self that is the root
+  // or the child of a moving joint.
+  std::map<std::string, int> body_of;
+  std::vector<std::string> order;  // links, parents before children
+  order.push_back(model.root_link);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    for (const Joint& j : model.joints) {
+      if (j.parent == order[k]) order.push_back(j.child);
+    }
+  }
+  for (const std::string& link : order) {
+    const Joint* j = model.ParentJoint(link);
+    if (j == nullptr || j->type != Joint::Type::kFixed) {
+      if (j != nullptr && j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute) {
+        problems.emplace_back(At(model, j->line), "joint[" + j->name + "]",
+                              "the physics world builds fixed, continuous and revolute joints only");
+        continue;
+      }
+      BodyPlan b;
+      b.link = link;
+      b.X_RG = model.X_RootLink(link);
+      b.joint = j;
+      if (j != nullptr) b.parent = body_of.count(j->parent) ? body_of[j->parent] : -1;
+      body_of[link] = static_cast<int>(plan.bodies.size());
+      plan.bodies.push_back(b);
+    } else {
+      if (!body_of.count(j->parent)) continue;  // below an unsupported joint
+      body_of[link] = body_of[j->parent];
+    }
+    if (body_of.count(link)) plan.bodies[static_cast<std::size_t>(body_of[link])].merged.push_back(link);
+  }
+
+  // Mass properties of each body from the links' inertials, as written.
+  for (BodyPlan& b : plan.bodies) {
+    const Eigen::Isometry3d X_GR = b.X_RG.inverse();
+    double m = 0;
+    Eigen::Vector3d mc = Eigen::Vector3d::Zero();
+    for (const std::string& name : b.merged) {
+      const Link* l = model.FindLink(name);
+      if (!l->has_inertial) continue;
+      const Eigen::Isometry3d X_GL = X_GR * model.X_RootLink(name);
+      m += l->inertial.mass;
+      mc += l->inertial.mass * (X_GL * l->inertial.p_LCom);
+    }
+    if (!(m > 0)) {
+      const Link* l = model.FindLink(b.link);
+      problems.emplace_back(At(model, l->line), "link[" + b.link + "]",
+                            "a moving body needs mass: give it (or a link fixed to it) an <inertial>");
+      continue;
+    }
+    const Eigen::Vector3d com = mc / m;
+    Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+    for (const std::string& name : b.merged) {
+      const Link* l = model.FindLink(name);
+      if (!l->has_inertial) continue;
+      const Eigen::Isometry3d X_GL = X_GR * model.X_RootLink(name);
+      const Eigen::Matrix3d R = X_GL.linear();
+      const Eigen::Vector3d d = X_GL * l->inertial.p_LCom - com;
+      I += R * l->inertial.I_Com * R.transpose() +
+           l->inertial.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+    }
+    // Principal axes: the body frame Bullet needs (a proper rotation).
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+    Eigen::Matrix3d axes = eig.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+    // Keep near-diagonal inertias on the link's own axes (no needless rotation).
+    const double off = std::fabs(I(0, 1)) + std::fabs(I(0, 2)) + std::fabs(I(1, 2));
+    Eigen::Vector3d diag = eig.eigenvalues();
+    if (off <= 1e-12 * I.trace()) {
+      axes = Eigen::Matrix3d::Identity();
+      diag = I.diagonal();
+    }
+    b.mass = m;
+    b.inertia_diag = diag.cwiseMax(1e-9);
+    b.X_GB = Eigen::Isometry3d::Identity();
+    b.X_GB.linear() = axes;
+    b.X_GB.translation() = com;
+    const Eigen::Isometry3d X_BG = b.X_GB.inverse();
+    for (const std::string& name : b.merged) {
+      const Link* l = model.FindLink(name);
+      const Eigen::Isometry3d X_GL = X_GR * model.X_RootLink(name);
+      for (const Shape& s : l->collisions) {
+        if (s.kind == Shape::Kind::kMesh) {
+          problems.emplace_back(At(model, l->line), "link[" + name + "]/collision",
+                                "collision meshes are not supported by the physics world; use "
+                                "box, cylinder or sphere (meshes are for visuals)");
+          continue;
+        }
+        b.collisions.push_back({s, X_BG * X_GL * s.X_LS});
+      }
+    }
+  }
+
+  // The drive.
+  auto wheel = [&](const std::string& joint_name, int& index, double& max_speed, double& max_torque,
+                   const char* key) {
+    const Joint* j = model.FindJoint(joint_name);
+    if (j == nullptr || (j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute)) {
+      problems.emplace_back(model.file, std::string("robot.") + key,
+                            "'" + joint_name + "' is not a continuous or revolute joint of the model");
+      return;
+    }
+    if (!j->has_limit || !(j->effort > 0) || !(j->velocity > 0)) {
+      problems.emplace_back(At(model, j->line), "joint[" + j->name + "]/limit",
+                            "a driven wheel needs <limit effort> > 0 and <limit velocity> > 0");
+    }
+    index = body_of.count(j->child) ? body_of[j->child] : -1;
+    max_speed = j->velocity;
+    max_torque = j->effort;
+    const Link* l = model.FindLink(j->child);
+    double r = 0;
+    for (const Shape& s : l->collisions) {
+      if (s.kind == Shape::Kind::kCylinder || s.kind == Shape::Kind::kSphere) r = std::max(r, s.radius);
+    }
+    if (!(r > 0)) {
+      problems.emplace_back(At(model, l->line), "link[" + l->name + "]/collision",
+                            "a driven wheel needs a cylinder or sphere collision");
+    }
+    plan.wheel_radius_m = std::max(plan.wheel_radius_m, r);
+  };
+  wheel(spec.left_wheel_joint, plan.left_wheel, plan.left_max_speed, plan.left_max_torque, "left_wheel_joint");
+  wheel(spec.right_wheel_joint, plan.right_wheel, plan.right_max_speed, plan.right_max_torque, "right_wheel_joint");
+  for (auto [name, X, key] : {std::tuple{spec.camera_link, &plan.X_RCamera, "camera_link"},
+                              std::tuple{spec.carry_link, &plan.X_RCarry, "carry_link"}}) {
+    if (model.FindLink(name) == nullptr) {
+      problems.emplace_back(model.file, std::string("robot.") + key, "the model has no link '" + name + "'");
+    } else {
+      *X = model.X_RootLink(name);
+    }
+  }
+  if (problems.size() == 1) throw problems.front();
+  if (!problems.empty()) throw ConfigErrors(problems);
+
+  const Eigen::Vector3d pl = model.X_RootLink(model.FindJoint(spec.left_wheel_joint)->child).translation();
+  const Eigen::Vector3d pr = model.X_RootLink(model.FindJoint(spec.right_wheel_joint)->child).translation();
+  plan.track_m = (pl - pr).norm();
+  if (!(plan.track_m > 0) || pl.y() <= pr.y()) {
+    throw ConfigError(model.file, "robot.left_wheel_joint",
+                      "the left wheel must lie to the left (+y) of the right wheel in the root frame");
+  }
+
+  // Geometry the controller and sensors use.
+  double low = INFINITY, front = -INFINITY, top = -INFINITY, radius = 0;
+  for (const BodyPlan& b : plan.bodies) {
+    const Eigen::Isometry3d X_RB = b.X_RG * b.X_GB;
+    for (const BodyPlan::Collision& c : b.collisions) {
+      const Eigen::Isometry3d X_RS = X_RB * c.X_BS;
+      low = std::min(low, LowestZ(c.shape, X_RS));
+      for (int k = 0; k < 8; ++k) {
+        const double a = k * 3.14159265358979323846 / 4;
+        radius = std::max(radius, Extent(c.shape, X_RS, Eigen::Vector3d(std::cos(a), std::sin(a), 0)));
+      }
+      if (&b == &plan.bodies[0]) {
+        front = std::max(front, Extent(c.shape, X_RS, Eigen::Vector3d::UnitX()));
+        top = std::max(top, Extent(c.shape, X_RS, Eigen::Vector3d::UnitZ()));
+      }
+    }
+  }
+  plan.spawn_height_m = -low;
+  plan.front_x_m = front;
+  plan.sensor_height_m = 0.5 * (top + low);  // half-way up the chassis
+  plan.radius_m = radius;
+  return plan;
+}
+
+namespace {
+btCollisionShape* MakeShape(const Shape& s, ShapeStore& store) {
+  std::unique_ptr<btCollisionShape> shape;
+  switch (s.kind) {
+    case Shape::Kind::kBox: shape = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(0.5 * s.box_size))); break;
+    case Shape::Kind::kCylinder:
+      shape = std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, 0.5 * s.length));
+      break;
+    case Shape::Kind::kSphere: shape = std::make_unique<btSphereShape>(s.radius); break;
+    case Shape::Kind::kMesh: break;
+  }
+  FORMICA_THROW_UNLESS(shape != nullptr, static_cast<int>(s.kind));
+  // Small margins: Bullet's default 4 cm is as large as the parts themselves.
+  if (s.kind != Shape::Kind::kSphere) shape->setMargin(0.002);
+  store.shapes.push_back(std::move(shape));
+  return store.shapes.back().get();
+}
+
+// A body's only shape without a compound around it, where its placement allows:
+// centred on the body origin and turned by a signed axis permutation (a wheel's
+// cylinder turned onto y, say). Compounds cost a second collision dispatch per pair.
+btCollisionShape* DirectShape(const BodyPlan::Collision& c, ShapeStore& store) {
+  if (c.X_BS.translation().norm() > 1e-12) return nullptr;
+  const Eigen::Matrix3d R = c.X_BS.linear();
+  const Eigen::Matrix3d A = R.cwiseAbs();
+  if ((A - A.array().round().matrix()).cwiseAbs().maxCoeff() > 1e-12) return nullptr;  // not a permutation
+  std::unique_ptr<btCollisionShape> shape;
+  switch (c.shape.kind) {
+    case Shape::Kind::kSphere: shape = std::make_unique<btSphereShape>(c.shape.radius); break;
+    case Shape::Kind::kBox: shape = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(A * (0.5 * c.shape.box_size)))); break;
+    case Shape::Kind::kCylinder: {
+      const double r = c.shape.radius, h = 0.5 * c.shape.length;
+      const Eigen::Vector3d axis = A.col(2);  // the cylinder's z axis in the body frame
+      if (axis.x() > 0.5) shape = std::make_unique<btCylinderShapeX>(btVector3(h, r, r));
+      else if (axis.y() > 0.5) shape = std::make_unique<btCylinderShape>(btVector3(r, h, r));
+      else shape = std::make_unique<btCylinderShapeZ>(btVector3(r, r, h));
+      break;
+    }
+    case Shape::Kind::kMesh: return nullptr;
+  }
+  if (c.shape.kind != Shape::Kind::kSphere) shape->setMargin(0.002);
+  store.shapes.push_back(std::move(shape));
+  return store.shapes.back().get();
+}
+
+// A rotation taking z onto the unit vector a (hinge frames have their axis on z).
+Eigen::Matrix3d ZOnto(const Eigen::Vector3d& a) {
+  return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
+}
+}  // namespace
+
+RobotBodies BuildRobot(const RobotPlan& plan, const PhysicsSpec& spec, const Eigen::Isometry3d& X_WR,
+                       int user_index, btDiscreteDynamicsWorld& world, ShapeStore& store) {
+  RobotBodies out;
+  for (std::size_t i = 0; i < plan.bodies.size(); ++i) {
+    const BodyPlan& b = plan.bodies[i];
+    btCollisionShape* shape = b.collisions.size() == 1 ? DirectShape(b.collisions[0], store) : nullptr;
+    if (shape == nullptr) {
+      auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(b.collisions.size()));
+      for (const BodyPlan::Collision& c : b.collisions) compound->addChildShape(ToBt(c.X_BS), MakeShape(c.shape, store));
+      shape = compound.get();
+      store.shapes.push_back(std::move(compound));
+    }
+    const btVector3 inertia = ToBt(b.inertia_diag);
+    btRigidBody::btRigidBodyConstructionInfo info(b.mass, nullptr, shape, inertia);
+    info.m_startWorldTransform = ToBt(X_WR * b.X_RG * b.X_GB);
+    const bool is_wheel = static_cast<int>(i) == plan.left_wheel || static_cast<int>(i) == plan.right_wheel;
+    info.m_friction = is_wheel ? spec.wheel_friction : spec.body_friction;
+    info.m_restitution = 0;
+    auto* body = new btRigidBody(info);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    body->setUserIndex(user_index);
+    world.addRigidBody(body, kGroupRobot, kGroupFloor | kGroupFence | kGroupRobot | kGroupSensor);
+    out.bodies.push_back(body);
+  }
+  for (std::size_t i = 1; i < plan.bodies.size(); ++i) {
+    const BodyPlan& b = plan.bodies[i];
+    const BodyPlan& p = plan.bodies[static_cast<std::size_t>(b.parent)];
+    const Eigen::Matrix3d Q = ZOnto(b.joint->axis);
+    // The joint frame J is the child link frame G at zero position.
+    Eigen::Isometry3d X_GJ = Eigen::Isometry3d::Identity();
+    X_GJ.linear() = Q;
+    const Eigen::Isometry3d X_PJ = p.X_RG.inverse() * b.X_RG * X_GJ;  // in the parent's link frame
+    const btTransform in_a = ToBt(p.X_GB.inverse() * X_PJ);
+    const btTransform in_b = ToBt(b.X_GB.inverse() * X_GJ);
+    auto* hinge = new btHingeConstraint(*out.bodies[static_cast<std::size_t>(b.parent)], *out.bodies[i], in_a, in_b);
+    if (b.joint->type == Joint::Type::kRevolute) hinge->setLimit(b.joint->lower, b.joint->upper);
+    world.addConstraint(hinge, true);
+    out.hinges.push_back(hinge);
+    if (static_cast<int>(i) == plan.left_wheel) out.left = hinge;
+    if (static_cast<int>(i) == plan.right_wheel) out.right = hinge;
+  }
+  return out;
+}
+
+}  // namespace formica::physics

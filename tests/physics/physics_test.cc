@@ -1,0 +1,320 @@
+// The physics world: driving, odometry, footprint detection, carrying, whole
+// evaluations, determinism, noise streams, failures and world-file errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <numbers>
+
+#include "core/params.h"
+#include "ga/evaluator.h"
+#include <btBulletDynamicsCommon.h>
+
+#include "physics/frames.h"
+#include "physics/physics_sim.h"
+#include "tests/test_worlds.h"
+
+namespace formica::physics {
+namespace {
+
+using formica::testing::Script;
+using formica::testing::ScriptedPlugin;
+using formica::testing::TestRegistry;
+
+const std::string kWorld = std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml";
+
+// Every noise source off (the emergent errors of the bodies remain).
+const std::vector<std::string> kNoiseOff = {
+    "sensing.encoder.slip_sigma=0", "sensing.encoder.ticks_per_rev=0", "sensing.compass.sigma_deg=0",
+    "sensing.compass.bias_sigma_deg=0", "sensing.range.sigma_m=0"};
+
+WorldSpec LoadPhysicsWorld(const std::vector<std::string>& sets, Registry& registry = TestRegistry()) {
+  std::vector<ConfigOverride> o;
+  for (const std::string& s : sets) o.push_back(ConfigOverride::Parse(s));
+  return LoadWorldFile(kWorld, o, registry);
+}
+
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+Genome ExampleGenome(const WorldSpec& w) {
+  return LoadGenomeFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/params/example.yaml",
+                        w.controller->parameters(), w.controller_id);
+}
+
+// A physics world driven by a test's script.
+struct ScriptedPhysics {
+  Script script;
+  Registry registry = BuiltinRegistry();
+  WorldSpec world;
+  explicit ScriptedPhysics(int robots, const std::vector<std::string>& sets = kNoiseOff) {
+    registry.Add(std::make_unique<ScriptedPlugin>(&script));
+    world = LoadPhysicsWorld(Concat({"robots.controller=test.scripted", "robots.count=" + std::to_string(robots)}, sets),
+                             registry);
+  }
+  std::unique_ptr<PhysicsSim> Sim(const std::vector<Vec2>& tags = {}, std::uint64_t seed = 1) {
+    std::vector<Vec2> at = tags;
+    if (at.empty()) at.push_back(Vec2(4.5, 4.5));  // one tag out of the way
+    return std::make_unique<PhysicsSim>(world, Genome{}, EvaluationSeeds{seed, seed + 1}, Layout{}, at);
+  }
+};
+
+Vec2 Xy(const Eigen::Isometry3d& X) { return Vec2(X.translation().x(), X.translation().y()); }
+
+TEST(PhysicsDrive, EqualWheelSpeedsDriveStraightAndOdometryAgrees) {
+  ScriptedPhysics p(1);
+  auto sim = p.Sim();
+  sim->Place(0, -3.0, -1.0, 0.3);
+  sim->Script(0, 5.0, 5.0);  // 5 rad/s * 0.04 m = 0.2 m/s
+  for (int k = 0; k < 60; ++k) sim->Step();  // 6 s
+  const Eigen::Isometry3d X = sim->RootPose(0);
+  const Vec2 moved = Xy(X) - Vec2(-3.0, -1.0);
+  // Straight: the heading has not changed and the path lies along it. Tolerances:
+  // the cylinder wheels' contact points jitter, which wobbles the heading by a few
+  // hundredths of a radian (seen: 0.28-0.34 over such runs), so 0.05 rad and 2.5% of
+  // the distance sideways.
+  EXPECT_NEAR(Yaw(X), 0.3, 0.05);
+  const Vec2 along(std::cos(0.3), std::sin(0.3));
+  EXPECT_NEAR(moved.x() * along.y() - moved.y() * along.x(), 0.0, 0.025 * moved.norm());
+  // Forward, at about the commanded speed: less while the motors spin up, a little
+  // more where the wheels' contact lies below their centres (seen: +1.3%).
+  EXPECT_GT(moved.dot(along), 0.9 * 6 * 0.2);
+  EXPECT_LT(moved.dot(along), 1.03 * 6 * 0.2);
+  // Noise off: odometry agrees with the ground truth within 1% of the distance
+  // (what remains is wheel slip and the caster's drag, both emergent).
+  EXPECT_LT((sim->robot(0).p_est - Xy(X)).norm(), 0.01 * moved.norm());
+}
+
+TEST(PhysicsDrive, UnequalWheelSpeedsTurnTowardTheSlowerWheel) {
+  ScriptedPhysics p(1);
+  auto sim = p.Sim();
+  sim->Place(0, 0.0, -2.0, 0.0);
+  sim->Script(0, 2.0, 5.0);  // right wheel faster: turns left (counter-clockwise)
+  for (int k = 0; k < 10; ++k) sim->Step();
+  EXPECT_GT(Yaw(sim->RootPose(0)), 0.2);
+}
+
+TEST(PhysicsDrive, ARobotToldToReachAPointGetsThere) {
+  ScriptedPhysics p(1);
+  bool arrived = false;
+  p.script.arrived = [&](int, const Observation&) { arrived = true; };
+  p.script.search_step = [](int, const Observation&) { return SearchAction{true, false, 0}; };
+  auto sim = p.Sim();
+  sim->Place(0, -1.0, -1.0, 2.5);  // facing away from the goal
+  const Vec2 goal(2.0, 1.5);
+  sim->SendTo(0, goal);
+  Vec2 at(0, 0);
+  for (int k = 0; k < 400 && !arrived; ++k) {
+    sim->Step();
+    at = Xy(sim->RootPose(0));
+  }
+  ASSERT_TRUE(arrived) << "not arrived after 40 s";
+  // Arrival is declared within half a cell of the goal by the estimate; with noise
+  // off the estimate is within 1% of the 4.3 m driven, plus one control period of motion.
+  EXPECT_LT((at - goal).norm(), 0.5 * 10.0 / 90 + 0.05 + 0.05);
+}
+
+TEST(PhysicsFootprint, ATagInsideTheFootprintIsSeenAndOneOutsideIsNot) {
+  ScriptedPhysics p(1);
+  // Robot at the origin facing +x: the camera is 0.10 m ahead, 0.20 m up, looking down;
+  // its footprint is 2 h tan(31 deg) = 0.240 m across and 0.180 m along (4:3 image).
+  const double hw = 0.20 * std::tan(31.0 * std::numbers::pi / 180), hl = hw * 120 / 160;
+  std::vector<Vec2> tags = {{0.10, 0.0},            // centre: in
+                            {0.10 + hl - 0.01, 0},  // near the far edge: in
+                            {0.10 + hl + 0.01, 0},  // beyond it: out
+                            {0.10, hw - 0.01},      // near the left edge: in
+                            {0.10, -hw - 0.01},     // beyond the right edge: out
+                            {-0.10, 0.0}};          // behind the robot: out
+  auto sim = p.Sim(tags);
+  sim->Place(0, 0.0, 0.0, 0.0);
+  const std::vector<Vec2> q = sim->Footprint(0);
+  ASSERT_EQ(q.size(), 4u);
+  EXPECT_EQ(sim->TagsInFootprint(0), (std::vector<int>{0, 1, 3}));
+  // Turned a quarter: the footprint turns with the robot.
+  sim->Place(0, -0.10, -0.10, std::numbers::pi / 2);
+  EXPECT_EQ(sim->TagsInFootprint(0), (std::vector<int>{5}));  // (-0.10, 0) is now 0.10 ahead
+}
+
+TEST(PhysicsCarry, ACarriedTagMovesWithTheRobotAndLiesInTheNestAfterRelease) {
+  ScriptedPhysics p(1);
+  auto sim = p.Sim({Vec2(-1.85, 0.0)});
+  sim->Place(0, -2.0, 0.0, 0.0);  // carry point 0.15 ahead: over the tag
+  sim->Attach(0, 0);
+  sim->Script(0, 5.0, 5.0);
+  for (int k = 0; k < 30; ++k) sim->Step();
+  const btRigidBody* tag = sim->tags()[0].body;
+  const Eigen::Vector3d carry = sim->CarryPose(0).translation();
+  const btVector3 t = tag->getCenterOfMassPosition();
+  EXPECT_GT(t.x(), -1.85 + 0.5);  // it travelled
+  EXPECT_LT((Eigen::Vector3d(t.x(), t.y(), t.z()) - carry).norm(), 0.01);
+  // Drive into the nest and let go: the tag falls and lies flat inside the disc.
+  const Vec2 nest = sim->nest_W();
+  sim->Place(0, nest.x() - 0.15, nest.y(), 0.0);
+  sim->Script(0, 0.0, 0.0);
+  sim->Step();
+  ASSERT_TRUE(sim->InNest(0));
+  sim->Release(0);
+  for (int k = 0; k < 30; ++k) sim->Step();
+  const btVector3 rest = tag->getCenterOfMassPosition();
+  EXPECT_TRUE(sim->tags()[0].delivered);
+  EXPECT_LT((Vec2(rest.x(), rest.y()) - nest).norm(), 0.25);
+  EXPECT_NEAR(rest.z(), 0.0025, 0.001);  // lying flat on the floor
+}
+
+TEST(PhysicsEvaluation, AShortEvaluationCollectsResources) {
+  const WorldSpec w = LoadPhysicsWorld({"evaluation.duration_s=300"});
+  PhysicsSim sim(w, ExampleGenome(w), EvaluationSeeds{11, 12});
+  sim.Run();
+  const EvaluationResult r = sim.Result();
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_GT(r.collected, 0);
+  EXPECT_GE(r.metric("pickups"), r.collected);
+  EXPECT_GT(r.metric("search_steps"), 0);
+  EXPECT_GT(r.metric("tag_passes"), 0);
+  // Every delivered tag lies in the nest.
+  int delivered = 0;
+  for (const PhysicsTag& t : sim.tags()) {
+    if (!t.delivered) continue;
+    ++delivered;
+    const btVector3 p = t.body->getCenterOfMassPosition();
+    EXPECT_LT((Vec2(p.x(), p.y()) - sim.nest_W()).norm(), 0.25 + 0.05);
+  }
+  EXPECT_EQ(delivered, r.collected);
+}
+
+std::vector<EvaluationResult> RunBatch(const WorldSpec& w, int threads) {
+  std::vector<ga::EvaluationTask> tasks;
+  for (std::uint64_t k = 0; k < 4; ++k) tasks.push_back({0, SeedsForReplicate(5, k)});
+  ga::ThreadEvaluator ev(threads);
+  return ev.EvaluateAll(w, {ExampleGenome(w)}, tasks);
+}
+
+void ExpectIdentical(const std::vector<EvaluationResult>& a, const std::vector<EvaluationResult>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].collected, b[k].collected);
+    EXPECT_EQ(a[k].ok, b[k].ok);
+    ASSERT_EQ(a[k].metrics.size(), b[k].metrics.size());
+    for (std::size_t m = 0; m < a[k].metrics.size(); ++m) {
+      // Bit-identical, not merely close.
+      EXPECT_EQ(std::memcmp(&a[k].metrics[m].value, &b[k].metrics[m].value, sizeof(double)), 0)
+          << a[k].metrics[m].name;
+    }
+  }
+}
+
+TEST(PhysicsEvaluation, TheSameSeedGivesAnIdenticalEvaluationTwiceAndOnAnyThreadCount) {
+  const WorldSpec w = LoadPhysicsWorld({"evaluation.duration_s=60"});
+  const auto one = RunBatch(w, 1);
+  ExpectIdentical(one, RunBatch(w, 1));
+  ExpectIdentical(one, RunBatch(w, 2));
+  // And different seeds give different runs.
+  bool differ = false;
+  for (std::size_t k = 1; k < one.size(); ++k) differ |= one[k].metric("search_steps") != one[0].metric("search_steps");
+  EXPECT_TRUE(differ);
+}
+
+// Drives a scripted robot straight for 3 s and returns its estimate and readings.
+struct NoiseProbe {
+  Vec2 p_est;
+  double yaw_est;
+  std::array<double, 3> range;
+  std::vector<int> detected;
+  Vec2 target;
+};
+NoiseProbe Probe(const std::vector<std::string>& sets, std::uint64_t seed) {
+  ScriptedPhysics p(2, Concat(kNoiseOff, sets));
+  // 20 tags under robot 0's camera, for the detector's miss draws.
+  std::vector<Vec2> tags;
+  for (int a = 0; a < 5; ++a) {
+    for (int b = 0; b < 4; ++b) tags.emplace_back(-2.06 + 0.03 * a, 1.91 + 0.06 * b);
+  }
+  auto sim = p.Sim(tags, seed);
+  sim->Place(0, -2.1, 2.0, 0.0);
+  sim->Place(1, -1.8, 2.0, std::numbers::pi);  // facing robot 0, 0.3 m away: in range
+  NoiseProbe out;
+  out.detected = sim->Detect(0);
+  out.range = sim->RangeReadings(1);
+  sim->SendTo(1, Vec2(3, 3), TripKind::kPheromone);
+  out.target = sim->robot(1).target_W;
+  sim->Script(0, 5.0, 5.0);
+  sim->Script(1, 0.0, 0.0);
+  for (int k = 0; k < 30; ++k) sim->Step();
+  out.p_est = sim->robot(0).p_est;
+  out.yaw_est = sim->robot(0).yaw_est;
+  return out;
+}
+
+TEST(PhysicsNoise, EveryNoiseSourceChangesWithTheSeedAndOnlyThen) {
+  const NoiseProbe off1 = Probe({}, 1), off2 = Probe({}, 2);
+  // All off: the seed changes nothing of these.
+  EXPECT_EQ(off1.p_est, off2.p_est);
+  EXPECT_EQ(off1.range, off2.range);
+  EXPECT_EQ(off1.detected, off2.detected);
+  EXPECT_EQ(off1.target, off2.target);
+  EXPECT_EQ(off1.detected.size(), 20u);
+  struct Case {
+    std::string set;
+    std::function<bool(const NoiseProbe&, const NoiseProbe&)> same;
+  };
+  const std::vector<Case> cases = {
+      {"sensing.encoder.slip_sigma=0.05", [](const NoiseProbe& a, const NoiseProbe& b) { return a.p_est == b.p_est; }},
+      {"sensing.compass.sigma_deg=3", [](const NoiseProbe& a, const NoiseProbe& b) { return a.yaw_est == b.yaw_est; }},
+      {"sensing.compass.bias_sigma_deg=3", [](const NoiseProbe& a, const NoiseProbe& b) { return a.yaw_est == b.yaw_est; }},
+      {"sensing.range.sigma_m=0.02", [](const NoiseProbe& a, const NoiseProbe& b) { return a.range == b.range; }},
+      {"sensing.footprint.miss_rate=0.5", [](const NoiseProbe& a, const NoiseProbe& b) { return a.detected == b.detected; }},
+      {"errors.detection_miss_rate=0.5", [](const NoiseProbe& a, const NoiseProbe& b) { return a.detected == b.detected; }},
+      {"errors.positional_sigma_cells=2", [](const NoiseProbe& a, const NoiseProbe& b) { return a.target == b.target; }},
+  };
+  for (const Case& c : cases) {
+    const NoiseProbe a = Probe({c.set}, 1), a2 = Probe({c.set}, 1), b = Probe({c.set}, 2);
+    EXPECT_TRUE(c.same(a, a2)) << c.set << ": the same seed must repeat";
+    EXPECT_FALSE(c.same(a, b)) << c.set << ": a different seed must change it";
+    EXPECT_FALSE(c.same(a, off1)) << c.set << ": the source must have an effect";
+  }
+}
+
+TEST(PhysicsFailure, ARobotLeavingTheArenaFailsTheEvaluationWithAReason) {
+  ScriptedPhysics p(1);
+  auto sim = p.Sim();
+  sim->Place(0, 5.7, 0.0, 0.0);  // beyond the fence
+  sim->Script(0, 0.0, 0.0);
+  sim->Run();
+  const EvaluationResult r = sim->Result();
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("robot 0"), std::string::npos) << r.failure;
+  EXPECT_NE(r.failure.find("left the arena"), std::string::npos) << r.failure;
+  EXPECT_LT(sim->time_s(), 1.0);  // stopped at once, not run to the end
+}
+
+void ExpectWorldError(const std::vector<std::string>& sets, const std::string& field, const std::string& text) {
+  try {
+    LoadPhysicsWorld(sets);
+    ADD_FAILURE() << "no error for " << sets.front();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  } catch (const ConfigErrors& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
+TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
+  ExpectWorldError({"sensing.detector=camera"}, "sensing.detector", "footprint");
+  ExpectWorldError({"sensing.detector=sonar"}, "sensing.detector", "unknown detector");
+  ExpectWorldError({"physics.time_step_s=0.03"}, "physics.time_step_s", "whole number");
+  ExpectWorldError({"physics.time_step_s=-1"}, "physics.time_step_s", "must be >");
+  ExpectWorldError({"robot.model=nowhere.urdf"}, "robot.model", "does not exist");
+  ExpectWorldError({"robot.travel_speed_m_s=2"}, "robot.travel_speed_m_s", "velocity limit");
+  ExpectWorldError({"robot.left_wheel_joint=caster_joint"}, "robot.left_wheel_joint", "not a continuous");
+  ExpectWorldError({"robot.camera_link=eye"}, "robot.camera_link", "no link 'eye'");
+  ExpectWorldError({"sensing.footprint.miss_rate=1"}, "sensing.footprint.miss_rate", "< 1");
+  ExpectWorldError({"physics.gravity=1"}, "physics", "gravity");
+}
+
+}  // namespace
+}  // namespace formica::physics
