@@ -85,6 +85,50 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
     return 1;
   }
   const Summary s = Summarize(collected);
+  // The physics world's emergent errors, pooled over every successful evaluation:
+  // each reports the mean and sd of its own n events, so the pooled figures are exact.
+  nlohmann::json emergent;
+  auto pooled = [&](const std::string& key, const std::string& count) {
+    double n_all = 0, sum = 0, sq = 0;
+    for (const EvaluationResult& r : results) {
+      if (!r.ok) continue;
+      const double nk = r.metric(count), mk = r.metric(key + "_error_mean_m"), sk = r.metric(key + "_error_sd_m");
+      n_all += nk;
+      sum += nk * mk;
+      sq += (nk > 1 ? (nk - 1) * sk * sk : 0.0) + nk * mk * mk;
+    }
+    nlohmann::json e;
+    e["n"] = n_all;
+    const double mean = n_all > 0 ? sum / n_all : 0.0;
+    e["mean_m"] = n_all > 0 ? nlohmann::json(mean) : nlohmann::json(nullptr);
+    e["sd_m"] = n_all > 1 ? nlohmann::json(std::sqrt(std::max(0.0, (sq - n_all * mean * mean) / (n_all - 1))))
+                          : nlohmann::json(nullptr);
+    emergent[key + "_error"] = e;
+  };
+  const bool physics = std::any_of(results.front().metrics.begin(), results.front().metrics.end(),
+                                   [](const Metric& m) { return m.name == "pickup_error_mean_m"; });
+  if (physics) {
+    pooled("pickup", "pickups");
+    pooled("arrival", "arrivals_informed");
+    double robot = 0, fence = 0, passes = 0, detections = 0;
+    for (const EvaluationResult& r : results) {
+      if (!r.ok) continue;
+      robot += r.metric("robot_collisions");
+      fence += r.metric("fence_collisions");
+      passes += r.metric("tag_passes");
+      detections += r.metric("tag_detections");
+    }
+    const double ok_n = static_cast<double>(collected.size());
+    emergent["robot_collisions_per_evaluation"] = robot / ok_n;
+    emergent["fence_collisions_per_evaluation"] = fence / ok_n;
+    emergent["detection_miss_rate"] = passes > 0 ? nlohmann::json(1 - detections / passes) : nlohmann::json(nullptr);
+    emergent["failed_evaluations"] = failed;
+    nlohmann::json reasons = nlohmann::json::array();
+    for (const EvaluationResult& r : results) {
+      if (!r.ok) reasons.push_back(r.failure);
+    }
+    emergent["failures"] = reasons;
+  }
   if (o.format == "json") {
     nlohmann::json j;
     j["n"] = s.n;
@@ -105,6 +149,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
       metrics[results.front().metrics[k].name] = sum / static_cast<double>(n);
     }
     j["metrics_mean"] = metrics;
+    if (physics) j["emergent"] = emergent;
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "world " << o.world << " (" << world.engine_id << ", " << world.robots
@@ -114,6 +159,18 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
     if (std::isfinite(s.ci95)) std::cout << ", 95% CI +/- " << s.ci95;
     std::cout << " (n = " << s.n << (failed ? ", " + std::to_string(failed) + " failed" : "") << ", seed "
               << o.seed << ", " << wall_s << " s)\n";
+    if (physics) {
+      auto fmt = [](const nlohmann::json& v) { return v.is_null() ? std::string("-") : FormatDouble(v.get<double>()); };
+      for (const char* k : {"pickup_error", "arrival_error"}) {
+        const nlohmann::json& e = emergent[k];
+        std::cout << k << " (estimated vs true position): mean " << fmt(e["mean_m"]) << " m, sd " << fmt(e["sd_m"])
+                  << " m over " << e["n"].get<double>() << " events\n";
+      }
+      std::cout << "collisions per evaluation: robot-robot " << emergent["robot_collisions_per_evaluation"].get<double>()
+                << ", robot-fence " << emergent["fence_collisions_per_evaluation"].get<double>()
+                << "; footprint miss rate " << fmt(emergent["detection_miss_rate"]) << "\n";
+      for (const auto& reason : emergent["failures"]) std::cout << "failed: " << reason.get<std::string>() << "\n";
+    }
     if (!o.out.empty()) std::cout << "results in " << o.out << "/evaluations.csv\n";
   }
   return failed == 0 ? 0 : 1;

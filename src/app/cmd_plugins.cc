@@ -14,7 +14,10 @@ void PrintKey(const KeyDoc& k) {
 
 int RunPlugins(const Registry& registry) {
   std::cout << "engines:\n";
-  for (const auto& e : registry.engines()) std::cout << "  " << e->id() << ": " << e->description() << "\n";
+  for (const auto& e : registry.engines()) {
+    std::cout << "  " << e->id() << ": " << e->description() << "\n";
+    for (const KeyDoc& k : e->keys()) PrintKey(k);
+  }
   std::cout << "\ncontrollers (evolvable parameters: name [symbol], unit, initial distribution):\n";
   for (const auto& c : registry.controllers()) {
     std::cout << "  " << c->id() << ": " << c->description() << "\n";

@@ -54,6 +54,8 @@ class Engine {
   /// Top-level sections of a world file that this engine reads itself (e.g. the
   /// physics engine's `physics`, `robot`, `sensing`); other engines refuse them.
   virtual std::vector<std::string> WorldSections() const { return {}; }
+  /// The keys of those sections, for `formica plugins`.
+  virtual std::vector<KeyDoc> keys() const { return {}; }
   /// Derives the engine's data for a validated world (nullptr if it needs none),
   /// reading its own sections from `root`. Throws ConfigError(s) for bad input.
   virtual std::shared_ptr<const EngineData> Prepare(const WorldSpec& world,

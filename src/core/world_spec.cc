@@ -49,7 +49,7 @@ std::vector<KeyDoc> WorldKeys() {
   return {
       {"name", "string", "", "\"\"", "a short name for the world"},
       {"description", "string", "", "\"\"", "free text"},
-      {"engine", "string", "", "required", "engine id: grid"},
+      {"engine", "string", "", "required", "engine id: grid or physics (whose own keys are listed under it)"},
       {"arena.cells", "integer", "cells", "90", "lattice cells per side"},
       {"arena.size_m", "number", "m", "10.0", "side length of the square arena"},
       {"nest.cell", "[x, y]", "cells", "[45, 45]", "the nest cell"},

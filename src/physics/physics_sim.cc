@@ -151,9 +151,9 @@ void PhysicsSim::BuildWorld(const Layout& layout, const std::vector<Vec2>& tags_
     dynamics_->addRigidBody(b, group, group == kGroupFence ? -1 : (-1 & ~kGroupSensor));
     statics_.push_back(b);
   };
-  // The floor is a plane: plane contacts cost a fraction of box-box ones.
-  floor_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
-  add_static(floor_shape_.get(), btVector3(0, 0, 0), kGroupFloor, kFloorIndex, spec_.floor_friction);
+  // The floor: a thick box (a plane let thin falling tags through it).
+  floor_shape_ = std::make_unique<btBoxShape>(btVector3(half + 1, half + 1, 0.5));
+  add_static(floor_shape_.get(), btVector3(0, 0, -0.5), kGroupFloor, kFloorIndex, spec_.floor_friction);
   const double t = 0.05, h = 0.5 * spec_.fence_height_m;
   fence_x_shape_ = std::make_unique<btBoxShape>(btVector3(half + 2 * t, t, h));
   fence_y_shape_ = std::make_unique<btBoxShape>(btVector3(t, half + 2 * t, h));
@@ -210,7 +210,7 @@ void PhysicsSim::BuildWorld(const Layout& layout, const std::vector<Vec2>& tags_
       r.yaw_est = Wrap(a);
     }
   }
-  touching_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n + 1), 0);
+  last_touch_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n + 1), -1000000);
 }
 
 Eigen::Isometry3d PhysicsSim::RootPose(int i) const {
@@ -344,6 +344,9 @@ void PhysicsSim::Attach(int i, int k) {
   t.body->setAngularVelocity(btVector3(0, 0, 0));
   t.body->forceActivationState(DISABLE_DEACTIVATION);
   const Eigen::Isometry3d X_BW = FromBt(chassis->getCenterOfMassTransform()).inverse();
+  // Held in the gripper it touches nothing (dragged through the nest's pile of
+  // delivered tags it would keep the pile awake and scatter it).
+  t.body->getBroadphaseProxy()->m_collisionFilterMask = 0;
   auto* c = new btFixedConstraint(*chassis, *t.body, ToBt(X_BW * X_WCarry), btTransform::getIdentity());
   dynamics_->addConstraint(c, true);
   r.carry = c;
@@ -362,6 +365,7 @@ void PhysicsSim::SetTagDynamic(int k, bool dynamic) {
     btVector3 inertia;
     tag_shape_->calculateLocalInertia(spec_.tag.mass_kg, inertia);
     t.body->setMassProps(spec_.tag.mass_kg, inertia);
+    t.body->setSleepingThresholds(0.01, 0.1);  // m/s, rad/s: at rest, not merely slow
     t.body->setCollisionFlags(t.body->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
   } else {
     t.body->setMassProps(0, btVector3(0, 0, 0));
@@ -383,7 +387,11 @@ void PhysicsSim::Freeze() {
   for (std::size_t j = loose_.size(); j-- > 0;) {
     const int k = loose_[j];
     const PhysicsTag& t = tags_[static_cast<std::size_t>(k)];
-    if (!t.carried && t.body->getActivationState() == ISLAND_SLEEPING) SetTagDynamic(k, false);
+    // At rest for half a second (Bullet's island sleeping can wait for ever on a pile
+    // that touches a moving body), or asleep: static again.
+    if (!t.carried && (t.body->getActivationState() == ISLAND_SLEEPING || t.body->getDeactivationTime() >= 0.5)) {
+      SetTagDynamic(k, false);
+    }
   }
 }
 
@@ -396,6 +404,15 @@ void PhysicsSim::Release(int i) {
   PhysicsTag& t = tags_[static_cast<std::size_t>(r.tag)];
   t.carried = false;
   t.delivered = InNest(i);
+  t.body->getBroadphaseProxy()->m_collisionFilterMask = kGroupFloor | kGroupFence | kGroupTag;
+  t.body->setDeactivationTime(0);
+  // The gripper lets go of it flat, just above the floor, where it is held.
+  const Eigen::Isometry3d X_WT = FromBt(t.body->getCenterOfMassTransform());
+  t.body->setCenterOfMassTransform(ToBt(PlanarPose(X_WT.translation().x(), X_WT.translation().y(),
+                                                   std::max(X_WT.translation().z(), 0.5 * spec_.tag.thickness_m + 0.002),
+                                                   Yaw(X_WT))));
+  t.body->setLinearVelocity(btVector3(0, 0, 0));
+  t.body->setAngularVelocity(btVector3(0, 0, 0));
   t.body->forceActivationState(ACTIVE_TAG);
   t.body->activate(true);
   if (!t.delivered) {
@@ -436,23 +453,27 @@ void PhysicsSim::PhysicsSteps() {
         r.raw_angle[w] = a;
       }
     }
-    // Contact onsets: robot-robot pairs and robot-fence.
+    // Contact onsets, robot-robot pairs and robot-fence: a pair that touches after
+    // a full control period apart (contacts that flicker within one are one collision).
+    ++step_;
     const int m = dispatcher_->getNumManifolds();
-    std::vector<std::uint8_t> now(touching_.size(), 0);
     for (int k = 0; k < m; ++k) {
       const btPersistentManifold* pm = dispatcher_->getManifoldByIndexInternal(k);
       if (pm->getNumContacts() == 0) continue;
       const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
+      std::size_t slot;
       if (a >= 0 && b >= 0 && a != b) {
-        now[static_cast<std::size_t>(std::min(a, b) * n + std::max(a, b))] = 1;
+        slot = static_cast<std::size_t>(std::min(a, b) * n + std::max(a, b));
       } else if ((a >= 0 && b == kFenceIndex) || (b >= 0 && a == kFenceIndex)) {
-        now[static_cast<std::size_t>(n * n + std::max(a, b))] = 1;
+        slot = static_cast<std::size_t>(n * n + std::max(a, b));
+      } else {
+        continue;
       }
+      if (step_ - last_touch_[slot] > steps_per_period_) {
+        (slot < static_cast<std::size_t>(n * n) ? robot_collisions_ : fence_collisions_)++;
+      }
+      last_touch_[slot] = step_;
     }
-    for (std::size_t k = 0; k < now.size(); ++k) {
-      if (now[k] && !touching_[k]) (k < static_cast<std::size_t>(n * n) ? robot_collisions_ : fence_collisions_)++;
-    }
-    touching_.swap(now);
   }
 }
 
@@ -814,6 +835,14 @@ void PhysicsSim::CheckHealth() {
                  FormatDouble(p.z()) + ")";
     }
     if (!failure_.empty()) return;
+  }
+  for (int k : loose_) {
+    const btVector3 p = tags_[static_cast<std::size_t>(k)].body->getCenterOfMassPosition();
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()) || p.z() < -0.05) {
+      failure_ = "tag " + std::to_string(k) + " at t = " + FormatDouble(time_s()) + " s: fell through the floor (z = " +
+                 FormatDouble(p.z()) + ")";
+      return;
+    }
   }
 }
 

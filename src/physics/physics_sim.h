@@ -212,7 +212,8 @@ class PhysicsSim {
        avoid_periods_ = 0;
   double pickup_err_sum_ = 0, pickup_err_sq_ = 0, arrival_err_sum_ = 0, arrival_err_sq_ = 0;
   long arrivals_ = 0;
-  std::vector<std::uint8_t> touching_;  // robot pairs (and robot-fence) in contact last step
+  long step_ = 0;                 // physics steps taken
+  std::vector<long> last_touch_;  // step of each robot pair's (and robot-fence) last contact
   bool timing_ = false;
   PhaseTimes times_;
 };
@@ -224,6 +225,7 @@ class PhysicsEngine final : public Engine {
   std::string id() const override { return "physics"; }
   std::string description() const override;
   std::vector<std::string> WorldSections() const override { return {"physics", "robot", "sensing"}; }
+  std::vector<KeyDoc> keys() const override { return PhysicsKeys(); }
   std::vector<ConfigError> Validate(const WorldSpec& world) const override;
   std::shared_ptr<const EngineData> Prepare(const WorldSpec& world, const ConfigNode& root) const override;
   EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,

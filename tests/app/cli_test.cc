@@ -275,3 +275,27 @@ TEST(CliTest, ValidateUrdfBroken) {
 }
 
 }  // namespace
+
+// Tests that `evaluate` runs the physics world as it runs the grid, and that its
+// JSON adds the emergent errors (positional error at pickup and arrival,
+// collisions, failed evaluations).
+TEST(CliTest, EvaluatePhysicsWorldReportsEmergentErrors) {
+  const fs::path dir = Scratch();
+  const std::string src = FORMICA_SOURCE_DIR;
+  const Outcome o = RunFormica("evaluate --world " + src + "/worlds/paper-physics.yaml --params " + src +
+                                   "/worlds/params/example.yaml --replicates 2 --set evaluation.duration_s=120"
+                                   " --format json --out " + (dir / "run").string(),
+                               dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["n"], 2);
+  EXPECT_GT(j["mean"].get<double>(), 0);
+  ASSERT_TRUE(j.contains("emergent")) << o.out;
+  const nlohmann::json& e = j["emergent"];
+  EXPECT_GT(e["pickup_error"]["n"].get<double>(), 0);
+  EXPECT_GE(e["pickup_error"]["mean_m"].get<double>(), 0);
+  EXPECT_TRUE(e.contains("arrival_error"));
+  EXPECT_TRUE(e.contains("robot_collisions_per_evaluation"));
+  EXPECT_EQ(e["failed_evaluations"], 0);
+  EXPECT_TRUE(fs::exists(dir / "run" / "evaluations.csv"));
+}
