@@ -149,7 +149,6 @@ void PhysicsSim::BuildWorld(const Layout& layout, const std::vector<Vec2>& tags_
     auto* b = new btRigidBody(info);
     b->setUserIndex(index);
     dynamics_->addRigidBody(b, group, group == kGroupFence ? -1 : (-1 & ~kGroupSensor));
-    statics_.push_back(b);
   };
   // The floor: a thick box (a plane let thin falling tags through it).
   floor_shape_ = std::make_unique<btBoxShape>(btVector3(half + 1, half + 1, 0.5));

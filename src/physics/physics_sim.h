@@ -192,7 +192,6 @@ class PhysicsSim {
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics_;
   ShapeStore shapes_;
   std::unique_ptr<btCollisionShape> tag_shape_, floor_shape_, fence_x_shape_, fence_y_shape_;
-  std::vector<btRigidBody*> statics_;
 
   std::vector<PhysicsRobot> robots_;
   std::vector<PhysicsTag> tags_;

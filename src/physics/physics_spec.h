@@ -70,7 +70,7 @@ struct PhysicsSpec {
   double range_fov_rad = 60.0 * 3.14159265358979323846 / 180.0;  ///< spread of the 3 rays
   double avoid_distance_m = 0.25;
 
-  /// Wheel radius, track and the camera/carry poses, derived from the model.
+  /// Vertical field of view, from the horizontal one and the image aspect.
   double camera_vfov_rad() const;
 };
 

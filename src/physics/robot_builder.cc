@@ -314,7 +314,6 @@ RobotBodies BuildRobot(const RobotPlan& plan, const PhysicsSpec& spec, const Eig
     auto* hinge = new btHingeConstraint(*out.bodies[static_cast<std::size_t>(b.parent)], *out.bodies[i], in_a, in_b);
     if (b.joint->type == Joint::Type::kRevolute) hinge->setLimit(b.joint->lower, b.joint->upper);
     world.addConstraint(hinge, true);
-    out.hinges.push_back(hinge);
     if (static_cast<int>(i) == plan.left_wheel) out.left = hinge;
     if (static_cast<int>(i) == plan.right_wheel) out.right = hinge;
   }

@@ -70,7 +70,6 @@ struct RobotBodies {
   std::vector<btRigidBody*> bodies;  ///< in plan order
   btHingeConstraint* left = nullptr;
   btHingeConstraint* right = nullptr;
-  std::vector<btHingeConstraint*> hinges;
 };
 
 /// Owns the shapes made for the robots of one evaluation.
