@@ -55,6 +55,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 
+# Off-screen rendering (OSMesa, core profile), meshes (assimp), PNG (libpng), MP4
+# (FFmpeg's libraries) and the tag family and detector (apriltag + apriltag-utils).
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
+find_library(FORMICA_LIB_APRILTAG_UTILS apriltag-utils REQUIRED)
+
 # Version string for manifests: git describe when available.
 execute_process(COMMAND git describe --always --dirty --tags
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -73,6 +82,8 @@ endif()
 
 add_subdirectory(src/core)
 add_subdirectory(src/grid)
+add_subdirectory(src/vision)
+add_subdirectory(src/render)
 add_subdirectory(src/physics)
 add_subdirectory(plugins)
 add_subdirectory(src/ga)

@@ -12,8 +12,14 @@ function(formica_add_test name)
   target_compile_definitions(${name} PRIVATE
     FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FORMICA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # Labels are set after discovery: gtest_discover_tests flattens a list given as
+  # PROPERTIES LABELS "a;b", so a second label would be lost.
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-    PROPERTIES LABELS "${ARG_LABELS}"
+    TEST_LIST ${name}_TESTS
     DISCOVERY_TIMEOUT 30)
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${labels_file}
+    "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()

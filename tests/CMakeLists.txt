@@ -59,3 +59,19 @@ formica_add_test(physics_test
   SOURCES physics/physics_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)
 target_include_directories(physics_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Rendering: label `render` (they skip with a message where no off-screen context can be made).
+formica_add_test(render_io_test
+  SOURCES render/image_test.cc render/video_test.cc
+  LIBS formica_render PkgConfig::LIBAV LABELS unit render)
+target_include_directories(render_io_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(mesh_test
+  SOURCES render/mesh_test.cc
+  LIBS formica_render LABELS unit render)
+target_include_directories(mesh_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(render_test
+  SOURCES render/render_test.cc
+  LIBS formica_render formica_vision LABELS unit render)
+target_include_directories(render_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -20,7 +20,7 @@
     </inertial>
     <visual>
       <origin xyz="-0.02 0 0.03" rpy="0 0 0"/>
-      <geometry><box size="0.24 0.18 0.06"/></geometry>
+      <geometry><mesh filename="meshes/chassis.obj"/></geometry>
       <material name="chassis_blue"/>
     </visual>
     <collision>

@@ -3,7 +3,7 @@
 /// The one place where frames meet Bullet: conversions between Eigen poses in the
 /// world frame W (x east, y north, z up, metres; origin at the arena's centre, the
 /// floor at z = 0) and Bullet's btTransform, which uses the same axes and units.
-/// The renderer's OpenGL and image conventions are added here when it arrives.
+/// The renderer's OpenGL and image conventions live in src/render/camera.h.
 
 #include <cmath>
 

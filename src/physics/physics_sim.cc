@@ -8,6 +8,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "physics/frames.h"
+#include "physics/render_scene.h"
 
 namespace formica::physics {
 
@@ -217,6 +218,22 @@ Eigen::Isometry3d PhysicsSim::RootPose(int i) const {
   return FromBt(chassis->getCenterOfMassTransform()) * plan_.bodies[0].X_GB.inverse();
 }
 Eigen::Isometry3d PhysicsSim::CarryPose(int i) const { return RootPose(i) * plan_.X_RCarry; }
+render::SceneState PhysicsSim::Snapshot() const {
+  render::SceneState state;
+  state.robots.reserve(robots_.size());
+  for (const PhysicsRobot& r : robots_) {
+    std::vector<Eigen::Isometry3d> bodies;
+    bodies.reserve(r.bodies.bodies.size());
+    for (const btRigidBody* b : r.bodies.bodies) bodies.push_back(FromBt(b->getWorldTransform()));
+    state.robots.push_back(std::move(bodies));
+  }
+  state.tags.reserve(tags_.size());
+  for (std::size_t k = 0; k < tags_.size(); ++k) {
+    state.tags.push_back({FromBt(tags_[k].body->getWorldTransform()), TagId(static_cast<int>(k))});
+  }
+  return state;
+}
+
 Eigen::Isometry3d PhysicsSim::CameraPose(int i) const { return RootPose(i) * plan_.X_RCamera; }
 
 void PhysicsSim::Place(int i, double x, double y, double yaw) {
@@ -936,6 +953,7 @@ std::shared_ptr<const EngineData> PhysicsEngine::Prepare(const WorldSpec& world,
   UrdfOptions options;
   data->model = LoadRobotModel(s.model_file, options);
   data->plan = PlanRobot(data->model, s);
+  data->scene = MakeRenderScene(world, s, data->model, data->plan);
   const double need = std::max(s.travel_speed_m_s, s.search_speed_m_s) / data->plan.wheel_radius_m;
   if (need > std::min(data->plan.left_max_speed, data->plan.right_max_speed)) {
     throw ConfigError(root.Child("robot").Location(), "robot.travel_speed_m_s",

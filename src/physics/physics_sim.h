@@ -16,6 +16,7 @@
 #include "core/random.h"
 #include "physics/physics_spec.h"
 #include "physics/robot_builder.h"
+#include "render/scene.h"
 
 class btBroadphaseInterface;
 class btCollisionDispatcher;
@@ -34,6 +35,7 @@ struct PhysicsData final : EngineData {
   PhysicsSpec spec;
   RobotModel model;
   RobotPlan plan;
+  std::shared_ptr<const render::SceneDesc> scene;  ///< what the renderer draws (meshes loaded at load time)
 };
 
 /// The physics world's data of a loaded world (throws if it is not a physics world).
@@ -156,6 +158,9 @@ class PhysicsSim {
   /// True if robot i's carry point lies in the nest.
   bool InNest(int i) const;
   Vec2 nest_W() const { return nest_W_; }
+  /// The world's render scene and its state now: every robot body's pose and every tag's.
+  const render::SceneDesc& scene() const { return *data_.scene; }
+  render::SceneState Snapshot() const;
   TeamController& team() { return *team_; }
 
  private:
@@ -223,7 +228,7 @@ class PhysicsEngine final : public Engine {
   PhysicsEngine();
   std::string id() const override { return "physics"; }
   std::string description() const override;
-  std::vector<std::string> WorldSections() const override { return {"physics", "robot", "sensing"}; }
+  std::vector<std::string> WorldSections() const override { return {"physics", "robot", "sensing", "render"}; }
   std::vector<KeyDoc> keys() const override { return PhysicsKeys(); }
   std::vector<ConfigError> Validate(const WorldSpec& world) const override;
   std::shared_ptr<const EngineData> Prepare(const WorldSpec& world, const ConfigNode& root) const override;

@@ -58,6 +58,7 @@ const std::vector<NumberKey>& NumberKeys() {
       {"sensing", "range.sigma_m", "m", 0, 1, false, 1, &PhysicsSpec::range_sigma_m, "sd of each range reading"},
       {"sensing", "range.fov_deg", "deg", 0, 180, false, kDeg, &PhysicsSpec::range_fov_rad, "angle between the outer rays (3 rays)"},
       {"sensing", "range.avoid_distance_m", "m", 0, 10, true, 1, &PhysicsSpec::avoid_distance_m, "a robot turns away from an obstacle nearer than this"},
+      {"render", "floor_tile_m", "m", 0, 1000, true, 1, &PhysicsSpec::floor_tile_m, "floor length one copy of the floor texture covers"},
   };
   return keys;
 }
@@ -97,6 +98,8 @@ std::vector<KeyDoc> PhysicsKeys() {
   docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest) or perfect"});
   docs.push_back({"sensing.camera.width", "integer", "px", "160", "down camera image width"});
   docs.push_back({"sensing.camera.height", "integer", "px", "120", "down camera image height"});
+  docs.push_back({"render.floor", "string", "", "plain", "plain (one colour) or textured (much costlier to render and to detect on)"});
+  docs.push_back({"render.floor_texture", "string", "", "built-in", "PNG tiled over a textured floor, relative to the world file (default: a generated concrete-like texture)"});
   return docs;
 }
 
@@ -129,9 +132,10 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
     }
     return out;
   };
-  std::optional<ConfigNode> sections[3] = {root.Find("physics"), root.Find("robot"), root.Find("sensing")};
-  const char* names[3] = {"physics", "robot", "sensing"};
-  for (int i = 0; i < 3; ++i) {
+  std::optional<ConfigNode> sections[4] = {root.Find("physics"), root.Find("robot"), root.Find("sensing"),
+                                           root.Find("render")};
+  const char* names[4] = {"physics", "robot", "sensing", "render"};
+  for (int i = 0; i < 4; ++i) {
     if (!sections[i]) continue;
     attempt([&] {
       sections[i]->RequireMap();
@@ -145,6 +149,10 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
       if (i == 2) {
         allowed.push_back("detector");
         allowed.push_back("localisation");
+      }
+      if (i == 3) {
+        allowed.push_back("floor");
+        allowed.push_back("floor_texture");
       }
       sections[i]->ExpectKeys(allowed);
       for (const std::string& key : sections[i]->Keys()) {
@@ -164,7 +172,8 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
 
   // Numbers, each range-checked.
   for (const NumberKey& k : NumberKeys()) {
-    const int i = std::string(k.section) == "physics" ? 0 : (std::string(k.section) == "robot" ? 1 : 2);
+    const std::string section = k.section;
+    const int i = section == "physics" ? 0 : section == "robot" ? 1 : section == "sensing" ? 2 : 3;
     if (!sections[i] || !sections[i]->IsMap()) continue;
     attempt([&] {
       const std::string key = k.key;
@@ -264,6 +273,29 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
             *field = static_cast<int>(v);
           }
         });
+      }
+    });
+  }
+
+  if (sections[3] && sections[3]->IsMap()) {
+    attempt([&] {
+      if (auto n = sections[3]->Find("floor")) {
+        const std::string v = n->AsString();
+        if (v == "plain") s.textured_floor = false;
+        else if (v == "textured") s.textured_floor = true;
+        else n->Fail("unknown floor '" + v + "' (known: plain, textured)");
+      }
+    });
+    attempt([&] {
+      if (auto n = sections[3]->Find("floor_texture")) {
+        std::filesystem::path p = n->AsString();
+        if (p.is_relative()) p = std::filesystem::path(root.file()).parent_path() / p;
+        s.floor_texture = p.lexically_normal().string();
+        s.floor_texture_location = n->Location();
+        if (!std::filesystem::is_regular_file(s.floor_texture)) {
+          n->Fail("floor texture '" + s.floor_texture + "' does not exist");
+        }
+        s.textured_floor = true;
       }
     });
   }

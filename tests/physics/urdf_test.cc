@@ -155,7 +155,11 @@ TEST(UrdfTest, IantLoadsWithItsFigures) {
   ASSERT_EQ(base->visuals.size(), 1u);
   EXPECT_EQ(base->visuals[0].material, "chassis_blue");
   EXPECT_TRUE(base->visuals[0].rgba.isApprox(Eigen::Vector4d(0.15, 0.35, 0.75, 1)));
-  EXPECT_TRUE(base->visuals[0].shape.box_size.isApprox(Eigen::Vector3d(0.24, 0.18, 0.06)));
+  // Drawn from a mesh (resolved next to the URDF); collides as the box.
+  EXPECT_EQ(base->visuals[0].shape.kind, Shape::Kind::kMesh);
+  EXPECT_EQ(base->visuals[0].shape.mesh_file, std::string(FORMICA_SOURCE_DIR) + "/models/iant/meshes/chassis.obj");
+  ASSERT_EQ(base->collisions.size(), 1u);
+  EXPECT_TRUE(base->collisions[0].box_size.isApprox(Eigen::Vector3d(0.24, 0.18, 0.06)));
   const Link* caster = m.FindLink("caster");
   ASSERT_NE(caster, nullptr);
   ASSERT_EQ(caster->collisions.size(), 1u);

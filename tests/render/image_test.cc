@@ -1,0 +1,366 @@
+// Tests of the PNG reader and writer (src/render/image.h).
+
+#include "render/image.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace formica::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Small PNG files made by hand (Python's zlib, one chunk at a time), so the reader is
+// checked against files that formica's own writer did not make.
+constexpr unsigned char kGreyTopRowWhitePng[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x03, 0x00, 0x00, 0x00, 0x02, 0x08, 0x00, 0x00, 0x00, 0x00, 0xb8, 0x1f, 0x39,
+    0xc6, 0x00, 0x00, 0x00, 0x10, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x63, 0xf8, 0xff, 0xff, 0x3f,
+    0x03, 0x03, 0x97, 0x08, 0x00, 0x12, 0x1e, 0x03, 0x1c, 0xa6, 0x14, 0x9b, 0xc6, 0x00, 0x00, 0x00,
+    0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82,
+};
+constexpr unsigned char kPalettePng[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00, 0x02, 0x08, 0x03, 0x00, 0x00, 0x00, 0x45, 0x68, 0xfd,
+    0x16, 0x00, 0x00, 0x00, 0x09, 0x50, 0x4c, 0x54, 0x45, 0xff, 0x00, 0x00, 0x00, 0xff, 0x00, 0x00,
+    0x00, 0xff, 0x2d, 0x4a, 0xcd, 0x8a, 0x00, 0x00, 0x00, 0x0e, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda,
+    0x63, 0x60, 0x60, 0x64, 0x60, 0x62, 0x00, 0x00, 0x00, 0x0e, 0x00, 0x04, 0xdb, 0xe0, 0x32, 0x8e,
+    0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82,
+};
+constexpr unsigned char kPaletteTrnsPng[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00, 0x02, 0x08, 0x03, 0x00, 0x00, 0x00, 0x45, 0x68, 0xfd,
+    0x16, 0x00, 0x00, 0x00, 0x09, 0x50, 0x4c, 0x54, 0x45, 0xff, 0x00, 0x00, 0x00, 0xff, 0x00, 0x00,
+    0x00, 0xff, 0x2d, 0x4a, 0xcd, 0x8a, 0x00, 0x00, 0x00, 0x02, 0x74, 0x52, 0x4e, 0x53, 0x80, 0x00,
+    0x4d, 0x10, 0x55, 0x73, 0x00, 0x00, 0x00, 0x0e, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x63, 0x60,
+    0x60, 0x64, 0x60, 0x62, 0x00, 0x00, 0x00, 0x0e, 0x00, 0x04, 0xdb, 0xe0, 0x32, 0x8e, 0x00, 0x00,
+    0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82,
+};
+constexpr unsigned char kRgb16Png[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00, 0x01, 0x10, 0x02, 0x00, 0x00, 0x00, 0x2b, 0xd0, 0x34,
+    0x9e, 0x00, 0x00, 0x00, 0x15, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x63, 0x60, 0x64, 0x64, 0x62,
+    0x62, 0x66, 0xfe, 0xf5, 0xab, 0xa1, 0x81, 0x81, 0x01, 0x00, 0x0e, 0xb5, 0x03, 0x01, 0xc8, 0xee,
+    0xb2, 0x33, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82,
+};
+constexpr unsigned char kGreyAlphaPng[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00, 0x01, 0x08, 0x04, 0x00, 0x00, 0x00, 0x5e, 0x2b, 0xb7,
+    0x01, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x63, 0x60, 0x3f, 0x91, 0xcc,
+    0x00, 0x00, 0x03, 0x3f, 0x01, 0x33, 0x8e, 0x0c, 0xdb, 0x50, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45,
+    0x4e, 0x44, 0xae, 0x42, 0x60, 0x82,
+};
+constexpr unsigned char kGrey1BitPng[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x08, 0x00, 0x00, 0x00, 0x01, 0x01, 0x00, 0x00, 0x00, 0x00, 0xcb, 0x7b, 0xd2,
+    0xee, 0x00, 0x00, 0x00, 0x0a, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x63, 0xd8, 0x00, 0x00, 0x00,
+    0xb2, 0x00, 0xb1, 0xf8, 0x82, 0x92, 0xa7, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae,
+    0x42, 0x60, 0x82,
+};
+constexpr unsigned char kGreyTrnsPng[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00, 0x01, 0x08, 0x00, 0x00, 0x00, 0x00, 0xd1, 0x49, 0x20,
+    0x56, 0x00, 0x00, 0x00, 0x02, 0x74, 0x52, 0x4e, 0x53, 0x00, 0x0a, 0x96, 0x46, 0x24, 0x26, 0x00,
+    0x00, 0x00, 0x0b, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x63, 0xe0, 0x12, 0x01, 0x00, 0x00, 0x2b,
+    0x00, 0x1f, 0x04, 0xc8, 0xf0, 0xc2, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42,
+    0x60, 0x82,
+};
+constexpr unsigned char kGrey16Png[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x10, 0x00, 0x00, 0x00, 0x00, 0x6a, 0xee, 0x47,
+    0x16, 0x00, 0x00, 0x00, 0x0b, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x63, 0x68, 0x68, 0x00, 0x00,
+    0x01, 0x83, 0x01, 0x01, 0x8b, 0x91, 0x55, 0xf2, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44,
+    0xae, 0x42, 0x60, 0x82,
+};
+constexpr unsigned char kRgbInterlacedPng[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x00, 0x09, 0x00, 0x00, 0x00, 0x09, 0x08, 0x02, 0x00, 0x00, 0x01, 0x18, 0xf4, 0xa1,
+    0xd1, 0x00, 0x00, 0x00, 0xa4, 0x49, 0x44, 0x41, 0x54, 0x78, 0xda, 0x15, 0x8e, 0x91, 0x16, 0x04,
+    0x41, 0x10, 0x03, 0xc3, 0xc7, 0xcd, 0xcb, 0xcd, 0xcb, 0xe1, 0xe1, 0xf0, 0x70, 0x78, 0xb8, 0x79,
+    0xb9, 0xf9, 0xb8, 0x3f, 0xf5, 0xf6, 0x24, 0xaf, 0x4a, 0xea, 0x05, 0x00, 0x06, 0x7a, 0x47, 0x33,
+    0x7f, 0x48, 0x68, 0x0a, 0x50, 0x4a, 0x1a, 0xd5, 0xeb, 0x51, 0x20, 0x52, 0x2c, 0x19, 0x39, 0xae,
+    0x69, 0x20, 0x23, 0x33, 0x95, 0xac, 0xd4, 0xa4, 0x81, 0x62, 0x96, 0x54, 0xae, 0xaa, 0xa9, 0x46,
+    0xe0, 0x43, 0x5c, 0xc6, 0xdd, 0x58, 0x88, 0xbc, 0x98, 0xb7, 0x73, 0x75, 0x6e, 0x84, 0x6e, 0x6a,
+    0x59, 0xbb, 0x75, 0xde, 0xf2, 0x62, 0x6d, 0xd7, 0xe9, 0x7a, 0x10, 0xb3, 0x39, 0xc7, 0xf3, 0xf4,
+    0x7c, 0x81, 0xf8, 0x44, 0x44, 0xc6, 0xc5, 0x48, 0xc5, 0xed, 0x60, 0xc5, 0xea, 0xd0, 0xc4, 0x06,
+    0x78, 0x05, 0x33, 0x79, 0x93, 0x14, 0x97, 0xa9, 0xe2, 0x6e, 0x7a, 0x78, 0x00, 0xdf, 0x61, 0xa6,
+    0x17, 0x2d, 0x79, 0xdb, 0x2e, 0x9f, 0x7e, 0x3f, 0xfb, 0x01, 0x7a, 0x45, 0x2b, 0x7b, 0xb3, 0xad,
+    0x3e, 0xee, 0xaa, 0x7e, 0xba, 0x7b, 0xfa, 0xfb, 0x03, 0xb3, 0xf3, 0x4b, 0xf1, 0x49, 0x5f, 0x56,
+    0x92, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82,
+};
+
+// A fresh, empty folder in the build tree for one test.
+fs::path OutDir(const std::string& name) {
+  const fs::path dir = fs::path(FORMICA_BINARY_DIR) / "render_test_out" / "image" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Writes raw bytes to `path`.
+template <std::size_t N>
+void WriteBytes(const fs::path& path, const unsigned char (&bytes)[N], std::size_t count = N) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes), static_cast<std::streamsize>(count));
+  ASSERT_TRUE(out.good()) << path;
+}
+
+// Reads a whole file.
+std::vector<char> ReadBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The names of the files in `dir`.
+std::vector<std::string> Listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+  return names;
+}
+
+// An image of pseudo-random bytes (a fixed LCG, so every run sees the same one).
+Image NoiseImage(int w, int h, int c) {
+  Image image(w, h, c);
+  std::uint32_t s = 12345u + static_cast<std::uint32_t>(c);
+  for (std::uint8_t& p : image.pixels) {
+    s = s * 1664525u + 1013904223u;
+    p = static_cast<std::uint8_t>(s >> 24);
+  }
+  return image;
+}
+
+// Reads a hand-made fixture through ReadPng.
+template <std::size_t N>
+Image ReadFixture(const fs::path& dir, const unsigned char (&bytes)[N]) {
+  const fs::path path = dir / "fixture.png";
+  WriteBytes(path, bytes);
+  return ReadPng(path.string());
+}
+
+// Expects ReadPng(path) to throw a ConfigError whose what() names the path and
+// contains `words`.
+void ExpectReadError(const fs::path& path, const std::string& words) {
+  try {
+    ReadPng(path.string());
+    ADD_FAILURE() << "ReadPng(" << path << ") did not throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    EXPECT_EQ(e.location(), path.string());
+  }
+}
+
+// Tests that grey, RGB and RGBA images of an odd size come back bit for bit.
+TEST(PngTest, RoundTripIsBitExactForOneThreeAndFourChannels) {
+  const fs::path dir = OutDir("round_trip");
+  for (int channels : {1, 3, 4}) {
+    SCOPED_TRACE("channels " + std::to_string(channels));
+    const Image written = NoiseImage(37, 23, channels);
+    const std::string path = (dir / ("noise" + std::to_string(channels) + ".png")).string();
+    WritePng(path, written);
+    const Image read = ReadPng(path);
+    EXPECT_EQ(read.width, 37);
+    EXPECT_EQ(read.height, 23);
+    EXPECT_EQ(read.channels, channels);
+    EXPECT_EQ(read.pixels, written.pixels);
+  }
+  // Only the final files are left: no temporary names.
+  EXPECT_EQ(Listing(dir).size(), 3u);
+}
+
+// Tests that row 0 of an image is the top row of the file: a hand-made PNG whose
+// first stored row is white reads with row 0 white, and a written image with a
+// marked row 0 keeps it there.
+TEST(PngTest, RowZeroIsTheTop) {
+  const fs::path dir = OutDir("row_zero");
+  const Image fixture = ReadFixture(dir, kGreyTopRowWhitePng);
+  ASSERT_EQ(fixture.width, 3);
+  ASSERT_EQ(fixture.height, 2);
+  ASSERT_EQ(fixture.channels, 1);
+  EXPECT_EQ(fixture.pixels, (std::vector<std::uint8_t>{255, 255, 255, 0, 10, 20}));
+
+  Image marked(5, 4, 3);
+  for (int x = 0; x < 5; ++x) marked.row(0)[x * 3] = 255;  // a red top row
+  const std::string path = (dir / "marked.png").string();
+  WritePng(path, marked);
+  const Image read = ReadPng(path);
+  for (int x = 0; x < 5; ++x) {
+    EXPECT_EQ(read.at(x, 0, 0), 255) << x;
+    EXPECT_EQ(read.at(x, 3, 0), 0) << x;
+  }
+}
+
+// Tests that palette images become RGB, or RGBA where a tRNS chunk gives alpha.
+TEST(PngTest, ReadsPaletteAsRgbOrRgba) {
+  const fs::path dir = OutDir("palette");
+  const Image rgb = ReadFixture(dir, kPalettePng);
+  ASSERT_EQ(rgb.channels, 3);
+  ASSERT_EQ(rgb.width, 2);
+  ASSERT_EQ(rgb.height, 2);
+  EXPECT_EQ(rgb.pixels, (std::vector<std::uint8_t>{255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 0, 0}));
+
+  const Image rgba = ReadFixture(dir, kPaletteTrnsPng);
+  ASSERT_EQ(rgba.channels, 4);
+  EXPECT_EQ(rgba.pixels, (std::vector<std::uint8_t>{255, 0, 0, 128, 0, 255, 0, 0,  //
+                                                    0, 0, 255, 255, 255, 0, 0, 128}));
+}
+
+// Tests that 16-bit images become 8-bit (v * 257 reads as v) and low-bit grey is
+// stretched to 0..255.
+TEST(PngTest, ReadsSixteenBitAndOneBitAsEightBit) {
+  const fs::path dir = OutDir("depths");
+  const Image rgb = ReadFixture(dir, kRgb16Png);
+  ASSERT_EQ(rgb.channels, 3);
+  EXPECT_EQ(rgb.pixels, (std::vector<std::uint8_t>{1, 2, 3, 250, 128, 0}));
+
+  const Image grey16 = ReadFixture(dir, kGrey16Png);
+  ASSERT_EQ(grey16.channels, 1);
+  EXPECT_EQ(grey16.pixels, (std::vector<std::uint8_t>{0x80}));
+
+  const Image bits = ReadFixture(dir, kGrey1BitPng);
+  ASSERT_EQ(bits.channels, 1);
+  EXPECT_EQ(bits.pixels, (std::vector<std::uint8_t>{255, 0, 255, 255, 0, 0, 0, 0}));
+}
+
+// Tests that grey with alpha (a channel or a tRNS key colour) becomes RGBA.
+TEST(PngTest, ReadsGreyWithAlphaAsRgba) {
+  const fs::path dir = OutDir("grey_alpha");
+  const Image ga = ReadFixture(dir, kGreyAlphaPng);
+  ASSERT_EQ(ga.channels, 4);
+  EXPECT_EQ(ga.pixels, (std::vector<std::uint8_t>{7, 7, 7, 200, 99, 99, 99, 0}));
+
+  const Image keyed = ReadFixture(dir, kGreyTrnsPng);
+  ASSERT_EQ(keyed.channels, 4);
+  EXPECT_EQ(keyed.pixels, (std::vector<std::uint8_t>{10, 10, 10, 0, 20, 20, 20, 255}));
+}
+
+// Tests that an Adam7-interlaced file reads as the plain image.
+TEST(PngTest, ReadsInterlaced) {
+  const fs::path dir = OutDir("interlaced");
+  const Image image = ReadFixture(dir, kRgbInterlacedPng);
+  ASSERT_EQ(image.width, 9);
+  ASSERT_EQ(image.height, 9);
+  ASSERT_EQ(image.channels, 3);
+  for (int y = 0; y < 9; ++y) {
+    for (int x = 0; x < 9; ++x) {
+      EXPECT_EQ(image.at(x, y, 0), 20 * x);
+      EXPECT_EQ(image.at(x, y, 1), 20 * y);
+      EXPECT_EQ(image.at(x, y, 2), 10 * (x + y));
+    }
+  }
+}
+
+// Tests that a missing file is a ConfigError naming it.
+TEST(PngTest, MissingFileIsAConfigError) {
+  const fs::path dir = OutDir("missing");
+  ExpectReadError(dir / "no_such.png", "No such file");
+}
+
+// Tests that a file that is not a PNG (text, an empty file, a directory) is a
+// ConfigError naming it.
+TEST(PngTest, NonPngIsAConfigError) {
+  const fs::path dir = OutDir("not_png");
+  const fs::path text = dir / "text.png";
+  std::ofstream(text) << "this is not a PNG file, just some text\n";
+  ExpectReadError(text, "not a PNG");
+
+  const fs::path empty = dir / "empty.png";
+  std::ofstream{empty};
+  ExpectReadError(empty, "not a PNG");
+
+  const fs::path signature_only = dir / "signature_only.png";
+  WriteBytes(signature_only, kGreyTopRowWhitePng, 8);
+  ExpectReadError(signature_only, "PNG");
+
+  const fs::path folder = dir / "folder.png";
+  fs::create_directories(folder);
+  ExpectReadError(folder, "PNG");
+}
+
+// Tests that a PNG cut short anywhere, or with a damaged image chunk, is a ConfigError
+// naming it, never a crash.
+TEST(PngTest, TruncatedOrCorruptPngIsAConfigError) {
+  const fs::path dir = OutDir("truncated");
+  const fs::path good = dir / "good.png";
+  WritePng(good.string(), NoiseImage(64, 64, 3));
+  const std::vector<char> bytes = ReadBytes(good);
+  ASSERT_GT(bytes.size(), 1000u);
+
+  // Cut after the header, in the middle of the image data, and just before the end.
+  for (std::size_t keep : {std::size_t{20}, std::size_t{40}, bytes.size() / 2, bytes.size() - 5}) {
+    SCOPED_TRACE("keeping " + std::to_string(keep) + " bytes");
+    const fs::path cut = dir / ("cut" + std::to_string(keep) + ".png");
+    std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(keep));
+    ExpectReadError(cut, "PNG");
+  }
+
+  // Damage bytes inside the image data (its CRC no longer matches).
+  std::vector<char> damaged = bytes;
+  for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 16; ++i) damaged[i] ^= 0x5a;
+  const fs::path corrupt = dir / "corrupt.png";
+  std::ofstream(corrupt, std::ios::binary)
+      .write(damaged.data(), static_cast<std::streamsize>(damaged.size()));
+  ExpectReadError(corrupt, "corrupt");
+}
+
+// Tests that writing into a missing directory is a ConfigError naming the path, and
+// leaves no file behind, temporary or final.
+TEST(PngTest, WritingIntoMissingDirectoryIsAConfigErrorAndLeavesNothing) {
+  const fs::path dir = OutDir("missing_dir");
+  const fs::path path = dir / "no_such_dir" / "out.png";
+  try {
+    WritePng(path.string(), NoiseImage(4, 4, 3));
+    ADD_FAILURE() << "WritePng did not throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "no_such_dir"));
+  EXPECT_TRUE(Listing(dir).empty());
+}
+
+// Tests that a failure after the temporary file was written (the rename onto a
+// directory fails) removes the temporary file.
+TEST(PngTest, FailedRenameRemovesTheTemporaryFile) {
+  const fs::path dir = OutDir("failed_rename");
+  const fs::path path = dir / "taken.png";
+  fs::create_directories(path / "inside");  // a non-empty directory where the file should go
+  EXPECT_THROW(WritePng(path.string(), NoiseImage(4, 4, 3)), ConfigError);
+  EXPECT_EQ(Listing(dir), std::vector<std::string>{"taken.png"});
+  EXPECT_TRUE(fs::is_directory(path));
+}
+
+// Tests that writing over an existing PNG replaces it.
+TEST(PngTest, OverwritesAnExistingFile) {
+  const fs::path dir = OutDir("overwrite");
+  const std::string path = (dir / "x.png").string();
+  WritePng(path, NoiseImage(8, 8, 3));
+  const Image second = NoiseImage(3, 5, 1);
+  WritePng(path, second);
+  EXPECT_EQ(ReadPng(path).pixels, second.pixels);
+  EXPECT_EQ(Listing(dir).size(), 1u);
+}
+
+// Tests that a malformed image (bad channel count, too few bytes, empty) is rejected
+// before anything is written.
+TEST(PngTest, MalformedImageIsInvalidArgument) {
+  const fs::path dir = OutDir("malformed");
+  Image two_channels(4, 4, 2);
+  EXPECT_THROW(WritePng((dir / "a.png").string(), two_channels), std::invalid_argument);
+  Image short_pixels(4, 4, 3);
+  short_pixels.pixels.resize(10);
+  EXPECT_THROW(WritePng((dir / "b.png").string(), short_pixels), std::invalid_argument);
+  EXPECT_THROW(WritePng((dir / "c.png").string(), Image()), std::invalid_argument);
+  EXPECT_TRUE(Listing(dir).empty());
+}
+
+}  // namespace
+}  // namespace formica::render
