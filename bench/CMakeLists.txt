@@ -13,3 +13,9 @@ add_executable(physics_bench physics_bench.cc)
 target_link_libraries(physics_bench PRIVATE formica_builtins)
 target_compile_definitions(physics_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(physics_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE formica_builtins)
+target_compile_definitions(render_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           FORMICA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

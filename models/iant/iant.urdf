@@ -91,16 +91,24 @@
       <geometry><cylinder radius="0.008" length="0.1"/></geometry>
       <material name="camera_dark"/>
     </visual>
+    <!-- the arm that holds the camera 0.15 m ahead of the mast -->
+    <visual>
+      <origin xyz="0.075 0 0.055" rpy="0 0 0"/>
+      <geometry><box size="0.16 0.02 0.01"/></geometry>
+      <material name="camera_dark"/>
+    </visual>
   </link>
 
   <link name="camera_link">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <mass value="0.1"/>
-      <!-- 0.03 x 0.05 x 0.05 m camera body (a phone-class camera module) -->
-      <inertia ixx="0.0000417" ixy="0" ixz="0" iyy="0.0000283" iyz="0" izz="0.0000283"/>
+      <mass value="0.03"/>
+      <!-- 0.03 x 0.05 x 0.05 m camera body (a phone-class camera module), solid box -->
+      <inertia ixx="0.0000125" ixy="0" ixz="0" iyy="0.0000085" iyz="0" izz="0.0000085"/>
     </inertial>
     <visual>
+      <!-- the body sits behind the lens (-x), so the camera never sees itself -->
+      <origin xyz="-0.016 0 0" rpy="0 0 0"/>
       <geometry><box size="0.03 0.05 0.05"/></geometry>
       <material name="camera_dark"/>
     </visual>
@@ -144,11 +152,13 @@
     <origin xyz="0.09 0 0.11" rpy="0 0 0"/>
   </joint>
 
-  <!-- 0.20 m above the floor, 0.10 m ahead of the wheel axis, looking straight down -->
+  <!-- 0.20 m above the floor, 0.24 m ahead of the wheel axis, looking straight down:
+       far enough ahead that the view clears the chassis and the gripper (its rear edge
+       at gripper height lies 0.166 m ahead of the axis) -->
   <joint name="camera_joint" type="fixed">
     <parent link="base_link"/>
     <child link="camera_link"/>
-    <origin xyz="0.10 0 0.16" rpy="0 1.5707963267948966 0"/>
+    <origin xyz="0.24 0 0.16" rpy="0 1.5707963267948966 0"/>
   </joint>
 
   <!-- where a carried tag is held: ahead of the chassis, 0.03 m above the floor -->

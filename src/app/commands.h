@@ -63,6 +63,24 @@ struct ExperimentOptions {
 void AddExperimentOptions(CLI::App& app, ExperimentOptions& o);
 int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv);
 
+/// Options of `formica render`.
+struct RenderCommandOptions {
+  std::string world;
+  std::string params;
+  std::uint64_t seed = 1;
+  double duration_s = 30;
+  int fps = 30;
+  std::string size;
+  std::string camera = "overview";
+  int pip = -1;
+  int samples = 4;
+  std::vector<std::string> sets;
+  std::string out;
+};
+
+void AddRenderOptions(CLI::App& app, RenderCommandOptions& o);
+int RunRender(const RenderCommandOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+
 /// `formica validate PATH...`: reports every problem of each file.
 int RunValidate(const std::vector<std::string>& paths, const Registry& registry);
 

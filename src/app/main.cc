@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
                                             "re-evaluation, parameter swapping, tables, figures, report");
   app::AddExperimentOptions(*experiment, exp);
 
+  app::RenderCommandOptions ren;
+  CLI::App* render = app.add_subcommand("render", "a headless video (MP4) or still (PNG) of a physics-world run");
+  app::AddRenderOptions(*render, ren);
+
   std::vector<std::string> validate_paths;
   CLI::App* validate = app.add_subcommand("validate", "check world, parameter or experiment files; list every problem");
   validate->add_option("paths", validate_paths, "files to check")->required();
@@ -52,6 +56,7 @@ int main(int argc, char** argv) {
     if (*evaluate) return app::RunEvaluate(eval, registry, args);
     if (*evolve) return app::RunEvolve(evo, registry, args);
     if (*experiment) return app::RunExperimentCommand(exp, registry, args);
+    if (*render) return app::RunRender(ren, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
     if (*plugins) return app::RunPlugins(registry);
   } catch (const ConfigErrors& e) {

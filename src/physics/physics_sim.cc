@@ -490,6 +490,7 @@ void PhysicsSim::PhysicsSteps() {
       }
       last_touch_[slot] = step_;
     }
+    if (step_observer_) step_observer_(static_cast<double>(step_) * dt);
   }
 }
 

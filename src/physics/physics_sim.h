@@ -6,6 +6,7 @@
 /// commands -> physics steps -> sensors, scoring and decisions.
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -126,6 +127,9 @@ class PhysicsSim {
   bool failed() const { return !failure_.empty(); }
   int collected() const { return collected_; }
   const PhaseTimes& times() const { return times_; }
+  /// Called after every physics step with the simulated time, for read-only watchers
+  /// (the video renderer takes frames at its own rate); it must not change the world.
+  void set_step_observer(std::function<void(double time_s)> observer) { step_observer_ = std::move(observer); }
   void set_timing(bool on) { timing_ = on; }
 
   // Inspection and arrangement (tests).
@@ -220,6 +224,7 @@ class PhysicsSim {
   std::vector<long> last_touch_;  // step of each robot pair's (and robot-fence) last contact
   bool timing_ = false;
   PhaseTimes times_;
+  std::function<void(double)> step_observer_;
 };
 
 /// The physics engine, id "physics".

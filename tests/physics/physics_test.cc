@@ -119,23 +119,24 @@ TEST(PhysicsDrive, ARobotToldToReachAPointGetsThere) {
 
 TEST(PhysicsFootprint, ATagInsideTheFootprintIsSeenAndOneOutsideIsNot) {
   ScriptedPhysics p(1);
-  // Robot at the origin facing +x: the camera is 0.10 m ahead, 0.20 m up, looking down;
+  // Robot at the origin facing +x: the camera is cx = 0.24 m ahead, 0.20 m up, looking down;
   // its footprint is 2 h tan(31 deg) = 0.240 m across and 0.180 m along (4:3 image).
+  const double cx = 0.24;
   const double hw = 0.20 * std::tan(31.0 * std::numbers::pi / 180), hl = hw * 120 / 160;
-  std::vector<Vec2> tags = {{0.10, 0.0},            // centre: in
-                            {0.10 + hl - 0.01, 0},  // near the far edge: in
-                            {0.10 + hl + 0.01, 0},  // beyond it: out
-                            {0.10, hw - 0.01},      // near the left edge: in
-                            {0.10, -hw - 0.01},     // beyond the right edge: out
-                            {-0.10, 0.0}};          // behind the robot: out
+  std::vector<Vec2> tags = {{cx, 0.0},            // centre: in
+                            {cx + hl - 0.01, 0},  // near the far edge: in
+                            {cx + hl + 0.01, 0},  // beyond it: out
+                            {cx, hw - 0.01},      // near the left edge: in
+                            {cx, -hw - 0.01},     // beyond the right edge: out
+                            {-0.10, 0.0}};        // behind the robot: out
   auto sim = p.Sim(tags);
   sim->Place(0, 0.0, 0.0, 0.0);
   const std::vector<Vec2> q = sim->Footprint(0);
   ASSERT_EQ(q.size(), 4u);
   EXPECT_EQ(sim->TagsInFootprint(0), (std::vector<int>{0, 1, 3}));
   // Turned a quarter: the footprint turns with the robot.
-  sim->Place(0, -0.10, -0.10, std::numbers::pi / 2);
-  EXPECT_EQ(sim->TagsInFootprint(0), (std::vector<int>{5}));  // (-0.10, 0) is now 0.10 ahead
+  sim->Place(0, -0.10, -cx, std::numbers::pi / 2);
+  EXPECT_EQ(sim->TagsInFootprint(0), (std::vector<int>{5}));  // (-0.10, 0) is now cx ahead
 }
 
 TEST(PhysicsCarry, ACarriedTagMovesWithTheRobotAndLiesInTheNestAfterRelease) {
@@ -233,7 +234,7 @@ NoiseProbe Probe(const std::vector<std::string>& sets, std::uint64_t seed) {
     for (int b = 0; b < 4; ++b) tags.emplace_back(-2.06 + 0.03 * a, 1.91 + 0.06 * b);
   }
   auto sim = p.Sim(tags, seed);
-  sim->Place(0, -2.1, 2.0, 0.0);
+  sim->Place(0, -2.24, 2.0, 0.0);  // its camera (0.24 m ahead) over the tags
   sim->Place(1, -1.8, 2.0, std::numbers::pi);  // facing robot 0, 0.3 m away: in range
   NoiseProbe out;
   out.detected = sim->Detect(0);

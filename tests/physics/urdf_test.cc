@@ -167,7 +167,7 @@ TEST(UrdfTest, IantLoadsWithItsFigures) {
   EXPECT_DOUBLE_EQ(caster->collisions[0].radius, 0.02);
   EXPECT_FALSE(m.FindLink("carry_point")->has_inertial);
   const Eigen::Isometry3d X_BC = m.X_RootLink("camera_link");
-  EXPECT_NEAR(X_BC.translation().x(), 0.10, 1e-12);
+  EXPECT_NEAR(X_BC.translation().x(), 0.24, 1e-12);
   EXPECT_NEAR(X_BC.translation().y(), 0.0, 1e-12);
   EXPECT_NEAR(X_BC.translation().z(), 0.16, 1e-12);
   EXPECT_TRUE((X_BC.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));

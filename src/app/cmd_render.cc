@@ -1,0 +1,310 @@
+// `formica render`: a headless video (MP4) or still (PNG) of one physics-world
+// evaluation, the same run `formica evaluate --seed S` makes as its first replicate.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "app/manifest.h"
+#include "core/io.h"
+#include "core/world_spec.h"
+#include "physics/physics_sim.h"
+#include "render/camera.h"
+#include "render/gl.h"
+#include "render/renderer.h"
+#include "render/video_writer.h"
+
+namespace formica::app {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct CameraChoice {
+  enum class Kind { kOverview, kOblique, kRobot, kFollow } kind = Kind::kOverview;
+  int robot = 0;
+};
+
+CameraChoice ParseCamera(const std::string& s) {
+  CameraChoice c;
+  auto robot_of = [&](const std::string& prefix) {
+    const std::string n = s.substr(prefix.size());
+    char* end = nullptr;
+    const long v = std::strtol(n.c_str(), &end, 10);
+    if (n.empty() || *end != '\0' || v < 0) {
+      throw ConfigError("--camera", "camera", "'" + s + "': expected " + prefix + "N with N a robot number");
+    }
+    return static_cast<int>(v);
+  };
+  if (s == "overview") {
+    c.kind = CameraChoice::Kind::kOverview;
+  } else if (s == "oblique") {
+    c.kind = CameraChoice::Kind::kOblique;
+  } else if (s.rfind("robot:", 0) == 0) {
+    c.kind = CameraChoice::Kind::kRobot;
+    c.robot = robot_of("robot:");
+  } else if (s.rfind("follow:", 0) == 0) {
+    c.kind = CameraChoice::Kind::kFollow;
+    c.robot = robot_of("follow:");
+  } else {
+    throw ConfigError("--camera", "camera", "unknown camera '" + s + "' (known: overview, oblique, robot:N, follow:N)");
+  }
+  return c;
+}
+
+std::pair<int, int> ParseSize(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 2 || h < 2 ||
+      w > 8192 || h > 8192) {
+    throw ConfigError("--size", "size", "'" + s + "': expected WxH, each in [2, 8192], e.g. 1280x720");
+  }
+  return {w, h};
+}
+
+// Distance at which a camera with this view sees a square of side `side` whole.
+double FitDistance(const render::Intrinsics& K, double side) {
+  const double half = 0.5 * side;
+  return std::max(half / std::tan(0.5 * K.hfov_rad), half / std::tan(0.5 * K.vfov_rad()));
+}
+
+// One line on a terminal, rewritten in place; nothing when stderr is not a terminal.
+class ProgressBar {
+ public:
+  explicit ProgressBar(long total) : total_(total), on_(::isatty(STDERR_FILENO) != 0) {}
+  void Update(long done, double sim_s) {
+    if (!on_) return;
+    const int pct = static_cast<int>(100 * done / std::max(1L, total_));
+    if (pct == last_) return;
+    last_ = pct;
+    const int width = 30, filled = width * pct / 100;
+    std::fprintf(stderr, "\r  [%s%s] %3d%%  frame %ld/%ld  t = %.1f s", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), pct, done, total_, sim_s);
+    std::fflush(stderr);
+  }
+  void Done() {
+    if (on_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  long total_;
+  bool on_;
+  int last_ = -1;
+};
+
+// Places `inset` (scaled by `scale`, nearest) at the top-right corner of `frame`, framed in white.
+void PictureInPicture(render::Image& frame, const render::Image& inset, int scale) {
+  const int w = inset.width * scale, h = inset.height * scale, border = 2;
+  const int x0 = frame.width - w - 12, y0 = 12;
+  if (x0 < border || y0 + h + border > frame.height) return;
+  for (int y = -border; y < h + border; ++y) {
+    for (int x = -border; x < w + border; ++x) {
+      std::uint8_t* p = frame.row(y0 + y) + 3 * (x0 + x);
+      if (x < 0 || y < 0 || x >= w || y >= h) {
+        p[0] = p[1] = p[2] = 255;
+        continue;
+      }
+      const int sx = x / scale, sy = y / scale;
+      for (int c = 0; c < 3; ++c) p[c] = inset.at(sx, sy, inset.channels == 1 ? 0 : c);
+    }
+  }
+}
+
+}  // namespace
+
+void AddRenderOptions(CLI::App& app, RenderCommandOptions& o) {
+  app.add_option("--world", o.world, "a physics world file (YAML)")->required();
+  app.add_option("--params", o.params, "parameter file (YAML)")->required();
+  app.add_option("--seed", o.seed, "master seed: the run is evaluate's first replicate with this seed");
+  app.add_option("--duration", o.duration_s, "simulated seconds of video; for a .png, the time of the still")
+      ->check(CLI::Range(0.0, 1e7));
+  app.add_option("--fps", o.fps, "video frames per second")->check(CLI::Range(1, 240));
+  app.add_option("--size", o.size, "frame size WxH (default 1280x720; robot:N: the camera's own size)");
+  app.add_option("--camera", o.camera, "overview | oblique | robot:N (its down camera) | follow:N");
+  app.add_option("--pip", o.pip, "picture-in-picture of robot N's camera (overview, oblique and follow)")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--samples", o.samples, "multisampling of the view (1 = none)")->check(CLI::Range(1, 16));
+  app.add_option("--set", o.sets, "override a world key, e.g. evaluation.duration_s=60");
+  app.add_option("--out", o.out, "output .mp4 (H.264, yuv420p) or .png")->required();
+}
+
+int RunRender(const RenderCommandOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
+  namespace fs = std::filesystem;
+  const std::string ext = fs::path(o.out).extension().string();
+  const bool video = ext == ".mp4";
+  if (!video && ext != ".png") throw ConfigError("--out", "out", "'" + o.out + "': expected a .mp4 or .png file");
+  const fs::path dir = fs::path(o.out).parent_path();
+  if (!dir.empty() && !fs::is_directory(dir)) {
+    throw ConfigError("--out", "out", "'" + o.out + "': directory '" + dir.string() + "' does not exist");
+  }
+  const CameraChoice choice = ParseCamera(o.camera);
+
+  std::vector<ConfigOverride> overrides;
+  for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
+  const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
+  if (world.engine_id != "physics") {
+    throw ConfigError(o.world, "engine", "formica render draws the physics world; this world's engine is '" + world.engine_id + "'");
+  }
+  const Genome genome = LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id);
+  const physics::PhysicsSpec& spec = physics::PhysicsDataOf(world).spec;
+  for (int n : {choice.kind == CameraChoice::Kind::kRobot || choice.kind == CameraChoice::Kind::kFollow ? choice.robot : 0,
+                o.pip}) {
+    if (n >= world.robots) {
+      throw ConfigError("--camera", "camera", "robot " + std::to_string(n) + " does not exist (the world has " +
+                                                  std::to_string(world.robots) + " robots, 0.." + std::to_string(world.robots - 1) + ")");
+    }
+  }
+  const double duration = std::min(o.duration_s, world.duration_s);
+
+  // The view's intrinsics.
+  render::Intrinsics K;
+  if (choice.kind == CameraChoice::Kind::kRobot) {
+    K = render::Intrinsics{spec.camera_width, spec.camera_height, spec.camera_hfov_rad, 0.01, 50};
+  } else {
+    K = render::Intrinsics{1280, 720, 60.0 * kPi / 180.0, 0.05, 500};
+  }
+  if (!o.size.empty()) {
+    const auto [w, h] = ParseSize(o.size);
+    K.width = w;
+    K.height = h;
+  }
+  const render::Intrinsics K_pip{spec.camera_width, spec.camera_height, spec.camera_hfov_rad, 0.01, 50};
+  const bool pip = o.pip >= 0 && choice.kind != CameraChoice::Kind::kRobot;
+
+  // Open the output first so a bad path or size fails before any work.
+  render::VideoOptions vo;
+  vo.fps = o.fps;
+  std::unique_ptr<render::VideoWriter> writer;
+  if (video) writer = std::make_unique<render::VideoWriter>(o.out, K.width, K.height, vo);
+
+  // The rasteriser may use every core here: a video is one run, not one of many.
+  render::SetRasterThreads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  physics::PhysicsSim sim(world, genome, SeedsForReplicate(o.seed, 0));
+  render::RenderOptions ro;
+  ro.samples = choice.kind == CameraChoice::Kind::kRobot ? 1 : o.samples;
+  render::Renderer renderer(sim.scene(), ro);
+  std::unique_ptr<render::Renderer> pip_renderer;
+  if (pip) pip_renderer = std::make_unique<render::Renderer>(sim.scene());
+
+  const render::SceneDesc& scene = sim.scene();
+  const double side = scene.arena_size_m + 2 * scene.fence_thickness_m;
+  double follow_yaw = 0;
+  bool follow_started = false;
+  auto view = [&]() {
+    render::CameraView cam;
+    cam.K = K;
+    switch (choice.kind) {
+      case CameraChoice::Kind::kOverview: {
+        const double d = 1.04 * FitDistance(K, side);
+        cam.K.near_m = 0.05 * d;
+        cam.K.far_m = 2 * d;
+        cam.X_WC = render::LookAt({0, 0, d}, {0, 0, 0}, {0, 1, 0});
+        break;
+      }
+      case CameraChoice::Kind::kOblique: {
+        const double d = 1.15 * FitDistance(K, side), elevation = 55.0 * kPi / 180.0;
+        cam.K.near_m = 0.05 * d;
+        cam.K.far_m = 3 * d;
+        cam.X_WC = render::LookAt({0, -d * std::cos(elevation), d * std::sin(elevation)}, {0, 0, 0});
+        break;
+      }
+      case CameraChoice::Kind::kRobot:
+        cam.X_WC = sim.CameraPose(choice.robot);
+        break;
+      case CameraChoice::Kind::kFollow: {
+        // Behind and above the robot, turning with it smoothly (a first-order lag).
+        const Eigen::Isometry3d X_WR = sim.RootPose(choice.robot);
+        const double yaw = std::atan2(X_WR.linear()(1, 0), X_WR.linear()(0, 0));
+        if (!follow_started) {
+          follow_yaw = yaw;
+          follow_started = true;
+        }
+        follow_yaw += 0.08 * std::remainder(yaw - follow_yaw, 2 * kPi);
+        const Eigen::Vector3d p = X_WR.translation();
+        const Eigen::Vector3d eye = p + Eigen::Vector3d(-1.2 * std::cos(follow_yaw), -1.2 * std::sin(follow_yaw), 0.9);
+        cam.K.near_m = 0.02;
+        cam.K.far_m = 100;
+        cam.X_WC = render::LookAt(eye, {p.x(), p.y(), 0.05});
+        break;
+      }
+    }
+    return cam;
+  };
+
+  const long frames = video ? std::max(1L, static_cast<long>(std::floor(duration * o.fps + 1e-9))) : 1;
+  ProgressBar progress(frames);
+  render::Image frame, inset;
+  long taken = 0;
+  double render_s = 0, encode_s = 0;
+  auto take = [&]() {
+    const auto t0 = std::chrono::steady_clock::now();
+    const render::SceneState state = sim.Snapshot();
+    renderer.Render(state, view(), frame, 3);
+    if (pip) {
+      pip_renderer->Render(state, render::CameraView{sim.CameraPose(o.pip), K_pip}, inset, 3);
+      const int scale = std::max(1, K.width / (4 * K_pip.width));
+      PictureInPicture(frame, inset, scale);
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    if (writer) writer->Add(frame);
+    const auto t2 = std::chrono::steady_clock::now();
+    render_s += std::chrono::duration<double>(t1 - t0).count();
+    encode_s += std::chrono::duration<double>(t2 - t1).count();
+    ++taken;
+  };
+
+  // Frame k shows the world at k / fps: taken after the physics step that reaches it.
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto due = [&](long k) { return (video ? static_cast<double>(k) / o.fps : duration) - 1e-9; };
+  if (due(0) <= 0) take();
+  sim.set_step_observer([&](double t) {
+    while (taken < frames && t >= due(taken)) take();
+    progress.Update(taken, t);
+  });
+  while (taken < frames && !sim.failed() && sim.time_s() < world.duration_s - 1e-9) sim.Step();
+  sim.set_step_observer(nullptr);
+  progress.Done();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  if (writer) {
+    writer->Finish();
+  } else {
+    render::WritePng(o.out, frame);
+  }
+  nlohmann::json extra;
+  extra["subcommand"] = "render";
+  extra["camera"] = o.camera;
+  extra["frames"] = taken;
+  extra["fps"] = video ? o.fps : 0;
+  extra["size"] = std::to_string(K.width) + "x" + std::to_string(K.height);
+  extra["simulated_s"] = sim.time_s();
+  extra["collected"] = sim.collected();
+  extra["ok"] = !sim.failed();
+  extra["failure"] = sim.Result().failure;
+  extra["overrides"] = o.sets;
+  extra["wall_s"] = wall_s;
+  extra["renderer"] = render::ThreadContext().description();
+  const nlohmann::json manifest = MakeManifest(argv, o.seed, {{"world", o.world}, {"params", o.params}}, extra);
+  WriteFileAtomic(o.out + ".json", manifest.dump(2) + "\n");
+
+  std::printf("%s: %ld frame%s of %dx%d, %.1f s simulated, collected %d%s\n", o.out.c_str(), taken, taken == 1 ? "" : "s",
+              K.width, K.height, sim.time_s(), sim.collected(), sim.failed() ? " (the run failed)" : "");
+  std::printf("  wall %.1f s (render %.1f s, encode %.1f s, physics and the rest %.1f s); manifest %s.json\n", wall_s,
+              render_s, encode_s, wall_s - render_s - encode_s, o.out.c_str());
+  if (sim.failed()) {
+    std::cerr << "formica render: the run failed at t = " << sim.time_s() << " s: " << sim.Result().failure << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace formica::app
