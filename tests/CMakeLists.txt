@@ -75,3 +75,10 @@ formica_add_test(render_test
   SOURCES render/render_test.cc
   LIBS formica_render formica_vision LABELS unit render)
 target_include_directories(render_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+formica_add_test(render_cli_test
+  SOURCES app/render_cli_test.cc
+  LIBS formica_render nlohmann_json::nlohmann_json PkgConfig::LIBAV LABELS integration render)
+target_compile_definitions(render_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+target_include_directories(render_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(render_cli_test formica)

@@ -10,7 +10,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -183,11 +182,13 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   // Open the output first so a bad path or size fails before any work.
   render::VideoOptions vo;
   vo.fps = o.fps;
+  vo.threads = 0;  // x264's own frame threads encode while the next frame renders
   std::unique_ptr<render::VideoWriter> writer;
   if (video) writer = std::make_unique<render::VideoWriter>(o.out, K.width, K.height, vo);
 
-  // The rasteriser may use every core here: a video is one run, not one of many.
-  render::SetRasterThreads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  // The rasteriser draws in this thread (measured on 2 cores: helper threads gained
+  // nothing while the encoder's threads are busy); LP_NUM_THREADS overrides.
+  render::SetRasterThreads(0);
   physics::PhysicsSim sim(world, genome, SeedsForReplicate(o.seed, 0));
   render::RenderOptions ro;
   ro.samples = choice.kind == CameraChoice::Kind::kRobot ? 1 : o.samples;
@@ -270,7 +271,10 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
     while (taken < frames && t >= due(taken)) take();
     progress.Update(taken, t);
   });
-  while (taken < frames && !sim.failed() && sim.time_s() < world.duration_s - 1e-9) sim.Step();
+  // The run goes on to the asked duration (the last frame lies within its last 1 / fps).
+  while (!sim.failed() && (taken < frames || sim.time_s() < duration - 1e-9) && sim.time_s() < world.duration_s - 1e-9) {
+    sim.Step();
+  }
   sim.set_step_observer(nullptr);
   progress.Done();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -73,7 +73,7 @@ struct RenderCommandOptions {
   std::string size;
   std::string camera = "overview";
   int pip = -1;
-  int samples = 4;
+  int samples = 1;  // 4 smooths edges at about 3.5x the render time (llvmpipe)
   std::vector<std::string> sets;
   std::string out;
 };

@@ -16,7 +16,10 @@
 namespace formica::render {
 namespace {
 
-constexpr const char* kVertexShader = R"(#version 330 core
+// Lighting is per vertex (a fixed light from above, 35% ambient): the scene is flat
+// faces and boxes, so this matches per-pixel lighting there and keeps the fragment
+// work (the bulk of a frame under llvmpipe) to one multiply, or one texture fetch.
+constexpr const char* kVertexShader = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
@@ -26,52 +29,54 @@ layout(location = 5) in vec4 a_m2;
 layout(location = 6) in vec4 a_m3;
 layout(location = 7) in int a_layer;
 uniform mat4 u_view_proj;
-out vec3 v_normal;
-out vec3 v_world;
+uniform vec3 u_light;
+out float v_light;
 out vec2 v_uv;
-out float v_top;
 flat out int v_layer;
+flat out float v_top;
 void main() {
   mat4 m = mat4(a_m0, a_m1, a_m2, a_m3);
   vec4 p = m * vec4(a_pos, 1.0);
   gl_Position = u_view_proj * p;
-  v_normal = mat3(m) * a_normal;
-  v_world = p.xyz;
+  vec3 n = normalize(mat3(m) * a_normal);
+  v_light = 0.35 + 0.65 * max(dot(n, u_light), 0.0);
+#if defined(MODE_FLOOR_TEXTURE)
+  v_uv = p.xy;
+#else
   v_uv = a_uv;
-  v_top = a_normal.z;
+#endif
   v_layer = a_layer;
+  v_top = a_normal.z;
 }
 )";
 
-// Modes: 0 plain colour, 1 tag (its image on the +z face), 2 textured part, 3 textured floor.
-constexpr const char* kFragmentShader = R"(#version 330 core
-in vec3 v_normal;
-in vec3 v_world;
+// One program per mode: plain colour, tag (its image on the +z face), textured part,
+// textured floor (the texture tiled in world x, y).
+constexpr const char* kFragmentShader = R"(
+in float v_light;
 in vec2 v_uv;
-in float v_top;
 flat in int v_layer;
+flat in float v_top;
 uniform vec4 u_colour;
-uniform int u_mode;
 uniform sampler2DArray u_tags;
 uniform sampler2D u_texture;
 uniform float u_tile;
-uniform vec3 u_light;
 out vec4 o_colour;
 void main() {
   vec3 base = u_colour.rgb;
-  if (u_mode == 1) {
-    if (v_top > 0.5) base = vec3(texture(u_tags, vec3(v_uv, float(v_layer))).r);
-  } else if (u_mode == 2) {
-    base *= texture(u_texture, v_uv).rgb;
-  } else if (u_mode == 3) {
-    base *= texture(u_texture, v_world.xy / u_tile).rgb;
-  }
-  vec3 n = normalize(v_normal);
-  if (!gl_FrontFacing) n = -n;
-  float light = 0.35 + 0.65 * max(dot(n, u_light), 0.0);
-  o_colour = vec4(base * light, 1.0);
+#if defined(MODE_TAG)
+  if (v_top > 0.5) base = vec3(texture(u_tags, vec3(v_uv, float(v_layer))).r);
+#elif defined(MODE_TEXTURE)
+  base *= texture(u_texture, v_uv).rgb;
+#elif defined(MODE_FLOOR_TEXTURE)
+  base *= texture(u_texture, v_uv / u_tile).rgb;
+#endif
+  o_colour = vec4(base * v_light, 1.0);
 }
 )";
+
+constexpr int kModes = 4;
+constexpr const char* kModeDefines[kModes] = {"MODE_PLAIN", "MODE_TAG", "MODE_TEXTURE", "MODE_FLOOR_TEXTURE"};
 
 // One instance: its model matrix (column-major) and a tag layer.
 struct Instance {
@@ -92,6 +97,10 @@ struct GpuMesh {
   Eigen::Vector3f centre{0, 0, 0};
   float radius = 0;  // bounding sphere about `centre`, mesh frame
 };
+
+// Parts are rigid placements without scale (meshes carry their own scale), so a
+// mesh's bounding sphere keeps its radius; a little slack for rounding.
+constexpr float kPartScale = 1.001f;
 
 struct Target {
   GLuint fbo = 0, colour = 0, depth = 0;          // the drawn (maybe multisampled) buffer
@@ -125,8 +134,11 @@ struct Renderer::Impl {
   const GlFunctions& gl;
   std::thread::id thread;
 
-  GLuint program = 0;
-  GLint u_view_proj = -1, u_colour = -1, u_mode = -1, u_tags = -1, u_texture = -1, u_tile = -1, u_light = -1;
+  struct Program {
+    GLuint id = 0;
+    GLint u_view_proj = -1, u_colour = -1, u_tags = -1, u_texture = -1, u_tile = -1, u_light = -1;
+  };
+  Program programs[kModes];
   std::vector<GpuMesh> meshes;      // the scene's meshes
   GpuMesh tag_box, floor_box, fence_x, fence_y, nest_disc;
   GLuint tag_array = 0;             // tag36h11 images, one layer per id
@@ -145,9 +157,10 @@ struct Renderer::Impl {
 
 namespace {
 
-GLuint Compile(const GlFunctions& gl, GLenum type, const char* source) {
+GLuint Compile(const GlFunctions& gl, GLenum type, const std::string& source) {
   const GLuint s = gl.CreateShader(type);
-  gl.ShaderSource(s, 1, &source, nullptr);
+  const char* text = source.c_str();
+  gl.ShaderSource(s, 1, &text, nullptr);
   gl.CompileShader(s);
   GLint ok = 0;
   gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -158,6 +171,27 @@ GLuint Compile(const GlFunctions& gl, GLenum type, const char* source) {
     throw std::runtime_error(std::string("shader compilation failed: ") + log);
   }
   return s;
+}
+
+GLuint Link(const GlFunctions& gl, const char* mode_define) {
+  const std::string head = std::string("#version 330 core\n#define ") + mode_define + "\n";
+  const GLuint vs = Compile(gl, GL_VERTEX_SHADER, head + kVertexShader);
+  const GLuint fs = Compile(gl, GL_FRAGMENT_SHADER, head + kFragmentShader);
+  const GLuint program = gl.CreateProgram();
+  gl.AttachShader(program, vs);
+  gl.AttachShader(program, fs);
+  gl.LinkProgram(program);
+  gl.DeleteShader(vs);
+  gl.DeleteShader(fs);
+  GLint ok = 0;
+  gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+    gl.DeleteProgram(program);
+    throw std::runtime_error(std::string("shader link failed: ") + log);
+  }
+  return program;
 }
 
 GpuMesh Upload(const GlFunctions& gl, const MeshData& mesh, GLuint instance_vbo) {
@@ -245,28 +279,16 @@ Renderer::Renderer(const SceneDesc& scene, const RenderOptions& options)
   const GlFunctions& gl = r.gl;
   if (options.samples < 1) throw std::invalid_argument("RenderOptions::samples must be >= 1");
 
-  const GLuint vs = Compile(gl, GL_VERTEX_SHADER, kVertexShader);
-  const GLuint fs = Compile(gl, GL_FRAGMENT_SHADER, kFragmentShader);
-  r.program = gl.CreateProgram();
-  gl.AttachShader(r.program, vs);
-  gl.AttachShader(r.program, fs);
-  gl.LinkProgram(r.program);
-  gl.DeleteShader(vs);
-  gl.DeleteShader(fs);
-  GLint ok = 0;
-  gl.GetProgramiv(r.program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048];
-    gl.GetProgramInfoLog(r.program, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("shader link failed: ") + log);
+  for (int m = 0; m < kModes; ++m) {
+    Impl::Program& p = r.programs[m];
+    p.id = Link(gl, kModeDefines[m]);
+    p.u_view_proj = gl.GetUniformLocation(p.id, "u_view_proj");
+    p.u_colour = gl.GetUniformLocation(p.id, "u_colour");
+    p.u_tags = gl.GetUniformLocation(p.id, "u_tags");
+    p.u_texture = gl.GetUniformLocation(p.id, "u_texture");
+    p.u_tile = gl.GetUniformLocation(p.id, "u_tile");
+    p.u_light = gl.GetUniformLocation(p.id, "u_light");
   }
-  r.u_view_proj = gl.GetUniformLocation(r.program, "u_view_proj");
-  r.u_colour = gl.GetUniformLocation(r.program, "u_colour");
-  r.u_mode = gl.GetUniformLocation(r.program, "u_mode");
-  r.u_tags = gl.GetUniformLocation(r.program, "u_tags");
-  r.u_texture = gl.GetUniformLocation(r.program, "u_texture");
-  r.u_tile = gl.GetUniformLocation(r.program, "u_tile");
-  r.u_light = gl.GetUniformLocation(r.program, "u_light");
 
   gl.GenBuffers(1, &r.instance_vbo);
   for (const MeshData& m : scene.meshes) r.meshes.push_back(Upload(gl, m, r.instance_vbo));
@@ -324,7 +346,9 @@ Renderer::~Renderer() {
     if (t.resolve_fbo) gl.DeleteFramebuffers(1, &t.resolve_fbo);
     if (t.resolve_colour) gl.DeleteRenderbuffers(1, &t.resolve_colour);
   }
-  if (r.program) gl.DeleteProgram(r.program);
+  for (const Impl::Program& p : r.programs) {
+    if (p.id) gl.DeleteProgram(p.id);
+  }
 }
 
 Image Renderer::Render(const SceneState& state, const CameraView& camera, int channels) {
@@ -383,12 +407,16 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
 
   const Eigen::Matrix4f view_proj = ProjectionMatrix(camera.K) * ViewMatrix(camera.X_WC);
   const Frustum frustum(view_proj);
-  gl.UseProgram(r.program);
-  gl.UniformMatrix4fv(r.u_view_proj, 1, GL_FALSE, view_proj.data());
   const Eigen::Vector3f light = Eigen::Vector3f(0.25f, 0.35f, 1.0f).normalized();
-  gl.Uniform3f(r.u_light, light.x(), light.y(), light.z());
-  gl.Uniform1i(r.u_tags, 0);
-  gl.Uniform1i(r.u_texture, 1);
+  for (const Impl::Program& p : r.programs) {
+    gl.UseProgram(p.id);
+    gl.UniformMatrix4fv(p.u_view_proj, 1, GL_FALSE, view_proj.data());
+    gl.Uniform3f(p.u_light, light.x(), light.y(), light.z());
+    if (p.u_tags >= 0) gl.Uniform1i(p.u_tags, 0);
+    if (p.u_texture >= 0) gl.Uniform1i(p.u_texture, 1);
+    if (p.u_tile >= 0) gl.Uniform1f(p.u_tile, static_cast<float>(r.scene.floor.texture_tile_m));
+  }
+  int current = -1;
 
   // Gather this frame's instances: each draw is (mesh, first instance, count, colour, mode, texture).
   struct Draw {
@@ -450,10 +478,16 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
       for (std::size_t b = 0; b < s.robot.size(); ++b) {
         for (const Part& part : s.robot[b].parts) {
           if (part.mesh < 0 || part.mesh >= static_cast<int>(r.meshes.size())) continue;
+          const GpuMesh& mesh = r.meshes[static_cast<std::size_t>(part.mesh)];
           const std::size_t first = r.instances.size();
           for (std::size_t i : seen) {
-            if (b < state.robots[i].size()) add(r.meshes[static_cast<std::size_t>(part.mesh)], state.robots[i][b] * part.X_BP, 0);
+            if (b >= state.robots[i].size()) continue;
+            // Each part is culled on its own: a robot's camera sees little of its robot.
+            const Eigen::Isometry3d X_WP = state.robots[i][b] * part.X_BP;
+            if (!frustum.Sees((X_WP * mesh.centre.cast<double>()).cast<float>(), mesh.radius * kPartScale)) continue;
+            add(mesh, X_WP, 0);
           }
+          if (r.instances.size() == first) continue;
           const int mode = part.texture >= 0 ? 2 : 0;
           const GLuint tex = part.texture >= 0 ? r.textures[static_cast<std::size_t>(part.texture)] : 0;
           draws.push_back({&r.meshes[static_cast<std::size_t>(part.mesh)], first, r.instances.size() - first, part.rgba, mode, tex});
@@ -472,7 +506,10 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
   gl.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), r.instances.data());
   gl.ActiveTexture(GL_TEXTURE0);
   gl.BindTexture(GL_TEXTURE_2D_ARRAY, r.tag_array);
-  for (const Draw& d : draws) {
+  // Nearest first (robots, tags, fence, nest, floor): the depth test then rejects hidden
+  // floor before it is shaded.
+  for (auto it = draws.rbegin(); it != draws.rend(); ++it) {
+    const Draw& d = *it;
     if (d.count == 0 || d.mesh->count == 0) continue;
     gl.BindVertexArray(d.mesh->vao);
     const std::size_t base = d.first * sizeof(Instance);
@@ -480,13 +517,16 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
       gl.VertexAttribPointer(3 + c, 4, GL_FLOAT, GL_FALSE, sizeof(Instance), reinterpret_cast<void*>(base + c * 4 * sizeof(float)));
     }
     gl.VertexAttribIPointer(7, 1, GL_INT, sizeof(Instance), reinterpret_cast<void*>(base + offsetof(Instance, layer)));
-    gl.Uniform4f(r.u_colour, d.rgba.x(), d.rgba.y(), d.rgba.z(), d.rgba.w());
-    gl.Uniform1i(r.u_mode, d.mode);
+    const Impl::Program& p = r.programs[d.mode];
+    if (d.mode != current) {
+      gl.UseProgram(p.id);
+      current = d.mode;
+    }
+    gl.Uniform4f(p.u_colour, d.rgba.x(), d.rgba.y(), d.rgba.z(), d.rgba.w());
     if (d.mode >= 2) {
       gl.ActiveTexture(GL_TEXTURE1);
       gl.BindTexture(GL_TEXTURE_2D, d.texture);
       gl.ActiveTexture(GL_TEXTURE0);
-      gl.Uniform1f(r.u_tile, static_cast<float>(s.floor.texture_tile_m));
     }
     gl.DrawElementsInstanced(GL_TRIANGLES, d.mesh->count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(d.count));
     ++stats_.draw_calls;

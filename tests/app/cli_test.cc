@@ -22,25 +22,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-
 fs::path Scratch() { return formica::testing::Scratch("cli"); }
+using formica::testing::Outcome;
+using formica::testing::RunFormica;
 using formica::testing::Slurp;
-
-Outcome RunFormica(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(FORMICA_BIN) + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  Outcome o;
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = Slurp(out);
-  o.err = Slurp(err);
-  return o;
-}
 
 fs::path Write(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path p = dir / name;
