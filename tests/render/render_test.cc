@@ -195,6 +195,43 @@ TEST(RenderTest, RobotMeshAppearsInTheOverviewWhereTheRobotIs) {
   EXPECT_FALSE(blue(static_cast<int>(empty->x()), static_cast<int>(empty->y())));
 }
 
+TEST(RenderTest, ATexturedFloorTilesItsTextureOverTheWorld) {
+  REQUIRE_OFFSCREEN();
+  SceneDesc scene = PlainScene();
+  // A 2 x 2 checker over a 1 m tile: dark where x and y fall in the same half of a metre.
+  Image checker(2, 2, 3);
+  for (int y = 0; y < 2; ++y) {
+    for (int x = 0; x < 2; ++x) {
+      for (int c = 0; c < 3; ++c) checker.row(y)[3 * x + c] = (x == y) ? 40 : 255;
+    }
+  }
+  scene.floor.texture = checker;
+  scene.floor.texture_tile_m = 1.0;
+  scene.floor.rgb = {1, 1, 1};
+  scene.nest = {-1.5, -1.5};
+  Renderer renderer(scene);
+  CameraView cam;
+  cam.K = Intrinsics{200, 200, 1.2, 0.1, 20};
+  cam.X_WC = LookAt({0.5, 0.5, 1.5}, {0.5, 0.5, 0});
+  const Image image = renderer.Render(SceneState{}, cam, 1);
+  WritePng(OutPath("textured_floor.png"), image);
+  // Texture row 0 is the image's top, which lies toward +y: (x < 0.5, y > 0.5) and
+  // (x > 0.5, y < 0.5) are dark, the others light; the pattern repeats each metre.
+  auto grey = [&](double x, double y) {
+    const auto uv = ProjectToPixel(cam, {x, y, 0});
+    return image.at(static_cast<int>(uv->x()), static_cast<int>(uv->y()));
+  };
+  EXPECT_LT(grey(0.25, 0.75), 90);
+  EXPECT_GT(grey(0.25, 0.25), 180);
+  EXPECT_LT(grey(0.75, 0.25), 90);
+  EXPECT_GT(grey(0.75, 0.75), 180);
+  // One tile over, the same (within filtering: linear and mipmapped sampling at another
+  // distance from the camera's axis).
+  EXPECT_LT(grey(1.25, 0.75), 90);
+  EXPECT_LT(grey(-0.75, 0.75), 90);
+  EXPECT_GT(grey(-0.75, 0.25), 180);
+}
+
 TEST(RenderTest, TheSameSceneRendersToTheSamePixels) {
   REQUIRE_OFFSCREEN();
   SceneDesc scene = PlainScene();
