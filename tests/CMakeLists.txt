@@ -82,3 +82,8 @@ formica_add_test(render_cli_test
 target_compile_definitions(render_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
 target_include_directories(render_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(render_cli_test formica)
+
+formica_add_test(detector_test
+  SOURCES vision/detector_test.cc
+  LIBS formica_render formica_vision LABELS unit render)
+target_include_directories(detector_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
