@@ -54,6 +54,7 @@ enum class StreamTag : std::uint64_t {
   kCompass = 8,   ///< physics: compass bias and noise
   kRange = 9,     ///< physics: range sensor noise
   kDetector = 10, ///< physics: detector miss draws
+  kImage = 11,    ///< physics: camera image noise (one stream per robot and frame)
 };
 
 /// Derives a seed for a stream of the given purpose and index (e.g. robot i).

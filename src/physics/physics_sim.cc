@@ -9,6 +9,9 @@
 
 #include "physics/frames.h"
 #include "physics/render_scene.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "vision/tag_detector.h"
 
 namespace formica::physics {
 
@@ -87,6 +90,14 @@ PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const Evalu
     noise_.emplace_back(DeriveSeed(seeds.behaviour, StreamTag::kSensorNoise, i));
   }
   BuildWorld(layout, tags_at);
+  if (spec_.detector == Detector::kCamera) {
+    camera_every_ = static_cast<int>(std::lround(spec_.control_rate_hz / spec_.camera_rate_hz));
+    image_seed_ = DeriveSeed(seeds.behaviour, StreamTag::kImage);
+    renderer_ = std::make_unique<render::Renderer>(*data_.scene);
+    vision::DetectorOptions options;
+    options.decimate = spec_.camera_decimate;
+    tag_detector_ = std::make_unique<vision::TagDetector>(options);
+  }
 
   TeamContext ctx;
   ctx.robots = world.robots;
@@ -326,25 +337,138 @@ std::vector<int> PhysicsSim::TagsInFootprint(int i) const {
 }
 
 std::vector<int> PhysicsSim::Detect(int i) {
+  std::vector<int> out;
+  for (const Sighting& s : Sightings(i)) out.push_back(s.tag);
+  return out;
+}
+
+std::vector<Sighting> PhysicsSim::Sightings(int i) {
   PhysicsRobot& r = robots_[static_cast<std::size_t>(i)];
-  const double miss = 1 - (1 - spec_.footprint_miss_rate) * (1 - world_.errors.detection_miss_rate);
-  std::vector<std::pair<int, bool>> now;
-  std::vector<int> seen;
+  const bool camera = spec_.detector == Detector::kCamera;
+  // The camera takes a frame every camera_every_ control periods.
+  if (camera && period_ % camera_every_ != 0) return {};
+  std::vector<int> decoded;
+  std::vector<Sighting> measured;
+  if (camera) measured = CameraSightings(i, decoded);
+
+  // Passes through the view by geometry: the injected miss is drawn once per pass.
+  const double injected = camera ? world_.errors.detection_miss_rate
+                                 : 1 - (1 - spec_.footprint_miss_rate) * (1 - world_.errors.detection_miss_rate);
+  const Eigen::Isometry3d X_RW = RootPose(i).inverse();
+  std::vector<PhysicsRobot::InView> now;
+  std::vector<Sighting> seen;
   for (int k : TagsInFootprint(i)) {
-    bool detected = false;
-    auto it = std::find_if(r.in_view.begin(), r.in_view.end(), [k](const auto& e) { return e.first == k; });
+    auto it = std::find_if(r.in_view.begin(), r.in_view.end(), [k](const auto& e) { return e.tag == k; });
+    PhysicsRobot::InView e{k, true, false};
     if (it != r.in_view.end()) {
-      detected = it->second;  // still the same pass through the view
+      e = *it;  // still the same pass through the view
     } else {
       ++tag_passes_;
-      detected = !(miss > 0) || detector_[static_cast<std::size_t>(i)].Uniform() >= miss;
-      tag_detections_ += detected;
+      e.keep = !(injected > 0) || detector_[static_cast<std::size_t>(i)].Uniform() >= injected;
     }
-    now.emplace_back(k, detected);
-    if (detected) seen.push_back(k);
+    const bool sensed = !camera || std::find(decoded.begin(), decoded.end(), k) != decoded.end();
+    if (sensed && !e.detected) {
+      e.detected = true;
+      ++tag_detections_;  // passes the detector saw (before the injected miss)
+    }
+    now.push_back(e);
+    if (!e.keep || !sensed) continue;
+    if (camera) {
+      for (const Sighting& m : measured) {
+        if (m.tag == k) seen.push_back(m);
+      }
+    } else {
+      const Vec2& p = tags_[static_cast<std::size_t>(k)].p_W;
+      const Eigen::Vector3d p_R = X_RW * Eigen::Vector3d(p.x(), p.y(), 0);
+      seen.push_back({k, Vec2(p_R.x(), p_R.y())});
+    }
   }
   r.in_view = std::move(now);
   return seen;
+}
+
+bool PhysicsSim::MayBeInView(int i) const {
+  // Any tag (on the floor, carried, delivered or falling) whose box could reach into the
+  // view: its centre within the footprint's bounds grown by the tag's half-diagonal and
+  // a margin for its height above the floor.
+  const std::vector<Vec2> q = Footprint(i);
+  if (q.empty()) return false;
+  Vec2 lo = q[0], hi = q[0];
+  for (const Vec2& p : q) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double m = 0.75 * spec_.tag.size_m + 0.03;
+  lo -= Vec2(m, m);
+  hi += Vec2(m, m);
+  for (const PhysicsTag& t : tags_) {
+    const btVector3& o = t.body->getWorldTransform().getOrigin();
+    if (o.x() >= lo.x() && o.x() <= hi.x() && o.y() >= lo.y() && o.y() <= hi.y()) return true;
+  }
+  return false;
+}
+
+int PhysicsSim::MatchTag(int id, Vec2 p_W) const {
+  // The tag whose image the detector decoded: of those printed with `id`, the one
+  // lying nearest the decoded position (ids repeat only beyond 587 tags).
+  int best = -1;
+  double best_d = 0.15;  // a decoded position is never this far from its tag
+  for (std::size_t k = static_cast<std::size_t>(id); k < tags_.size(); k += 587) {
+    if (TagId(static_cast<int>(k)) != id) continue;
+    const btVector3& o = tags_[k].body->getWorldTransform().getOrigin();
+    const double d = (Vec2(o.x(), o.y()) - p_W).norm();
+    if (d < best_d) best_d = d, best = static_cast<int>(k);
+  }
+  return best;
+}
+
+std::vector<Sighting> PhysicsSim::CameraSightings(int i, std::vector<int>& decoded) {
+  std::vector<Sighting> out;
+  if (spec_.camera_gating && !MayBeInView(i)) {
+    ++frames_gated_;
+    return out;
+  }
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = timing_ ? Clock::now() : Clock::time_point{};
+  const Eigen::Isometry3d X_WC = CameraPose(i);
+  render::CameraView cam;
+  cam.X_WC = X_WC;
+  cam.K = render::Intrinsics{spec_.camera_width, spec_.camera_height, spec_.camera_hfov_rad, 0.01, 50};
+  renderer_->Render(Snapshot(), cam, frame_, 1);
+  ++frames_rendered_;
+  if (spec_.camera_noise_sigma > 0) {
+    // One stream per robot and frame, so skipping a frame (gating) moves no other draw.
+    Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period_)));
+    for (std::uint8_t& px : frame_.pixels) {
+      const double v = px + noise.Normal(0.0, spec_.camera_noise_sigma);
+      px = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    }
+  }
+  const auto t1 = timing_ ? Clock::now() : Clock::time_point{};
+  const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};
+  // The tag's black square is 8 of its image's 10 cells across (tag36h11).
+  const std::vector<vision::Detection> found =
+      tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m);
+  for (const vision::Detection& d : found) {
+    ++tags_decoded_;
+    const Eigen::Vector3d p_C = render::R_CO() * d.p_OT;
+    const Eigen::Vector3d p_W = X_WC * p_C;
+    const int k = MatchTag(d.id, Vec2(p_W.x(), p_W.y()));
+    if (k < 0 || !tags_[static_cast<std::size_t>(k)].available) {
+      ++decoded_unusable_;  // a carried or delivered tag, or (never seen) a false positive
+      continue;
+    }
+    // Where the robot measures it: through its camera's mount, never the ground truth.
+    const Eigen::Vector3d p_R = plan_.X_RCamera * p_C;
+    decoded.push_back(k);
+    out.push_back({k, Vec2(p_R.x(), p_R.y())});
+  }
+  if (timing_) {
+    const auto t2 = Clock::now();
+    times_.render_s += std::chrono::duration<double>(t1 - t0).count();
+    times_.detect_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  return out;
 }
 
 void PhysicsSim::Attach(int i, int k) {
@@ -735,21 +859,18 @@ void PhysicsSim::Control(int i) {
           return;
         }
       }
-      const std::vector<int> seen = Detect(i);
+      const std::vector<Sighting> seen = Sightings(i);
       if (!seen.empty()) {
         // Approach the seen tag nearest the gripper, at its position measured from the robot.
-        const Eigen::Isometry3d X = RootPose(i);
-        const Eigen::Vector3d c = CarryPose(i).translation();
-        int best = seen[0];
+        const Vec2 carry_R(plan_.X_RCarry.translation().x(), plan_.X_RCarry.translation().y());
+        Sighting best = seen[0];
         double best_d = INFINITY;
-        for (int k : seen) {
-          const double dk = (tags_[static_cast<std::size_t>(k)].p_W - Vec2(c.x(), c.y())).norm();
+        for (const Sighting& k : seen) {
+          const double dk = (k.p_R - carry_R).norm();
           if (dk < best_d) best_d = dk, best = k;
         }
-        const Eigen::Vector3d rel = X.inverse() * Eigen::Vector3d(tags_[static_cast<std::size_t>(best)].p_W.x(),
-                                                                  tags_[static_cast<std::size_t>(best)].p_W.y(), 0);
-        r.tag = best;
-        r.tag_est = r.p_est + Eigen::Rotation2Dd(r.yaw_est) * Vec2(rel.x(), rel.y());
+        r.tag = best.tag;
+        r.tag_est = r.p_est + Eigen::Rotation2Dd(r.yaw_est) * best.p_R;
         r.approach_s = 0;
         r.mode = PhysicsMode::kApproaching;
         r.in_view.clear();
@@ -788,6 +909,7 @@ void PhysicsSim::Control(int i) {
         r.mode = PhysicsMode::kCounting;
         r.counted_turn = 0;
         r.counted.clear();
+        r.counted_true.clear();
         r.in_view.clear();
         Control(i);
         return;
@@ -820,9 +942,15 @@ void PhysicsSim::Control(int i) {
       for (int k : Detect(i)) {
         if (std::find(r.counted.begin(), r.counted.end(), k) == r.counted.end()) r.counted.push_back(k);
       }
+      for (const PhysicsRobot::InView& e : r.in_view) {
+        if (std::find(r.counted_true.begin(), r.counted_true.end(), e.tag) == r.counted_true.end()) r.counted_true.push_back(e.tag);
+      }
       r.counted_turn += std::fabs(r.dyaw_est);
       if (r.counted_turn >= kTwoPi) {
         r.neighbours = static_cast<int>(r.counted.size());
+        ++neighbour_counts_;
+        neighbours_true_ += static_cast<long>(r.counted_true.size());
+        neighbours_counted_ += r.neighbours;
         r.in_view.clear();
         team_->PickedUp(i, Observe(i), r.neighbours);
         r.mode = PhysicsMode::kReturning;
@@ -906,6 +1034,13 @@ EvaluationResult PhysicsSim::Result() const {
       {"fence_collisions", static_cast<double>(fence_collisions_)},
       {"tag_passes", static_cast<double>(tag_passes_)},
       {"tag_detections", static_cast<double>(tag_detections_)},
+      {"neighbour_counts", static_cast<double>(neighbour_counts_)},
+      {"neighbours_true", static_cast<double>(neighbours_true_)},
+      {"neighbours_counted", static_cast<double>(neighbours_counted_)},
+      {"camera_frames", static_cast<double>(frames_rendered_)},
+      {"camera_frames_gated", static_cast<double>(frames_gated_)},
+      {"tags_decoded", static_cast<double>(tags_decoded_)},
+      {"decoded_unusable", static_cast<double>(decoded_unusable_)},
       {"approach_failures", static_cast<double>(approach_failures_)},
       {"travel_steps", static_cast<double>(travel_steps_)},
       {"search_steps", static_cast<double>(search_steps_)},
@@ -928,7 +1063,7 @@ PhysicsEngine::PhysicsEngine() {
 
 std::string PhysicsEngine::description() const {
   return "Bullet (double precision) world: iAnt robots from URDF with motor-driven wheels, rigid-body "
-         "tags, odometry and compass localisation, footprint detector";
+         "tags, odometry and compass localisation, footprint detector or rendered camera + AprilTag detector";
 }
 
 std::vector<ConfigError> PhysicsEngine::Validate(const WorldSpec& world) const {
@@ -945,6 +1080,12 @@ std::shared_ptr<const EngineData> PhysicsEngine::Prepare(const WorldSpec& world,
     throw ConfigError(root.Child("physics").Location(), "physics.time_step_s",
                       "the control period (1 / robot.control_rate_hz) must be a whole number of time steps (got " +
                           FormatDouble(steps) + ")");
+  }
+  const double every = s.control_rate_hz / s.camera_rate_hz;
+  if (std::fabs(every - std::round(every)) > 1e-6 || std::round(every) < 1) {
+    throw ConfigError(root.Child("sensing").Location(), "sensing.camera.rate_hz",
+                      "must divide robot.control_rate_hz (" + FormatDouble(s.control_rate_hz) + " Hz) into whole periods (got " +
+                          FormatDouble(s.camera_rate_hz) + " Hz)");
   }
   const double periods = world.duration_s * s.control_rate_hz;
   if (std::fabs(periods - std::round(periods)) > 1e-6) {

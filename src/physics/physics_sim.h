@@ -17,7 +17,15 @@
 #include "core/random.h"
 #include "physics/physics_spec.h"
 #include "physics/robot_builder.h"
+#include "render/image.h"
 #include "render/scene.h"
+
+namespace formica::render {
+class Renderer;
+}
+namespace formica::vision {
+class TagDetector;
+}
 
 class btBroadphaseInterface;
 class btCollisionDispatcher;
@@ -83,8 +91,16 @@ struct PhysicsRobot {
   double counted_turn = 0;
   std::vector<int> counted;
   int neighbours = 0;
-  // Tags in the footprint at the last camera frame and whether each was detected.
-  std::vector<std::pair<int, bool>> in_view;
+  // Tags in the footprint (by geometry) at the last camera frame: each pass through the
+  // view draws the injected miss once (`keep`) and notes whether the detector saw it.
+  struct InView {
+    int tag;
+    bool keep;
+    bool detected;
+  };
+  std::vector<InView> in_view;
+  // Neighbour count: tags that passed through the view while turning (by geometry).
+  std::vector<int> counted_true;
   // Scripted wheel speeds (tests), rad/s.
   double script_left = 0, script_right = 0;
 };
@@ -102,6 +118,13 @@ struct PhysicsTag {
 /// CPU time spent in each phase of an evaluation (for benchmarks; never part of results).
 struct PhaseTimes {
   double physics_s = 0, sensing_s = 0, control_s = 0;
+  double render_s = 0, detect_s = 0;  ///< camera detector: parts of sensing_s
+};
+
+/// A tag a robot's detector reports, and where it measured it in the robot's frame.
+struct Sighting {
+  int tag = -1;
+  Vec2 p_R{0, 0};
 };
 
 class PhysicsSim {
@@ -145,9 +168,13 @@ class PhysicsSim {
   std::vector<Vec2> Footprint(int i) const;
   /// Tags whose centre lies in robot i's footprint (available ones only).
   std::vector<int> TagsInFootprint(int i) const;
-  /// The footprint detector's answer this frame: tags seen (each pass through the view
-  /// draws its miss once). Consumes detector draws.
-  std::vector<int> Detect(int i);
+  /// The detector's answer this frame: tags seen (each pass through the view draws the
+  /// injected miss once). Footprint: every tag whose centre lies in the footprint;
+  /// camera: the tags the rendered image's detector decoded. Consumes detector draws.
+  std::vector<Sighting> Sightings(int i);
+  std::vector<int> Detect(int i);  ///< the tags of Sightings(i)
+  /// The camera's last image of robot i (camera detector; empty before its first frame).
+  const render::Image& last_frame() const { return frame_; }
   /// The range sensor's three readings (left, centre, right), metres, with noise.
   std::array<double, 3> RangeReadings(int i);
   /// Puts robot i under direct wheel commands (rad/s) for tests.
@@ -183,6 +210,9 @@ class PhysicsSim {
   void Freeze();
   Observation Observe(int i) const;
   double CompassReading(int i);
+  std::vector<Sighting> CameraSightings(int i, std::vector<int>& decoded);
+  bool MayBeInView(int i) const;
+  int MatchTag(int id, Vec2 p_W) const;
   double ArenaHalfInner() const;
 
   const WorldSpec& world_;
@@ -212,6 +242,14 @@ class PhysicsSim {
 
   std::vector<Rng> motion_, encoder_, compass_, range_, detector_, noise_;
   std::unique_ptr<TeamController> team_;
+  // Camera detector: this evaluation's renderer and tag detector (made on its thread).
+  std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<vision::TagDetector> tag_detector_;
+  render::Image frame_;
+  int camera_every_ = 1;           // control periods per camera frame
+  std::uint64_t image_seed_ = 0;   // image noise: one stream per robot and frame
+  long frames_rendered_ = 0, frames_gated_ = 0, tags_decoded_ = 0, decoded_unusable_ = 0;
+  long neighbour_counts_ = 0, neighbours_true_ = 0, neighbours_counted_ = 0;
 
   std::string failure_;
   int collected_ = 0;

@@ -49,6 +49,9 @@ const std::vector<NumberKey>& NumberKeys() {
       {"robot", "beacon_range_m", "m", 0, kInf, false, 1, &PhysicsSpec::beacon_range_m, "range of the nest beacon a returning robot homes on"},
       {"robot", "heading_gain", "1/s", 0, 100, true, 1, &PhysicsSpec::heading_gain, "turn rate per radian of heading error while driving"},
       {"sensing", "camera.hfov_deg", "deg", 1, 170, false, kDeg, &PhysicsSpec::camera_hfov_rad, "horizontal field of view of the down camera"},
+      {"sensing", "camera.rate_hz", "Hz", 0, 1000, true, 1, &PhysicsSpec::camera_rate_hz, "camera frames per second (camera detector); must divide robot.control_rate_hz"},
+      {"sensing", "camera.decimate", "", 1, 8, false, 1, &PhysicsSpec::camera_decimate, "the tag detector's quad decimation (1 finds smaller tags, 2 is faster)"},
+      {"sensing", "camera.noise_sigma", "grey levels", 0, 255, false, 1, &PhysicsSpec::camera_noise_sigma, "sd of Gaussian noise added to each pixel of each frame"},
       {"sensing", "footprint.miss_rate", "probability", 0, 1, false, 1, &PhysicsSpec::footprint_miss_rate, "chance to miss a tag each time it enters the footprint, in [0, 1)"},
       {"sensing", "encoder.ticks_per_rev", "", 0, 1e9, false, 1, &PhysicsSpec::encoder_ticks_per_rev, "encoder resolution (0: exact)"},
       {"sensing", "encoder.slip_sigma", "", 0, 1, false, 1, &PhysicsSpec::encoder_slip_sigma, "relative sd of each wheel's measured distance per update"},
@@ -94,7 +97,8 @@ std::vector<KeyDoc> PhysicsKeys() {
   docs.push_back({"robot.right_wheel_joint", "string", "", d.right_wheel_joint, "the right driven wheel's continuous joint"});
   docs.push_back({"robot.camera_link", "string", "", d.camera_link, "the down camera's link (+x is the optical axis)"});
   docs.push_back({"robot.carry_link", "string", "", d.carry_link, "where a carried tag is held"});
-  docs.push_back({"sensing.detector", "string", "", "footprint", "footprint: a tag whose centre lies in the camera's ground footprint is seen"});
+  docs.push_back({"sensing.detector", "string", "", "footprint", "footprint: a tag whose centre lies in the camera's ground footprint is seen; camera: the rendered image goes through the tag detector and only a decoded tag is seen"});
+  docs.push_back({"sensing.camera.gating", "boolean", "", "true", "skip rendering and detection of frames in which no tag can be in view (results are identical)"});
   docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest) or perfect"});
   docs.push_back({"sensing.camera.width", "integer", "px", "160", "down camera image width"});
   docs.push_back({"sensing.camera.height", "integer", "px", "120", "down camera image height"});
@@ -163,6 +167,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
           if (i == 2 && key == "camera") {
             sub_allowed.push_back("width");
             sub_allowed.push_back("height");
+            sub_allowed.push_back("gating");
           }
           sub.ExpectKeys(sub_allowed);
         });
@@ -243,8 +248,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
         if (v == "footprint") {
           s.detector = Detector::kFootprint;
         } else if (v == "camera") {
-          n->Fail("the camera detector needs the renderer and the tag detector, which this build "
-                  "does not have yet; use footprint");
+          s.detector = Detector::kCamera;
         } else {
           n->Fail("unknown detector '" + v + "' (known: footprint, camera)");
         }
@@ -265,6 +269,9 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
     attempt([&] {
       auto cam = sections[2]->Find("camera");
       if (!cam || !cam->IsMap()) return;
+      attempt([&] {
+        if (auto n = cam->Find("gating")) s.camera_gating = n->AsBool();
+      });
       for (auto [key, field] : {std::pair{"width", &s.camera_width}, std::pair{"height", &s.camera_height}}) {
         attempt([&, key = key, field = field] {
           if (auto n = cam->Find(key)) {

@@ -60,6 +60,10 @@ struct PhysicsSpec {
   Localisation localisation = Localisation::kOdometry;
   int camera_width = 160, camera_height = 120;
   double camera_hfov_rad = 62.0 * 3.14159265358979323846 / 180.0;
+  double camera_rate_hz = 10.0;       ///< camera frames per second (camera detector; divides the control rate)
+  double camera_decimate = 2.0;      ///< the tag detector's quad decimation
+  double camera_noise_sigma = 0.0;   ///< Gaussian image noise, grey levels (0..255)
+  bool camera_gating = true;         ///< skip frames in which no tag can be in view (changes no result)
   double footprint_miss_rate = 0.0;  ///< chance to miss a tag each time it enters the footprint
   double encoder_ticks_per_rev = 0;  ///< 0: exact angles; else angles are quantised
   double encoder_slip_sigma = 0.0;   ///< relative sd of each wheel's distance per update

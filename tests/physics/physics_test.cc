@@ -305,7 +305,9 @@ void ExpectWorldError(const std::vector<std::string>& sets, const std::string& f
 }
 
 TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
-  ExpectWorldError({"sensing.detector=camera"}, "sensing.detector", "footprint");
+  ExpectWorldError({"sensing.detector=camera", "sensing.camera.rate_hz=3"}, "sensing.camera.rate_hz", "must divide");
+  ExpectWorldError({"sensing.camera.decimate=0.5"}, "sensing.camera.decimate", "must be >=");
+  ExpectWorldError({"sensing.camera.gating=maybe"}, "sensing.camera.gating", "");
   ExpectWorldError({"sensing.detector=sonar"}, "sensing.detector", "unknown detector");
   ExpectWorldError({"physics.time_step_s=0.03"}, "physics.time_step_s", "whole number");
   ExpectWorldError({"physics.time_step_s=-1"}, "physics.time_step_s", "must be >");
