@@ -19,3 +19,8 @@ target_link_libraries(render_bench PRIVATE formica_builtins)
 target_compile_definitions(render_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            FORMICA_BINARY_DIR="${CMAKE_BINARY_DIR}")
 set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(camera_bench camera_bench.cc)
+target_link_libraries(camera_bench PRIVATE formica_builtins)
+target_compile_definitions(camera_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(camera_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

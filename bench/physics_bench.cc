@@ -3,6 +3,7 @@
 // scaled one (60 robots, 2,560 tags, 30 x 30 m), with the cost per robot-second.
 //
 //   build/bin/physics_bench [--duration S] [--seed N] [--no-scale] [--set key=value ...]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -39,6 +40,14 @@ void RunOne(const char* label, const formica::WorldSpec& w, const formica::Genom
               t2 - t0, t1 - t0, run, sim.time_s() / (t2 - t0));
   std::printf("  split (wall, in the run): physics %.3f s, control %.3f s, sensing %.3f s\n", ph.physics_s,
               ph.control_s, ph.sensing_s);
+  if (ph.render_s + ph.detect_s > 0) {
+    std::printf("  camera (part of control): render %.3f s, detect %.3f s; %.0f frames rendered, %.0f gated, %.0f tags decoded\n",
+                ph.render_s, ph.detect_s, r.metric("camera_frames"), r.metric("camera_frames_gated"), r.metric("tags_decoded"));
+    std::printf("  detection miss rate %.3f (%.0f passes), decoder miss rate %.3f (%.0f whole passes), neighbour-count miss rate %.3f\n",
+                1 - r.metric("tag_detections") / std::max(1.0, r.metric("tag_passes")), r.metric("tag_passes"),
+                1 - r.metric("tag_detections_whole") / std::max(1.0, r.metric("tag_passes_whole")), r.metric("tag_passes_whole"),
+                1 - r.metric("neighbours_counted") / std::max(1.0, r.metric("neighbours_true")));
+  }
   std::printf("  per robot-second: %.2f us CPU\n", 1e6 * run / robot_s);
   std::printf("  collected %d, ok %s %s, pickups %.0f, robot collisions %.0f, pickup error %.3f m\n", r.collected,
               r.ok ? "yes" : "no", r.failure.c_str(), r.metric("pickups"), r.metric("robot_collisions"),

@@ -87,3 +87,9 @@ formica_add_test(detector_test
   SOURCES vision/detector_test.cc
   LIBS formica_render formica_vision LABELS unit render)
 target_include_directories(detector_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Whole camera-mode evaluations (seconds each): integration, not unit.
+formica_add_test(camera_mode_test
+  SOURCES physics/camera_mode_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS integration render)
+target_include_directories(camera_mode_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

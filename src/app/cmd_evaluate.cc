@@ -110,13 +110,32 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
   if (physics) {
     pooled("pickup", "pickups");
     pooled("arrival", "arrivals_informed");
-    double robot = 0, fence = 0, passes = 0, detections = 0;
+    double robot = 0, fence = 0, passes = 0, detections = 0, whole = 0, whole_detected = 0, nb_true = 0, nb_counted = 0, frames = 0,
+           gated = 0;
     for (const EvaluationResult& r : results) {
       if (!r.ok) continue;
       robot += r.metric("robot_collisions");
       fence += r.metric("fence_collisions");
       passes += r.metric("tag_passes");
       detections += r.metric("tag_detections");
+      whole += r.metric("tag_passes_whole");
+      whole_detected += r.metric("tag_detections_whole");
+      nb_true += r.metric("neighbours_true");
+      nb_counted += r.metric("neighbours_counted");
+      frames += r.metric("camera_frames");
+      gated += r.metric("camera_frames_gated");
+    }
+    auto rate = [](double missed_of, double of) { return of > 0 ? nlohmann::json(1 - missed_of / of) : nlohmann::json(nullptr); };
+    emergent["tag_passes"] = passes;
+    emergent["neighbour_count_miss_rate"] = rate(nb_counted, nb_true);
+    if (frames + gated > 0) {
+      // Camera detector: passes in which the tag's black square lay wholly in the image at
+      // least once, and the decoder's own miss rate among them (the rest of the detection
+      // miss rate is geometry: tags that only grazed the view).
+      emergent["tag_passes_whole"] = whole;
+      emergent["decoder_miss_rate"] = rate(whole_detected, whole);
+      emergent["camera_frames_per_evaluation"] = frames / static_cast<double>(collected.size());
+      emergent["camera_frames_gated_share"] = gated / (frames + gated);
     }
     const double ok_n = static_cast<double>(collected.size());
     emergent["robot_collisions_per_evaluation"] = robot / ok_n;

@@ -366,10 +366,18 @@ std::vector<Sighting> PhysicsSim::Sightings(int i) {
       ++tag_passes_;
       e.keep = !(injected > 0) || detector_[static_cast<std::size_t>(i)].Uniform() >= injected;
     }
+    if (camera && !e.whole && WholeInView(i, k)) {
+      e.whole = true;
+      ++tag_passes_whole_;
+    }
     const bool sensed = !camera || std::find(decoded.begin(), decoded.end(), k) != decoded.end();
     if (sensed && !e.detected) {
       e.detected = true;
       ++tag_detections_;  // passes the detector saw (before the injected miss)
+    }
+    if (e.whole && e.detected && !e.counted_whole) {
+      e.counted_whole = true;
+      ++tag_detections_whole_;
     }
     now.push_back(e);
     if (!e.keep || !sensed) continue;
@@ -406,6 +414,20 @@ bool PhysicsSim::MayBeInView(int i) const {
     if (o.x() >= lo.x() && o.x() <= hi.x() && o.y() >= lo.y() && o.y() <= hi.y()) return true;
   }
   return false;
+}
+
+bool PhysicsSim::WholeInView(int i, int k) const {
+  render::CameraView cam;
+  cam.X_WC = CameraPose(i);
+  cam.K = render::Intrinsics{spec_.camera_width, spec_.camera_height, spec_.camera_hfov_rad, 0.01, 50};
+  const Eigen::Isometry3d X_WT = FromBt(tags_[static_cast<std::size_t>(k)].body->getWorldTransform());
+  // The black square (8 of the image's 10 cells) is what the detector must see whole.
+  const double h = 0.4 * spec_.tag.size_m, z = 0.5 * spec_.tag.thickness_m;
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(h, h, z), Eigen::Vector3d(-h, h, z), Eigen::Vector3d(-h, -h, z), Eigen::Vector3d(h, -h, z)}) {
+    const auto uv = render::ProjectToPixel(cam, X_WT * c);
+    if (!uv || uv->x() < 0 || uv->y() < 0 || uv->x() >= cam.K.width || uv->y() >= cam.K.height) return false;
+  }
+  return true;
 }
 
 int PhysicsSim::MatchTag(int id, Vec2 p_W) const {
@@ -1037,6 +1059,8 @@ EvaluationResult PhysicsSim::Result() const {
       {"neighbour_counts", static_cast<double>(neighbour_counts_)},
       {"neighbours_true", static_cast<double>(neighbours_true_)},
       {"neighbours_counted", static_cast<double>(neighbours_counted_)},
+      {"tag_passes_whole", static_cast<double>(tag_passes_whole_)},
+      {"tag_detections_whole", static_cast<double>(tag_detections_whole_)},
       {"camera_frames", static_cast<double>(frames_rendered_)},
       {"camera_frames_gated", static_cast<double>(frames_gated_)},
       {"tags_decoded", static_cast<double>(tags_decoded_)},

@@ -97,6 +97,8 @@ struct PhysicsRobot {
     int tag;
     bool keep;
     bool detected;
+    bool whole = false;  ///< the tag's black square lay wholly inside the image in some frame of the pass
+    bool counted_whole = false;
   };
   std::vector<InView> in_view;
   // Neighbour count: tags that passed through the view while turning (by geometry).
@@ -212,6 +214,7 @@ class PhysicsSim {
   double CompassReading(int i);
   std::vector<Sighting> CameraSightings(int i, std::vector<int>& decoded);
   bool MayBeInView(int i) const;
+  bool WholeInView(int i, int k) const;
   int MatchTag(int id, Vec2 p_W) const;
   double ArenaHalfInner() const;
 
@@ -248,7 +251,7 @@ class PhysicsSim {
   render::Image frame_;
   int camera_every_ = 1;           // control periods per camera frame
   std::uint64_t image_seed_ = 0;   // image noise: one stream per robot and frame
-  long frames_rendered_ = 0, frames_gated_ = 0, tags_decoded_ = 0, decoded_unusable_ = 0;
+  long frames_rendered_ = 0, frames_gated_ = 0, tags_decoded_ = 0, decoded_unusable_ = 0, tag_passes_whole_ = 0, tag_detections_whole_ = 0;
   long neighbour_counts_ = 0, neighbours_true_ = 0, neighbours_counted_ = 0;
 
   std::string failure_;

@@ -1,13 +1,14 @@
 #include "vision/tag_detector.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
 extern "C" {
 #include <apriltag/apriltag.h>
-#include <apriltag/apriltag_pose.h>
 #include <apriltag/common/image_u8.h>
 #include <apriltag/common/matd.h>
 #include <apriltag/common/zarray.h>
@@ -56,19 +57,31 @@ std::vector<Detection> TagDetector::Detect(const std::uint8_t* grey, int width, 
     d.margin = det->decision_margin;
     d.centre = Eigen::Vector2d(det->c[0], det->c[1]);
     for (int c = 0; c < 4; ++c) d.corners[static_cast<std::size_t>(c)] = Eigen::Vector2d(det->p[c][0], det->p[c][1]);
-    apriltag_detection_info_t info{det, tag_size_m, K.fx, K.fy, K.cx, K.cy};
-    apriltag_pose_t pose{nullptr, nullptr};
-    d.pose_error = estimate_tag_pose(&info, &pose);
-    if (pose.R && pose.t) {
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) d.R_OT(i, j) = MATD_EL(pose.R, i, j);
-        d.p_OT(i) = MATD_EL(pose.t, i, 0);
-      }
+    // The pose from the homography: H maps the tag's square [-1, 1]^2 to pixels, so
+    // K^-1 H = s [r1 r2 t] with t in half tag sizes. (libapriltag's estimate_tag_pose
+    // refines this by orthogonal iteration but prints to stderr on ambiguous views.)
+    Eigen::Matrix3d H;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) H(i, j) = MATD_EL(det->H, i, j);
     }
-    // Debian's libapriltag exports no matd_* functions; a matd_t is one calloc'd block
-    // (its data is a flexible array member), which is all matd_destroy frees.
-    std::free(pose.R);
-    std::free(pose.t);
+    Eigen::Matrix3d Kinv = Eigen::Matrix3d::Identity();
+    Kinv(0, 0) = 1 / K.fx;
+    Kinv(1, 1) = 1 / K.fy;
+    Kinv(0, 2) = -K.cx / K.fx;
+    Kinv(1, 2) = -K.cy / K.fy;
+    Eigen::Matrix3d M = Kinv * H;
+    double scale = 2.0 / (M.col(0).norm() + M.col(1).norm());
+    if (M(2, 2) * scale < 0) scale = -scale;  // the tag lies in front of the camera
+    M *= scale;
+    d.p_OT = M.col(2) * (0.5 * tag_size_m);
+    Eigen::Matrix3d R;
+    R.col(0) = M.col(0);
+    R.col(1) = M.col(1);
+    R.col(2) = M.col(0).cross(M.col(1));
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    d.R_OT = svd.matrixU() * svd.matrixV().transpose();
+    // How far the fitted rotation's columns were from unit length: a quality figure.
+    d.pose_error = std::abs(M.col(0).norm() - 1) + std::abs(M.col(1).norm() - 1);
     out.push_back(d);
   }
   apriltag_detections_destroy(found);

@@ -35,7 +35,7 @@ struct Detection {
   std::array<Eigen::Vector2d, 4> corners{};     ///< pixels, counter-clockwise around the tag
   Eigen::Matrix3d R_OT = Eigen::Matrix3d::Identity();  ///< tag frame in the optical frame O
   Eigen::Vector3d p_OT{0, 0, 0};                ///< the tag's centre in O, metres
-  double pose_error = 0;     ///< object-space error of the pose fit
+  double pose_error = 0;     ///< how far the homography was from a rigid pose (0 = exact)
 };
 
 class TagDetector {

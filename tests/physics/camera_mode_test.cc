@@ -1,0 +1,112 @@
+// The camera detector in the loop: a camera-mode evaluation collects resources, is
+// bit-identical when repeated, and gating tag-free frames changes nothing.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "app/builtins.h"
+#include "core/params.h"
+#include "core/world_spec.h"
+#include "physics/physics_sim.h"
+#include "render/gl.h"
+
+namespace formica::physics {
+namespace {
+
+#define REQUIRE_OFFSCREEN()                                                                      \
+  do {                                                                                           \
+    std::string why;                                                                             \
+    if (!render::OffscreenAvailable(&why)) GTEST_SKIP() << "no off-screen OpenGL context here: " << why; \
+  } while (0)
+
+const std::string kSrc = FORMICA_SOURCE_DIR;
+
+struct CameraRun {
+  EvaluationResult result;
+  long frames = 0, gated = 0;
+};
+
+CameraRun RunCamera(const std::vector<std::string>& sets, std::uint64_t seed = 3) {
+  const Registry registry = BuiltinRegistry();
+  std::vector<ConfigOverride> overrides;
+  for (const std::string& s : sets) overrides.push_back(ConfigOverride::Parse(s));
+  const WorldSpec world = LoadWorldFile(kSrc + "/worlds/paper-physics-camera.yaml", overrides, registry);
+  const Genome genome = LoadGenomeFile(kSrc + "/worlds/params/paper-evolved.yaml", world.controller->parameters(),
+                                       world.controller_id);
+  PhysicsSim sim(world, genome, SeedsForReplicate(seed, 0));
+  sim.Run();
+  CameraRun out;
+  out.result = sim.Result();
+  out.frames = static_cast<long>(out.result.metric("camera_frames"));
+  out.gated = static_cast<long>(out.result.metric("camera_frames_gated"));
+  return out;
+}
+
+// Every metric but the frame bookkeeping, which gating is there to change.
+std::vector<Metric> Comparable(const EvaluationResult& r) {
+  std::vector<Metric> out;
+  for (const Metric& m : r.metrics) {
+    if (m.name != "camera_frames" && m.name != "camera_frames_gated") out.push_back(m);
+  }
+  return out;
+}
+
+void ExpectSame(const EvaluationResult& a, const EvaluationResult& b) {
+  EXPECT_EQ(a.collected, b.collected);
+  EXPECT_EQ(a.ok, b.ok);
+  const std::vector<Metric> ma = Comparable(a), mb = Comparable(b);
+  ASSERT_EQ(ma.size(), mb.size());
+  for (std::size_t k = 0; k < ma.size(); ++k) {
+    EXPECT_EQ(ma[k].name, mb[k].name);
+    EXPECT_EQ(ma[k].value, mb[k].value) << ma[k].name;  // bit-identical
+  }
+}
+
+const std::vector<std::string> kShort = {"evaluation.duration_s=100"};
+// Image noise costs a normal draw per pixel per frame: shorter runs.
+const std::vector<std::string> kNoisy = {"evaluation.duration_s=50"};
+
+TEST(CameraMode, AShortEvaluationCollectsAndRepeatsBitForBit) {
+  REQUIRE_OFFSCREEN();
+  const CameraRun a = RunCamera(kShort), b = RunCamera(kShort);
+  ASSERT_TRUE(a.result.ok) << a.result.failure;
+  EXPECT_GT(a.result.collected, 0);
+  EXPECT_GT(a.result.metric("tags_decoded"), 0);
+  EXPECT_GT(a.frames, 0);
+  // Found tags are decoded ones: every pickup followed a decode.
+  EXPECT_LE(a.result.metric("pickups"), a.result.metric("tags_decoded"));
+  ExpectSame(a.result, b.result);
+  EXPECT_EQ(a.frames, b.frames);
+}
+
+TEST(CameraMode, GatingTagFreeFramesChangesNothing) {
+  REQUIRE_OFFSCREEN();
+  std::vector<std::string> off = kShort;
+  off.push_back("sensing.camera.gating=false");
+  // With image noise too: its draws are per robot and frame, so skipped frames move none.
+  std::vector<std::string> noisy = kNoisy, noisy_off = kNoisy;
+  noisy_off.push_back("sensing.camera.gating=false");
+  noisy.push_back("sensing.camera.noise_sigma=4");
+  noisy_off.push_back("sensing.camera.noise_sigma=4");
+  const CameraRun gated = RunCamera(kShort), all = RunCamera(off);
+  EXPECT_GT(gated.gated, 0);
+  EXPECT_EQ(all.gated, 0);
+  EXPECT_EQ(gated.frames + gated.gated, all.frames);  // the same frames were due
+  ExpectSame(gated.result, all.result);
+  const CameraRun ngated = RunCamera(noisy), nall = RunCamera(noisy_off);
+  ExpectSame(ngated.result, nall.result);
+}
+
+TEST(CameraMode, ImageNoiseIsSeededAndHasAnEffect) {
+  REQUIRE_OFFSCREEN();
+  std::vector<std::string> heavy = kNoisy;
+  heavy.push_back("sensing.camera.noise_sigma=40");
+  const CameraRun a = RunCamera(heavy), b = RunCamera(heavy), clean = RunCamera(kNoisy);
+  ExpectSame(a.result, b.result);
+  // Heavy noise (sigma 40 grey levels) makes the decoder miss tags it sees whole when clean.
+  EXPECT_NE(a.result.metric("tags_decoded"), clean.result.metric("tags_decoded"));
+}
+
+}  // namespace
+}  // namespace formica::physics
