@@ -508,7 +508,9 @@ void PhysicsSim::Attach(int i, int k) {
   const Eigen::Isometry3d X_BW = FromBt(chassis->getCenterOfMassTransform()).inverse();
   // Held in the gripper it touches nothing (dragged through the nest's pile of
   // delivered tags it would keep the pile awake and scatter it).
-  t.body->getBroadphaseProxy()->m_collisionFilterMask = 0;
+  // Re-added so the broadphase forgets its pairs (a mask changed in place keeps them).
+  dynamics_->removeRigidBody(t.body);
+  dynamics_->addRigidBody(t.body, kGroupTag, 0);
   auto* c = new btFixedConstraint(*chassis, *t.body, ToBt(X_BW * X_WCarry), btTransform::getIdentity());
   dynamics_->addConstraint(c, true);
   r.carry = c;
@@ -566,7 +568,11 @@ void PhysicsSim::Release(int i) {
   PhysicsTag& t = tags_[static_cast<std::size_t>(r.tag)];
   t.carried = false;
   t.delivered = InNest(i);
-  t.body->getBroadphaseProxy()->m_collisionFilterMask = kGroupFloor | kGroupFence | kGroupTag;
+  // Re-added with its full mask: changing the mask in place would not make the
+  // broadphase pair it with the floor it already overlaps, and it fell through
+  // (seen: 7 of 60 evaluations failed so, a tag in free fall for one control period).
+  dynamics_->removeRigidBody(t.body);
+  dynamics_->addRigidBody(t.body, kGroupTag, kGroupFloor | kGroupFence | kGroupTag);
   t.body->setDeactivationTime(0);
   // The gripper lets go of it flat, just above the floor, where it is held.
   const Eigen::Isometry3d X_WT = FromBt(t.body->getCenterOfMassTransform());
@@ -711,16 +717,23 @@ void PhysicsSim::SteerTo(int i, Vec2 goal_W, double speed) {
 
 std::array<double, 3> PhysicsSim::RangeReadings(int i) {
   const Eigen::Isometry3d X = RootPose(i);
-  const Eigen::Vector3d from_R(plan_.front_x_m + 0.005, 0, plan_.sensor_height_m);
+  // The rays start inside the robot's own chassis (its bodies are not hit) and readings
+  // are measured from its front: a ray that started at the front would begin inside a
+  // touching robot or fence and miss it (Bullet reports no hit from inside a convex
+  // shape), and two robots would push each other head-on for ever, unseen.
+  const double inset = std::min(0.1, plan_.front_x_m + 0.5 * plan_.radius_m);
+  const Eigen::Vector3d from_R(plan_.front_x_m - inset, 0, plan_.sensor_height_m);
   const btVector3 from = ToBt(Eigen::Vector3d(X * from_R));
+  const double length = spec_.range_max_m + inset;
   std::array<double, 3> reading;
   for (int k = 0; k < 3; ++k) {
     const double a = (1 - k) * 0.5 * spec_.range_fov_rad;  // left, centre, right
     const Eigen::Vector3d dir = X.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-    const btVector3 to = from + ToBt(Eigen::Vector3d(spec_.range_max_m * dir));
+    const btVector3 to = from + ToBt(Eigen::Vector3d(length * dir));
     RayHit hit(from, to, i);
     dynamics_->rayTest(from, to, hit);
-    reading[static_cast<std::size_t>(k)] = hit.hasHit() ? hit.m_closestHitFraction * spec_.range_max_m : spec_.range_max_m;
+    reading[static_cast<std::size_t>(k)] =
+        hit.hasHit() ? std::max(0.0, hit.m_closestHitFraction * length - inset) : spec_.range_max_m;
     if (spec_.range_sigma_m > 0) reading[static_cast<std::size_t>(k)] += range_[static_cast<std::size_t>(i)].Normal(0.0, spec_.range_sigma_m);
   }
   return reading;
