@@ -9,6 +9,8 @@
 // are those in which the tag's black square lay wholly in the image in some frame.
 // The detection miss rate counts every pass; the decoder miss rate only whole ones
 // (the rest is geometry: tags that only grazed the view).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -63,8 +65,13 @@ int main(int argc, char** argv) {
         // The camera sits 0.24 m ahead of the axle: start it short of the first tag.
         sim.Place(0, x0 - 0.6, 0.0, 0.0);
         const double w = speed / 0.04;
-        sim.Script(0, w, w);
         while (sim.RootPose(0).translation().x() < x0 + 0.3 * 28 && sim.time_s() < 300) {
+          // Held on the line y = 0 (open-loop driving drifts ~0.7 m over 9 m): a small
+          // correction of the wheel speeds from the true lateral offset and heading.
+          const Eigen::Isometry3d X = sim.RootPose(0);
+          const double yaw = std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+          const double turn = std::clamp(-4.0 * X.translation().y() - 2.0 * yaw, -0.5, 0.5);
+          sim.Script(0, w * (1 - turn), w * (1 + turn));
           sim.Step();
           sim.Sightings(0);
         }

@@ -42,7 +42,7 @@ sensing:
   detector: camera               # rendered image -> AprilTag detector; only decoded tags are found
   localisation: odometry         # wheel encoders + compass, fixed at the nest
   # 0.20 m up: the tag's 4 cm black square is 27 px across, enough at decimate 2
-  # (bench/camera_bench: no decoder misses of whole passes at search or travel speed).
+  # (bench/camera_bench: 1 of 98 tags seen whole missed, at search and at travel speed).
   camera: {width: 160, height: 120, hfov_deg: 62, rate_hz: 10, decimate: 2, noise_sigma: 0, gating: true}
   footprint: {miss_rate: 0}
   encoder: {ticks_per_rev: 1024, slip_sigma: 0.02}

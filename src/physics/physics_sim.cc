@@ -351,26 +351,31 @@ std::vector<Sighting> PhysicsSim::Sightings(int i) {
   std::vector<Sighting> measured;
   if (camera) measured = CameraSightings(i, decoded);
 
-  // Passes through the view by geometry: the injected miss is drawn once per pass.
-  const double injected = camera ? world_.errors.detection_miss_rate
-                                 : 1 - (1 - spec_.footprint_miss_rate) * (1 - world_.errors.detection_miss_rate);
+  // Passes through the view by geometry. Per pass, the footprint detector draws its own
+  // miss (sensing.footprint.miss_rate: part of the measured detection miss rate) and
+  // either detector the injected one (errors.detection_miss_rate, on top).
+  const double injected = world_.errors.detection_miss_rate;
   const Eigen::Isometry3d X_RW = RootPose(i).inverse();
   std::vector<PhysicsRobot::InView> now;
   std::vector<Sighting> seen;
+  Rng& draws = detector_[static_cast<std::size_t>(i)];
   for (int k : TagsInFootprint(i)) {
     auto it = std::find_if(r.in_view.begin(), r.in_view.end(), [k](const auto& e) { return e.tag == k; });
     PhysicsRobot::InView e{k, true, false};
+    bool footprint_sees = false;
     if (it != r.in_view.end()) {
       e = *it;  // still the same pass through the view
+      footprint_sees = e.detected;
     } else {
       ++tag_passes_;
-      e.keep = !(injected > 0) || detector_[static_cast<std::size_t>(i)].Uniform() >= injected;
+      if (!camera) footprint_sees = !(spec_.footprint_miss_rate > 0) || draws.Uniform() >= spec_.footprint_miss_rate;
+      e.keep = !(injected > 0) || draws.Uniform() >= injected;
     }
     if (camera && !e.whole && WholeInView(i, k)) {
       e.whole = true;
       ++tag_passes_whole_;
     }
-    const bool sensed = !camera || std::find(decoded.begin(), decoded.end(), k) != decoded.end();
+    const bool sensed = camera ? std::find(decoded.begin(), decoded.end(), k) != decoded.end() : footprint_sees;
     if (sensed && !e.detected) {
       e.detected = true;
       ++tag_detections_;  // passes the detector saw (before the injected miss)

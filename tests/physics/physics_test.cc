@@ -139,6 +139,28 @@ TEST(PhysicsFootprint, ATagInsideTheFootprintIsSeenAndOneOutsideIsNot) {
   EXPECT_EQ(sim->TagsInFootprint(0), (std::vector<int>{5}));  // (-0.10, 0) is now cx ahead
 }
 
+TEST(PhysicsFootprint, TheMeasuredDetectionMissRateRecoversTheFootprintsMissRate) {
+  // 300 tags 0.4 m apart; the robot's camera is put over each in turn, then over bare
+  // floor: 300 passes through the view, each missed with probability 0.3.
+  ScriptedPhysics p(1, Concat(kNoiseOff, {"sensing.footprint.miss_rate=0.3"}));
+  std::vector<Vec2> tags;
+  for (int a = 0; a < 20; ++a) {
+    for (int b = 0; b < 15; ++b) tags.emplace_back(-3.8 + 0.4 * a, -3.0 + 0.4 * b);
+  }
+  auto sim = p.Sim(tags, 9);
+  for (const Vec2& t : tags) {
+    sim->Place(0, t.x() - 0.24, t.y(), 0.0);  // the camera 0.24 m ahead of the axle
+    sim->Sightings(0);
+    sim->Place(0, t.x() - 0.24, t.y() + 0.2, 0.0);  // between tags: the pass ends
+    sim->Sightings(0);
+  }
+  const EvaluationResult r = sim->Result();
+  const double passes = r.metric("tag_passes"), seen = r.metric("tag_detections");
+  EXPECT_EQ(passes, 300);
+  // Binomial: sd = sqrt(0.3 * 0.7 / 300) = 0.026; 3 sd.
+  EXPECT_NEAR(1 - seen / passes, 0.3, 0.08);
+}
+
 TEST(PhysicsCarry, ACarriedTagMovesWithTheRobotAndLiesInTheNestAfterRelease) {
   ScriptedPhysics p(1);
   auto sim = p.Sim({Vec2(-1.85, 0.0)});
