@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/emergent.h"
 #include "app/manifest.h"
 #include "core/engine.h"
 #include "core/io.h"
@@ -85,69 +86,8 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
     return 1;
   }
   const Summary s = Summarize(collected);
-  // The physics world's emergent errors, pooled over every successful evaluation:
-  // each reports the mean and sd of its own n events, so the pooled figures are exact.
-  nlohmann::json emergent;
-  auto pooled = [&](const std::string& key, const std::string& count) {
-    double n_all = 0, sum = 0, sq = 0;
-    for (const EvaluationResult& r : results) {
-      if (!r.ok) continue;
-      const double nk = r.metric(count), mk = r.metric(key + "_error_mean_m"), sk = r.metric(key + "_error_sd_m");
-      n_all += nk;
-      sum += nk * mk;
-      sq += (nk > 1 ? (nk - 1) * sk * sk : 0.0) + nk * mk * mk;
-    }
-    nlohmann::json e;
-    e["n"] = n_all;
-    const double mean = n_all > 0 ? sum / n_all : 0.0;
-    e["mean_m"] = n_all > 0 ? nlohmann::json(mean) : nlohmann::json(nullptr);
-    e["sd_m"] = n_all > 1 ? nlohmann::json(std::sqrt(std::max(0.0, (sq - n_all * mean * mean) / (n_all - 1))))
-                          : nlohmann::json(nullptr);
-    emergent[key + "_error"] = e;
-  };
-  const bool physics = std::any_of(results.front().metrics.begin(), results.front().metrics.end(),
-                                   [](const Metric& m) { return m.name == "pickup_error_mean_m"; });
-  if (physics) {
-    pooled("pickup", "pickups");
-    pooled("arrival", "arrivals_informed");
-    double robot = 0, fence = 0, passes = 0, detections = 0, whole = 0, whole_detected = 0, nb_true = 0, nb_counted = 0, frames = 0,
-           gated = 0;
-    for (const EvaluationResult& r : results) {
-      if (!r.ok) continue;
-      robot += r.metric("robot_collisions");
-      fence += r.metric("fence_collisions");
-      passes += r.metric("tag_passes");
-      detections += r.metric("tag_detections");
-      whole += r.metric("tag_passes_whole");
-      whole_detected += r.metric("tag_detections_whole");
-      nb_true += r.metric("neighbours_true");
-      nb_counted += r.metric("neighbours_counted");
-      frames += r.metric("camera_frames");
-      gated += r.metric("camera_frames_gated");
-    }
-    auto rate = [](double missed_of, double of) { return of > 0 ? nlohmann::json(1 - missed_of / of) : nlohmann::json(nullptr); };
-    emergent["tag_passes"] = passes;
-    emergent["neighbour_count_miss_rate"] = rate(nb_counted, nb_true);
-    if (frames + gated > 0) {
-      // Camera detector: passes in which the tag's black square lay wholly in the image at
-      // least once, and the decoder's own miss rate among them (the rest of the detection
-      // miss rate is geometry: tags that only grazed the view).
-      emergent["tag_passes_whole"] = whole;
-      emergent["decoder_miss_rate"] = rate(whole_detected, whole);
-      emergent["camera_frames_per_evaluation"] = frames / static_cast<double>(collected.size());
-      emergent["camera_frames_gated_share"] = gated / (frames + gated);
-    }
-    const double ok_n = static_cast<double>(collected.size());
-    emergent["robot_collisions_per_evaluation"] = robot / ok_n;
-    emergent["fence_collisions_per_evaluation"] = fence / ok_n;
-    emergent["detection_miss_rate"] = passes > 0 ? nlohmann::json(1 - detections / passes) : nlohmann::json(nullptr);
-    emergent["failed_evaluations"] = failed;
-    nlohmann::json reasons = nlohmann::json::array();
-    for (const EvaluationResult& r : results) {
-      if (!r.ok) reasons.push_back(r.failure);
-    }
-    emergent["failures"] = reasons;
-  }
+  const bool physics = IsPhysicsResult(results.front());
+  const nlohmann::json emergent = physics ? EmergentErrors(results) : nlohmann::json();
   if (o.format == "json") {
     nlohmann::json j;
     j["n"] = s.n;
@@ -187,7 +127,8 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
       }
       std::cout << "collisions per evaluation: robot-robot " << emergent["robot_collisions_per_evaluation"].get<double>()
                 << ", robot-fence " << emergent["fence_collisions_per_evaluation"].get<double>()
-                << "; footprint miss rate " << fmt(emergent["detection_miss_rate"]) << "\n";
+                << "; detection miss rate " << fmt(emergent["detection_miss_rate"]) << ", neighbour-count miss rate "
+                << fmt(emergent["neighbour_count_miss_rate"]) << "\n";
       for (const auto& reason : emergent["failures"]) std::cout << "failed: " << reason.get<std::string>() << "\n";
     }
     if (!o.out.empty()) std::cout << "results in " << o.out << "/evaluations.csv\n";

@@ -63,6 +63,21 @@ struct ExperimentOptions {
 void AddExperimentOptions(CLI::App& app, ExperimentOptions& o);
 int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv);
 
+/// Options of `formica compare`.
+struct CompareOptions {
+  std::vector<std::string> params;
+  std::vector<std::string> worlds;
+  int replicates = 30;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::vector<std::string> sets;
+  std::string out;
+  bool no_figures = false;
+};
+
+void AddCompareOptions(CLI::App& app, CompareOptions& o);
+int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+
 /// Options of `formica render`.
 struct RenderCommandOptions {
   std::string world;

@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
                                             "re-evaluation, parameter swapping, tables, figures, report");
   app::AddExperimentOptions(*experiment, exp);
 
+  app::CompareOptions cmp;
+  CLI::App* compare = app.add_subcommand("compare", "evaluate parameter sets in several worlds on paired layouts "
+                                         "(grid vs physics): tables, paired tests, emergent errors, figures");
+  app::AddCompareOptions(*compare, cmp);
+
   app::RenderCommandOptions ren;
   CLI::App* render = app.add_subcommand("render", "a headless video (MP4) or still (PNG) of a physics-world run");
   app::AddRenderOptions(*render, ren);
@@ -56,6 +61,7 @@ int main(int argc, char** argv) {
     if (*evaluate) return app::RunEvaluate(eval, registry, args);
     if (*evolve) return app::RunEvolve(evo, registry, args);
     if (*experiment) return app::RunExperimentCommand(exp, registry, args);
+    if (*compare) return app::RunCompare(cmp, registry, args);
     if (*render) return app::RunRender(ren, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
     if (*plugins) return app::RunPlugins(registry);

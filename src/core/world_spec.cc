@@ -177,15 +177,22 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     auto ev = root.Find("evaluation");
     if (!ev) return;
     ev->ExpectKeys({"ticks", "duration_s"});
+    // Both written: an override (--set) of one replaces the file's other; both in the
+    // file (or both overridden) is an error.
+    bool use_ticks = true, use_duration = true;
     if (ev->Has("ticks") && ev->Has("duration_s")) {
-      ev->Child("duration_s").Fail("set either evaluation.ticks or evaluation.duration_s, not both");
+      const bool t_set = ev->Child("ticks").Location().rfind("--set", 0) == 0;
+      const bool d_set = ev->Child("duration_s").Location().rfind("--set", 0) == 0;
+      if (t_set == d_set) ev->Child("duration_s").Fail("set either evaluation.ticks or evaluation.duration_s, not both");
+      use_ticks = t_set;
+      use_duration = d_set;
     }
-    if (auto t = ev->Find("ticks")) {
+    if (auto t = ev->Find("ticks"); t && use_ticks) {
       const long long v = t->AsInt();
       if (v < 1) t->Fail("must be >= 1 (got " + std::to_string(v) + ")");
       w.duration_s = TicksToSeconds(static_cast<double>(v));
     }
-    if (auto d = ev->Find("duration_s")) {
+    if (auto d = ev->Find("duration_s"); d && use_duration) {
       const double v = d->AsDouble();
       if (v <= 0) d->Fail("must be > 0 (got " + FormatDouble(v) + ")");
       w.duration_s = v;

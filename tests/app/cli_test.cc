@@ -284,3 +284,63 @@ TEST(CliTest, EvaluatePhysicsWorldReportsEmergentErrors) {
   EXPECT_EQ(e["failed_evaluations"], 0);
   EXPECT_TRUE(fs::exists(dir / "run" / "evaluations.csv"));
 }
+
+namespace {
+
+TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
+  const fs::path dir = Scratch();
+  const std::string src = FORMICA_SOURCE_DIR;
+  const fs::path out = dir / "cmp";
+  const Outcome o = RunFormica("compare --params " + src + "/worlds/params/paper-evolved.yaml --worlds " + src +
+                                   "/worlds/paper-grid.yaml," + src + "/worlds/paper-physics.yaml --replicates 3"
+                                   " --set evaluation.duration_s=60 --threads 2 --out " + out.string(),
+                               dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  for (const char* f : {"results.csv", "summary.csv", "paired.csv", "emergent.json", "report.md", "manifest.json", "compare.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const std::string summary = Slurp(out / "summary.csv");
+  EXPECT_NE(summary.find("paper-evolved,paper-grid,grid,3,0,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("paper-evolved,paper-physics,physics,3,0,"), std::string::npos) << summary;
+  const std::string paired = Slurp(out / "paired.csv");
+  EXPECT_NE(paired.find("paper-evolved,paper-physics,paper-grid,3,"), std::string::npos) << paired;
+  const nlohmann::json e = nlohmann::json::parse(Slurp(out / "emergent.json"));
+  EXPECT_TRUE(e["paper-evolved"]["paper-physics"].contains("pickup_error"));
+  EXPECT_TRUE(e["paper-evolved"]["paper-grid"].is_null());
+  // The grid's results are those `evaluate` gives for the same seeds.
+  const Outcome g = RunFormica("evaluate --world " + src + "/worlds/paper-grid.yaml --params " + src +
+                                   "/worlds/params/paper-evolved.yaml --replicates 3 --set evaluation.duration_s=60 --format json",
+                               dir);
+  ASSERT_EQ(g.code, 0) << g.err;
+  const double mean = nlohmann::json::parse(g.out)["mean"].get<double>();
+  std::istringstream rows(summary);
+  std::string line;
+  std::getline(rows, line);
+  std::getline(rows, line);  // the grid's row
+  std::vector<std::string> cells;
+  std::stringstream ls(line);
+  for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+  ASSERT_GT(cells.size(), 5u);
+  EXPECT_DOUBLE_EQ(std::stod(cells[5]), mean);
+}
+
+TEST(CliTest, CompareRefusesOneWorldAndUnpairableWorlds) {
+  const fs::path dir = Scratch();
+  const std::string src = FORMICA_SOURCE_DIR;
+  const Outcome one = RunFormica("compare --params " + src + "/worlds/params/paper-evolved.yaml --worlds " + src +
+                                     "/worlds/paper-grid.yaml --out " + (dir / "x").string(),
+                                 dir);
+  EXPECT_EQ(one.code, 2);
+  EXPECT_NE(one.err.find("at least two worlds"), std::string::npos) << one.err;
+  const fs::path other = Write(dir, "small.yaml", Slurp(src + "/worlds/paper-grid.yaml") + "\n");
+  std::string text = Slurp(other);
+  text.replace(text.find("cells: 90"), 9, "cells: 60");
+  std::ofstream(other) << text;
+  const Outcome bad = RunFormica("compare --params " + src + "/worlds/params/paper-evolved.yaml --worlds " + src +
+                                     "/worlds/paper-grid.yaml," + other.string() + " --out " + (dir / "y").string(),
+                                 dir);
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("cannot be paired"), std::string::npos) << bad.err;
+}
+
+}  // namespace

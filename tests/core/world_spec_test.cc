@@ -115,5 +115,17 @@ TEST(WorldSpecTest, ShippedPaperWorld) {
   EXPECT_NE(w.hash, 0u);
 }
 
+// Tests that --set of the evaluation's length replaces the file's other way of writing
+// it (the grid world says ticks; compare sets duration_s on every world).
+TEST(WorldSpecTest, AnOverriddenLengthReplacesTheFilesOther) {
+  const WorldSpec w = LoadWorldFile(FORMICA_SOURCE_DIR "/worlds/paper-grid.yaml",
+                                    {ConfigOverride::Parse("evaluation.duration_s=60")}, TestRegistry());
+  EXPECT_NEAR(w.duration_s, 60, 1e-9);
+  EXPECT_THROW(LoadWorldFile(FORMICA_SOURCE_DIR "/worlds/paper-grid.yaml",
+                             {ConfigOverride::Parse("evaluation.duration_s=60"), ConfigOverride::Parse("evaluation.ticks=10")},
+                             TestRegistry()),
+               ConfigError);
+}
+
 }  // namespace
 }  // namespace formica

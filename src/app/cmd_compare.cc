@@ -1,0 +1,199 @@
+// `formica compare`: parameter sets evaluated in several worlds on paired layouts and
+// seeds (SPEC §8) — resources collected per world with 95% intervals, the gap to the
+// first world, paired differences with a paired t-test, each physics world's emergent
+// errors — written as CSV tables, a report, figures and a manifest.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "app/emergent.h"
+#include "app/manifest.h"
+#include "core/io.h"
+#include "core/world_spec.h"
+#include "experiments/compare.h"
+#include "ga/evaluator.h"
+
+#ifndef FORMICA_SCRIPTS_DIR
+#define FORMICA_SCRIPTS_DIR ""
+#endif
+
+namespace formica::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Short, unique labels from file names: "paper-grid", "paper-physics", ...
+std::vector<std::string> Labels(const std::vector<std::string>& files) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string stem = fs::path(files[i]).stem().string();
+    const bool taken = std::find(out.begin(), out.end(), stem) != out.end();
+    out.push_back(taken ? stem + "-" + std::to_string(i + 1) : stem);
+  }
+  return out;
+}
+
+std::string Num(double v) { return std::isfinite(v) ? FormatDouble(v) : ""; }
+std::string Num(const nlohmann::json& v) { return v.is_number() ? FormatDouble(v.get<double>()) : ""; }
+
+}  // namespace
+
+void AddCompareOptions(CLI::App& app, CompareOptions& o) {
+  app.add_option("--params", o.params, "parameter file(s) (YAML); repeat for several")->required();
+  app.add_option("--worlds", o.worlds, "world files, comma-separated; the first is the reference")
+      ->required()
+      ->delimiter(',');
+  app.add_option("--replicates", o.replicates, "paired layouts and seeds per world")->check(CLI::Range(2, 100000));
+  app.add_option("--seed", o.seed, "master seed; replicate i uses the same seeds in every world");
+  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  app.add_option("--set", o.sets, "override a key in every world, e.g. evaluation.duration_s=600");
+  app.add_option("--out", o.out, "write the tables, report, figures and manifest here")->required();
+  app.add_flag("--no-figures", o.no_figures, "skip the figures (matplotlib)");
+}
+
+int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
+  if (o.worlds.size() < 2) throw ConfigError("--worlds", "worlds", "compare needs at least two worlds (got " + std::to_string(o.worlds.size()) + ")");
+  std::vector<ConfigOverride> overrides;
+  for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
+  std::vector<WorldSpec> worlds;
+  for (const std::string& w : o.worlds) worlds.push_back(LoadWorldFile(w, overrides, registry));
+  for (const WorldSpec& w : worlds) {
+    if (w.controller_id != worlds.front().controller_id) {
+      throw ConfigError(w.file, "robots.controller", "every world must run the same controller ('" +
+                                                         worlds.front().controller_id + "' in " + worlds.front().file + ")");
+    }
+  }
+  std::vector<const WorldSpec*> ptrs;
+  for (const WorldSpec& w : worlds) ptrs.push_back(&w);
+  experiments::CheckPaired(ptrs, o.seed, o.replicates);
+  std::vector<Genome> genomes;
+  for (const std::string& p : o.params) {
+    genomes.push_back(LoadGenomeFile(p, worlds.front().controller->parameters(), worlds.front().controller_id));
+  }
+  fs::create_directories(o.out);
+  const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = Labels(o.params);
+
+  ga::ThreadEvaluator evaluator(o.threads);
+  const auto n = static_cast<std::size_t>(o.replicates);
+  std::vector<ga::EvaluationTask> tasks;
+  for (std::size_t i = 0; i < n; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, i)});
+
+  std::ostringstream results_csv, summary_csv, paired_csv, report;
+  results_csv << "params,world,replicate,layout_seed,behaviour_seed,ok,collected,failure\n";
+  summary_csv << "params,world,engine,n,failed,mean,sd,ci95,gap,pickup_error_m,arrival_error_m,detection_miss_rate,"
+                 "neighbour_count_miss_rate,robot_collisions,fence_collisions,wall_s\n";
+  paired_csv << "params,world,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
+  report << "# Grid versus physics: " << o.replicates << " paired replicates, seed " << o.seed << "\n\n"
+         << "Replicate i uses the same layout and behaviour seeds in every world (the same resource cells; "
+            "the physics world places tags at their centres). The first world is the reference.\n\n";
+  nlohmann::json emergent_all;
+
+  for (std::size_t p = 0; p < genomes.size(); ++p) {
+    std::vector<experiments::WorldResults> per_world;
+    std::vector<nlohmann::json> emergent(worlds.size());
+    std::vector<double> wall(worlds.size());
+    for (std::size_t w = 0; w < worlds.size(); ++w) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::vector<EvaluationResult> results = evaluator.EvaluateAll(worlds[w], {genomes[p]}, tasks);
+      wall[w] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      experiments::WorldResults wr;
+      wr.world = world_labels[w];
+      for (std::size_t i = 0; i < n; ++i) {
+        const EvaluationSeeds s = SeedsForReplicate(o.seed, i);
+        wr.collected.push_back(results[i].collected);
+        wr.ok.push_back(results[i].ok);
+        results_csv << params_labels[p] << "," << world_labels[w] << "," << i << "," << s.layout << "," << s.behaviour << ","
+                    << (results[i].ok ? 1 : 0) << "," << results[i].collected << "," << results[i].failure << "\n";
+      }
+      if (IsPhysicsResult(results.front())) emergent[w] = EmergentErrors(results);
+      std::cerr << "  " << params_labels[p] << " in " << world_labels[w] << ": " << n << " evaluations, " << FormatDouble(wall[w]) << " s\n";
+      per_world.push_back(std::move(wr));
+    }
+    const experiments::Comparison c = experiments::Compare(per_world);
+
+    report << "## " << params_labels[p] << " (" << o.params[p] << ")\n\n"
+           << "| world | engine | n | failed | collected (mean ± 95% CI) | sd | gap to " << world_labels[0]
+           << " | pickup error (m) | arrival error (m) | detection miss | neighbour-count miss | robot / fence collisions | wall (s) |\n"
+           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t w = 0; w < worlds.size(); ++w) {
+      const experiments::WorldSummary& s = c.worlds[w];
+      const nlohmann::json& e = emergent[w];
+      const double gap = w == 0 ? 0.0 : c.paired[w - 1].gap;
+      auto get = [&](const char* a, const char* b = nullptr) {
+        if (e.is_null() || !e.contains(a)) return nlohmann::json();
+        return b ? e[a][b] : e[a];
+      };
+      summary_csv << params_labels[p] << "," << world_labels[w] << "," << worlds[w].engine_id << "," << s.n << "," << s.failed << ","
+                  << Num(s.mean) << "," << Num(s.sd) << "," << Num(s.ci95) << "," << Num(gap) << "," << Num(get("pickup_error", "mean_m")) << ","
+                  << Num(get("arrival_error", "mean_m")) << "," << Num(get("detection_miss_rate")) << ","
+                  << Num(get("neighbour_count_miss_rate")) << "," << Num(get("robot_collisions_per_evaluation")) << ","
+                  << Num(get("fence_collisions_per_evaluation")) << "," << Num(wall[w]) << "\n";
+      auto cell = [&](const nlohmann::json& v, int digits) {
+        if (!v.is_number()) return std::string("—");
+        std::ostringstream os;
+        os.setf(std::ios::fixed);
+        os.precision(digits);
+        os << v.get<double>();
+        return os.str();
+      };
+      std::ostringstream ci;
+      ci.setf(std::ios::fixed);
+      ci.precision(1);
+      ci << s.mean << " ± " << s.ci95;
+      report << "| " << world_labels[w] << " | " << worlds[w].engine_id << " | " << s.n << " | " << s.failed << " | " << ci.str()
+             << " | " << cell(s.sd, 1) << " | " << (w == 0 ? std::string("—") : cell(100 * gap, 1) + "%") << " | "
+             << cell(get("pickup_error", "mean_m"), 3) << " | " << cell(get("arrival_error", "mean_m"), 3) << " | "
+             << cell(get("detection_miss_rate"), 3) << " | " << cell(get("neighbour_count_miss_rate"), 3) << " | "
+             << cell(get("robot_collisions_per_evaluation"), 0) << " / " << cell(get("fence_collisions_per_evaluation"), 0)
+             << " | " << cell(wall[w], 0) << " |\n";
+      emergent_all[params_labels[p]][world_labels[w]] = e;
+    }
+    report << "\nPaired differences (world − " << world_labels[0] << ", replicates both completed):\n\n"
+           << "| world | n | mean difference ± 95% CI | sd | t | dof | p |\n|---|---|---|---|---|---|---|\n";
+    for (const experiments::PairedDifference& d : c.paired) {
+      paired_csv << params_labels[p] << "," << d.world << "," << d.reference << "," << d.n << "," << Num(d.mean) << "," << Num(d.sd)
+                 << "," << Num(d.ci95) << "," << Num(d.gap) << "," << Num(d.t) << "," << Num(d.dof) << "," << Num(d.p) << "\n";
+      std::ostringstream row;
+      row.setf(std::ios::fixed);
+      row.precision(2);
+      row << "| " << d.world << " | " << d.n << " | " << d.mean << " ± " << d.ci95 << " | " << d.sd << " | " << d.t << " | "
+          << d.dof << " | " << std::setprecision(4) << d.p << " |\n";
+      report << row.str();
+    }
+    report << "\n";
+    std::cout << report.str().substr(report.str().rfind("## " + params_labels[p]));
+  }
+
+  WriteFileAtomic(o.out + "/results.csv", results_csv.str());
+  WriteFileAtomic(o.out + "/summary.csv", summary_csv.str());
+  WriteFileAtomic(o.out + "/paired.csv", paired_csv.str());
+  WriteFileAtomic(o.out + "/emergent.json", emergent_all.dump(2) + "\n");
+  std::vector<ManifestInput> inputs;
+  for (std::size_t i = 0; i < o.worlds.size(); ++i) inputs.push_back({"world " + world_labels[i], o.worlds[i]});
+  for (std::size_t i = 0; i < o.params.size(); ++i) inputs.push_back({"params " + params_labels[i], o.params[i]});
+  nlohmann::json extra;
+  extra["subcommand"] = "compare";
+  extra["replicates"] = o.replicates;
+  extra["threads"] = evaluator.parallelism();
+  extra["overrides"] = o.sets;
+  if (!o.no_figures) {
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + std::string(FORMICA_SCRIPTS_DIR) + "/plot_compare.py' '" + o.out + "'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("the figure script failed: " + cmd);
+    report << "![resources collected per world](compare.png)\n";
+  }
+  WriteFileAtomic(o.out + "/report.md", report.str());
+  WriteFileAtomic(o.out + "/manifest.json", MakeManifest(argv, o.seed, inputs, extra).dump(2) + "\n");
+  std::cout << "tables, report and figures in " << o.out << "\n";
+  return 0;
+}
+
+}  // namespace formica::app
