@@ -78,6 +78,21 @@ struct CompareOptions {
 void AddCompareOptions(CLI::App& app, CompareOptions& o);
 int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv);
 
+/// Options of `formica calibrate`.
+struct CalibrateOptions {
+  std::string world;
+  std::string params;
+  std::string grid = "worlds/paper-grid.yaml";
+  int replicates = 30;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::vector<std::string> sets;
+  std::string out;
+};
+
+void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o);
+int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+
 /// Options of `formica render`.
 struct RenderCommandOptions {
   std::string world;

@@ -53,6 +53,17 @@ nlohmann::json EmergentErrors(const std::vector<EvaluationResult>& results) {
     gated += r.metric("camera_frames_gated");
   }
   auto rate = [](double seen, double of) { return of > 0 ? nlohmann::json(1 - seen / of) : nlohmann::json(nullptr); };
+  double returns = 0, return_sq = 0;
+  for (const EvaluationResult& r : results) {
+    if (!r.ok) continue;
+    returns += r.metric("site_fidelity_returns");
+    return_sq += r.metric("return_error_sq_sum_m2");
+  }
+  // Returns to one's own find: RMS distance between arrival and the find's true place.
+  nlohmann::json ret;
+  ret["n"] = returns;
+  ret["rms_m"] = returns > 0 ? nlohmann::json(std::sqrt(return_sq / returns)) : nlohmann::json(nullptr);
+  emergent["site_fidelity_return_error"] = ret;
   emergent["tag_passes"] = passes;
   emergent["detection_miss_rate"] = rate(detections, passes);
   emergent["neighbour_count_miss_rate"] = rate(nb_counted, nb_true);

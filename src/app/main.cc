@@ -33,6 +33,11 @@ int main(int argc, char** argv) {
                                          "(grid vs physics): tables, paired tests, emergent errors, figures");
   app::AddCompareOptions(*compare, cmp);
 
+  app::CalibrateOptions cal;
+  CLI::App* calibrate = app.add_subcommand("calibrate", "fit the grid's error model to a physics world's measured "
+                                           "errors; write the calibrated grid world");
+  app::AddCalibrateOptions(*calibrate, cal);
+
   app::RenderCommandOptions ren;
   CLI::App* render = app.add_subcommand("render", "a headless video (MP4) or still (PNG) of a physics-world run");
   app::AddRenderOptions(*render, ren);
@@ -62,6 +67,7 @@ int main(int argc, char** argv) {
     if (*evolve) return app::RunEvolve(evo, registry, args);
     if (*experiment) return app::RunExperimentCommand(exp, registry, args);
     if (*compare) return app::RunCompare(cmp, registry, args);
+    if (*calibrate) return app::RunCalibrate(cal, registry, args);
     if (*render) return app::RunRender(ren, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
     if (*plugins) return app::RunPlugins(registry);

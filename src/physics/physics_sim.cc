@@ -378,7 +378,7 @@ std::vector<Sighting> PhysicsSim::Sightings(int i) {
     const bool sensed = camera ? std::find(decoded.begin(), decoded.end(), k) != decoded.end() : footprint_sees;
     if (sensed && !e.detected) {
       e.detected = true;
-      ++tag_detections_;  // passes the detector saw (before the injected miss)
+      if (e.keep) ++tag_detections_;  // passes reported to the controller (detector and injected miss)
     }
     if (e.whole && e.detected && !e.counted_whole) {
       e.counted_whole = true;
@@ -804,6 +804,8 @@ void PhysicsSim::Deliver(int i) {
   if (r.carrying) {
     Release(i);
     ++collected_;
+    r.last_find_true = r.found_true;
+    r.has_find = true;
     visit.neighbours = r.neighbours;
     Vec2 found = r.found_est;
     const double sigma_m = world_.errors.positional_sigma_cells * cell_m_;
@@ -850,6 +852,13 @@ void PhysicsSim::Control(int i) {
           arrival_err_sum_ += e;
           arrival_err_sq_ += e * e;
           ++arrivals_;
+        }
+        if (r.trip == TripKind::kSiteFidelity && r.has_find) {
+          // The whole error of a return to one's own find, as the grid's σ models it (at the
+          // recording and again on the way out): where the robot is against where it found.
+          const Eigen::Vector3d p = RootPose(i).translation();
+          return_err_sq_ += (Vec2(p.x(), p.y()) - r.last_find_true).squaredNorm();
+          ++returns_;
         }
         team_->Arrived(i, Observe(i));
         BeginSearchStep(i);
@@ -943,6 +952,7 @@ void PhysicsSim::Control(int i) {
         ++pickups_;
         const Vec2 carry_R(plan_.X_RCarry.translation().x(), plan_.X_RCarry.translation().y());
         r.found_est = r.p_est + Eigen::Rotation2Dd(r.yaw_est) * carry_R;
+        r.found_true = Vec2(c.x(), c.y());
         const int k = r.tag;
         r.tag = -1;
         Attach(i, k);
@@ -1070,6 +1080,8 @@ EvaluationResult PhysicsSim::Result() const {
       {"arrivals_informed", static_cast<double>(arrivals_)},
       {"arrival_error_mean_m", mean(arrival_err_sum_, arrivals_)},
       {"arrival_error_sd_m", sd(arrival_err_sum_, arrival_err_sq_, arrivals_)},
+      {"site_fidelity_returns", static_cast<double>(returns_)},
+      {"return_error_sq_sum_m2", return_err_sq_},
       {"robot_collisions", static_cast<double>(robot_collisions_)},
       {"fence_collisions", static_cast<double>(fence_collisions_)},
       {"tag_passes", static_cast<double>(tag_passes_)},

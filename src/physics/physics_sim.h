@@ -87,6 +87,9 @@ struct PhysicsRobot {
   bool carrying = false;
   btTypedConstraint* carry = nullptr;
   Vec2 found_est{0, 0};
+  Vec2 found_true{0, 0};       ///< where the carried tag truly was taken (calibration)
+  Vec2 last_find_true{0, 0};   ///< the last delivered find's true place
+  bool has_find = false;
   // Neighbour count.
   double counted_turn = 0;
   std::vector<int> counted;
@@ -260,7 +263,8 @@ class PhysicsSim {
        tag_passes_ = 0, tag_detections_ = 0, robot_collisions_ = 0, fence_collisions_ = 0,
        avoid_periods_ = 0;
   double pickup_err_sum_ = 0, pickup_err_sq_ = 0, arrival_err_sum_ = 0, arrival_err_sq_ = 0;
-  long arrivals_ = 0;
+  long arrivals_ = 0, returns_ = 0;
+  double return_err_sq_ = 0;
   long step_ = 0;                 // physics steps taken
   std::vector<long> last_touch_;  // step of each robot pair's (and robot-fence) last contact
   bool timing_ = false;

@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "app/builtins.h"
+#include "core/world_spec.h"
 #include "tests/app/cli_support.h"
 #include <nlohmann/json.hpp>
 
@@ -341,6 +343,40 @@ TEST(CliTest, CompareRefusesOneWorldAndUnpairableWorlds) {
                                  dir);
   EXPECT_EQ(bad.code, 2) << bad.err;
   EXPECT_NE(bad.err.find("cannot be paired"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliTest, CalibrationRecoversAnInjectedError) {
+  // Footprint detector, perfect localisation: the only positional error is the injected
+  // σ = 4.5 cells (0.5 m, at the recording and again on the way out) and the only
+  // detection error the footprint's miss rate 0.3. Calibration must give them back.
+  const fs::path dir = Scratch();
+  const std::string src = FORMICA_SOURCE_DIR;
+  const fs::path out = dir / "calibrated.yaml";
+  const Outcome o = RunFormica("calibrate --world " + src + "/worlds/paper-physics.yaml --params " + src +
+                                   "/worlds/params/paper-evolved.yaml --grid " + src + "/worlds/paper-grid.yaml"
+                                   " --replicates 4 --threads 2 --set evaluation.duration_s=600"
+                                   " --set sensing.localisation=perfect --set errors.positional_sigma_cells=4.5"
+                                   " --set sensing.footprint.miss_rate=0.3 --out " + out.string(),
+                               dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const formica::Registry registry = formica::BuiltinRegistry();
+  const formica::WorldSpec w = formica::LoadWorldFile(out.string(), {}, registry);
+  EXPECT_EQ(w.engine_id, "grid");
+  // σ from ~120 returns: its relative sd is about 1 / (2 sqrt(n)) * sqrt(2) = 6.5%; 25%
+  // also holds the 0.5-cell arrival tolerance. The miss rate from ~1000 passes: sd 0.015;
+  // 0.06 is 4 sd.
+  EXPECT_NEAR(w.errors.positional_sigma_cells, 4.5, 0.25 * 4.5);
+  EXPECT_NEAR(w.errors.detection_miss_rate, 0.3, 0.06);
+  // A grid world is no physics world to measure.
+  const Outcome g = RunFormica("calibrate --world " + src + "/worlds/paper-grid.yaml --params " + src +
+                                   "/worlds/params/paper-evolved.yaml --out " + (dir / "x.yaml").string(),
+                               dir);
+  EXPECT_EQ(g.code, 2);
+  EXPECT_FALSE(fs::exists(dir / "x.yaml"));
 }
 
 }  // namespace
