@@ -171,6 +171,23 @@ TEST(RenderCli, AnUnwritableOutputIsRefusedBeforeAnyWork) {
   EXPECT_NE(c.err.find("robot 99"), std::string::npos) << c.err;
 }
 
+TEST(RenderCli, EvolutionWithCamerasIsTheSameOnOneThreadAndTwo) {
+  REQUIRE_OFFSCREEN();
+  const fs::path dir = Scratch();
+  std::string csv[2];
+  for (int t = 1; t <= 2; ++t) {
+    const fs::path out = dir / (t == 1 ? "t1" : "t2");
+    const Outcome o = RunFormica("evolve --world " + kSrc + "/worlds/paper-physics-camera.yaml --population 4"
+                                 " --generations 2 --evaluations 2 --set evaluation.duration_s=30 --threads " +
+                                     std::to_string(t) + " --out " + out.string(),
+                                 dir);
+    ASSERT_EQ(o.code, 0) << o.err;
+    csv[t - 1] = Slurp(out / "generations.csv");
+  }
+  EXPECT_FALSE(csv[0].empty());
+  EXPECT_EQ(csv[0], csv[1]);
+}
+
 TEST(RenderCli, AGridWorldIsRefused) {
   const fs::path dir = Scratch();
   const Outcome o = RunFormica("render --world " + kSrc + "/worlds/paper-grid.yaml --params " + kSrc +
