@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render/gl.h"
+#include "tests/render/offscreen.h"
 #include "render/image.h"
 #include "tests/app/cli_support.h"
 #include "tests/render/decode_video.h"
@@ -23,11 +24,6 @@ const std::string kSrc = FORMICA_SOURCE_DIR;
 const std::string kWorld = kSrc + "/worlds/paper-physics.yaml";
 const std::string kParams = kSrc + "/worlds/params/paper-evolved.yaml";
 
-#define REQUIRE_OFFSCREEN()                                                                      \
-  do {                                                                                           \
-    std::string why;                                                                             \
-    if (!formica::render::OffscreenAvailable(&why)) GTEST_SKIP() << "no off-screen OpenGL context here: " << why; \
-  } while (0)
 
 fs::path Scratch() { return formica::testing::Scratch("render_cli"); }
 

@@ -10,15 +10,11 @@
 #include "core/world_spec.h"
 #include "physics/physics_sim.h"
 #include "render/gl.h"
+#include "tests/render/offscreen.h"
 
 namespace formica::physics {
 namespace {
 
-#define REQUIRE_OFFSCREEN()                                                                      \
-  do {                                                                                           \
-    std::string why;                                                                             \
-    if (!render::OffscreenAvailable(&why)) GTEST_SKIP() << "no off-screen OpenGL context here: " << why; \
-  } while (0)
 
 const std::string kSrc = FORMICA_SOURCE_DIR;
 

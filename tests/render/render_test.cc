@@ -7,6 +7,7 @@
 
 #include "render/camera.h"
 #include "render/gl.h"
+#include "tests/render/offscreen.h"
 #include "render/image.h"
 #include "render/mesh.h"
 #include "render/renderer.h"
@@ -15,11 +16,6 @@
 namespace formica::render {
 namespace {
 
-#define REQUIRE_OFFSCREEN()                                                       \
-  do {                                                                            \
-    std::string why;                                                              \
-    if (!OffscreenAvailable(&why)) GTEST_SKIP() << "no off-screen OpenGL context here: " << why; \
-  } while (0)
 
 std::string OutPath(const std::string& name) {
   const std::string dir = std::string(FORMICA_BINARY_DIR) + "/render_test_out";

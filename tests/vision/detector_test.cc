@@ -9,6 +9,7 @@
 #include "core/random.h"
 #include "render/camera.h"
 #include "render/gl.h"
+#include "tests/render/offscreen.h"
 #include "render/mesh.h"
 #include "render/renderer.h"
 #include "vision/tag_detector.h"
@@ -17,11 +18,6 @@
 namespace formica::vision {
 namespace {
 
-#define REQUIRE_OFFSCREEN()                                                                      \
-  do {                                                                                           \
-    std::string why;                                                                             \
-    if (!render::OffscreenAvailable(&why)) GTEST_SKIP() << "no off-screen OpenGL context here: " << why; \
-  } while (0)
 
 constexpr double kTag = 0.05, kThick = 0.005;
 constexpr double kBlack = kTag * 8 / 10;  // the black square of a tag36h11 image
