@@ -247,6 +247,13 @@ render::SceneState PhysicsSim::Snapshot() const {
 
 Eigen::Isometry3d PhysicsSim::CameraPose(int i) const { return RootPose(i) * plan_.X_RCamera; }
 
+render::CameraView PhysicsSim::CameraView(int i) const {
+  render::CameraView cam;
+  cam.X_WC = CameraPose(i);
+  cam.K = render::Intrinsics{spec_.camera_width, spec_.camera_height, spec_.camera_hfov_rad, 0.01, 50};
+  return cam;
+}
+
 void PhysicsSim::Place(int i, double x, double y, double yaw) {
   PhysicsRobot& r = robots_[static_cast<std::size_t>(i)];
   const Eigen::Isometry3d X_WR = PlanarPose(x, y, plan_.spawn_height_m, yaw);
@@ -422,9 +429,7 @@ bool PhysicsSim::MayBeInView(int i) const {
 }
 
 bool PhysicsSim::WholeInView(int i, int k) const {
-  render::CameraView cam;
-  cam.X_WC = CameraPose(i);
-  cam.K = render::Intrinsics{spec_.camera_width, spec_.camera_height, spec_.camera_hfov_rad, 0.01, 50};
+  const render::CameraView cam = CameraView(i);
   const Eigen::Isometry3d X_WT = FromBt(tags_[static_cast<std::size_t>(k)].body->getWorldTransform());
   // The black square (8 of the image's 10 cells) is what the detector must see whole.
   const double h = 0.4 * spec_.tag.size_m, z = 0.5 * spec_.tag.thickness_m;
@@ -440,8 +445,7 @@ int PhysicsSim::MatchTag(int id, Vec2 p_W) const {
   // lying nearest the decoded position (ids repeat only beyond 587 tags).
   int best = -1;
   double best_d = 0.15;  // a decoded position is never this far from its tag
-  for (std::size_t k = static_cast<std::size_t>(id); k < tags_.size(); k += 587) {
-    if (TagId(static_cast<int>(k)) != id) continue;
+  for (std::size_t k = static_cast<std::size_t>(id); k < tags_.size(); k += kTag36h11Ids) {  // TagId(k) == id
     const btVector3& o = tags_[k].body->getWorldTransform().getOrigin();
     const double d = (Vec2(o.x(), o.y()) - p_W).norm();
     if (d < best_d) best_d = d, best = static_cast<int>(k);
@@ -457,10 +461,8 @@ std::vector<Sighting> PhysicsSim::CameraSightings(int i, std::vector<int>& decod
   }
   using Clock = std::chrono::steady_clock;
   const auto t0 = timing_ ? Clock::now() : Clock::time_point{};
-  const Eigen::Isometry3d X_WC = CameraPose(i);
-  render::CameraView cam;
-  cam.X_WC = X_WC;
-  cam.K = render::Intrinsics{spec_.camera_width, spec_.camera_height, spec_.camera_hfov_rad, 0.01, 50};
+  const render::CameraView cam = CameraView(i);
+  const Eigen::Isometry3d& X_WC = cam.X_WC;
   renderer_->Render(Snapshot(), cam, frame_, 1);
   ++frames_rendered_;
   if (spec_.camera_noise_sigma > 0) {

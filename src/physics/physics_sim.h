@@ -17,6 +17,7 @@
 #include "core/random.h"
 #include "physics/physics_spec.h"
 #include "physics/robot_builder.h"
+#include "render/camera.h"
 #include "render/image.h"
 #include "render/scene.h"
 
@@ -169,6 +170,8 @@ class PhysicsSim {
   /// Ground truth of the carry point and the camera of robot i in W.
   Eigen::Isometry3d CarryPose(int i) const;
   Eigen::Isometry3d CameraPose(int i) const;
+  /// Robot i's down camera: its pose and the world's intrinsics.
+  render::CameraView CameraView(int i) const;
   /// The camera's ground footprint (4 corners in W; empty if it does not see the floor).
   std::vector<Vec2> Footprint(int i) const;
   /// Tags whose centre lies in robot i's footprint (available ones only).

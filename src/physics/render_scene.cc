@@ -10,8 +10,6 @@
 namespace formica::physics {
 namespace {
 
-constexpr int kTag36h11Ids = 587;
-
 render::MeshData MeshOf(const Shape& shape) {
   switch (shape.kind) {
     case Shape::Kind::kBox: return render::MakeBox(shape.box_size);

@@ -26,6 +26,9 @@ std::shared_ptr<const render::SceneDesc> MakeRenderScene(const WorldSpec& world,
 /// every time: `size` x `size` RGB, tileable.
 render::Image ConcreteTexture(int size = 256);
 
+/// Ids of the tag36h11 family.
+inline constexpr int kTag36h11Ids = 587;
+
 /// The tag36h11 id printed on tag number k of an evaluation (ids repeat beyond 587 tags).
 int TagId(int k);
 

@@ -428,7 +428,7 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
   };
   std::vector<Draw> draws;
   r.instances.clear();
-  auto add = [&](const GpuMesh&, const Eigen::Isometry3d& X, int layer) {
+  auto add = [&](const Eigen::Isometry3d& X, int layer) {
     Instance in;
     ToInstance(X, layer, in);
     r.instances.push_back(in);
@@ -439,12 +439,12 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = Eigen::Vector3d(0, 0, -0.005);
     const std::size_t first = r.instances.size();
-    add(r.floor_box, X, 0);
+    add(X, 0);
     draws.push_back({&r.floor_box, first, 1, Eigen::Vector4f(s.floor.rgb.x(), s.floor.rgb.y(), s.floor.rgb.z(), 1),
                      s.floor.texture ? 3 : 0, r.floor_texture});
     X.translation() = Eigen::Vector3d(s.nest.x(), s.nest.y(), 0.001);
     const std::size_t nest_first = r.instances.size();
-    add(r.nest_disc, X, 0);
+    add(X, 0);
     draws.push_back({&r.nest_disc, nest_first, 1, Eigen::Vector4f(s.nest_rgb.x(), s.nest_rgb.y(), s.nest_rgb.z(), 1), 0, 0});
     const double half = 0.5 * s.arena_size_m, ft = 0.5 * s.fence_thickness_m, fh = 0.5 * s.fence_height_m;
     const Eigen::Vector4f fence(s.fence_rgb.x(), s.fence_rgb.y(), s.fence_rgb.z(), 1);
@@ -452,7 +452,7 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
       const std::size_t fx = r.instances.size();
       for (double sign : {-1.0, 1.0}) {
         X.translation() = side == 0 ? Eigen::Vector3d(0, sign * (half + ft), fh) : Eigen::Vector3d(sign * (half + ft), 0, fh);
-        add(side == 0 ? r.fence_x : r.fence_y, X, 0);
+        add(X, 0);
       }
       draws.push_back({side == 0 ? &r.fence_x : &r.fence_y, fx, 2, fence, 0, 0});
     }
@@ -462,7 +462,7 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
     const float tag_r = static_cast<float>(0.5 * std::sqrt(2 * s.tag_size_m * s.tag_size_m + s.tag_thickness_m * s.tag_thickness_m));
     for (const TagPose& tag : state.tags) {
       if (!frustum.Sees(tag.X_WT.translation().cast<float>(), tag_r)) continue;
-      add(r.tag_box, tag.X_WT, ((tag.id % r.tag_ids) + r.tag_ids) % r.tag_ids);
+      add(tag.X_WT, ((tag.id % r.tag_ids) + r.tag_ids) % r.tag_ids);
     }
     stats_.tags_drawn = static_cast<int>(r.instances.size() - first);
     if (stats_.tags_drawn > 0) draws.push_back({&r.tag_box, first, static_cast<std::size_t>(stats_.tags_drawn), white, 1, 0});
@@ -485,7 +485,7 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
             // Each part is culled on its own: a robot's camera sees little of its robot.
             const Eigen::Isometry3d X_WP = state.robots[i][b] * part.X_BP;
             if (!frustum.Sees((X_WP * mesh.centre.cast<double>()).cast<float>(), mesh.radius * kPartScale)) continue;
-            add(mesh, X_WP, 0);
+            add(X_WP, 0);
           }
           if (r.instances.size() == first) continue;
           const int mode = part.texture >= 0 ? 2 : 0;
