@@ -64,6 +64,12 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswsca
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 find_library(FORMICA_LIB_APRILTAG_UTILS apriltag-utils REQUIRED)
 
+# Evaluation across processes and machines (OpenMPI's C API, called from C++;
+# the deprecated C++ bindings are not used).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_program(FORMICA_MPIEXEC NAMES mpirun mpiexec)
+
 # Version string for manifests: git describe when available.
 execute_process(COMMAND git describe --always --dirty --tags
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -93,3 +93,21 @@ formica_add_test(camera_mode_test
   SOURCES physics/camera_mode_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS integration render)
 target_include_directories(camera_mode_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# MPI: the evaluator's wire form (unit) and whole jobs under mpirun (integration).
+formica_add_test(mpi_test
+  SOURCES ga/mpi_wire_test.cc
+  LIBS formica_mpi LABELS unit)
+target_include_directories(mpi_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+if(FORMICA_MPIEXEC)
+  formica_add_test(mpi_cli_test
+    SOURCES app/mpi_cli_test.cc
+    LIBS formica_render LABELS integration)
+  target_compile_definitions(mpi_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>"
+                             FORMICA_MPIEXEC="${FORMICA_MPIEXEC}")
+  target_include_directories(mpi_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  add_dependencies(mpi_cli_test formica)
+else()
+  message(WARNING "mpirun not found (Debian: openmpi-bin): the MPI job tests are not built")
+endif()

@@ -45,6 +45,7 @@ struct EvolveOptions {
   double sigma0 = 0.3;
   std::string out;
   bool resume = false;
+  bool mpi = false;  ///< evaluate across the ranks of an MPI job (mpirun -np N formica evolve --mpi ...)
 };
 
 void AddEvolveOptions(CLI::App& app, EvolveOptions& o);

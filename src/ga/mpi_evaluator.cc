@@ -1,0 +1,298 @@
+#include "ga/mpi_evaluator.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace formica::ga {
+
+namespace {
+
+// Message tags.
+constexpr int kTagTask = 1;    // rank 0 -> worker: one task
+constexpr int kTagStop = 2;    // rank 0 -> worker: no more tasks, ever
+constexpr int kTagResult = 3;  // worker -> rank 0: a task's result
+constexpr int kTagError = 4;   // worker -> rank 0: a task threw; the message
+
+void Check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+
+// Bytes in, bytes out; numbers in the machine's own representation (every
+// rank of a job runs the same binary on the same kind of machine).
+class Writer {
+ public:
+  template <typename T>
+  void Put(const T& v) {
+    const char* p = reinterpret_cast<const char*>(&v);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  void PutString(const std::string& s) {
+    Put<std::uint64_t>(s.size());
+    bytes_.insert(bytes_.end(), s.begin(), s.end());
+  }
+  std::vector<char> Take() { return std::move(bytes_); }
+
+ private:
+  std::vector<char> bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<char>& b) : b_(b) {}
+  template <typename T>
+  T Get() {
+    Need(sizeof(T));
+    T v;
+    std::memcpy(&v, b_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  std::string GetString() {
+    const auto n = Get<std::uint64_t>();
+    Need(n);
+    std::string s(b_.data() + at_, n);
+    at_ += n;
+    return s;
+  }
+  void End() const {
+    if (at_ != b_.size()) throw std::runtime_error("MPI message: trailing bytes");
+  }
+
+ private:
+  void Need(std::uint64_t n) const {
+    if (n > b_.size() - at_) throw std::runtime_error("MPI message: truncated");
+  }
+  const std::vector<char>& b_;
+  std::size_t at_ = 0;
+};
+
+// Waits for a message without spinning a core: MPI's blocking receive polls
+// flat out, which on an oversubscribed machine takes time from the ranks
+// evaluating. The sleep backs off from 20 µs to `cap`.
+MPI_Status WaitForMessage(int source, std::chrono::microseconds cap) {
+  std::chrono::microseconds nap(20);
+  for (;;) {
+    int flag = 0;
+    MPI_Status st;
+    Check(MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+    if (flag) return st;
+    std::this_thread::sleep_for(nap);
+    nap = std::min(nap * 2, cap);
+  }
+}
+
+std::vector<char> Receive(const MPI_Status& st) {
+  int n = 0;
+  Check(MPI_Get_count(&st, MPI_BYTE, &n), "MPI_Get_count");
+  std::vector<char> bytes(static_cast<std::size_t>(n));
+  Check(MPI_Recv(bytes.data(), n, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+  return bytes;
+}
+
+void Send(const std::vector<char>& bytes, int dest, int tag) {
+  Check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Wire form
+// ---------------------------------------------------------------------------
+
+std::vector<char> EncodeTask(std::uint64_t id, const Genome& genome, const EvaluationSeeds& seeds) {
+  Writer w;
+  w.Put(id);
+  w.Put(seeds.layout);
+  w.Put(seeds.behaviour);
+  w.Put<std::uint64_t>(genome.values.size());
+  for (double v : genome.values) w.Put(v);
+  return w.Take();
+}
+
+void DecodeTask(const std::vector<char>& bytes, std::uint64_t& id, Genome& genome, EvaluationSeeds& seeds) {
+  Reader r(bytes);
+  id = r.Get<std::uint64_t>();
+  seeds.layout = r.Get<std::uint64_t>();
+  seeds.behaviour = r.Get<std::uint64_t>();
+  const auto n = r.Get<std::uint64_t>();
+  if (n > bytes.size()) throw std::runtime_error("MPI message: truncated");
+  genome.values.resize(n);
+  for (double& v : genome.values) v = r.Get<double>();
+  r.End();
+}
+
+std::vector<char> EncodeResult(std::uint64_t id, const EvaluationResult& result) {
+  Writer w;
+  w.Put(id);
+  w.Put<std::int64_t>(result.collected);
+  w.Put<std::uint8_t>(result.ok ? 1 : 0);
+  w.PutString(result.failure);
+  w.Put<std::uint64_t>(result.metrics.size());
+  for (const Metric& m : result.metrics) {
+    w.PutString(m.name);
+    w.Put(m.value);
+  }
+  return w.Take();
+}
+
+EvaluationResult DecodeResult(const std::vector<char>& bytes, std::uint64_t& id) {
+  Reader r(bytes);
+  EvaluationResult result;
+  id = r.Get<std::uint64_t>();
+  result.collected = static_cast<int>(r.Get<std::int64_t>());
+  result.ok = r.Get<std::uint8_t>() != 0;
+  result.failure = r.GetString();
+  const auto n = r.Get<std::uint64_t>();
+  if (n > bytes.size()) throw std::runtime_error("MPI message: truncated");
+  result.metrics.resize(n);
+  for (Metric& m : result.metrics) {
+    m.name = r.GetString();
+    m.value = r.Get<double>();
+  }
+  r.End();
+  return result;
+}
+
+// ---------------------------------------------------------------------------
+// Session
+// ---------------------------------------------------------------------------
+
+MpiSession::MpiSession() {
+  int provided = MPI_THREAD_SINGLE;
+  Check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+  threads_ok_ = provided >= MPI_THREAD_FUNNELED;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiSession::~MpiSession() { MPI_Finalize(); }
+
+void MpiSession::Abort(int code) const {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; this keeps the promise if it did
+}
+
+std::vector<std::uint64_t> MpiSession::AllGather(std::uint64_t value) const {
+  std::vector<std::uint64_t> all(static_cast<std::size_t>(size_));
+  Check(MPI_Allgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD), "MPI_Allgather");
+  return all;
+}
+
+// ---------------------------------------------------------------------------
+// Rank 0
+// ---------------------------------------------------------------------------
+
+MpiEvaluator::MpiEvaluator(const MpiSession& session, std::uint64_t world_hash)
+    : size_(session.size()), local_(session.threads_ok_ || session.size() == 1), world_hash_(world_hash) {
+  if (session.rank() != 0) throw std::logic_error("MpiEvaluator lives on rank 0");
+}
+
+MpiEvaluator::~MpiEvaluator() {
+  for (int r = 1; r < size_; ++r) MPI_Send(nullptr, 0, MPI_BYTE, r, kTagStop, MPI_COMM_WORLD);
+}
+
+std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
+                                                        const std::vector<EvaluationTask>& tasks) {
+  if (world.hash != world_hash_) throw std::logic_error("MpiEvaluator: the workers hold another world");
+  const std::size_t n = tasks.size();
+  std::vector<EvaluationResult> results(n);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+
+  // Rank 0's own share, on a thread that makes no MPI call.
+  std::exception_ptr local_error;
+  std::thread local;
+  if (local_) {
+    local = std::thread([&] {
+      try {
+        while (!stop) {
+          const std::size_t i = next.fetch_add(1);
+          if (i >= n) break;
+          results[i] = Evaluate(world, genomes[tasks[i].genome], tasks[i].seeds);
+        }
+      } catch (...) {
+        local_error = std::current_exception();
+        stop = true;
+      }
+    });
+  }
+
+  // Hand a task to `rank` if any is left; returns whether one was sent.
+  auto hand_out = [&](int rank) {
+    if (stop) return false;
+    const std::size_t i = next.fetch_add(1);
+    if (i >= n) return false;
+    Send(EncodeTask(i, genomes[tasks[i].genome], tasks[i].seeds), rank, kTagTask);
+    return true;
+  };
+  std::string worker_error;
+  int outstanding = 0;
+  try {
+    for (int r = 1; r < size_; ++r) outstanding += hand_out(r);
+    while (outstanding > 0) {
+      const MPI_Status st = WaitForMessage(MPI_ANY_SOURCE, std::chrono::microseconds(200));
+      const std::vector<char> bytes = Receive(st);
+      --outstanding;
+      if (st.MPI_TAG == kTagError) {
+        if (worker_error.empty()) worker_error = "rank " + std::to_string(st.MPI_SOURCE) + ": " +
+                                                 std::string(bytes.begin(), bytes.end());
+        stop = true;
+        continue;
+      }
+      if (st.MPI_TAG != kTagResult) throw std::runtime_error("MPI: unexpected message tag " + std::to_string(st.MPI_TAG));
+      std::uint64_t id = 0;
+      EvaluationResult r = DecodeResult(bytes, id);
+      if (id >= n) throw std::runtime_error("MPI: a result for task " + std::to_string(id) + " of " + std::to_string(n));
+      results[id] = std::move(r);
+      outstanding += hand_out(st.MPI_SOURCE);
+    }
+  } catch (...) {
+    stop = true;
+    if (local.joinable()) local.join();
+    throw;
+  }
+  if (local.joinable()) local.join();
+  if (local_error) std::rethrow_exception(local_error);
+  if (!worker_error.empty()) throw std::runtime_error("evaluation failed on " + worker_error);
+  if (!local_ && next.load() < n) throw std::logic_error("MpiEvaluator: tasks left over");
+  return results;
+}
+
+// ---------------------------------------------------------------------------
+// Workers
+// ---------------------------------------------------------------------------
+
+void RunMpiWorker(const WorldSpec& world) {
+  for (;;) {
+    const MPI_Status st = WaitForMessage(0, std::chrono::microseconds(1000));
+    const std::vector<char> bytes = Receive(st);
+    if (st.MPI_TAG == kTagStop) return;
+    if (st.MPI_TAG != kTagTask) throw std::runtime_error("MPI: unexpected message tag " + std::to_string(st.MPI_TAG));
+    std::uint64_t id = 0;
+    Genome genome;
+    EvaluationSeeds seeds;
+    DecodeTask(bytes, id, genome, seeds);
+    std::vector<char> reply;
+    int tag = kTagResult;
+    try {
+      reply = EncodeResult(id, Evaluate(world, genome, seeds));
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      reply.assign(what.begin(), what.end());
+      tag = kTagError;
+    }
+    Send(reply, 0, tag);
+  }
+}
+
+}  // namespace formica::ga
