@@ -78,7 +78,7 @@ class Reader {
 
 // Waits for a message without spinning a core: MPI's blocking receive polls
 // flat out, which on an oversubscribed machine takes time from the ranks
-// evaluating. The sleep backs off from 20 µs to `cap`.
+// evaluating. The sleep backs off from 20 us to `cap`.
 MPI_Status WaitForMessage(int source, std::chrono::microseconds cap) {
   std::chrono::microseconds nap(20);
   for (;;) {
@@ -237,10 +237,19 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
   };
   std::string worker_error;
   int outstanding = 0;
+  std::size_t received = 0;
+  const auto start = std::chrono::steady_clock::now();
   try {
     for (int r = 1; r < size_; ++r) outstanding += hand_out(r);
     while (outstanding > 0) {
-      const MPI_Status st = WaitForMessage(MPI_ANY_SOURCE, std::chrono::microseconds(200));
+      // Poll about 50 times per evaluation (as long as one has taken so far),
+      // between 20 us (grid) and 2 ms (physics), so that waiting costs the
+      // evaluation thread beside it next to nothing.
+      const auto per_task = (std::chrono::steady_clock::now() - start) * size_ / std::max<std::size_t>(received, 1);
+      const auto cap = std::clamp(std::chrono::duration_cast<std::chrono::microseconds>(per_task / 50),
+                                  std::chrono::microseconds(20), std::chrono::microseconds(2000));
+      const MPI_Status st = WaitForMessage(MPI_ANY_SOURCE, cap);
+      ++received;
       const std::vector<char> bytes = Receive(st);
       --outstanding;
       if (st.MPI_TAG == kTagError) {

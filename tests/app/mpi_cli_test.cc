@@ -142,8 +142,8 @@ pid_t RankPid(pid_t mpirun, int rank) {
 }
 
 // Tests that killing a worker (SIGKILL) mid-run ends the whole job within 10 s
-// with a non-zero exit, and that `--resume` on the same ranks then writes the
-// threaded run's files exactly.
+// with a non-zero exit, and that `--resume` (on the same ranks, or threaded)
+// then writes the threaded run's files exactly.
 TEST_F(MpiCliTest, KilledWorkerEndsTheJobAndResumeIsIdentical) {
   const fs::path dir = Scratch("mpi");
   const std::vector<std::string> evolve = {"--world", kGrid, "--population", "50", "--generations", "40",
@@ -179,10 +179,14 @@ TEST_F(MpiCliTest, KilledWorkerEndsTheJobAndResumeIsIdentical) {
   EXPECT_LT(generations_done, 40) << "the kill landed after the run had finished";
   std::cout << "job ended " << took << " s after the kill, " << generations_done << " generations on disk\n";
 
+  // The checkpoint is the same whoever resumes it: also finish a copy threaded.
+  fs::copy(out, dir / "killed-then-threads", fs::copy_options::recursive);
   std::vector<std::string> resume = evolve;
   resume.push_back("--resume");
   ASSERT_EQ(Evolve(3, resume, out), 0) << Slurp(out / "stderr.txt");
   ExpectSameRun(dir / "threads", out);
+  ASSERT_EQ(Evolve(0, resume, dir / "killed-then-threads"), 0);
+  ExpectSameRun(dir / "threads", dir / "killed-then-threads");
 }
 
 // Tests that bad input under MPI exits 2 with the error said once (by rank 0,
