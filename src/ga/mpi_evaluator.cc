@@ -227,31 +227,35 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
     });
   }
 
-  // Hand a task to `rank` if any is left; returns whether one was sent.
-  auto hand_out = [&](int rank) {
-    if (stop) return false;
-    const std::size_t i = next.fetch_add(1);
-    if (i >= n) return false;
-    Send(EncodeTask(i, genomes[tasks[i].genome], tasks[i].seeds), rank, kTagTask);
-    return true;
+  // Tasks in flight per worker: one, or two where evaluations are short (the
+  // grid's take a millisecond), so that a worker computes its next task while
+  // its last result travels and rank 0 gets round to answering. Long ones
+  // (physics) go one at a time: a queued task could make the others wait.
+  std::vector<int> in_flight(static_cast<std::size_t>(size_), 0);
+  int outstanding = 0;
+  auto top_up = [&](int rank, int depth) {
+    while (!stop && in_flight[rank] < depth) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n) return;
+      Send(EncodeTask(i, genomes[tasks[i].genome], tasks[i].seeds), rank, kTagTask);
+      ++in_flight[rank], ++outstanding;
+    }
   };
   std::string worker_error;
-  int outstanding = 0;
   std::size_t received = 0;
   const auto start = std::chrono::steady_clock::now();
   try {
-    for (int r = 1; r < size_; ++r) outstanding += hand_out(r);
+    for (int r = 1; r < size_; ++r) top_up(r, 1);
     while (outstanding > 0) {
-      // Poll about 50 times per evaluation (as long as one has taken so far),
-      // between 20 us (grid) and 2 ms (physics), so that waiting costs the
-      // evaluation thread beside it next to nothing.
+      // How long an evaluation takes, as seen so far (each rank does about 1/size of them).
       const auto per_task = (std::chrono::steady_clock::now() - start) * size_ / std::max<std::size_t>(received, 1);
+      // Poll about 50 times per evaluation, between 20 us (grid) and 2 ms
+      // (physics), so that waiting costs the evaluation thread beside it next to nothing.
       const auto cap = std::clamp(std::chrono::duration_cast<std::chrono::microseconds>(per_task / 50),
                                   std::chrono::microseconds(20), std::chrono::microseconds(2000));
       const MPI_Status st = WaitForMessage(MPI_ANY_SOURCE, cap);
-      ++received;
       const std::vector<char> bytes = Receive(st);
-      --outstanding;
+      ++received, --outstanding, --in_flight[st.MPI_SOURCE];
       if (st.MPI_TAG == kTagError) {
         if (worker_error.empty()) worker_error = "rank " + std::to_string(st.MPI_SOURCE) + ": " +
                                                  std::string(bytes.begin(), bytes.end());
@@ -263,7 +267,7 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
       EvaluationResult r = DecodeResult(bytes, id);
       if (id >= n) throw std::runtime_error("MPI: a result for task " + std::to_string(id) + " of " + std::to_string(n));
       results[id] = std::move(r);
-      outstanding += hand_out(st.MPI_SOURCE);
+      top_up(st.MPI_SOURCE, per_task < std::chrono::milliseconds(20) ? 2 : 1);
     }
   } catch (...) {
     stop = true;
