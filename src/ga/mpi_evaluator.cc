@@ -269,10 +269,11 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
       results[id] = std::move(r);
       top_up(st.MPI_SOURCE, per_task < std::chrono::milliseconds(20) ? 2 : 1);
     }
-  } catch (...) {
-    stop = true;
-    if (local.joinable()) local.join();
-    throw;
+  } catch (const std::exception& e) {
+    // Out of step with the workers (a malformed message): results may still be
+    // on their way, so no orderly end is possible; end the whole job.
+    std::cerr << "formica: " << e.what() << "; ending the MPI job\n";
+    MPI_Abort(MPI_COMM_WORLD, 1);
   }
   if (local.joinable()) local.join();
   if (local_error) std::rethrow_exception(local_error);

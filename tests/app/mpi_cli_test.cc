@@ -190,7 +190,8 @@ TEST_F(MpiCliTest, KilledWorkerEndsTheJobAndResumeIsIdentical) {
 }
 
 // Tests that bad input under MPI exits 2 with the error said once (by rank 0,
-// not by every rank), and that --threads with --mpi is refused.
+// not by every rank), also when rank 0 meets it after the workers started,
+// and that --threads with --mpi is refused.
 TEST_F(MpiCliTest, BadInputExitsTwoAndIsReportedOnce) {
   const fs::path dir = Scratch("mpi");
   const std::string missing = (dir / "no-such-world.yaml").string();
@@ -200,6 +201,14 @@ TEST_F(MpiCliTest, BadInputExitsTwoAndIsReportedOnce) {
   ASSERT_NE(first, std::string::npos) << err;
   EXPECT_EQ(err.find(missing + ":", first + 1), std::string::npos) << "reported more than once:\n" << err;
   EXPECT_FALSE(fs::exists(dir / "bad" / "generations.csv"));
+
+  // An error rank 0 meets after the workers have started (a folder that holds
+  // a run already) also ends the job with 2, the workers told to stop.
+  const std::vector<std::string> tiny = {"--world", kGrid, "--population", "6", "--generations", "2",
+                                         "--evaluations", "1"};
+  ASSERT_EQ(Evolve(3, tiny, dir / "twice"), 0);
+  EXPECT_EQ(Evolve(3, tiny, dir / "twice"), 2);
+  EXPECT_NE(Slurp(dir / "twice" / "stderr.txt").find("holds a run already"), std::string::npos);
 
   fs::create_directories(dir / "both");
   const pid_t pid = Spawn({FORMICA_BIN, "evolve", "--world", kGrid, "--mpi", "--threads", "2", "--out",
