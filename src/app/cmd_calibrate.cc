@@ -28,12 +28,13 @@ void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o) {
   app.add_option("--grid", o.grid, "the grid world to calibrate (its errors section is replaced)");
   app.add_option("--replicates", o.replicates, "physics evaluations measured")->check(CLI::Range(1, 100000));
   app.add_option("--seed", o.seed, "master seed");
-  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a key of the physics world");
   app.add_option("--out", o.out, "the calibrated grid world (YAML)")->required();
 }
 
-int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
+int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                 ga::BatchEvaluator* mpi) {
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   const WorldSpec physics = LoadWorldFile(o.world, overrides, registry);
@@ -44,7 +45,8 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
   if (grid.engine_id != "grid") throw ConfigError(o.grid, "engine", "--grid must name a grid world (engine: grid)");
   const Genome genome = LoadGenomeFile(o.params, physics.controller->parameters(), physics.controller_id);
 
-  ga::ThreadEvaluator evaluator(o.threads);
+  ga::ThreadEvaluator threads(o.threads);
+  ga::BatchEvaluator& evaluator = Pick(threads, mpi);
   std::vector<ga::EvaluationTask> tasks;
   for (int i = 0; i < o.replicates; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, static_cast<std::uint64_t>(i))});
   const std::vector<EvaluationResult> results = evaluator.EvaluateAll(physics, {genome}, tasks);

@@ -53,13 +53,14 @@ void AddCompareOptions(CLI::App& app, CompareOptions& o) {
       ->delimiter(',');
   app.add_option("--replicates", o.replicates, "paired layouts and seeds per world")->check(CLI::Range(2, 100000));
   app.add_option("--seed", o.seed, "master seed; replicate i uses the same seeds in every world");
-  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a key in every world, e.g. evaluation.duration_s=600");
   app.add_option("--out", o.out, "write the tables, report, figures and manifest here")->required();
   app.add_flag("--no-figures", o.no_figures, "skip the figures (matplotlib)");
 }
 
-int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
+int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+               ga::BatchEvaluator* mpi) {
   if (o.worlds.size() < 2) throw ConfigError("--worlds", "worlds", "compare needs at least two worlds (got " + std::to_string(o.worlds.size()) + ")");
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
@@ -81,7 +82,8 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   fs::create_directories(o.out);
   const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = Labels(o.params);
 
-  ga::ThreadEvaluator evaluator(o.threads);
+  ga::ThreadEvaluator threads(o.threads);
+  ga::BatchEvaluator& evaluator = Pick(threads, mpi);
   const auto n = static_cast<std::size_t>(o.replicates);
   std::vector<ga::EvaluationTask> tasks;
   for (std::size_t i = 0; i < n; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, i)});
@@ -182,7 +184,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   nlohmann::json extra;
   extra["subcommand"] = "compare";
   extra["replicates"] = o.replicates;
-  extra["threads"] = evaluator.parallelism();
+  extra[mpi ? "mpi_ranks" : "threads"] = evaluator.parallelism();
   extra["overrides"] = o.sets;
   if (!o.no_figures) {
     const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";

@@ -23,14 +23,14 @@ void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o) {
   app.add_option("--params", o.params, "parameter file (YAML)")->required();
   app.add_option("--replicates", o.replicates, "number of evaluations")->check(CLI::Range(1, 100000000));
   app.add_option("--seed", o.seed, "master seed; replicate seeds are derived from it");
-  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a world key, e.g. errors.positional_sigma_cells=4.5");
   app.add_option("--out", o.out, "write evaluations.csv and manifest.json here");
   app.add_option("--format", o.format, "summary format")->check(CLI::IsMember({"text", "json"}));
 }
 
-int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
-                const std::vector<std::string>& argv) {
+int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                ga::BatchEvaluator* mpi) {
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
@@ -42,7 +42,8 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
   const auto n = static_cast<std::size_t>(o.replicates);
   std::vector<ga::EvaluationTask> tasks;
   for (std::size_t i = 0; i < n; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, i)});
-  ga::ThreadEvaluator evaluator(o.threads);
+  ga::ThreadEvaluator threads(o.threads);
+  ga::BatchEvaluator& evaluator = Pick(threads, mpi);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<EvaluationResult> results = evaluator.EvaluateAll(world, {genome}, tasks);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -72,7 +73,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry,
     nlohmann::json extra;
     extra["subcommand"] = "evaluate";
     extra["replicates"] = o.replicates;
-    extra["threads"] = evaluator.parallelism();
+    extra[mpi ? "mpi_ranks" : "threads"] = evaluator.parallelism();
     extra["overrides"] = o.sets;
     extra["wall_s"] = wall_s;
     const nlohmann::json manifest =

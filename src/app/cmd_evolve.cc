@@ -1,8 +1,6 @@
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <iostream>
 
@@ -10,10 +8,8 @@
 
 #include "app/commands.h"
 #include "app/manifest.h"
-#include "core/hash.h"
 #include "core/io.h"
 #include "ga/evolution.h"
-#include "ga/mpi_evaluator.h"
 
 namespace formica::app {
 
@@ -46,8 +42,7 @@ void AddEvolveOptions(CLI::App& app, EvolveOptions& o) {
   app.add_option("--evaluations", o.evaluations, "layouts per team per generation")->check(CLI::Range(1, 100000));
   app.add_option("--optimizer", o.optimizer, "ga (the study's) or cmaes")->check(CLI::IsMember({"ga", "cmaes"}));
   app.add_option("--seed", o.seed, "master seed");
-  CLI::Option* threads =
-      app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a world key, e.g. errors.detection_miss_rate=0.4");
   app.add_option("--crossover-rate", o.crossover_rate, "GA: chance a gene comes from parent 2")->check(CLI::Range(0.0, 1.0));
   app.add_option("--mutation-rate", o.mutation_rate, "GA: chance a gene mutates")->check(CLI::Range(0.0, 1.0));
@@ -55,25 +50,17 @@ void AddEvolveOptions(CLI::App& app, EvolveOptions& o) {
   app.add_option("--sigma0", o.sigma0, "CMA-ES: initial step, fraction of each gene's range")->check(CLI::Range(1e-6, 10.0));
   app.add_option("--out", o.out, "output folder")->required();
   app.add_flag("--resume", o.resume, "continue the run whose checkpoint is in --out");
-  app.add_flag("--mpi", o.mpi, "evaluate across the ranks of an MPI job: mpirun -np N formica evolve --mpi ...")
-      ->excludes(threads);
 }
 
-namespace {
-
-WorldSpec LoadEvolveWorld(const EvolveOptions& o, const Registry& registry) {
+int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+              ga::BatchEvaluator* mpi) {
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
-  WorldSpec world = LoadWorldFile(o.world, overrides, registry);
+  const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
   if (o.optimizer == "cmaes" && o.population < 5) {
     throw ConfigError("--population", "population", "CMA-ES needs at least 5 (got " + std::to_string(o.population) + ")");
   }
-  return world;
-}
 
-// The evolution itself, on whichever evaluator; writes the manifest and says where the results are.
-int Evolve(const EvolveOptions& o, const WorldSpec& world, ga::BatchEvaluator& evaluator,
-           const std::vector<std::string>& argv) {
   ga::EvolutionOptions eo;
   eo.world_file = o.world;
   eo.optimizer = o.optimizer;
@@ -91,6 +78,8 @@ int Evolve(const EvolveOptions& o, const WorldSpec& world, ga::BatchEvaluator& e
     std::cerr << "formica evolve: no checkpoint in " << o.out << "; starting a new run\n";
   }
 
+  ga::ThreadEvaluator threads(o.threads);
+  ga::BatchEvaluator& evaluator = Pick(threads, mpi);
   Progress progress(o.evaluations);
   const auto t0 = std::chrono::steady_clock::now();
   const ga::GenerationRecord last = ga::RunEvolution(eo, world, evaluator, &progress);
@@ -102,8 +91,7 @@ int Evolve(const EvolveOptions& o, const WorldSpec& world, ga::BatchEvaluator& e
   extra["population"] = o.population;
   extra["generations"] = o.generations;
   extra["evaluations"] = o.evaluations;
-  if (o.mpi) extra["mpi_ranks"] = evaluator.parallelism();
-  else extra["threads"] = evaluator.parallelism();
+  extra[mpi ? "mpi_ranks" : "threads"] = evaluator.parallelism();
   extra["overrides"] = o.sets;
   extra["resumed"] = o.resume;
   extra["wall_s_this_invocation"] = wall_s;
@@ -118,66 +106,6 @@ int Evolve(const EvolveOptions& o, const WorldSpec& world, ga::BatchEvaluator& e
   }
   std::cout << "results in " << o.out << ": generations.csv, best.yaml, mean.yaml, manifest.json\n";
   return 0;
-}
-
-// `mpirun -np N formica evolve --mpi ...`: every rank parses the same command
-// line and loads the world; they agree that all of them could and that they
-// hold the same world; then rank 0 runs the evolution (the only rank that
-// writes files) while the others evaluate what it hands them.
-int EvolveMpi(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
-  ga::MpiSession mpi;
-  WorldSpec world;
-  std::exception_ptr error;
-  std::string message;
-  int code = 0;
-  try {
-    world = LoadEvolveWorld(o, registry);
-  } catch (const ConfigErrors& e) {
-    error = std::current_exception(), message = e.what(), code = 2;
-  } catch (const ConfigError& e) {
-    error = std::current_exception(), message = e.what(), code = 2;
-  } catch (const std::exception& e) {
-    error = std::current_exception(), message = e.what(), code = 1;
-  }
-  const std::vector<std::uint64_t> codes = mpi.AllGather(static_cast<std::uint64_t>(code));
-  const std::vector<std::uint64_t> hashes = mpi.AllGather(world.hash);
-  const std::uint64_t worst = *std::max_element(codes.begin(), codes.end());
-  if (worst != 0) {
-    // Rank 0 speaks for all; a worker speaks only when rank 0 could not see its problem.
-    if (mpi.rank() == 0 && code != 0) std::rethrow_exception(error);
-    if (mpi.rank() != 0 && code != 0 && codes[0] == 0) {
-      std::cerr << "formica evolve --mpi: rank " << mpi.rank() << ": " << message << "\n";
-    }
-    return static_cast<int>(worst);
-  }
-  for (int r = 1; r < mpi.size(); ++r) {
-    if (hashes[r] == hashes[0]) continue;
-    if (mpi.rank() != 0) return 2;
-    throw ConfigError(o.world, "world", "rank " + std::to_string(r) + " loaded a different world (hash " +
-                                            Hex64(hashes[r]) + ", rank 0 has " + Hex64(hashes[0]) +
-                                            "): every rank must see the same files");
-  }
-  if (mpi.rank() != 0) {
-    try {
-      ga::RunMpiWorker(world);
-    } catch (const std::exception& e) {
-      // Out of step with rank 0: end the whole job rather than leave it waiting.
-      std::cerr << "formica evolve --mpi: rank " << mpi.rank() << ": " << e.what() << "\n";
-      mpi.Abort(1);
-    }
-    return 0;
-  }
-  ga::MpiEvaluator evaluator(mpi, world.hash);
-  return Evolve(o, world, evaluator, argv);
-}
-
-}  // namespace
-
-int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
-  if (o.mpi) return EvolveMpi(o, registry, argv);
-  const WorldSpec world = LoadEvolveWorld(o, registry);
-  ga::ThreadEvaluator evaluator(o.threads);
-  return Evolve(o, world, evaluator, argv);
 }
 
 }  // namespace formica::app

@@ -16,17 +16,19 @@ namespace formica::app {
 void AddExperimentOptions(CLI::App& app, ExperimentOptions& o) {
   app.add_option("file", o.file, "experiment file (YAML)")->required();
   app.add_option("--out", o.out, "output folder")->required();
-  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  AddParallelOptions(app, o.threads, o.mpi);
   app.add_flag("--resume", o.resume, "continue the experiment in --out");
   app.add_flag("--quick", o.quick, "use the file's quick: budget (the whole pipeline in minutes)");
   app.add_flag("--no-figures", o.no_figures, "write tables only (no matplotlib needed)");
 }
 
-int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
+int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                         ga::BatchEvaluator* mpi) {
   const experiments::ExperimentSpec spec = experiments::LoadExperiment(o.file, o.quick, registry);
   experiments::RunOptions ro;
   ro.out = o.out;
   ro.threads = o.threads;
+  ro.evaluator = mpi;
   ro.resume = o.resume;
   if (!o.no_figures) ro.plot_script = std::string(FORMICA_SCRIPTS_DIR) + "/plot_experiment.py";
   const auto t0 = std::chrono::steady_clock::now();

@@ -11,7 +11,22 @@
 
 #include "core/registry.h"
 
+namespace formica::ga {
+class BatchEvaluator;
+}
+
 namespace formica::app {
+
+// Every command that evaluates takes `--threads N` or `--mpi`. Under `--mpi`
+// (`mpirun -np N formica CMD --mpi ...`) main makes the MPI job's evaluator on
+// rank 0 and passes it to the command as `mpi`; the other ranks evaluate what
+// it sends (src/ga/mpi_evaluator.h). Outputs are the same either way.
+
+/// Adds `--threads N` (0 = all cores) and `--mpi`, which exclude each other.
+void AddParallelOptions(CLI::App& app, int& threads, bool& mpi);
+
+/// The evaluator a command uses: the MPI job's where there is one, else `threads`.
+inline ga::BatchEvaluator& Pick(ga::BatchEvaluator& threads, ga::BatchEvaluator* mpi) { return mpi ? *mpi : threads; }
 
 /// Options of `formica evaluate`.
 struct EvaluateOptions {
@@ -23,11 +38,13 @@ struct EvaluateOptions {
   std::vector<std::string> sets;
   std::string out;
   std::string format = "text";
+  bool mpi = false;
 };
 
 /// Adds the subcommand's options to `app`.
 void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o);
-int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                ga::BatchEvaluator* mpi = nullptr);
 
 /// Options of `formica evolve`.
 struct EvolveOptions {
@@ -45,11 +62,12 @@ struct EvolveOptions {
   double sigma0 = 0.3;
   std::string out;
   bool resume = false;
-  bool mpi = false;  ///< evaluate across the ranks of an MPI job (mpirun -np N formica evolve --mpi ...)
+  bool mpi = false;
 };
 
 void AddEvolveOptions(CLI::App& app, EvolveOptions& o);
-int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+              ga::BatchEvaluator* mpi = nullptr);
 
 /// Options of `formica experiment`.
 struct ExperimentOptions {
@@ -59,10 +77,12 @@ struct ExperimentOptions {
   bool resume = false;
   bool quick = false;
   bool no_figures = false;
+  bool mpi = false;
 };
 
 void AddExperimentOptions(CLI::App& app, ExperimentOptions& o);
-int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                         ga::BatchEvaluator* mpi = nullptr);
 
 /// Options of `formica compare`.
 struct CompareOptions {
@@ -74,10 +94,12 @@ struct CompareOptions {
   std::vector<std::string> sets;
   std::string out;
   bool no_figures = false;
+  bool mpi = false;
 };
 
 void AddCompareOptions(CLI::App& app, CompareOptions& o);
-int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+               ga::BatchEvaluator* mpi = nullptr);
 
 /// Options of `formica calibrate`.
 struct CalibrateOptions {
@@ -89,10 +111,12 @@ struct CalibrateOptions {
   int threads = 0;
   std::vector<std::string> sets;
   std::string out;
+  bool mpi = false;
 };
 
 void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o);
-int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std::vector<std::string>& argv);
+int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                 ga::BatchEvaluator* mpi = nullptr);
 
 /// Options of `formica render`.
 struct RenderCommandOptions {

@@ -1,5 +1,6 @@
 // The `formica` command line.
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -7,6 +8,7 @@
 #include "app/commands.h"
 #include "app/manifest.h"
 #include "core/error.h"
+#include "ga/mpi_evaluator.h"
 
 int main(int argc, char** argv) {
   using namespace formica;
@@ -61,13 +63,34 @@ int main(int argc, char** argv) {
     return 2;  // a bad command line is bad input
   }
 
+  // Under --mpi every rank gets here with the same command line: rank 0 runs
+  // the command on the job's evaluator, the others evaluate what it sends.
+  // (Declared before the try: the evaluator tells the workers to stop, then
+  // the session ends MPI, whichever way the command ends.)
+  std::optional<ga::MpiSession> session;
+  std::optional<ga::MpiEvaluator> farm;
   try {
     const Registry registry = BuiltinRegistry();
-    if (*evaluate) return app::RunEvaluate(eval, registry, args);
-    if (*evolve) return app::RunEvolve(evo, registry, args);
-    if (*experiment) return app::RunExperimentCommand(exp, registry, args);
-    if (*compare) return app::RunCompare(cmp, registry, args);
-    if (*calibrate) return app::RunCalibrate(cal, registry, args);
+    if (eval.mpi || evo.mpi || exp.mpi || cmp.mpi || cal.mpi) {
+      session.emplace();
+      if (session->rank() != 0) {
+        try {
+          ga::RunMpiWorker(registry);
+        } catch (const std::exception& e) {
+          // Out of step with rank 0: end the whole job rather than leave it waiting.
+          std::cerr << "formica: rank " << session->rank() << ": " << e.what() << "; ending the MPI job\n";
+          session->Abort(1);
+        }
+        return 0;
+      }
+      farm.emplace(*session);
+    }
+    ga::BatchEvaluator* mpi = farm ? &*farm : nullptr;
+    if (*evaluate) return app::RunEvaluate(eval, registry, args, mpi);
+    if (*evolve) return app::RunEvolve(evo, registry, args, mpi);
+    if (*experiment) return app::RunExperimentCommand(exp, registry, args, mpi);
+    if (*compare) return app::RunCompare(cmp, registry, args, mpi);
+    if (*calibrate) return app::RunCalibrate(cal, registry, args, mpi);
     if (*render) return app::RunRender(ren, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
     if (*plugins) return app::RunPlugins(registry);

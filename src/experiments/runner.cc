@@ -44,8 +44,7 @@ std::vector<ga::GenerationRecord> ReadGenerations(const std::string& path, std::
 
 // Collected on each of `n` layouts, for one genome in one world.
 std::vector<double> Collect(const WorldSpec& w, const Genome& g, EvaluationSeeds (*seeds)(const ExperimentSpec&, int),
-                            const ExperimentSpec& spec, int n, int threads) {
-  ga::ThreadEvaluator ev(threads);
+                            const ExperimentSpec& spec, int n, ga::BatchEvaluator& ev) {
   std::vector<ga::EvaluationTask> tasks;
   for (int i = 0; i < n; ++i) tasks.push_back({0, seeds(spec, i)});
   std::vector<double> out;
@@ -75,6 +74,8 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
   fs::create_directories(dir / "genomes");
   WriteFileAtomic(stamp.string(), id);
   const auto& specs = spec.conditions.front().world.controller->parameters();
+  ga::ThreadEvaluator threads(o.threads);
+  ga::BatchEvaluator& ev = o.evaluator ? *o.evaluator : threads;
 
   // 1. The GA replicates of every condition (each resumable on its own).
   std::map<std::string, std::vector<Replicate>> reps;
@@ -91,7 +92,6 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
       eo.out_dir = rdir.string();
       eo.resume = true;
       const auto t0 = std::chrono::steady_clock::now();
-      ga::ThreadEvaluator ev(o.threads);
       const ga::GenerationRecord last = ga::RunEvolution(eo, c.world, ev);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (last.generation > 0) {
@@ -121,10 +121,10 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
     int best = 0;
     for (int r = 0; r < spec.replicates; ++r) {
       Replicate& rep = reps[c.name][static_cast<std::size_t>(r)];
-      rep.validation = Collect(c.world, rep.mean_genome, ValidationSeeds, spec, spec.validation_layouts, o.threads);
+      rep.validation = Collect(c.world, rep.mean_genome, ValidationSeeds, spec, spec.validation_layouts, ev);
       const Summary s = Summarize(rep.validation);
       const Summary sb =
-          Summarize(Collect(c.world, rep.best_genome, ValidationSeeds, spec, spec.validation_layouts, o.threads));
+          Summarize(Collect(c.world, rep.best_genome, ValidationSeeds, spec, spec.validation_layouts, ev));
       validation << c.name << "," << r << "," << F(s.mean) << "," << F(s.sd) << "," << F(sb.mean) << "," << F(sb.sd)
                  << "\n";
       means.push_back(s.mean);
@@ -194,8 +194,8 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
   for (const std::string& wname : spec.swap_worlds) {
     const Condition& c = spec.condition(wname);
     const Genome& own = reps[c.name][static_cast<std::size_t>(best_rep[c.name])].mean_genome;
-    const std::vector<double> a = Collect(c.world, base, SwapSeeds, spec, spec.swap_layouts, o.threads);
-    const std::vector<double> b = Collect(c.world, own, SwapSeeds, spec, spec.swap_layouts, o.threads);
+    const std::vector<double> a = Collect(c.world, base, SwapSeeds, spec, spec.swap_layouts, ev);
+    const std::vector<double> b = Collect(c.world, own, SwapSeeds, spec, spec.swap_layouts, ev);
     for (std::size_t i = 0; i < a.size(); ++i) swap_raw << c.name << "," << i << "," << F(a[i]) << "," << F(b[i]) << "\n";
     const Summary sa = Summarize(a), sb = Summarize(b);
     const bool testable = a.size() >= 2;

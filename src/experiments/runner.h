@@ -8,12 +8,14 @@
 #include <string>
 
 #include "experiments/experiment.h"
+#include "ga/evaluator.h"
 
 namespace formica::experiments {
 
 struct RunOptions {
   std::string out;
   int threads = 0;
+  ga::BatchEvaluator* evaluator = nullptr;  ///< where evaluations run (e.g. MPI); nullptr: `threads` threads
   bool resume = false;
   std::string plot_script;  ///< path of scripts/plot_experiment.py ("" = no figures)
 };

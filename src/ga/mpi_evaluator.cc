@@ -9,9 +9,14 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
+
+#include "core/error.h"
+#include "core/hash.h"
+#include "core/world_spec.h"
 
 namespace formica::ga {
 
@@ -21,7 +26,12 @@ namespace {
 constexpr int kTagTask = 1;    // rank 0 -> worker: one task
 constexpr int kTagStop = 2;    // rank 0 -> worker: no more tasks, ever
 constexpr int kTagResult = 3;  // worker -> rank 0: a task's result
-constexpr int kTagError = 4;   // worker -> rank 0: a task threw; the message
+constexpr int kTagError = 4;   // worker -> rank 0: a task could not be run; why
+constexpr int kTagWorld = 5;   // rank 0 -> worker: a world to load (before its first task)
+
+// What a kTagError message's first byte says.
+constexpr std::uint8_t kErrorEvaluation = 0;  // the evaluation threw
+constexpr std::uint8_t kErrorWorld = 1;       // the worker could not load the task's world
 
 void Check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
@@ -109,9 +119,11 @@ void Send(const std::vector<char>& bytes, int dest, int tag) {
 // Wire form
 // ---------------------------------------------------------------------------
 
-std::vector<char> EncodeTask(std::uint64_t id, const Genome& genome, const EvaluationSeeds& seeds) {
+std::vector<char> EncodeTask(std::uint64_t id, std::uint64_t world, const Genome& genome,
+                             const EvaluationSeeds& seeds) {
   Writer w;
   w.Put(id);
+  w.Put(world);
   w.Put(seeds.layout);
   w.Put(seeds.behaviour);
   w.Put<std::uint64_t>(genome.values.size());
@@ -119,9 +131,11 @@ std::vector<char> EncodeTask(std::uint64_t id, const Genome& genome, const Evalu
   return w.Take();
 }
 
-void DecodeTask(const std::vector<char>& bytes, std::uint64_t& id, Genome& genome, EvaluationSeeds& seeds) {
+void DecodeTask(const std::vector<char>& bytes, std::uint64_t& id, std::uint64_t& world, Genome& genome,
+                EvaluationSeeds& seeds) {
   Reader r(bytes);
   id = r.Get<std::uint64_t>();
+  world = r.Get<std::uint64_t>();
   seeds.layout = r.Get<std::uint64_t>();
   seeds.behaviour = r.Get<std::uint64_t>();
   const auto n = r.Get<std::uint64_t>();
@@ -163,6 +177,34 @@ EvaluationResult DecodeResult(const std::vector<char>& bytes, std::uint64_t& id)
   return result;
 }
 
+std::vector<char> EncodeWorld(const WorldSpec& world) {
+  Writer w;
+  w.Put(world.hash);
+  w.PutString(world.file);
+  w.Put<std::uint64_t>(world.overrides.size());
+  for (const ConfigOverride& o : world.overrides) {
+    w.PutString(o.path);
+    w.PutString(o.value);
+  }
+  return w.Take();
+}
+
+WorldRef DecodeWorld(const std::vector<char>& bytes) {
+  Reader r(bytes);
+  WorldRef ref;
+  ref.hash = r.Get<std::uint64_t>();
+  ref.file = r.GetString();
+  const auto n = r.Get<std::uint64_t>();
+  if (n > bytes.size()) throw std::runtime_error("MPI message: truncated");
+  ref.overrides.resize(n);
+  for (ConfigOverride& o : ref.overrides) {
+    o.path = r.GetString();
+    o.value = r.GetString();
+  }
+  r.End();
+  return ref;
+}
+
 // ---------------------------------------------------------------------------
 // Session
 // ---------------------------------------------------------------------------
@@ -192,8 +234,10 @@ std::vector<std::uint64_t> MpiSession::AllGather(std::uint64_t value) const {
 // Rank 0
 // ---------------------------------------------------------------------------
 
-MpiEvaluator::MpiEvaluator(const MpiSession& session, std::uint64_t world_hash)
-    : size_(session.size()), local_(session.threads_ok_ || session.size() == 1), world_hash_(world_hash) {
+MpiEvaluator::MpiEvaluator(const MpiSession& session)
+    : size_(session.size()),
+      local_(session.threads_ok_ || session.size() == 1),
+      known_(static_cast<std::size_t>(session.size())) {
   if (session.rank() != 0) throw std::logic_error("MpiEvaluator lives on rank 0");
 }
 
@@ -203,7 +247,7 @@ MpiEvaluator::~MpiEvaluator() {
 
 std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
                                                         const std::vector<EvaluationTask>& tasks) {
-  if (world.hash != world_hash_) throw std::logic_error("MpiEvaluator: the workers hold another world");
+  if (world.file.empty()) throw std::logic_error("MpiEvaluator: a world not loaded from a file cannot be sent");
   const std::size_t n = tasks.size();
   std::vector<EvaluationResult> results(n);
   std::atomic<std::size_t> next{0};
@@ -237,11 +281,17 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
     while (!stop && in_flight[rank] < depth) {
       const std::size_t i = next.fetch_add(1);
       if (i >= n) return;
-      Send(EncodeTask(i, genomes[tasks[i].genome], tasks[i].seeds), rank, kTagTask);
+      std::vector<std::uint64_t>& known = known_[rank];
+      if (std::find(known.begin(), known.end(), world.hash) == known.end()) {
+        Send(EncodeWorld(world), rank, kTagWorld);  // ahead of the task: MPI keeps their order
+        known.push_back(world.hash);
+      }
+      Send(EncodeTask(i, world.hash, genomes[tasks[i].genome], tasks[i].seeds), rank, kTagTask);
       ++in_flight[rank], ++outstanding;
     }
   };
   std::string worker_error;
+  bool world_error = false;
   std::size_t received = 0;
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -257,8 +307,11 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
       const std::vector<char> bytes = Receive(st);
       ++received, --outstanding, --in_flight[st.MPI_SOURCE];
       if (st.MPI_TAG == kTagError) {
-        if (worker_error.empty()) worker_error = "rank " + std::to_string(st.MPI_SOURCE) + ": " +
-                                                 std::string(bytes.begin(), bytes.end());
+        if (bytes.empty()) throw std::runtime_error("MPI: an empty error message");
+        if (worker_error.empty()) {
+          world_error = bytes[0] == static_cast<char>(kErrorWorld);
+          worker_error = "rank " + std::to_string(st.MPI_SOURCE) + ": " + std::string(bytes.begin() + 1, bytes.end());
+        }
         stop = true;
         continue;
       }
@@ -277,6 +330,7 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
   }
   if (local.joinable()) local.join();
   if (local_error) std::rethrow_exception(local_error);
+  if (world_error) throw ConfigError(world.file, "world", worker_error);
   if (!worker_error.empty()) throw std::runtime_error("evaluation failed on " + worker_error);
   if (!local_ && next.load() < n) throw std::logic_error("MpiEvaluator: tasks left over");
   return results;
@@ -286,24 +340,56 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
 // Workers
 // ---------------------------------------------------------------------------
 
-void RunMpiWorker(const WorldSpec& world) {
+void RunMpiWorker(const Registry& registry) {
+  struct Loaded {
+    std::uint64_t hash;
+    std::optional<WorldSpec> world;  ///< empty if it could not be loaded
+    std::string error;               ///< why not
+  };
+  std::vector<Loaded> worlds;
   for (;;) {
     const MPI_Status st = WaitForMessage(0, std::chrono::microseconds(1000));
     const std::vector<char> bytes = Receive(st);
     if (st.MPI_TAG == kTagStop) return;
+    if (st.MPI_TAG == kTagWorld) {
+      const WorldRef ref = DecodeWorld(bytes);
+      Loaded l{ref.hash, std::nullopt, ""};
+      try {
+        l.world = LoadWorldFile(ref.file, ref.overrides, registry);
+        if (l.world->hash != ref.hash) {
+          l.error = ref.file + ": this rank's copy differs from rank 0's (hash " + Hex64(l.world->hash) +
+                    ", rank 0 has " + Hex64(ref.hash) + "): every rank must see the same files";
+          l.world.reset();
+        }
+      } catch (const std::exception& e) {
+        l.world.reset();
+        l.error = e.what();
+      }
+      worlds.push_back(std::move(l));
+      continue;
+    }
     if (st.MPI_TAG != kTagTask) throw std::runtime_error("MPI: unexpected message tag " + std::to_string(st.MPI_TAG));
-    std::uint64_t id = 0;
+    std::uint64_t id = 0, hash = 0;
     Genome genome;
     EvaluationSeeds seeds;
-    DecodeTask(bytes, id, genome, seeds);
+    DecodeTask(bytes, id, hash, genome, seeds);
+    const auto it = std::find_if(worlds.begin(), worlds.end(), [&](const Loaded& l) { return l.hash == hash; });
+    if (it == worlds.end()) throw std::runtime_error("MPI: a task for a world never sent");
     std::vector<char> reply;
     int tag = kTagResult;
-    try {
-      reply = EncodeResult(id, Evaluate(world, genome, seeds));
-    } catch (const std::exception& e) {
-      const std::string what = e.what();
-      reply.assign(what.begin(), what.end());
+    auto fail = [&](std::uint8_t kind, const std::string& why) {
+      reply.assign(1, static_cast<char>(kind));
+      reply.insert(reply.end(), why.begin(), why.end());
       tag = kTagError;
+    };
+    if (!it->world) {
+      fail(kErrorWorld, it->error);
+    } else {
+      try {
+        reply = EncodeResult(id, Evaluate(*it->world, genome, seeds));
+      } catch (const std::exception& e) {
+        fail(kErrorEvaluation, e.what());
+      }
     }
     Send(reply, 0, tag);
   }

@@ -1,19 +1,21 @@
 #pragma once
 /// @file
-/// Batch evaluation across processes with MPI (OpenMPI): rank 0 hands out
-/// tasks one at a time to whichever rank is free (dynamic task farming) and
-/// evaluates on one thread of its own between messages; results come back
-/// keyed by task, so they land in the same slots as a threaded run's and the
-/// run is identical for any number of ranks.
+/// Batch evaluation across processes with MPI (OpenMPI): rank 0 runs the
+/// command and hands out tasks one at a time to whichever rank is free
+/// (dynamic task farming), evaluating on one thread of its own between
+/// messages; results come back keyed by task, so they land in the same slots
+/// as a threaded run's and the output is identical for any number of ranks.
 ///
-/// Every rank loads the world itself (from the same files and overrides) and
-/// they check at start-up that they all hold the same world (its hash). If a
-/// rank dies, mpirun ends the whole job; the evolution's checkpoint then
-/// resumes it (`formica evolve --mpi --resume`).
+/// Worlds travel as their description (file and overrides): before a rank's
+/// first task in a world, rank 0 sends it the world's file name and overrides,
+/// and the rank loads it itself (the same files must be there) and checks its
+/// hash against rank 0's. If a rank dies, mpirun ends the whole job; a
+/// command's checkpoints then resume it (e.g. `formica evolve --mpi --resume`).
 
 #include <cstdint>
 #include <vector>
 
+#include "core/registry.h"
 #include "ga/evaluator.h"
 
 namespace formica::ga {
@@ -43,16 +45,18 @@ class MpiSession {
 /// The evaluator on rank 0. Ranks >= 1 run RunMpiWorker meanwhile.
 class MpiEvaluator final : public BatchEvaluator {
  public:
-  /// `world_hash`: the world every worker holds (EvaluateAll refuses another).
-  MpiEvaluator(const MpiSession& session, std::uint64_t world_hash);
+  explicit MpiEvaluator(const MpiSession& session);
   /// Tells every worker to stop.
   ~MpiEvaluator() override;
   MpiEvaluator(const MpiEvaluator&) = delete;
   MpiEvaluator& operator=(const MpiEvaluator&) = delete;
 
   /// Runs every task on the workers and on rank 0 itself; element i of the
-  /// result belongs to tasks[i]. Throws std::runtime_error naming the rank if a
-  /// worker's evaluation threw (after every outstanding task has come back).
+  /// result belongs to tasks[i]. `world` must have been loaded from a file
+  /// (LoadWorldFile), so that the workers can load it too. Throws ConfigError
+  /// (exit 2) naming the rank if a worker could not load the world or holds
+  /// other files for it, std::runtime_error naming the rank if a worker's
+  /// evaluation threw (in both cases after every outstanding task came back).
   std::vector<EvaluationResult> EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
                                             const std::vector<EvaluationTask>& tasks) override;
   /// Evaluations run at once: one per rank.
@@ -61,17 +65,28 @@ class MpiEvaluator final : public BatchEvaluator {
  private:
   int size_;
   bool local_;  ///< rank 0 evaluates too (needs funnelled threads)
-  std::uint64_t world_hash_;
+  std::vector<std::vector<std::uint64_t>> known_;  ///< per rank: the worlds (hashes) it has been sent
 };
 
-/// A worker's life (ranks >= 1): evaluate the tasks rank 0 sends in `world`
-/// until it says stop.
-void RunMpiWorker(const WorldSpec& world);
+/// A worker's life (ranks >= 1): load the worlds rank 0 describes, evaluate
+/// the tasks it sends, until it says stop.
+void RunMpiWorker(const Registry& registry);
 
-/// The wire form of tasks and results (exposed for tests): bit-exact, so a
-/// result read back equals the one written.
-std::vector<char> EncodeTask(std::uint64_t id, const Genome& genome, const EvaluationSeeds& seeds);
-void DecodeTask(const std::vector<char>& bytes, std::uint64_t& id, Genome& genome, EvaluationSeeds& seeds);
+/// A world as it travels: enough to load it again.
+struct WorldRef {
+  std::uint64_t hash = 0;
+  std::string file;
+  std::vector<ConfigOverride> overrides;
+};
+
+/// The wire form of worlds, tasks and results (exposed for tests): bit-exact,
+/// so what is read back equals what was written.
+std::vector<char> EncodeWorld(const WorldSpec& world);
+WorldRef DecodeWorld(const std::vector<char>& bytes);
+std::vector<char> EncodeTask(std::uint64_t id, std::uint64_t world, const Genome& genome,
+                             const EvaluationSeeds& seeds);
+void DecodeTask(const std::vector<char>& bytes, std::uint64_t& id, std::uint64_t& world, Genome& genome,
+                EvaluationSeeds& seeds);
 std::vector<char> EncodeResult(std::uint64_t id, const EvaluationResult& result);
 EvaluationResult DecodeResult(const std::vector<char>& bytes, std::uint64_t& id);
 

@@ -59,22 +59,31 @@ int ExitCode(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-// `formica evolve` on `ranks` MPI ranks (0: threaded, two threads).
-std::vector<std::string> Command(int ranks, std::vector<std::string> evolve, const fs::path& out) {
+// `formica ARGS` on `ranks` MPI ranks with --mpi (0: threaded, --threads 2).
+std::vector<std::string> Command(int ranks, const std::vector<std::string>& args) {
   std::vector<std::string> c;
   if (ranks > 0) c = {FORMICA_MPIEXEC, "-np", std::to_string(ranks), "--oversubscribe"};
   c.push_back(FORMICA_BIN);
-  c.push_back("evolve");
-  c.insert(c.end(), evolve.begin(), evolve.end());
+  c.insert(c.end(), args.begin(), args.end());
   if (ranks > 0) c.push_back("--mpi");
   else c.insert(c.end(), {"--threads", "2"});
-  c.insert(c.end(), {"--out", out.string()});
   return c;
 }
 
+// Runs it with its output in `log_dir`; returns the exit code.
+int Formica(int ranks, const std::vector<std::string>& args, const fs::path& log_dir) {
+  fs::create_directories(log_dir);
+  return ExitCode(Spawn(Command(ranks, args), log_dir));
+}
+
+std::vector<std::string> EvolveArgs(std::vector<std::string> evolve, const fs::path& out) {
+  evolve.insert(evolve.begin(), "evolve");
+  evolve.insert(evolve.end(), {"--out", out.string()});
+  return evolve;
+}
+
 int Evolve(int ranks, const std::vector<std::string>& evolve, const fs::path& out) {
-  fs::create_directories(out);
-  return ExitCode(Spawn(Command(ranks, evolve, out), out));
+  return Formica(ranks, EvolveArgs(evolve, out), out);
 }
 
 int Lines(const fs::path& p) {
@@ -119,6 +128,86 @@ TEST_F(MpiCliTest, CameraWorldMatchesTheThreadedRun) {
   ExpectSameRun(dir / "threads", dir / "np3");
 }
 
+void ExpectSameFiles(const fs::path& a, const fs::path& b, const std::vector<std::string>& files) {
+  for (const std::string& f : files) {
+    const std::string want = Slurp(a / f);
+    EXPECT_FALSE(want.empty()) << a / f;
+    EXPECT_EQ(Slurp(b / f), want) << b / f << " differs from " << a / f;
+  }
+}
+
+// Tests that the other commands that evaluate take --mpi too, and that 3 ranks
+// write what --threads 2 writes: evaluate (grid), compare (grid vs physics, so
+// a rank is sent two worlds), calibrate (physics, injected errors) and a tiny
+// experiment (two conditions: worlds with sweep overrides, GA runs and
+// re-evaluations). Files holding wall times (compare's summary and report,
+// manifests) are left out.
+TEST_F(MpiCliTest, OtherCommandsMatchTheirThreadedRuns) {
+  const fs::path dir = Scratch("mpi");
+  const std::string src = FORMICA_SOURCE_DIR;
+  const std::string params = src + "/worlds/params/paper-evolved.yaml";
+  const std::string physics = src + "/worlds/paper-physics.yaml";
+  for (int ranks : {0, 3}) {
+    const fs::path out = dir / (ranks ? "np3" : "threads");
+    ASSERT_EQ(Formica(ranks, {"evaluate", "--world", kGrid, "--params", params, "--replicates", "40", "--seed", "2",
+                              "--out", (out / "evaluate").string()}, out / "evaluate"), 0);
+    ASSERT_EQ(Formica(ranks, {"compare", "--params", params, "--worlds", kGrid + "," + physics, "--replicates", "4",
+                              "--set", "evaluation.duration_s=120", "--no-figures", "--out",
+                              (out / "compare").string()}, out / "compare"), 0)
+        << Slurp(out / "compare" / "stderr.txt");
+    ASSERT_EQ(Formica(ranks, {"calibrate", "--world", physics, "--params", params, "--grid", kGrid, "--replicates",
+                              "3", "--set", "evaluation.duration_s=300", "--set", "sensing.localisation=perfect",
+                              "--set", "errors.positional_sigma_cells=4.5", "--set", "sensing.footprint.miss_rate=0.3",
+                              "--out", (out / "calibrate" / "grid.yaml").string()}, out / "calibrate"), 0)
+        << Slurp(out / "calibrate" / "stderr.txt");
+    ASSERT_EQ(Formica(ranks, {"experiment", src + "/tests/testdata/tiny-experiment.yaml", "--no-figures", "--out",
+                              (out / "experiment").string()}, out / "experiment"), 0)
+        << Slurp(out / "experiment" / "stderr.txt");
+  }
+  ExpectSameFiles(dir / "threads", dir / "np3",
+                  {"evaluate/evaluations.csv", "compare/results.csv", "compare/paired.csv", "compare/emergent.json",
+                   "experiment/tables/validation.csv", "experiment/tables/resources_vs_error.csv",
+                   "experiment/tables/parameters.csv", "experiment/tables/generations.csv",
+                   "experiment/tables/swap.csv", "experiment/tables/swap_layouts.csv",
+                   "experiment/runs/no-error/rep1/generations.csv"});
+  // The calibrated world, but for the comment line that quotes each command.
+  auto without_command = [](std::string text) {
+    const auto at = text.find("# Command: ");
+    if (at != std::string::npos) text.erase(at, text.find('\n', at) - at);
+    return text;
+  };
+  const std::string calibrated = without_command(Slurp(dir / "threads" / "calibrate" / "grid.yaml"));
+  EXPECT_NE(calibrated.find("detection_miss_rate"), std::string::npos) << calibrated;
+  EXPECT_EQ(without_command(Slurp(dir / "np3" / "calibrate" / "grid.yaml")), calibrated);
+}
+
+// Tests that a rank whose files differ from rank 0's is found out: the job
+// exits 2 naming the rank, whether its copy of the world differs (hash) or is
+// missing. (One machine, so mpirun's -wdir gives the workers another folder.)
+TEST_F(MpiCliTest, RanksWithOtherFilesAreRefused) {
+  const fs::path dir = Scratch("mpi");
+  const std::string grid = Slurp(kGrid);
+  ASSERT_FALSE(grid.empty());
+  for (const char* d : {"rank0", "other", "none"}) fs::create_directories(dir / d);
+  std::ofstream(dir / "rank0" / "world.yaml") << grid;
+  std::ofstream(dir / "other" / "world.yaml") << grid << "\n# this copy was edited\n";
+  for (const std::string workers : {"other", "none"}) {
+    const fs::path log = dir / ("log-" + workers);
+    fs::create_directories(log);
+    const std::vector<std::string> evolve = {FORMICA_BIN, "evolve", "--world", "world.yaml", "--population", "4",
+                                             "--generations", "2", "--evaluations", "1", "--mpi", "--out", "run"};
+    std::vector<std::string> c = {FORMICA_MPIEXEC, "--oversubscribe", "-np", "1", "-wdir", (dir / "rank0").string()};
+    c.insert(c.end(), evolve.begin(), evolve.end());
+    c.insert(c.end(), {":", "-np", "2", "-wdir", (dir / workers).string()});
+    c.insert(c.end(), evolve.begin(), evolve.end());
+    EXPECT_EQ(ExitCode(Spawn(c, log)), 2) << workers;
+    const std::string err = Slurp(log / "stderr.txt");
+    EXPECT_NE(err.find("world.yaml: world: rank "), std::string::npos) << err;
+    EXPECT_NE(err.find(workers == "other" ? "differs from rank 0's" : "cannot open"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir / "rank0" / "run" / "generations.csv"));
+  }
+}
+
 // The pid of rank `rank` among mpirun's children (-1 if none): the rank is in
 // the environment OpenMPI gives each process.
 pid_t RankPid(pid_t mpirun, int rank) {
@@ -153,7 +242,7 @@ TEST_F(MpiCliTest, KilledWorkerEndsTheJobAndResumeIsIdentical) {
 
   const fs::path out = dir / "killed";
   fs::create_directories(out);
-  const pid_t mpirun = Spawn(Command(3, evolve, out), out);
+  const pid_t mpirun = Spawn(Command(3, EvolveArgs(evolve, out)), out);
   // Wait for two generations, so the kill lands mid-run with a checkpoint on disk.
   const auto give_up = Clock::now() + std::chrono::seconds(120);
   while (Lines(out / "generations.csv") < 3 && Clock::now() < give_up) {

@@ -13,16 +13,17 @@ namespace {
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-// Tests that a task survives encoding exactly: its id, both seeds (full 64 bits)
-// and every gene, including values with no short decimal form.
+// Tests that a task survives encoding exactly: its id, its world's hash, both
+// seeds (full 64 bits) and every gene, including values with no short decimal form.
 TEST(MpiWireTest, TaskRoundTripIsExact) {
   const Genome g{{0.1, 1.0 / 3.0, std::nextafter(0.5, 1.0), 0.0, 1e-300, 123456.789}};
   const EvaluationSeeds seeds{0xfedcba9876543210ULL, 0x0123456789abcdefULL};
-  std::uint64_t id = 0;
+  std::uint64_t id = 0, world = 0;
   Genome back;
   EvaluationSeeds seeds_back;
-  DecodeTask(EncodeTask(987654321012ULL, g, seeds), id, back, seeds_back);
+  DecodeTask(EncodeTask(987654321012ULL, 0x8000000000000001ULL, g, seeds), id, world, back, seeds_back);
   EXPECT_EQ(id, 987654321012ULL);
+  EXPECT_EQ(world, 0x8000000000000001ULL);
   EXPECT_EQ(seeds_back, seeds);
   ASSERT_EQ(back.values.size(), g.values.size());
   for (std::size_t i = 0; i < g.values.size(); ++i) EXPECT_TRUE(SameBits(back.values[i], g.values[i])) << i;
@@ -67,10 +68,34 @@ TEST(MpiWireTest, MalformedMessagesAreRefused) {
   longer.push_back('x');
   EXPECT_THROW(DecodeResult(longer, id), std::runtime_error);
 
-  const std::vector<char> task = EncodeTask(1, Genome{{1.0, 2.0}}, {});
+  const std::vector<char> task = EncodeTask(1, 2, Genome{{1.0, 2.0}}, {});
   Genome g;
   EvaluationSeeds s;
-  EXPECT_THROW(DecodeTask(std::vector<char>(task.begin(), task.end() - 1), id, g, s), std::runtime_error);
+  std::uint64_t world = 0;
+  EXPECT_THROW(DecodeTask(std::vector<char>(task.begin(), task.end() - 1), id, world, g, s), std::runtime_error);
+
+  WorldSpec w;
+  w.file = "worlds/paper-grid.yaml";
+  w.overrides = {{"robots.count", "6"}};
+  const std::vector<char> ref = EncodeWorld(w);
+  EXPECT_THROW(DecodeWorld(std::vector<char>(ref.begin(), ref.end() - 1)), std::runtime_error);
+}
+
+// Tests that a world travels as what it takes to load it again: its hash,
+// file name and every override (path and YAML text), in order.
+TEST(MpiWireTest, WorldRoundTripIsExact) {
+  WorldSpec w;
+  w.file = "/shared/formica/worlds/paper-physics.yaml";
+  w.hash = 0xdeadbeefcafef00dULL;
+  w.overrides = {{"evaluation.duration_s", "600"}, {"errors.detection_miss_rate", "0.25"}, {"robots.count", ""}};
+  const WorldRef back = DecodeWorld(EncodeWorld(w));
+  EXPECT_EQ(back.hash, w.hash);
+  EXPECT_EQ(back.file, w.file);
+  ASSERT_EQ(back.overrides.size(), w.overrides.size());
+  for (std::size_t i = 0; i < w.overrides.size(); ++i) {
+    EXPECT_EQ(back.overrides[i].path, w.overrides[i].path);
+    EXPECT_EQ(back.overrides[i].value, w.overrides[i].value);
+  }
 }
 
 }  // namespace
