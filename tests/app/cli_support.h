@@ -1,13 +1,18 @@
 #pragma once
 // Helpers of the command-line tests: files as strings, a scratch folder per test.
 
+#include <fcntl.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -46,6 +51,37 @@ inline Outcome RunFormica(const std::string& args, const std::filesystem::path& 
   o.out = Slurp(out);
   o.err = Slurp(err);
   return o;
+}
+
+/// Starts `command` (argv[0] a path; no shell) with stdout and stderr into
+/// `log_dir`/stdout.txt and stderr.txt (discarded if `log_dir` is empty); returns its pid.
+inline pid_t Spawn(const std::vector<std::string>& command, const std::filesystem::path& log_dir = {}) {
+  const std::string out = log_dir.empty() ? "/dev/null" : (log_dir / "stdout.txt").string();
+  const std::string err = log_dir.empty() ? "/dev/null" : (log_dir / "stderr.txt").string();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 1);
+    dup2(open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
+    std::vector<char*> argv;
+    for (const std::string& a : command) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+/// Waits for `pid`; its exit code, or 128 + the signal that ended it.
+inline int ExitCode(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// Lines in a file (0 if absent).
+inline int Lines(const std::filesystem::path& p) {
+  const std::string s = Slurp(p);
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
 }  // namespace formica::testing

@@ -25,6 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path Scratch() { return formica::testing::Scratch("cli"); }
+using formica::testing::Lines;
 using formica::testing::Outcome;
 using formica::testing::RunFormica;
 using formica::testing::Slurp;
@@ -155,30 +156,14 @@ TEST(CliTest, PluginsListed) {
 }
 
 // Starts formica with `args` (no shell), output discarded; returns its pid.
-pid_t Spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int devnull = open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
-    dup2(devnull, 2);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(FORMICA_BIN));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(FORMICA_BIN, argv.data());
-    _exit(127);
-  }
-  return pid;
+pid_t SpawnFormica(std::vector<std::string> args) {
+  args.insert(args.begin(), FORMICA_BIN);
+  return formica::testing::Spawn(args);
 }
 
 std::vector<std::string> EvolveArgs(const fs::path& out) {
   return {"evolve", "--world", kWorld, "--population", "20", "--generations", "20", "--evaluations", "2",
           "--threads", "1", "--seed", "3", "--out", out.string()};
-}
-
-int Lines(const fs::path& p) {
-  const std::string s = Slurp(p);
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
 // Tests that a run killed with SIGKILL at a quarter, half and three quarters of
@@ -187,7 +172,7 @@ int Lines(const fs::path& p) {
 TEST(CliTest, KillNineAndResumeIsIdentical) {
   const fs::path dir = Scratch();
   const auto t0 = std::chrono::steady_clock::now();
-  const pid_t whole = Spawn(EvolveArgs(dir / "whole"));
+  const pid_t whole = SpawnFormica(EvolveArgs(dir / "whole"));
   int status = 0;
   waitpid(whole, &status, 0);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
@@ -198,7 +183,7 @@ TEST(CliTest, KillNineAndResumeIsIdentical) {
   int mid_run = 0;
   for (int quarter = 1; quarter <= 3; ++quarter) {
     const fs::path out = dir / ("killed" + std::to_string(quarter));
-    const pid_t pid = Spawn(EvolveArgs(out));
+    const pid_t pid = SpawnFormica(EvolveArgs(out));
     std::this_thread::sleep_for(total * quarter / 4);
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);
@@ -206,7 +191,7 @@ TEST(CliTest, KillNineAndResumeIsIdentical) {
     mid_run += done > 0 && done < 20;
     std::vector<std::string> resume = EvolveArgs(out);
     resume.push_back("--resume");
-    const pid_t again = Spawn(resume);
+    const pid_t again = SpawnFormica(resume);
     waitpid(again, &status, 0);
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "resume after " << done << " generations";
     EXPECT_EQ(Slurp(out / "generations.csv"), csv) << "killed after " << done << " generations";

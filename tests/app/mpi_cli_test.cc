@@ -37,28 +37,6 @@ class MpiCliTest : public ::testing::Test {
   }
 };
 
-// Starts `command` (no shell) with stdout and stderr into `dir`; returns its pid.
-pid_t Spawn(const std::vector<std::string>& command, const fs::path& dir) {
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 1);
-    dup2(open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
-    std::vector<char*> argv;
-    for (const std::string& a : command) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int ExitCode(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 // `formica ARGS` on `ranks` MPI ranks with --mpi (0: threaded, --threads 2).
 std::vector<std::string> Command(int ranks, const std::vector<std::string>& args) {
   std::vector<std::string> c;
@@ -84,11 +62,6 @@ std::vector<std::string> EvolveArgs(std::vector<std::string> evolve, const fs::p
 
 int Evolve(int ranks, const std::vector<std::string>& evolve, const fs::path& out) {
   return Formica(ranks, EvolveArgs(evolve, out), out);
-}
-
-int Lines(const fs::path& p) {
-  const std::string s = Slurp(p);
-  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
 
 void ExpectSameRun(const fs::path& a, const fs::path& b) {
