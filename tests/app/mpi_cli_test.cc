@@ -1,6 +1,6 @@
-// `mpirun -np N formica evolve --mpi`: the same files as a threaded run, for any
-// N; a killed worker ends the job promptly and --resume finishes it identically.
-#include <fcntl.h>
+// `mpirun -np N formica CMD --mpi`: the same files as a threaded run, for any N
+// and every command that evaluates; a killed worker ends the job promptly and
+// --resume finishes it identically; ranks with other files are refused.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -64,12 +64,16 @@ int Evolve(int ranks, const std::vector<std::string>& evolve, const fs::path& ou
   return Formica(ranks, EvolveArgs(evolve, out), out);
 }
 
-void ExpectSameRun(const fs::path& a, const fs::path& b) {
-  for (const char* f : {"generations.csv", "best.yaml", "mean.yaml"}) {
+void ExpectSameFiles(const fs::path& a, const fs::path& b, const std::vector<std::string>& files) {
+  for (const std::string& f : files) {
     const std::string want = Slurp(a / f);
     EXPECT_FALSE(want.empty()) << a / f;
     EXPECT_EQ(Slurp(b / f), want) << b / f << " differs from " << a / f;
   }
+}
+
+void ExpectSameRun(const fs::path& a, const fs::path& b) {
+  ExpectSameFiles(a, b, {"generations.csv", "best.yaml", "mean.yaml"});
 }
 
 // Tests that 1, 2 and 3 ranks (3 on 2 cores: oversubscribed) write the same
@@ -99,14 +103,6 @@ TEST_F(MpiCliTest, CameraWorldMatchesTheThreadedRun) {
   ASSERT_EQ(Evolve(0, evolve, dir / "threads"), 0);
   ASSERT_EQ(Evolve(3, evolve, dir / "np3"), 0) << Slurp(dir / "np3" / "stderr.txt");
   ExpectSameRun(dir / "threads", dir / "np3");
-}
-
-void ExpectSameFiles(const fs::path& a, const fs::path& b, const std::vector<std::string>& files) {
-  for (const std::string& f : files) {
-    const std::string want = Slurp(a / f);
-    EXPECT_FALSE(want.empty()) << a / f;
-    EXPECT_EQ(Slurp(b / f), want) << b / f << " differs from " << a / f;
-  }
 }
 
 // Tests that the other commands that evaluate take --mpi too, and that 3 ranks
