@@ -9,7 +9,6 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -27,11 +26,12 @@ constexpr int kTagTask = 1;    // rank 0 -> worker: one task
 constexpr int kTagStop = 2;    // rank 0 -> worker: no more tasks, ever
 constexpr int kTagResult = 3;  // worker -> rank 0: a task's result
 constexpr int kTagError = 4;   // worker -> rank 0: a task could not be run; why
-constexpr int kTagWorld = 5;   // rank 0 -> worker: a world to load (before its first task)
+constexpr int kTagWorld = 5;   // rank 0 -> worker: a world to load (before any task in it)
+constexpr int kTagWorldOk = 6; // worker -> rank 0: the world loaded and its hash matches
 
 // What a kTagError message's first byte says.
 constexpr std::uint8_t kErrorEvaluation = 0;  // the evaluation threw
-constexpr std::uint8_t kErrorWorld = 1;       // the worker could not load the task's world
+constexpr std::uint8_t kErrorWorld = 1;       // the worker could not load the world (reply to kTagWorld)
 
 void Check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
@@ -245,11 +245,43 @@ MpiEvaluator::~MpiEvaluator() {
   for (int r = 1; r < size_; ++r) MPI_Send(nullptr, 0, MPI_BYTE, r, kTagStop, MPI_COMM_WORLD);
 }
 
+void MpiEvaluator::ShareWorld(const WorldSpec& world) {
+  std::vector<int> sent;
+  for (int r = 1; r < size_; ++r) {
+    const std::vector<std::uint64_t>& known = known_[r];
+    if (std::find(known.begin(), known.end(), world.hash) != known.end()) continue;
+    Send(EncodeWorld(world), r, kTagWorld);
+    sent.push_back(r);
+  }
+  // Every answer, then the first (lowest) rank's refusal: nothing of this
+  // world has run anywhere yet, so a refusal leaves no results behind.
+  std::string refusal;
+  try {
+    for (const int r : sent) {
+      const MPI_Status st = WaitForMessage(r, std::chrono::microseconds(2000));
+      const std::vector<char> bytes = Receive(st);
+      if (st.MPI_TAG == kTagWorldOk) {
+        known_[r].push_back(world.hash);
+        continue;
+      }
+      if (st.MPI_TAG != kTagError || bytes.empty() || bytes[0] != static_cast<char>(kErrorWorld))
+        throw std::runtime_error("MPI: unexpected answer to a world (tag " + std::to_string(st.MPI_TAG) + ")");
+      if (refusal.empty()) refusal = "rank " + std::to_string(r) + ": " + std::string(bytes.begin() + 1, bytes.end());
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "formica: " << e.what() << "; ending the MPI job\n";
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  if (!refusal.empty()) throw ConfigError(world.file, "world", refusal);
+}
+
 std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
                                                         const std::vector<EvaluationTask>& tasks) {
   if (world.file.empty()) throw std::logic_error("MpiEvaluator: a world not loaded from a file cannot be sent");
   const std::size_t n = tasks.size();
   std::vector<EvaluationResult> results(n);
+  if (n == 0) return results;
+  ShareWorld(world);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
 
@@ -281,17 +313,11 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
     while (!stop && in_flight[rank] < depth) {
       const std::size_t i = next.fetch_add(1);
       if (i >= n) return;
-      std::vector<std::uint64_t>& known = known_[rank];
-      if (std::find(known.begin(), known.end(), world.hash) == known.end()) {
-        Send(EncodeWorld(world), rank, kTagWorld);  // ahead of the task: MPI keeps their order
-        known.push_back(world.hash);
-      }
       Send(EncodeTask(i, world.hash, genomes[tasks[i].genome], tasks[i].seeds), rank, kTagTask);
       ++in_flight[rank], ++outstanding;
     }
   };
   std::string worker_error;
-  bool world_error = false;
   std::size_t received = 0;
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -309,7 +335,6 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
       if (st.MPI_TAG == kTagError) {
         if (bytes.empty()) throw std::runtime_error("MPI: an empty error message");
         if (worker_error.empty()) {
-          world_error = bytes[0] == static_cast<char>(kErrorWorld);
           worker_error = "rank " + std::to_string(st.MPI_SOURCE) + ": " + std::string(bytes.begin() + 1, bytes.end());
         }
         stop = true;
@@ -330,7 +355,6 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
   }
   if (local.joinable()) local.join();
   if (local_error) std::rethrow_exception(local_error);
-  if (world_error) throw ConfigError(world.file, "world", worker_error);
   if (!worker_error.empty()) throw std::runtime_error("evaluation failed on " + worker_error);
   if (!local_ && next.load() < n) throw std::logic_error("MpiEvaluator: tasks left over");
   return results;
@@ -341,31 +365,29 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
 // ---------------------------------------------------------------------------
 
 void RunMpiWorker(const Registry& registry) {
-  struct Loaded {
-    std::uint64_t hash;
-    std::optional<WorldSpec> world;  ///< empty if it could not be loaded
-    std::string error;               ///< why not
-  };
-  std::vector<Loaded> worlds;
+  std::vector<WorldSpec> worlds;  // those loaded and confirmed to rank 0
   for (;;) {
     const MPI_Status st = WaitForMessage(0, std::chrono::microseconds(1000));
     const std::vector<char> bytes = Receive(st);
     if (st.MPI_TAG == kTagStop) return;
     if (st.MPI_TAG == kTagWorld) {
       const WorldRef ref = DecodeWorld(bytes);
-      Loaded l{ref.hash, std::nullopt, ""};
+      std::string error;
       try {
-        l.world = LoadWorldFile(ref.file, ref.overrides, registry);
-        if (l.world->hash != ref.hash) {
-          l.error = ref.file + ": this rank's copy differs from rank 0's (hash " + Hex64(l.world->hash) +
-                    ", rank 0 has " + Hex64(ref.hash) + "): every rank must see the same files";
-          l.world.reset();
+        WorldSpec world = LoadWorldFile(ref.file, ref.overrides, registry);
+        if (world.hash == ref.hash) {
+          worlds.push_back(std::move(world));
+          Send({}, 0, kTagWorldOk);
+          continue;
         }
+        error = ref.file + ": this rank's copy differs from rank 0's (hash " + Hex64(world.hash) + ", rank 0 has " +
+                Hex64(ref.hash) + "): every rank must see the same files";
       } catch (const std::exception& e) {
-        l.world.reset();
-        l.error = e.what();
+        error = e.what();
       }
-      worlds.push_back(std::move(l));
+      std::vector<char> reply(1, static_cast<char>(kErrorWorld));
+      reply.insert(reply.end(), error.begin(), error.end());
+      Send(reply, 0, kTagError);
       continue;
     }
     if (st.MPI_TAG != kTagTask) throw std::runtime_error("MPI: unexpected message tag " + std::to_string(st.MPI_TAG));
@@ -373,23 +395,17 @@ void RunMpiWorker(const Registry& registry) {
     Genome genome;
     EvaluationSeeds seeds;
     DecodeTask(bytes, id, hash, genome, seeds);
-    const auto it = std::find_if(worlds.begin(), worlds.end(), [&](const Loaded& l) { return l.hash == hash; });
-    if (it == worlds.end()) throw std::runtime_error("MPI: a task for a world never sent");
+    const auto it = std::find_if(worlds.begin(), worlds.end(), [&](const WorldSpec& w) { return w.hash == hash; });
+    if (it == worlds.end()) throw std::runtime_error("MPI: a task for a world this rank has not loaded");
     std::vector<char> reply;
     int tag = kTagResult;
-    auto fail = [&](std::uint8_t kind, const std::string& why) {
-      reply.assign(1, static_cast<char>(kind));
+    try {
+      reply = EncodeResult(id, Evaluate(*it, genome, seeds));
+    } catch (const std::exception& e) {
+      const std::string why = e.what();
+      reply.assign(1, static_cast<char>(kErrorEvaluation));
       reply.insert(reply.end(), why.begin(), why.end());
       tag = kTagError;
-    };
-    if (!it->world) {
-      fail(kErrorWorld, it->error);
-    } else {
-      try {
-        reply = EncodeResult(id, Evaluate(*it->world, genome, seeds));
-      } catch (const std::exception& e) {
-        fail(kErrorEvaluation, e.what());
-      }
     }
     Send(reply, 0, tag);
   }

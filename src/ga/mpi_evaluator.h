@@ -6,10 +6,12 @@
 /// messages; results come back keyed by task, so they land in the same slots
 /// as a threaded run's and the output is identical for any number of ranks.
 ///
-/// Worlds travel as their description (file and overrides): before a rank's
-/// first task in a world, rank 0 sends it the world's file name and overrides,
-/// and the rank loads it itself (the same files must be there) and checks its
-/// hash against rank 0's. If a rank dies, mpirun ends the whole job; a
+/// Worlds travel as their description (file and overrides): before anything
+/// in a world is evaluated (rank 0's own share included), rank 0 sends every
+/// rank that has not seen it the world's file name and overrides; each loads
+/// it itself (the same files must be there), checks its hash against rank 0's
+/// and answers, and rank 0 waits for every answer, so a rank with other files
+/// stops the job before any result exists. If a rank dies, mpirun ends the whole job; a
 /// command's checkpoints then resume it (e.g. `formica evolve --mpi --resume`).
 
 #include <cstdint>
@@ -55,7 +57,7 @@ class MpiEvaluator final : public BatchEvaluator {
   /// result belongs to tasks[i]. `world` must have been loaded from a file
   /// (LoadWorldFile), so that the workers can load it too. Throws ConfigError
   /// (exit 2) naming the rank if a worker could not load the world or holds
-  /// other files for it, std::runtime_error naming the rank if a worker's
+  /// other files for it (before evaluating anything), std::runtime_error naming the rank if a worker's
   /// evaluation threw (in both cases after every outstanding task came back).
   std::vector<EvaluationResult> EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
                                             const std::vector<EvaluationTask>& tasks) override;
@@ -63,9 +65,13 @@ class MpiEvaluator final : public BatchEvaluator {
   int parallelism() const override { return size_; }
 
  private:
+  /// Sends `world` to every worker that has not confirmed it and waits for
+  /// each one's answer; throws ConfigError naming the first rank that refused.
+  void ShareWorld(const WorldSpec& world);
+
   int size_;
   bool local_;  ///< rank 0 evaluates too (needs funnelled threads)
-  std::vector<std::vector<std::uint64_t>> known_;  ///< per rank: the worlds (hashes) it has been sent
+  std::vector<std::vector<std::uint64_t>> known_;  ///< per rank: the worlds (hashes) it has confirmed
 };
 
 /// A worker's life (ranks >= 1): load the worlds rank 0 describes, evaluate
