@@ -4,11 +4,11 @@
 # miss rate and positional error both emerge), evolve in the calibrated grid, and compare
 # the error-free and the calibrated genomes across grid, calibrated grid and three
 # physics worlds (perfect localisation, odometry, camera) on 30 paired layouts.
-#   scripts/reality_gap.sh [OUT]   (default runs/reality-gap)
+#   scripts/reality_gap.sh [OUT]   (default runs/reality-gap; FORMICA_BIN names another binary)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-runs/reality-gap}
-bin=build/bin/formica
+bin=${FORMICA_BIN:-build/bin/formica}
 mkdir -p "$out"
 t0=$(date +%s)
 $bin calibrate --world worlds/paper-physics-camera.yaml --params worlds/params/paper-evolved.yaml \
