@@ -31,7 +31,7 @@ formica_add_test(ga_test
 target_include_directories(ga_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(experiments_test
-  SOURCES experiments/experiment_test.cc experiments/compare_test.cc
+  SOURCES experiments/experiment_test.cc experiments/compare_test.cc experiments/calibration_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_experiments LABELS unit)
 target_include_directories(experiments_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 

@@ -5,10 +5,16 @@
 // way out, so a return to one's own find misses it by N(0, 2σ²) per axis, E|d|² = 4σ².
 // The physics world measures d on every site-fidelity return (the robot's true place
 // on arrival against the find's true place): σ = RMS(d) / 2.
-// Detection error: the grid misses a resource with probability d_e per encounter; the
-// physics world's detection miss rate is the share of tag passes through the camera's
-// view that were never reported to the controller.
+// Detection error (--detection per-step, the default): the grid misses a resource with
+// probability d_e at each search step's look-ahead check, so d_e sets the resources its
+// robots find per search step. The physics robots' finds per search step are measured,
+// and d_e is fitted (experiments/calibration.h) so that the grid's robots, running the
+// same genome with the calibrated σ, find as many per step. --detection per-pass writes
+// instead the share of tag passes through the view never reported to the controller:
+// the detector's own miss rate, which is not the grid's unit (a pass through a view
+// wider than one cell is no look-ahead check).
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -18,6 +24,7 @@
 #include "app/emergent.h"
 #include "core/io.h"
 #include "core/world_spec.h"
+#include "experiments/calibration.h"
 #include "ga/evaluator.h"
 
 namespace formica::app {
@@ -31,6 +38,13 @@ void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o) {
   AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a key of the physics world");
   app.add_option("--out", o.out, "the calibrated grid world (YAML)")->required();
+  app.add_option("--detection", o.detection,
+                 "how the grid's d_e is found: per-step (fitted so that the grid's robots find as many resources "
+                 "per search step as the physics robots did) or per-pass (the share of tag passes through the "
+                 "view not detected)")
+      ->check(CLI::IsMember({"per-step", "per-pass"}));
+  app.add_option("--grid-replicates", o.grid_replicates, "grid evaluations per trial of the per-step fit")
+      ->check(CLI::Range(1, 100000));
 }
 
 int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
@@ -59,11 +73,54 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
   if (!e["detection_miss_rate"].is_number()) {
     throw ConfigError(o.world, "", "no tag passed through a camera's view: nothing to measure the miss rate on");
   }
+  // Six significant digits, as the file shows them; the fit runs with the values written.
+  auto six = [](double v) {
+    std::ostringstream t;
+    t << std::setprecision(6) << v;
+    return std::stod(t.str());
+  };
   const double sigma_m = 0.5 * ret["rms_m"].get<double>();
-  const double sigma_cells = sigma_m / grid.arena.cell_m();
-  const double miss = std::clamp(e["detection_miss_rate"].get<double>(), 0.0, 0.999);
+  const double sigma_cells = six(sigma_m / grid.arena.cell_m());
+  const double per_pass = e["detection_miss_rate"].get<double>();
 
   YAML::Node root = YAML::LoadFile(o.grid);
+  std::ostringstream how;  // how d_e was found, for the file and the terminal
+  double miss = 0;
+  if (o.detection == "per-pass") {
+    miss = six(std::clamp(per_pass, 0.0, 0.999));
+    how << "d_e = the detection miss rate per pass through the view, " << FormatDouble(per_pass) << " over "
+        << e["tag_passes"].get<double>() << " passes (--detection per-pass)";
+  } else {
+    const double target = experiments::FindsPerSearchStep(results);
+    if (!std::isfinite(target)) throw ConfigError(o.world, "", "the physics robots made no search step: nothing to fit");
+    // The grid world at d_e = d with the calibrated σ, as long as the physics evaluations
+    // (finds per step fall as resources run out), as file + overrides (MPI ranks load it too).
+    const bool sigma_in_m = root["errors"] && root["errors"]["positional_sigma_m"];
+    const std::string sigma_key = sigma_in_m ? "errors.positional_sigma_m" : "errors.positional_sigma_cells";
+    const double sigma_value = sigma_in_m ? sigma_cells * grid.arena.cell_m() : sigma_cells;
+    auto grid_at = [&](double d) {
+      return LoadWorldFile(o.grid,
+                           {ConfigOverride::Parse("evaluation.duration_s=" + FormatDouble(physics.duration_s)),
+                            ConfigOverride::Parse(sigma_key + "=" + FormatDouble(sigma_value)),
+                            ConfigOverride::Parse("errors.detection_miss_rate=" + FormatDouble(six(d)))},
+                           registry);
+    };
+    const Genome grid_genome = LoadGenomeFile(o.params, grid.controller->parameters(), grid.controller_id);
+    const experiments::DetectionFit fit =
+        experiments::FitDetectionMissRate(grid_at, grid_genome, target, o.grid_replicates, o.seed, evaluator, 1e-4);
+    miss = six(fit.miss_rate);
+    how << "finds per search step " << FormatDouble(target) << " in the physics world (pickups / search steps); the grid's "
+        << FormatDouble(fit.at_zero) << " with d_e = 0, " << FormatDouble(fit.achieved) << " with d_e = " << miss << " ("
+        << fit.evaluations << " grid evaluations, " << o.grid_replicates << " per trial)";
+    if (fit.at_bound && miss == 0) {
+      how << "; the physics robots find at least as many per step as grid robots that miss nothing, so d_e = 0";
+    } else if (fit.at_bound) {
+      how << "; fewer than the grid gives at d_e = 0.999, so d_e = 0.999";
+    }
+    how << ". (Per pass through the view the detector missed " << FormatDouble(per_pass) << " of "
+        << e["tag_passes"].get<double>() << " passes.)";
+  }
+
   root["name"] = root["name"] ? root["name"].as<std::string>() + "-calibrated" : std::string("calibrated");
   YAML::Node errors = root["errors"] ? root["errors"] : YAML::Node(YAML::NodeType::Map);
   errors.remove("positional_sigma_m");
@@ -78,7 +135,7 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
        << o.replicates << " evaluations, seed " << o.seed << ").\n"
        << "# Site-fidelity returns: " << ret["n"].get<double>() << ", RMS miss " << FormatDouble(ret["rms_m"].get<double>())
        << " m -> sigma = RMS / 2 = " << FormatDouble(sigma_m) << " m = " << FormatDouble(sigma_cells) << " cells.\n"
-       << "# Tag passes: " << e["tag_passes"].get<double>() << ", detection miss rate " << FormatDouble(miss) << ".\n"
+       << "# Detection: " << how.str() << "\n"
        << "# Command: ";
   for (const std::string& a : argv) text << a << " ";
   text << "\n" << out.c_str() << "\n";
@@ -86,8 +143,8 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
   // The result must load as a grid world.
   LoadWorldFile(o.out, {}, registry);
   std::cout << "measured in " << o.world << ": " << ret["n"].get<double>() << " site-fidelity returns, RMS "
-            << FormatDouble(ret["rms_m"].get<double>()) << " m; detection miss rate " << FormatDouble(miss) << " over "
-            << e["tag_passes"].get<double>() << " passes\n"
+            << FormatDouble(ret["rms_m"].get<double>()) << " m\n"
+            << "detection: " << how.str() << "\n"
             << "grid errors: positional_sigma_cells " << FormatDouble(sigma_cells) << " (" << FormatDouble(sigma_m)
             << " m), detection_miss_rate " << FormatDouble(miss) << "\n"
             << "calibrated grid world: " << o.out << "\n";

@@ -15,6 +15,7 @@
 
 #include "app/commands.h"
 #include "app/emergent.h"
+#include "experiments/calibration.h"
 #include "app/manifest.h"
 #include "core/io.h"
 #include "core/world_spec.h"
@@ -43,6 +44,7 @@ std::vector<std::string> Labels(const std::vector<std::string>& files) {
 
 std::string Num(double v) { return std::isfinite(v) ? FormatDouble(v) : ""; }
 std::string Num(const nlohmann::json& v) { return v.is_number() ? FormatDouble(v.get<double>()) : ""; }
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 }  // namespace
 
@@ -91,7 +93,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   std::ostringstream results_csv, summary_csv, paired_csv, report;
   results_csv << "params,world,replicate,layout_seed,behaviour_seed,ok,collected,failure\n";
   summary_csv << "params,world,engine,n,failed,mean,sd,ci95,gap,pickup_error_m,arrival_error_m,detection_miss_rate,"
-                 "neighbour_count_miss_rate,robot_collisions,fence_collisions,wall_s\n";
+                 "neighbour_count_miss_rate,robot_collisions,fence_collisions,search_steps,finds_per_search_step,wall_s\n";
   paired_csv << "params,world,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
   report << "# Grid versus physics: " << o.replicates << " paired replicates, seed " << o.seed << "\n\n"
          << "Replicate i uses the same layout and behaviour seeds in every world (the same resource cells; "
@@ -102,6 +104,9 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
     std::vector<experiments::WorldResults> per_world;
     std::vector<nlohmann::json> emergent(worlds.size());
     std::vector<double> wall(worlds.size());
+    // Search effort and its yield, in both kinds of world: search steps per evaluation
+    // and resources found per step (what the grid's d_e governs; see calibrate).
+    std::vector<double> steps(worlds.size()), yield(worlds.size());
     for (std::size_t w = 0; w < worlds.size(); ++w) {
       const auto t0 = std::chrono::steady_clock::now();
       const std::vector<EvaluationResult> results = evaluator.EvaluateAll(worlds[w], {genomes[p]}, tasks);
@@ -116,6 +121,12 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
                     << (results[i].ok ? 1 : 0) << "," << results[i].collected << "," << results[i].failure << "\n";
       }
       if (IsPhysicsResult(results.front())) emergent[w] = EmergentErrors(results);
+      double ok = 0, sum = 0;
+      for (const EvaluationResult& r : results) {
+        if (r.ok) ++ok, sum += r.metric("search_steps");
+      }
+      steps[w] = ok > 0 ? sum / ok : std::nan("");
+      yield[w] = experiments::FindsPerSearchStep(results);
       std::cerr << "  " << params_labels[p] << " in " << world_labels[w] << ": " << n << " evaluations, " << FormatDouble(wall[w]) << " s\n";
       per_world.push_back(std::move(wr));
     }
@@ -123,8 +134,9 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
 
     report << "## " << params_labels[p] << " (" << o.params[p] << ")\n\n"
            << "| world | engine | n | failed | collected (mean ± 95% CI) | sd | gap to " << world_labels[0]
-           << " | pickup error (m) | arrival error (m) | detection miss | neighbour-count miss | robot / fence collisions | wall (s) |\n"
-           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+           << " | pickup error (m) | arrival error (m) | detection miss | neighbour-count miss | robot / fence collisions"
+              " | search steps | finds per search step | wall (s) |\n"
+           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t w = 0; w < worlds.size(); ++w) {
       const experiments::WorldSummary& s = c.worlds[w];
       const nlohmann::json& e = emergent[w];
@@ -137,7 +149,8 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
                   << Num(s.mean) << "," << Num(s.sd) << "," << Num(s.ci95) << "," << Num(gap) << "," << Num(get("pickup_error", "mean_m")) << ","
                   << Num(get("arrival_error", "mean_m")) << "," << Num(get("detection_miss_rate")) << ","
                   << Num(get("neighbour_count_miss_rate")) << "," << Num(get("robot_collisions_per_evaluation")) << ","
-                  << Num(get("fence_collisions_per_evaluation")) << "," << Num(wall[w]) << "\n";
+                  << Num(get("fence_collisions_per_evaluation")) << "," << Num(steps[w]) << "," << Num(yield[w]) << ","
+                  << Num(wall[w]) << "\n";
       auto cell = [&](const nlohmann::json& v, int digits) {
         if (!v.is_number()) return std::string("—");
         std::ostringstream os;
@@ -155,7 +168,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
              << cell(get("pickup_error", "mean_m"), 3) << " | " << cell(get("arrival_error", "mean_m"), 3) << " | "
              << cell(get("detection_miss_rate"), 3) << " | " << cell(get("neighbour_count_miss_rate"), 3) << " | "
              << cell(get("robot_collisions_per_evaluation"), 0) << " / " << cell(get("fence_collisions_per_evaluation"), 0)
-             << " | " << cell(wall[w], 0) << " |\n";
+             << " | " << cell(Finite(steps[w]), 0) << " | " << cell(Finite(yield[w]), 4) << " | " << cell(wall[w], 0) << " |\n";
       emergent_all[params_labels[p]][world_labels[w]] = e;
     }
     report << "\nPaired differences (world − " << world_labels[0] << ", replicates both completed):\n\n"

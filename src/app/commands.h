@@ -112,6 +112,8 @@ struct CalibrateOptions {
   std::vector<std::string> sets;
   std::string out;
   bool mpi = false;
+  std::string detection = "per-step";  ///< how d_e is found: per-step (fitted finds per step) | per-pass
+  int grid_replicates = 200;           ///< grid evaluations per trial of the per-step fit
 };
 
 void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o);

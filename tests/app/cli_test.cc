@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -309,6 +310,20 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
   for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
   ASSERT_GT(cells.size(), 5u);
   EXPECT_DOUBLE_EQ(std::stod(cells[5]), mean);
+  // Search effort and yield, for the grid as for the physics world: the 16th and 17th
+  // columns, search steps per evaluation and finds per search step.
+  EXPECT_EQ(summary.substr(0, summary.find('\n')).find("search_steps,finds_per_search_step,wall_s"), summary.find("search_steps,"));
+  for (int row = 0; row < 2; ++row) {
+    std::vector<std::string> c;
+    std::stringstream cs(row == 0 ? line : summary.substr(summary.find("paper-evolved,paper-physics,")));
+    std::getline(cs, line);
+    std::stringstream one(line);
+    for (std::string x; std::getline(one, x, ',');) c.push_back(x);
+    ASSERT_GT(c.size(), 16u) << line;
+    EXPECT_GT(std::stod(c[15]), 0) << line;
+    EXPECT_GT(std::stod(c[16]), 0) << line;
+    EXPECT_LT(std::stod(c[16]), 1) << line;
+  }
 }
 
 TEST(CliTest, CompareRefusesOneWorldAndUnpairableWorlds) {
@@ -337,7 +352,8 @@ namespace {
 TEST(CliTest, CalibrationRecoversAnInjectedError) {
   // Footprint detector, perfect localisation: the only positional error is the injected
   // σ = 4.5 cells (0.5 m, at the recording and again on the way out) and the only
-  // detection error the footprint's miss rate 0.3. Calibration must give them back.
+  // detection error the footprint's miss rate 0.3. Calibration must give them back
+  // (the miss rate per pass through the view: --detection per-pass).
   const fs::path dir = Scratch();
   const std::string src = FORMICA_SOURCE_DIR;
   const fs::path out = dir / "calibrated.yaml";
@@ -345,7 +361,7 @@ TEST(CliTest, CalibrationRecoversAnInjectedError) {
                                    "/worlds/params/paper-evolved.yaml --grid " + src + "/worlds/paper-grid.yaml"
                                    " --replicates 4 --threads 2 --set evaluation.duration_s=600"
                                    " --set sensing.localisation=perfect --set errors.positional_sigma_cells=4.5"
-                                   " --set sensing.footprint.miss_rate=0.3 --out " + out.string(),
+                                   " --set sensing.footprint.miss_rate=0.3 --detection per-pass --out " + out.string(),
                                dir);
   ASSERT_EQ(o.code, 0) << o.err;
   const formica::Registry registry = formica::BuiltinRegistry();
@@ -362,6 +378,62 @@ TEST(CliTest, CalibrationRecoversAnInjectedError) {
                                dir);
   EXPECT_EQ(g.code, 2);
   EXPECT_FALSE(fs::exists(dir / "x.yaml"));
+}
+
+// Resources picked up per search step over an evaluations.csv's completed evaluations
+// (both worlds write the ok, pickups and search_steps columns).
+double FindsPerStep(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t ok = column("ok"), pickups = column("pickups"), steps = column("search_steps");
+  EXPECT_LT(std::max({ok, pickups, steps}), header.size()) << csv;
+  double p = 0, s = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    for (std::stringstream r(line); std::getline(r, cell, ',');) row.push_back(cell);
+    // (An empty last cell is no element.) Failed evaluations do not count, as in calibrate.
+    if (row.size() <= std::max({ok, pickups, steps}) || row[ok] != "1") continue;
+    p += std::stod(row[pickups]);
+    s += std::stod(row[steps]);
+  }
+  return s > 0 ? p / s : 0.0;
+}
+
+TEST(CliTest, PerStepCalibrationMakesTheGridFindAsManyPerStepAsThePhysicsRobots) {
+  // A footprint detector that misses 90% of the tags passing through its view: the
+  // physics robots then find fewer resources per search step than a perfect grid robot,
+  // and the default calibration fits d_e so that the grid's find as many per step. The
+  // written world, evaluated on the fit's seeds and duration, must do so: within 2%
+  // (the bisection stops within 1e-4 of d_e; the rest is the trials' jitter).
+  const fs::path dir = Scratch();
+  const std::string src = FORMICA_SOURCE_DIR;
+  const std::string physics = " --world " + src + "/worlds/paper-physics.yaml --params " + src +
+                              "/worlds/params/paper-evolved.yaml --replicates 2 --threads 2"
+                              " --set evaluation.duration_s=600 --set sensing.footprint.miss_rate=0.9";
+  const fs::path out = dir / "calibrated.yaml";
+  const Outcome c = RunFormica("calibrate" + physics + " --grid " + src + "/worlds/paper-grid.yaml --out " + out.string(), dir);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const formica::Registry registry = formica::BuiltinRegistry();
+  const formica::WorldSpec w = formica::LoadWorldFile(out.string(), {}, registry);
+  EXPECT_GT(w.errors.detection_miss_rate, 0.0);
+  EXPECT_LT(w.errors.detection_miss_rate, 0.999);
+  EXPECT_NE(Slurp(out).find("# Detection: finds per search step"), std::string::npos) << Slurp(out);
+
+  ASSERT_EQ(RunFormica("evaluate" + physics + " --out " + (dir / "physics").string(), dir).code, 0);
+  const Outcome g = RunFormica("evaluate --world " + out.string() + " --params " + src +
+                                   "/worlds/params/paper-evolved.yaml --replicates 200 --threads 2"
+                                   " --set evaluation.duration_s=600 --out " + (dir / "grid").string(),
+                               dir);
+  ASSERT_EQ(g.code, 0) << g.err;
+  const double target = FindsPerStep(dir / "physics" / "evaluations.csv");
+  ASSERT_GT(target, 0);
+  EXPECT_NEAR(FindsPerStep(dir / "grid" / "evaluations.csv"), target, 0.02 * target);
 }
 
 }  // namespace
