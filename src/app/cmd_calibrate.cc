@@ -111,7 +111,8 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
     miss = six(fit.miss_rate);
     how << "finds per search step " << FormatDouble(target) << " in the physics world (pickups / search steps); the grid's "
         << FormatDouble(fit.at_zero) << " with d_e = 0, " << FormatDouble(fit.achieved) << " with d_e = " << miss << " ("
-        << fit.evaluations << " grid evaluations, " << o.grid_replicates << " per trial)";
+        << fit.evaluations << " grid evaluations of " << FormatDouble(physics.duration_s) << " s, as the physics ones, "
+        << o.grid_replicates << " per trial)";
     if (fit.at_bound && miss == 0) {
       how << "; the physics robots find at least as many per step as grid robots that miss nothing, so d_e = 0";
     } else if (fit.at_bound) {
