@@ -3,6 +3,7 @@
 // first world, paired differences with a paired t-test, each physics world's emergent
 // errors — written as CSV tables, a report, figures and a manifest.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -93,7 +94,8 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   std::ostringstream results_csv, summary_csv, paired_csv, report;
   results_csv << "params,world,replicate,layout_seed,behaviour_seed,ok,collected,failure\n";
   summary_csv << "params,world,engine,n,failed,mean,sd,ci95,gap,pickup_error_m,arrival_error_m,detection_miss_rate,"
-                 "neighbour_count_miss_rate,robot_collisions,fence_collisions,search_steps,finds_per_search_step,wall_s\n";
+                 "neighbour_count_miss_rate,robot_collisions,fence_collisions,search_steps,finds_per_search_step,"
+                 "time_travelling,time_searching,time_returning,time_approaching,time_counting,wall_s\n";
   paired_csv << "params,world,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
   report << "# Grid versus physics: " << o.replicates << " paired replicates, seed " << o.seed << "\n\n"
          << "Replicate i uses the same layout and behaviour seeds in every world (the same resource cells; "
@@ -107,6 +109,10 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
     // Search effort and its yield, in both kinds of world: search steps per evaluation
     // and resources found per step (what the grid's d_e governs; see calibrate).
     std::vector<double> steps(worlds.size()), yield(worlds.size());
+    // Where the robots' time goes: shares of robot-time per mode (the grid has no
+    // approaching or counting; a physics robot avoids within its modes).
+    const std::array<const char*, 5> kModes = {"travelling", "searching", "returning", "approaching", "counting"};
+    std::vector<std::array<double, 5>> share(worlds.size());
     for (std::size_t w = 0; w < worlds.size(); ++w) {
       const auto t0 = std::chrono::steady_clock::now();
       const std::vector<EvaluationResult> results = evaluator.EvaluateAll(worlds[w], {genomes[p]}, tasks);
@@ -127,6 +133,18 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
       }
       steps[w] = ok > 0 ? sum / ok : std::nan("");
       yield[w] = experiments::FindsPerSearchStep(results);
+      std::array<double, 5> t{};
+      for (const EvaluationResult& r : results) {
+        if (!r.ok) continue;
+        for (std::size_t k = 0; k < kModes.size(); ++k) {
+          for (const Metric& m : r.metrics) {
+            if (m.name == std::string("robot_s_") + kModes[k]) t[k] += m.value;
+          }
+        }
+      }
+      double total = 0;
+      for (double v : t) total += v;
+      for (std::size_t k = 0; k < t.size(); ++k) share[w][k] = total > 0 ? t[k] / total : std::nan("");
       std::cerr << "  " << params_labels[p] << " in " << world_labels[w] << ": " << n << " evaluations, " << FormatDouble(wall[w]) << " s\n";
       per_world.push_back(std::move(wr));
     }
@@ -135,8 +153,8 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
     report << "## " << params_labels[p] << " (" << o.params[p] << ")\n\n"
            << "| world | engine | n | failed | collected (mean ± 95% CI) | sd | gap to " << world_labels[0]
            << " | pickup error (m) | arrival error (m) | detection miss | neighbour-count miss | robot / fence collisions"
-              " | search steps | finds per search step | wall (s) |\n"
-           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+              " | search steps | finds per search step | robot-time % travel / search / return / approach / count | wall (s) |\n"
+           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t w = 0; w < worlds.size(); ++w) {
       const experiments::WorldSummary& s = c.worlds[w];
       const nlohmann::json& e = emergent[w];
@@ -149,8 +167,9 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
                   << Num(s.mean) << "," << Num(s.sd) << "," << Num(s.ci95) << "," << Num(gap) << "," << Num(get("pickup_error", "mean_m")) << ","
                   << Num(get("arrival_error", "mean_m")) << "," << Num(get("detection_miss_rate")) << ","
                   << Num(get("neighbour_count_miss_rate")) << "," << Num(get("robot_collisions_per_evaluation")) << ","
-                  << Num(get("fence_collisions_per_evaluation")) << "," << Num(steps[w]) << "," << Num(yield[w]) << ","
-                  << Num(wall[w]) << "\n";
+                  << Num(get("fence_collisions_per_evaluation")) << "," << Num(steps[w]) << "," << Num(yield[w]) << ",";
+      for (double v : share[w]) summary_csv << Num(v) << ",";
+      summary_csv << Num(wall[w]) << "\n";
       auto cell = [&](const nlohmann::json& v, int digits) {
         if (!v.is_number()) return std::string("—");
         std::ostringstream os;
@@ -159,6 +178,11 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
         os << v.get<double>();
         return os.str();
       };
+      std::string split;
+      for (std::size_t k = 0; k < share[w].size(); ++k) {
+        if (k) split += " / ";
+        split += cell(Finite(100 * share[w][k]), 0);
+      }
       std::ostringstream ci;
       ci.setf(std::ios::fixed);
       ci.precision(1);
@@ -168,7 +192,8 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
              << cell(get("pickup_error", "mean_m"), 3) << " | " << cell(get("arrival_error", "mean_m"), 3) << " | "
              << cell(get("detection_miss_rate"), 3) << " | " << cell(get("neighbour_count_miss_rate"), 3) << " | "
              << cell(get("robot_collisions_per_evaluation"), 0) << " / " << cell(get("fence_collisions_per_evaluation"), 0)
-             << " | " << cell(Finite(steps[w]), 0) << " | " << cell(Finite(yield[w]), 4) << " | " << cell(wall[w], 0) << " |\n";
+             << " | " << cell(Finite(steps[w]), 0) << " | " << cell(Finite(yield[w]), 4) << " | " << split << " | "
+             << cell(wall[w], 0) << " |\n";
       emergent_all[params_labels[p]][world_labels[w]] = e;
     }
     report << "\nPaired differences (world − " << world_labels[0] << ", replicates both completed):\n\n"

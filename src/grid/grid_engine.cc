@@ -301,6 +301,7 @@ void GridSim::Return(int i) {
 void GridSim::Step() {
   const int n = static_cast<int>(robots_.size());
   for (int i = 0; i < n; ++i) {
+    ++mode_ticks_[static_cast<std::size_t>(robots_[static_cast<std::size_t>(i)].mode)];
     switch (robots_[static_cast<std::size_t>(i)].mode) {
       case Mode::kDeparting: Depart(i); break;
       case Mode::kSearching:
@@ -327,6 +328,10 @@ EvaluationResult GridSim::Result() const {
       {"search_steps", static_cast<double>(search_steps_)},
       {"return_steps", static_cast<double>(return_steps_)},
       {"heading_redraws", static_cast<double>(redraws_)},
+      // Robot-seconds spent in each mode (a searching robot's waits between steps included).
+      {"robot_s_travelling", TicksToSeconds(static_cast<double>(mode_ticks_[static_cast<std::size_t>(Mode::kDeparting)]))},
+      {"robot_s_searching", TicksToSeconds(static_cast<double>(mode_ticks_[static_cast<std::size_t>(Mode::kSearching)]))},
+      {"robot_s_returning", TicksToSeconds(static_cast<double>(mode_ticks_[static_cast<std::size_t>(Mode::kReturning)]))},
   };
   team_->AppendMetrics(res.metrics);
   return res;

@@ -2,6 +2,7 @@
 /// @file
 /// The grid world (SPEC §2-3): the study's cellular model, executed tick by tick.
 
+#include <array>
 #include <vector>
 
 #include "core/engine.h"
@@ -122,6 +123,7 @@ class GridSim {
   // Counters reported as metrics.
   long travel_steps_ = 0, search_steps_ = 0, return_steps_ = 0, pickups_ = 0, misses_ = 0,
        redraws_ = 0;
+  std::array<long, 3> mode_ticks_{};  // robot-ticks begun in each Mode (where the robots' time goes)
 };
 
 /// The grid engine, id "grid".

@@ -1049,6 +1049,7 @@ void PhysicsSim::Step() {
   auto t0 = timing_ ? Clock::now() : Clock::time_point();
   // Decisions and commands for this period (from the sensing at its start).
   for (int i = 0; i < n; ++i) Control(i);
+  for (const PhysicsRobot& r : robots_) ++mode_periods_[static_cast<std::size_t>(r.mode)];  // this period's driving
   if (timing_) times_.control_s += Since(t0), t0 = Clock::now();
   PhysicsSteps();
   if (timing_) times_.physics_s += Since(t0), t0 = Clock::now();
@@ -1074,6 +1075,9 @@ EvaluationResult PhysicsSim::Result() const {
     if (n < 2) return 0.0;
     const double m = sum / static_cast<double>(n);
     return std::sqrt(std::max(0.0, (sq - static_cast<double>(n) * m * m) / static_cast<double>(n - 1)));
+  };
+  auto mode_s = [&](PhysicsMode m) {
+    return static_cast<double>(mode_periods_[static_cast<std::size_t>(m)]) / spec_.control_rate_hz;
   };
   res.metrics = {
       {"pickups", static_cast<double>(pickups_)},
@@ -1102,6 +1106,12 @@ EvaluationResult PhysicsSim::Result() const {
       {"search_steps", static_cast<double>(search_steps_)},
       {"heading_redraws", static_cast<double>(redraws_)},
       {"avoid_periods", static_cast<double>(avoid_periods_)},
+      // Robot-seconds spent in each mode (avoidance happens inside them; see avoid_periods).
+      {"robot_s_travelling", mode_s(PhysicsMode::kDeparting)},
+      {"robot_s_searching", mode_s(PhysicsMode::kSearchTurn) + mode_s(PhysicsMode::kSearchMove)},
+      {"robot_s_returning", mode_s(PhysicsMode::kReturning)},
+      {"robot_s_approaching", mode_s(PhysicsMode::kApproaching)},
+      {"robot_s_counting", mode_s(PhysicsMode::kCounting)},
       {"simulated_s", time_s()},
   };
   team_->AppendMetrics(res.metrics);

@@ -265,6 +265,7 @@ class PhysicsSim {
   long pickups_ = 0, approach_failures_ = 0, travel_steps_ = 0, search_steps_ = 0, redraws_ = 0,
        tag_passes_ = 0, tag_detections_ = 0, robot_collisions_ = 0, fence_collisions_ = 0,
        avoid_periods_ = 0;
+  std::array<long, 7> mode_periods_{};  // robot control periods spent in each PhysicsMode
   double pickup_err_sum_ = 0, pickup_err_sq_ = 0, arrival_err_sum_ = 0, arrival_err_sq_ = 0;
   long arrivals_ = 0, returns_ = 0;
   double return_err_sq_ = 0;

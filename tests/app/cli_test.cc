@@ -312,7 +312,7 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
   EXPECT_DOUBLE_EQ(std::stod(cells[5]), mean);
   // Search effort and yield, for the grid as for the physics world: the 16th and 17th
   // columns, search steps per evaluation and finds per search step.
-  EXPECT_EQ(summary.substr(0, summary.find('\n')).find("search_steps,finds_per_search_step,wall_s"), summary.find("search_steps,"));
+  EXPECT_EQ(summary.substr(0, summary.find('\n')).find("search_steps,finds_per_search_step,time_travelling,time_searching,time_returning,time_approaching,time_counting,wall_s"), summary.find("search_steps,"));
   for (int row = 0; row < 2; ++row) {
     std::vector<std::string> c;
     std::stringstream cs(row == 0 ? line : summary.substr(summary.find("paper-evolved,paper-physics,")));
@@ -323,6 +323,19 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
     EXPECT_GT(std::stod(c[15]), 0) << line;
     EXPECT_GT(std::stod(c[16]), 0) << line;
     EXPECT_LT(std::stod(c[16]), 1) << line;
+    // Then the shares of robot-time travelling, searching, returning, approaching and
+    // counting: they add up to 1; the grid's robots neither approach nor count.
+    ASSERT_GT(c.size(), 21u) << line;
+    double sum = 0;
+    for (int k = 17; k <= 21; ++k) sum += std::stod(c[static_cast<std::size_t>(k)]);
+    EXPECT_NEAR(sum, 1.0, 1e-12) << line;
+    EXPECT_GT(std::stod(c[18]), 0) << line;
+    if (row == 0) {
+      EXPECT_EQ(std::stod(c[20]), 0) << line;
+      EXPECT_EQ(std::stod(c[21]), 0) << line;
+    } else {
+      EXPECT_GT(std::stod(c[21]), 0) << line;  // the turn that counts neighbours after each pickup
+    }
   }
 }
 

@@ -42,7 +42,9 @@ TEST(DeterminismTest, SameForAnyThreadCount) {
 // of the model, the streams or the distributions between builds and machines).
 TEST(DeterminismTest, MatchesRecordedHash) {
   const WorldSpec w = testing::DefaultGridWorld({"errors.positional_sigma_cells=2", "errors.detection_miss_rate=0.2"});
-  EXPECT_EQ(BatchHash(2, w, kGenome), 0x2a0a9315c1a10e15ull) << std::hex << BatchHash(2, w, kGenome);
+  // 2026-12-14: the robot_s_* metrics (time per mode) joined the hashed metrics; with
+  // them left out the batch still hashes to the previous 0x2a0a9315c1a10e15 (checked).
+  EXPECT_EQ(BatchHash(2, w, kGenome), 0x3f881237bee4ee1full) << std::hex << BatchHash(2, w, kGenome);
 }
 
 // Tests that layouts depend only on the layout seed: two teams with different

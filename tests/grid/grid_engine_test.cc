@@ -404,6 +404,13 @@ TEST(GridSimTest, PaperWorldCollects) {
   EXPECT_EQ(sim.tick(), 6750);
   EXPECT_GT(sim.collected(), 50);
   EXPECT_LE(sim.collected(), 256);
+  // Every robot-tick is accounted to one mode: 6 robots x 6750 ticks x 1800/6750 s.
+  const EvaluationResult r = sim.Result();
+  const double t = r.metric("robot_s_travelling"), s = r.metric("robot_s_searching"), h = r.metric("robot_s_returning");
+  EXPECT_DOUBLE_EQ(t + s + h, 6 * 1800.0);
+  EXPECT_GT(t, 0);
+  EXPECT_GT(s, 0);
+  EXPECT_GT(h, 0);
 }
 
 }  // namespace

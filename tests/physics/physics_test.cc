@@ -197,6 +197,14 @@ TEST(PhysicsEvaluation, AShortEvaluationCollectsResources) {
   EXPECT_GE(r.metric("pickups"), r.collected);
   EXPECT_GT(r.metric("search_steps"), 0);
   EXPECT_GT(r.metric("tag_passes"), 0);
+  // Every robot's control periods are accounted to one mode: 6 robots x 300 s.
+  double in_modes = 0;
+  for (const char* m : {"travelling", "searching", "returning", "approaching", "counting"}) {
+    EXPECT_GE(r.metric(std::string("robot_s_") + m), 0) << m;
+    in_modes += r.metric(std::string("robot_s_") + m);
+  }
+  EXPECT_NEAR(in_modes, 6 * 300.0, 1e-9);
+  EXPECT_GT(r.metric("robot_s_counting"), 0);  // a full turn after each of its pickups
   // Every delivered tag lies in the nest.
   int delivered = 0;
   for (const PhysicsTag& t : sim.tags()) {
