@@ -127,21 +127,21 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
                     << (results[i].ok ? 1 : 0) << "," << results[i].collected << "," << results[i].failure << "\n";
       }
       if (IsPhysicsResult(results.front())) emergent[w] = EmergentErrors(results);
+      // One pass over the completed evaluations: search steps, and robot-seconds per mode
+      // (a mode an engine does not have is absent from its metrics and counts 0).
       double ok = 0, sum = 0;
-      for (const EvaluationResult& r : results) {
-        if (r.ok) ++ok, sum += r.metric("search_steps");
-      }
-      steps[w] = ok > 0 ? sum / ok : std::nan("");
-      yield[w] = experiments::FindsPerSearchStep(results);
       std::array<double, 5> t{};
       for (const EvaluationResult& r : results) {
         if (!r.ok) continue;
-        for (std::size_t k = 0; k < kModes.size(); ++k) {
-          for (const Metric& m : r.metrics) {
-            if (m.name == std::string("robot_s_") + kModes[k]) t[k] += m.value;
+        ++ok, sum += r.metric("search_steps");
+        for (const Metric& m : r.metrics) {
+          for (std::size_t k = 0; k < kModes.size(); ++k) {
+            if (m.name.rfind("robot_s_", 0) == 0 && m.name.compare(8, std::string::npos, kModes[k]) == 0) t[k] += m.value;
           }
         }
       }
+      steps[w] = ok > 0 ? sum / ok : std::nan("");
+      yield[w] = experiments::FindsPerSearchStep(results);
       double total = 0;
       for (double v : t) total += v;
       for (std::size_t k = 0; k < t.size(); ++k) share[w][k] = total > 0 ? t[k] / total : std::nan("");
