@@ -74,6 +74,13 @@ class Reader {
     at_ += n;
     return s;
   }
+  /// A count of items that follow, each at least `item_bytes` long: refused if
+  /// they could not fit in the rest of the message.
+  std::uint64_t GetCount(std::uint64_t item_bytes) {
+    const auto n = Get<std::uint64_t>();
+    if (n > (b_.size() - at_) / item_bytes) throw std::runtime_error("MPI message: truncated");
+    return n;
+  }
   void End() const {
     if (at_ != b_.size()) throw std::runtime_error("MPI message: trailing bytes");
   }
@@ -109,6 +116,14 @@ std::vector<char> Receive(const MPI_Status& st) {
   return bytes;
 }
 
+// Rank 0 out of step with the workers (a malformed or unexpected message):
+// results may still be on their way, so no orderly end is possible.
+[[noreturn]] void EndJob(const std::exception& e) {
+  std::cerr << "formica: " << e.what() << "; ending the MPI job\n";
+  MPI_Abort(MPI_COMM_WORLD, 1);
+  std::_Exit(1);  // MPI_Abort does not return
+}
+
 void Send(const std::vector<char>& bytes, int dest, int tag) {
   Check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
 }
@@ -138,9 +153,7 @@ void DecodeTask(const std::vector<char>& bytes, std::uint64_t& id, std::uint64_t
   world = r.Get<std::uint64_t>();
   seeds.layout = r.Get<std::uint64_t>();
   seeds.behaviour = r.Get<std::uint64_t>();
-  const auto n = r.Get<std::uint64_t>();
-  if (n > bytes.size()) throw std::runtime_error("MPI message: truncated");
-  genome.values.resize(n);
+  genome.values.resize(r.GetCount(sizeof(double)));
   for (double& v : genome.values) v = r.Get<double>();
   r.End();
 }
@@ -166,9 +179,7 @@ EvaluationResult DecodeResult(const std::vector<char>& bytes, std::uint64_t& id)
   result.collected = static_cast<int>(r.Get<std::int64_t>());
   result.ok = r.Get<std::uint8_t>() != 0;
   result.failure = r.GetString();
-  const auto n = r.Get<std::uint64_t>();
-  if (n > bytes.size()) throw std::runtime_error("MPI message: truncated");
-  result.metrics.resize(n);
+  result.metrics.resize(r.GetCount(sizeof(std::uint64_t) + sizeof(double)));  // name length, value
   for (Metric& m : result.metrics) {
     m.name = r.GetString();
     m.value = r.Get<double>();
@@ -194,9 +205,7 @@ WorldRef DecodeWorld(const std::vector<char>& bytes) {
   WorldRef ref;
   ref.hash = r.Get<std::uint64_t>();
   ref.file = r.GetString();
-  const auto n = r.Get<std::uint64_t>();
-  if (n > bytes.size()) throw std::runtime_error("MPI message: truncated");
-  ref.overrides.resize(n);
+  ref.overrides.resize(r.GetCount(2 * sizeof(std::uint64_t)));  // two string lengths
   for (ConfigOverride& o : ref.overrides) {
     o.path = r.GetString();
     o.value = r.GetString();
@@ -222,12 +231,6 @@ MpiSession::~MpiSession() { MPI_Finalize(); }
 void MpiSession::Abort(int code) const {
   MPI_Abort(MPI_COMM_WORLD, code);
   std::_Exit(code);  // MPI_Abort does not return; this keeps the promise if it did
-}
-
-std::vector<std::uint64_t> MpiSession::AllGather(std::uint64_t value) const {
-  std::vector<std::uint64_t> all(static_cast<std::size_t>(size_));
-  Check(MPI_Allgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD), "MPI_Allgather");
-  return all;
 }
 
 // ---------------------------------------------------------------------------
@@ -269,8 +272,7 @@ void MpiEvaluator::ShareWorld(const WorldSpec& world) {
       if (refusal.empty()) refusal = "rank " + std::to_string(r) + ": " + std::string(bytes.begin() + 1, bytes.end());
     }
   } catch (const std::exception& e) {
-    std::cerr << "formica: " << e.what() << "; ending the MPI job\n";
-    MPI_Abort(MPI_COMM_WORLD, 1);
+    EndJob(e);
   }
   if (!refusal.empty()) throw ConfigError(world.file, "world", refusal);
 }
@@ -348,10 +350,7 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
       top_up(st.MPI_SOURCE, per_task < std::chrono::milliseconds(20) ? 2 : 1);
     }
   } catch (const std::exception& e) {
-    // Out of step with the workers (a malformed message): results may still be
-    // on their way, so no orderly end is possible; end the whole job.
-    std::cerr << "formica: " << e.what() << "; ending the MPI job\n";
-    MPI_Abort(MPI_COMM_WORLD, 1);
+    EndJob(e);
   }
   if (local.joinable()) local.join();
   if (local_error) std::rethrow_exception(local_error);

@@ -33,8 +33,6 @@ class MpiSession {
 
   int rank() const { return rank_; }
   int size() const { return size_; }
-  /// Every rank's `value`, in rank order, on every rank (collective).
-  std::vector<std::uint64_t> AllGather(std::uint64_t value) const;
   /// Ends every rank of the job now with exit code `code` (does not return).
   [[noreturn]] void Abort(int code) const;
 
