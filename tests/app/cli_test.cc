@@ -28,6 +28,23 @@ namespace fs = std::filesystem;
 fs::path Scratch() { return formica::testing::Scratch("cli"); }
 using formica::testing::Lines;
 using formica::testing::Outcome;
+
+// The comma-separated cells of a CSV line (an empty last cell is no element).
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+  return cells;
+}
+
+// The first line of `text` that starts with `prefix` ("" if none).
+std::string LineStartingWith(const std::string& text, const std::string& prefix) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(prefix, 0) == 0) return line;
+  }
+  return "";
+}
 using formica::testing::RunFormica;
 using formica::testing::Slurp;
 
@@ -301,24 +318,17 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
                                dir);
   ASSERT_EQ(g.code, 0) << g.err;
   const double mean = nlohmann::json::parse(g.out)["mean"].get<double>();
-  std::istringstream rows(summary);
-  std::string line;
-  std::getline(rows, line);
-  std::getline(rows, line);  // the grid's row
-  std::vector<std::string> cells;
-  std::stringstream ls(line);
-  for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+  const std::string grid_row = LineStartingWith(summary, "paper-evolved,paper-grid,");
+  const std::vector<std::string> cells = Cells(grid_row);
   ASSERT_GT(cells.size(), 5u);
   EXPECT_DOUBLE_EQ(std::stod(cells[5]), mean);
   // Search effort and yield, for the grid as for the physics world: the 16th and 17th
   // columns, search steps per evaluation and finds per search step.
   EXPECT_EQ(summary.substr(0, summary.find('\n')).find("search_steps,finds_per_search_step,time_travelling,time_searching,time_returning,time_approaching,time_counting,wall_s"), summary.find("search_steps,"));
+  const std::string rows[2] = {grid_row, LineStartingWith(summary, "paper-evolved,paper-physics,")};
   for (int row = 0; row < 2; ++row) {
-    std::vector<std::string> c;
-    std::stringstream cs(row == 0 ? line : summary.substr(summary.find("paper-evolved,paper-physics,")));
-    std::getline(cs, line);
-    std::stringstream one(line);
-    for (std::string x; std::getline(one, x, ',');) c.push_back(x);
+    const std::string& line = rows[row];
+    const std::vector<std::string> c = Cells(line);
     ASSERT_GT(c.size(), 16u) << line;
     EXPECT_GT(std::stod(c[15]), 0) << line;
     EXPECT_GT(std::stod(c[16]), 0) << line;
@@ -397,10 +407,9 @@ TEST(CliTest, CalibrationRecoversAnInjectedError) {
 // (both worlds write the ok, pickups and search_steps columns).
 double FindsPerStep(const fs::path& csv) {
   std::ifstream in(csv);
-  std::string line, cell;
+  std::string line;
   std::getline(in, line);
-  std::vector<std::string> header;
-  for (std::stringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
+  const std::vector<std::string> header = Cells(line);
   const auto column = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
@@ -408,9 +417,8 @@ double FindsPerStep(const fs::path& csv) {
   EXPECT_LT(std::max({ok, pickups, steps}), header.size()) << csv;
   double p = 0, s = 0;
   while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    for (std::stringstream r(line); std::getline(r, cell, ',');) row.push_back(cell);
-    // (An empty last cell is no element.) Failed evaluations do not count, as in calibrate.
+    const std::vector<std::string> row = Cells(line);
+    // Failed evaluations do not count, as in calibrate.
     if (row.size() <= std::max({ok, pickups, steps}) || row[ok] != "1") continue;
     p += std::stod(row[pickups]);
     s += std::stod(row[steps]);
