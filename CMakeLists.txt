@@ -70,14 +70,16 @@ set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_program(FORMICA_MPIEXEC NAMES mpirun mpiexec)
 
-# Version string for manifests: git describe when available.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE FORMICA_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT FORMICA_GIT_VERSION)
-  set(FORMICA_GIT_VERSION "unknown")
-endif()
+# Version string for manifests and --version: `git describe` of the commit built,
+# found at every build (not at configure time) by a small script that rewrites
+# one generated file only when the description changed.
+set(FORMICA_VERSION_CC ${CMAKE_BINARY_DIR}/generated/formica_version.cc)
+add_custom_target(formica_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${FORMICA_VERSION_CC}
+          -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${FORMICA_VERSION_CC}
+  COMMENT "formica version: git describe"
+  VERBATIM)
 
 include(cmake/FormicaTest.cmake)
 if(FORMICA_BUILD_TESTS)

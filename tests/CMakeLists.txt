@@ -8,6 +8,11 @@ formica_add_test(core_test
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
 target_include_directories(core_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
+formica_add_test(io_test
+  SOURCES core/io_test.cc
+  LIBS formica_core LABELS unit)
+target_include_directories(io_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
 formica_add_test(grid_test
   SOURCES grid/grid_engine_test.cc grid/determinism_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
@@ -24,6 +29,14 @@ formica_add_test(cli_test
 target_compile_definitions(cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
 target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(cli_test formica)
+
+# Every command's --out and signals (docs/errors.md).
+formica_add_test(output_cli_test
+  SOURCES app/output_cli_test.cc
+  LIBS formica_render LABELS integration)
+target_compile_definitions(output_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+target_include_directories(output_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(output_cli_test formica)
 
 formica_add_test(ga_test
   SOURCES ga/ga_test.cc

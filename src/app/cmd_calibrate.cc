@@ -22,10 +22,12 @@
 
 #include "app/commands.h"
 #include "app/emergent.h"
+#include "app/output.h"
 #include "core/io.h"
 #include "core/world_spec.h"
 #include "experiments/calibration.h"
 #include "ga/evaluator.h"
+#include "ga/failures.h"
 
 namespace formica::app {
 
@@ -45,10 +47,14 @@ void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o) {
       ->check(CLI::IsMember({"per-step", "per-pass"}));
   app.add_option("--grid-replicates", o.grid_replicates, "grid evaluations per trial of the per-step fit")
       ->check(CLI::Range(1, 100000));
+  AddFailureOption(app, o.max_failed);
+  RefuseWhereInapplicable(app, {{"--grid-replicates", [&o] { return o.detection == "per-step"; },
+                                 "the per-step fit only; --detection per-pass runs no grid evaluations"}});
 }
 
 int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                  ga::BatchEvaluator* mpi) {
+  PrepareOut(o.out, OutKind::kFile, "calibrate");
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   const WorldSpec physics = LoadWorldFile(o.world, overrides, registry);
@@ -64,6 +70,11 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
   std::vector<ga::EvaluationTask> tasks;
   for (int i = 0; i < o.replicates; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, static_cast<std::uint64_t>(i))});
   const std::vector<EvaluationResult> results = evaluator.EvaluateAll(physics, {genome}, tasks);
+  // The failure policy: failed evaluations measure nothing (EmergentErrors skips them).
+  const ga::FailurePolicy policy{o.max_failed};
+  auto label = [](std::size_t i) { return "replicate " + std::to_string(i); };
+  const ga::FailureCount count = ga::ApplyFailurePolicy(results, policy, "calibrate: " + o.world, label);
+  if (count.failed > 0) std::cerr << ga::DescribeFailures(results, count, policy, "calibrate: " + o.world, label) << "\n";
   const nlohmann::json e = EmergentErrors(results);
   const nlohmann::json& ret = e["site_fidelity_return_error"];
   if (!ret["rms_m"].is_number() || ret["n"].get<double>() < 1) {
@@ -105,9 +116,10 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
                             ConfigOverride::Parse("errors.detection_miss_rate=" + FormatDouble(six(d)))},
                            registry);
     };
+    ga::PolicedEvaluator policed(evaluator, policy, "calibrate: grid trial", &std::cerr);
     const Genome grid_genome = LoadGenomeFile(o.params, grid.controller->parameters(), grid.controller_id);
     const experiments::DetectionFit fit =
-        experiments::FitDetectionMissRate(grid_at, grid_genome, target, o.grid_replicates, o.seed, evaluator, 1e-4);
+        experiments::FitDetectionMissRate(grid_at, grid_genome, target, o.grid_replicates, o.seed, policed, 1e-4);
     miss = six(fit.miss_rate);
     how << "finds per search step " << FormatDouble(target) << " in the physics world (pickups / search steps); the grid's "
         << FormatDouble(fit.at_zero) << " with d_e = 0, " << FormatDouble(fit.achieved) << " with d_e = " << miss << " ("

@@ -18,10 +18,13 @@
 #include "app/emergent.h"
 #include "experiments/calibration.h"
 #include "app/manifest.h"
+#include "app/output.h"
+#include "core/csv.h"
 #include "core/io.h"
 #include "core/world_spec.h"
 #include "experiments/compare.h"
 #include "ga/evaluator.h"
+#include "ga/failures.h"
 
 #ifndef FORMICA_SCRIPTS_DIR
 #define FORMICA_SCRIPTS_DIR ""
@@ -60,10 +63,12 @@ void AddCompareOptions(CLI::App& app, CompareOptions& o) {
   app.add_option("--set", o.sets, "override a key in every world, e.g. evaluation.duration_s=600");
   app.add_option("--out", o.out, "write the tables, report, figures and manifest here")->required();
   app.add_flag("--no-figures", o.no_figures, "skip the figures (matplotlib)");
+  AddFailureOption(app, o.max_failed);
 }
 
 int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                ga::BatchEvaluator* mpi) {
+  PrepareOut(o.out, OutKind::kFolder, "compare");
   if (o.worlds.size() < 2) throw ConfigError("--worlds", "worlds", "compare needs at least two worlds (got " + std::to_string(o.worlds.size()) + ")");
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
@@ -95,12 +100,14 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   results_csv << "params,world,replicate,layout_seed,behaviour_seed,ok,collected,failure\n";
   summary_csv << "params,world,engine,n,failed,mean,sd,ci95,gap,pickup_error_m,arrival_error_m,detection_miss_rate,"
                  "neighbour_count_miss_rate,robot_collisions,fence_collisions,search_steps,finds_per_search_step,"
-                 "time_travelling,time_searching,time_returning,time_approaching,time_counting,wall_s\n";
+                 "time_travelling,time_searching,time_returning,time_approaching,time_counting\n";
   paired_csv << "params,world,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
   report << "# Grid versus physics: " << o.replicates << " paired replicates, seed " << o.seed << "\n\n"
          << "Replicate i uses the same layout and behaviour seeds in every world (the same resource cells; "
             "the physics world places tags at their centres). The first world is the reference.\n\n";
   nlohmann::json emergent_all;
+  std::ostringstream timing;  // wall times: timing.log, never the results
+  const ga::FailurePolicy policy{o.max_failed};
 
   for (std::size_t p = 0; p < genomes.size(); ++p) {
     std::vector<experiments::WorldResults> per_world;
@@ -117,14 +124,20 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
       const auto t0 = std::chrono::steady_clock::now();
       const std::vector<EvaluationResult> results = evaluator.EvaluateAll(worlds[w], {genomes[p]}, tasks);
       wall[w] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      // The failure policy, per world (failed replicates are left out of its pairs).
+      const std::string what = params_labels[p] + " in " + world_labels[w];
+      auto label = [](std::size_t i) { return "replicate " + std::to_string(i); };
+      const ga::FailureCount count = ga::ApplyFailurePolicy(results, policy, what, label);
+      if (count.failed > 0) std::cerr << "  " << ga::DescribeFailures(results, count, policy, what, label) << "\n";
       experiments::WorldResults wr;
       wr.world = world_labels[w];
       for (std::size_t i = 0; i < n; ++i) {
         const EvaluationSeeds s = SeedsForReplicate(o.seed, i);
         wr.collected.push_back(results[i].collected);
         wr.ok.push_back(results[i].ok);
-        results_csv << params_labels[p] << "," << world_labels[w] << "," << i << "," << s.layout << "," << s.behaviour << ","
-                    << (results[i].ok ? 1 : 0) << "," << results[i].collected << "," << results[i].failure << "\n";
+        results_csv << CsvCell(params_labels[p]) << "," << CsvCell(world_labels[w]) << "," << i << "," << s.layout << ","
+                    << s.behaviour << "," << (results[i].ok ? 1 : 0) << "," << results[i].collected << ","
+                    << CsvCell(results[i].failure) << "\n";
       }
       if (IsPhysicsResult(results.front())) emergent[w] = EmergentErrors(results);
       // One pass over the completed evaluations: search steps, and robot-seconds per mode
@@ -146,6 +159,8 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
       for (double v : t) total += v;
       for (std::size_t k = 0; k < t.size(); ++k) share[w][k] = total > 0 ? t[k] / total : std::nan("");
       std::cerr << "  " << params_labels[p] << " in " << world_labels[w] << ": " << n << " evaluations, " << FormatDouble(wall[w]) << " s\n";
+      timing << "params " << params_labels[p] << " world " << world_labels[w] << " evaluations " << n << " wall_s "
+             << FormatDouble(wall[w]) << " " << (mpi ? "mpi_ranks " : "threads ") << evaluator.parallelism() << "\n";
       per_world.push_back(std::move(wr));
     }
     const experiments::Comparison c = experiments::Compare(per_world);
@@ -153,8 +168,8 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
     report << "## " << params_labels[p] << " (" << o.params[p] << ")\n\n"
            << "| world | engine | n | failed | collected (mean ± 95% CI) | sd | gap to " << world_labels[0]
            << " | pickup error (m) | arrival error (m) | detection miss | neighbour-count miss | robot / fence collisions"
-              " | search steps | finds per search step | robot-time % travel / search / return / approach / count | wall (s) |\n"
-           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+              " | search steps | finds per search step | robot-time % travel / search / return / approach / count |\n"
+           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t w = 0; w < worlds.size(); ++w) {
       const experiments::WorldSummary& s = c.worlds[w];
       const nlohmann::json& e = emergent[w];
@@ -163,13 +178,13 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
         if (e.is_null() || !e.contains(a)) return nlohmann::json();
         return b ? e[a][b] : e[a];
       };
-      summary_csv << params_labels[p] << "," << world_labels[w] << "," << worlds[w].engine_id << "," << s.n << "," << s.failed << ","
+      summary_csv << CsvCell(params_labels[p]) << "," << CsvCell(world_labels[w]) << "," << worlds[w].engine_id << "," << s.n << "," << s.failed << ","
                   << Num(s.mean) << "," << Num(s.sd) << "," << Num(s.ci95) << "," << Num(gap) << "," << Num(get("pickup_error", "mean_m")) << ","
                   << Num(get("arrival_error", "mean_m")) << "," << Num(get("detection_miss_rate")) << ","
                   << Num(get("neighbour_count_miss_rate")) << "," << Num(get("robot_collisions_per_evaluation")) << ","
                   << Num(get("fence_collisions_per_evaluation")) << "," << Num(steps[w]) << "," << Num(yield[w]) << ",";
-      for (double v : share[w]) summary_csv << Num(v) << ",";
-      summary_csv << Num(wall[w]) << "\n";
+      for (std::size_t k = 0; k < share[w].size(); ++k) summary_csv << (k ? "," : "") << Num(share[w][k]);
+      summary_csv << "\n";
       auto cell = [&](const nlohmann::json& v, int digits) {
         if (!v.is_number()) return std::string("—");
         std::ostringstream os;
@@ -192,14 +207,13 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
              << cell(get("pickup_error", "mean_m"), 3) << " | " << cell(get("arrival_error", "mean_m"), 3) << " | "
              << cell(get("detection_miss_rate"), 3) << " | " << cell(get("neighbour_count_miss_rate"), 3) << " | "
              << cell(get("robot_collisions_per_evaluation"), 0) << " / " << cell(get("fence_collisions_per_evaluation"), 0)
-             << " | " << cell(Finite(steps[w]), 0) << " | " << cell(Finite(yield[w]), 4) << " | " << split << " | "
-             << cell(wall[w], 0) << " |\n";
+             << " | " << cell(Finite(steps[w]), 0) << " | " << cell(Finite(yield[w]), 4) << " | " << split << " |\n";
       emergent_all[params_labels[p]][world_labels[w]] = e;
     }
     report << "\nPaired differences (world − " << world_labels[0] << ", replicates both completed):\n\n"
            << "| world | n | mean difference ± 95% CI | sd | t | dof | p |\n|---|---|---|---|---|---|---|\n";
     for (const experiments::PairedDifference& d : c.paired) {
-      paired_csv << params_labels[p] << "," << d.world << "," << d.reference << "," << d.n << "," << Num(d.mean) << "," << Num(d.sd)
+      paired_csv << CsvCell(params_labels[p]) << "," << CsvCell(d.world) << "," << CsvCell(d.reference) << "," << d.n << "," << Num(d.mean) << "," << Num(d.sd)
                  << "," << Num(d.ci95) << "," << Num(d.gap) << "," << Num(d.t) << "," << Num(d.dof) << "," << Num(d.p) << "\n";
       std::ostringstream row;
       row.setf(std::ios::fixed);
@@ -216,6 +230,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   WriteFileAtomic(o.out + "/summary.csv", summary_csv.str());
   WriteFileAtomic(o.out + "/paired.csv", paired_csv.str());
   WriteFileAtomic(o.out + "/emergent.json", emergent_all.dump(2) + "\n");
+  WriteFileAtomic(o.out + "/timing.log", timing.str());
   std::vector<ManifestInput> inputs;
   for (std::size_t i = 0; i < o.worlds.size(); ++i) inputs.push_back({"world " + world_labels[i], o.worlds[i]});
   for (std::size_t i = 0; i < o.params.size(); ++i) inputs.push_back({"params " + params_labels[i], o.params[i]});

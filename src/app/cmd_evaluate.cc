@@ -10,9 +10,12 @@
 #include "app/commands.h"
 #include "app/emergent.h"
 #include "app/manifest.h"
+#include "app/output.h"
+#include "core/csv.h"
 #include "core/engine.h"
 #include "core/io.h"
 #include "ga/evaluator.h"
+#include "ga/failures.h"
 #include "core/stats.h"
 #include "core/world_spec.h"
 
@@ -27,10 +30,12 @@ void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o) {
   app.add_option("--set", o.sets, "override a world key, e.g. errors.positional_sigma_cells=4.5");
   app.add_option("--out", o.out, "write evaluations.csv and manifest.json here");
   app.add_option("--format", o.format, "summary format")->check(CLI::IsMember({"text", "json"}));
+  AddFailureOption(app, o.max_failed);
 }
 
 int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                 ga::BatchEvaluator* mpi) {
+  if (!o.out.empty()) PrepareOut(o.out, OutKind::kFolder, "evaluate");
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
@@ -48,12 +53,12 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   const std::vector<EvaluationResult> results = evaluator.EvaluateAll(world, {genome}, tasks);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  // Failed evaluations are counted and never scored (ga/failures.h).
   std::vector<double> collected;
-  int failed = 0;
   for (const EvaluationResult& r : results) {
     if (r.ok) collected.push_back(r.collected);
-    else ++failed;
   }
+  const int failed = ga::CountFailures(results).failed;
 
   // Results and manifest.
   if (!o.out.empty()) {
@@ -67,7 +72,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
       const EvaluationResult& r = results[i];
       csv << i << "," << s.layout << "," << s.behaviour << "," << (r.ok ? 1 : 0) << "," << r.collected;
       for (const Metric& m : r.metrics) csv << "," << FormatDouble(m.value);
-      csv << "," << r.failure << "\n";
+      csv << "," << CsvCell(r.failure) << "\n";
     }
     WriteFileAtomic(o.out + "/evaluations.csv", csv.str());
     nlohmann::json extra;
@@ -81,11 +86,13 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     WriteFileAtomic(o.out + "/manifest.json", manifest.dump(2) + "\n");
   }
 
+  // The failure policy, once what is valid is written: beyond it, exit code 1.
+  const ga::FailurePolicy policy{o.max_failed};
+  auto label = [](std::size_t i) { return "replicate " + std::to_string(i); };
+  const ga::FailureCount count = ga::ApplyFailurePolicy(results, policy, "evaluate", label);
+  if (count.failed > 0) std::cerr << "formica " << ga::DescribeFailures(results, count, policy, "evaluate", label) << "\n";
+
   // Summary.
-  if (collected.empty()) {
-    std::cerr << "formica evaluate: every evaluation failed; first reason: " << results.front().failure << "\n";
-    return 1;
-  }
   const Summary s = Summarize(collected);
   const bool physics = IsPhysicsResult(results.front());
   const nlohmann::json emergent = physics ? EmergentErrors(results) : nlohmann::json();
@@ -105,8 +112,10 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     nlohmann::json metrics;
     for (std::size_t k = 0; k < results.front().metrics.size(); ++k) {
       double sum = 0;
-      for (const EvaluationResult& r : results) sum += r.metrics[k].value;
-      metrics[results.front().metrics[k].name] = sum / static_cast<double>(n);
+      for (const EvaluationResult& r : results) {
+        if (r.ok) sum += r.metrics[k].value;
+      }
+      metrics[results.front().metrics[k].name] = sum / static_cast<double>(collected.size());
     }
     j["metrics_mean"] = metrics;
     if (physics) j["emergent"] = emergent;
@@ -134,7 +143,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     }
     if (!o.out.empty()) std::cout << "results in " << o.out << "/evaluations.csv\n";
   }
-  return failed == 0 ? 0 : 1;
+  return 0;
 }
 
 }  // namespace formica::app

@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "app/manifest.h"
+#include "app/output.h"
 #include "core/io.h"
 #include "ga/evolution.h"
 
@@ -50,10 +51,18 @@ void AddEvolveOptions(CLI::App& app, EvolveOptions& o) {
   app.add_option("--sigma0", o.sigma0, "CMA-ES: initial step, fraction of each gene's range")->check(CLI::Range(1e-6, 10.0));
   app.add_option("--out", o.out, "output folder")->required();
   app.add_flag("--resume", o.resume, "continue the run whose checkpoint is in --out");
+  AddFailureOption(app, o.max_failed);
+  auto ga = [&o] { return o.optimizer == "ga"; };
+  auto cmaes = [&o] { return o.optimizer == "cmaes"; };
+  RefuseWhereInapplicable(app, {{"--sigma0", cmaes, "CMA-ES only (--optimizer cmaes); this run uses the GA"},
+                                {"--crossover-rate", ga, "the GA only; this run uses CMA-ES"},
+                                {"--mutation-rate", ga, "the GA only; this run uses CMA-ES"},
+                                {"--mutation-sd", ga, "the GA only; this run uses CMA-ES"}});
 }
 
 int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
               ga::BatchEvaluator* mpi) {
+  PrepareOut(o.out, OutKind::kFolder, "evolve");
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
@@ -74,6 +83,8 @@ int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vecto
   eo.settings.cmaes_sigma0 = o.sigma0;
   eo.out_dir = o.out;
   eo.resume = o.resume;
+  eo.failures.max_failed = o.max_failed;
+  eo.warnings = &std::cerr;
   if (o.resume && !std::filesystem::exists(std::filesystem::path(o.out) / "checkpoint")) {
     std::cerr << "formica evolve: no checkpoint in " << o.out << "; starting a new run\n";
   }

@@ -4,6 +4,8 @@
 
 #include "app/commands.h"
 #include "app/manifest.h"
+#include "app/output.h"
+#include "core/config.h"
 #include "core/io.h"
 #include "experiments/runner.h"
 
@@ -20,16 +22,23 @@ void AddExperimentOptions(CLI::App& app, ExperimentOptions& o) {
   app.add_flag("--resume", o.resume, "continue the experiment in --out");
   app.add_flag("--quick", o.quick, "use the file's quick: budget (the whole pipeline in minutes)");
   app.add_flag("--no-figures", o.no_figures, "write tables only (no matplotlib needed)");
+  AddFailureOption(app, o.max_failed);
 }
 
 int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                          ga::BatchEvaluator* mpi) {
+  PrepareOut(o.out, OutKind::kFolder, "experiment");
   const experiments::ExperimentSpec spec = experiments::LoadExperiment(o.file, o.quick, registry);
+  // --quick applies only to a file with a quick: budget.
+  if (o.quick && !ConfigNode::LoadFile(o.file).Has("quick")) {
+    throw ConfigError("--quick", "", "does not apply: " + o.file + " has no quick: section");
+  }
   experiments::RunOptions ro;
   ro.out = o.out;
   ro.threads = o.threads;
   ro.evaluator = mpi;
   ro.resume = o.resume;
+  ro.failures.max_failed = o.max_failed;
   if (!o.no_figures) ro.plot_script = std::string(FORMICA_SCRIPTS_DIR) + "/plot_experiment.py";
   const auto t0 = std::chrono::steady_clock::now();
   experiments::RunExperiment(spec, ro, std::cout);

@@ -15,6 +15,7 @@
 
 #include "app/commands.h"
 #include "app/manifest.h"
+#include "app/output.h"
 #include "core/io.h"
 #include "core/world_spec.h"
 #include "physics/physics_sim.h"
@@ -100,11 +101,19 @@ class ProgressBar {
   int last_ = -1;
 };
 
-// Places `inset` (scaled by `scale`, nearest) at the top-right corner of `frame`, framed in white.
+// The picture-in-picture's layout: the inset scaled by `scale`, `margin` pixels from the
+// top-right corner, inside a white `border`.
+constexpr int kPipMargin = 12, kPipBorder = 2;
+
+// The inset's scale in a frame `frame_width` wide.
+int PipScale(int frame_width, int inset_width) { return std::max(1, frame_width / (4 * inset_width)); }
+
+// Places `inset` (scaled by `scale`, nearest) at the top-right corner of `frame`, framed in
+// white; the frame must hold it (checked before the run: see RunRender).
 void PictureInPicture(render::Image& frame, const render::Image& inset, int scale) {
-  const int w = inset.width * scale, h = inset.height * scale, border = 2;
-  const int x0 = frame.width - w - 12, y0 = 12;
-  if (x0 < border || y0 + h + border > frame.height) return;
+  const int w = inset.width * scale, h = inset.height * scale, border = kPipBorder;
+  const int x0 = frame.width - w - kPipMargin, y0 = kPipMargin;
+  FORMICA_THROW_UNLESS(x0 >= border && y0 + h + border <= frame.height, frame.width, frame.height, w, h);
   for (int y = -border; y < h + border; ++y) {
     for (int x = -border; x < w + border; ++x) {
       std::uint8_t* p = frame.row(y0 + y) + 3 * (x0 + x);
@@ -134,6 +143,12 @@ void AddRenderOptions(CLI::App& app, RenderCommandOptions& o) {
   app.add_option("--samples", o.samples, "multisampling of the view (1 = none)")->check(CLI::Range(1, 16));
   app.add_option("--set", o.sets, "override a world key, e.g. evaluation.duration_s=60");
   app.add_option("--out", o.out, "output .mp4 (H.264, yuv420p) or .png")->required();
+  auto own_camera = [&o] { return o.camera.rfind("robot:", 0) == 0; };
+  auto png = [&o] { return std::filesystem::path(o.out).extension() == ".png"; };
+  RefuseWhereInapplicable(
+      app, {{"--pip", [own_camera] { return !own_camera(); }, "--camera robot:N already shows the robot's own camera"},
+            {"--samples", [own_camera] { return !own_camera(); }, "--camera robot:N renders as the robot's camera sees (no multisampling)"},
+            {"--fps", [png] { return !png(); }, "a .png is one still (--duration sets its time)"}});
 }
 
 int RunRender(const RenderCommandOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
@@ -141,10 +156,7 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   const std::string ext = fs::path(o.out).extension().string();
   const bool video = ext == ".mp4";
   if (!video && ext != ".png") throw ConfigError("--out", "out", "'" + o.out + "': expected a .mp4 or .png file");
-  const fs::path dir = fs::path(o.out).parent_path();
-  if (!dir.empty() && !fs::is_directory(dir)) {
-    throw ConfigError("--out", "out", "'" + o.out + "': directory '" + dir.string() + "' does not exist");
-  }
+  PrepareOut(o.out, OutKind::kFile, "render");
   const CameraChoice choice = ParseCamera(o.camera);
 
   std::vector<ConfigOverride> overrides;
@@ -155,13 +167,15 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   }
   const Genome genome = LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id);
   const physics::PhysicsSpec& spec = physics::PhysicsDataOf(world).spec;
-  for (int n : {choice.kind == CameraChoice::Kind::kRobot || choice.kind == CameraChoice::Kind::kFollow ? choice.robot : 0,
-                o.pip}) {
+  // Each robot number names its own option.
+  auto check_robot = [&](const std::string& option, int n) {
     if (n >= world.robots) {
-      throw ConfigError("--camera", "camera", "robot " + std::to_string(n) + " does not exist (the world has " +
-                                                  std::to_string(world.robots) + " robots, 0.." + std::to_string(world.robots - 1) + ")");
+      throw ConfigError(option, "", "robot " + std::to_string(n) + " does not exist (the world has " +
+                                        std::to_string(world.robots) + " robots, 0.." + std::to_string(world.robots - 1) + ")");
     }
-  }
+  };
+  if (choice.kind == CameraChoice::Kind::kRobot || choice.kind == CameraChoice::Kind::kFollow) check_robot("--camera", choice.robot);
+  if (o.pip >= 0) check_robot("--pip", o.pip);
   const double duration = std::min(o.duration_s, world.duration_s);
 
   // The view's intrinsics.
@@ -178,6 +192,17 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   }
   const render::Intrinsics K_pip{spec.camera_width, spec.camera_height, spec.camera_hfov_rad, 0.01, 50};
   const bool pip = o.pip >= 0 && choice.kind != CameraChoice::Kind::kRobot;
+  if (pip) {
+    // The inset must fit the frame: refuse a frame too small rather than drop it.
+    const int scale = PipScale(K.width, K_pip.width);
+    const int min_w = K_pip.width * scale + kPipMargin + kPipBorder, min_h = K_pip.height * scale + kPipMargin + kPipBorder;
+    if (K.width < min_w || K.height < min_h) {
+      throw ConfigError("--pip", "", "robot " + std::to_string(o.pip) + "'s " + std::to_string(K_pip.width) + "x" +
+                                         std::to_string(K_pip.height) + " camera inset needs a frame of at least " +
+                                         std::to_string(min_w) + "x" + std::to_string(min_h) + "; --size is " +
+                                         std::to_string(K.width) + "x" + std::to_string(K.height));
+    }
+  }
 
   // Open the output first so a bad path or size fails before any work.
   render::VideoOptions vo;
@@ -252,8 +277,7 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
     renderer.Render(state, view(), frame, 3);
     if (pip) {
       pip_renderer->Render(state, render::CameraView{sim.CameraPose(o.pip), K_pip}, inset, 3);
-      const int scale = std::max(1, K.width / (4 * K_pip.width));
-      PictureInPicture(frame, inset, scale);
+      PictureInPicture(frame, inset, PipScale(K.width, K_pip.width));
     }
     const auto t1 = std::chrono::steady_clock::now();
     if (writer) writer->Add(frame);

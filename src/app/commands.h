@@ -4,6 +4,7 @@
 /// errors propagate as ConfigError and the caller turns them into exit code 2.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,24 @@ namespace formica::app {
 /// Adds `--threads N` (0 = all cores) and `--mpi`, which exclude each other.
 void AddParallelOptions(CLI::App& app, int& threads, bool& mpi);
 
+/// Adds `--max-failed FRACTION`: the largest share of a batch of evaluations
+/// that may fail (default 0: any failure ends the command with exit code 1;
+/// the policy: src/ga/failures.h, docs/errors.md).
+void AddFailureOption(CLI::App& app, double& max_failed);
+
+/// An option that has an effect only with some other choice.
+struct ApplicableWhen {
+  std::string option;            ///< e.g. "--sigma0"
+  std::function<bool()> applies; ///< read after parsing
+  std::string why;               ///< e.g. "CMA-ES only (--optimizer cmaes)"
+};
+
+/// Makes `app` refuse each rule's option (exit code 2, "OPTION: does not apply:
+/// WHY") when it is given and does not apply; checked once parsing is done.
+/// Every command's options that apply only with another one go through this
+/// (one call per subcommand: it sets the subcommand's callback).
+void RefuseWhereInapplicable(CLI::App& app, std::vector<ApplicableWhen> rules);
+
 /// The evaluator a command uses: the MPI job's where there is one, else `threads`.
 inline ga::BatchEvaluator& Pick(ga::BatchEvaluator& threads, ga::BatchEvaluator* mpi) { return mpi ? *mpi : threads; }
 
@@ -39,6 +58,7 @@ struct EvaluateOptions {
   std::string out;
   std::string format = "text";
   bool mpi = false;
+  double max_failed = 0;  ///< --max-failed
 };
 
 /// Adds the subcommand's options to `app`.
@@ -63,6 +83,7 @@ struct EvolveOptions {
   std::string out;
   bool resume = false;
   bool mpi = false;
+  double max_failed = 0;  ///< --max-failed
 };
 
 void AddEvolveOptions(CLI::App& app, EvolveOptions& o);
@@ -78,6 +99,7 @@ struct ExperimentOptions {
   bool quick = false;
   bool no_figures = false;
   bool mpi = false;
+  double max_failed = 0;  ///< --max-failed
 };
 
 void AddExperimentOptions(CLI::App& app, ExperimentOptions& o);
@@ -95,6 +117,7 @@ struct CompareOptions {
   std::string out;
   bool no_figures = false;
   bool mpi = false;
+  double max_failed = 0;  ///< --max-failed
 };
 
 void AddCompareOptions(CLI::App& app, CompareOptions& o);
@@ -112,6 +135,7 @@ struct CalibrateOptions {
   std::vector<std::string> sets;
   std::string out;
   bool mpi = false;
+  double max_failed = 0;  ///< --max-failed
   std::string detection = "per-step";  ///< how d_e is found: per-step (fitted finds per step) | per-pass
   int grid_replicates = 200;           ///< grid evaluations per trial of the per-step fit
 };

@@ -8,13 +8,13 @@
 #include "core/hash.h"
 #include "core/io.h"
 
-#ifndef FORMICA_VERSION
-#define FORMICA_VERSION "unknown"
-#endif
-
 namespace formica {
 
-std::string FormicaVersion() { return FORMICA_VERSION; }
+namespace internal {
+std::string BuiltVersion();  // generated at build time (cmake/version.cmake)
+}  // namespace internal
+
+std::string FormicaVersion() { return internal::BuiltVersion(); }
 
 namespace {
 std::string NowUtc() {

@@ -22,7 +22,8 @@ nlohmann::json MakeManifest(const std::vector<std::string>& argv, std::uint64_t 
                             const std::vector<ManifestInput>& inputs,
                             const nlohmann::json& extra = nlohmann::json::object());
 
-/// The formica version string (git describe at configure time).
+/// The formica version: `git describe --always --dirty --tags` of the commit built
+/// (found at every build; "unknown" outside a git checkout).
 std::string FormicaVersion();
 
 }  // namespace formica

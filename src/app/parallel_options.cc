@@ -7,4 +7,19 @@ void AddParallelOptions(CLI::App& app, int& threads, bool& mpi) {
   app.add_flag("--mpi", mpi, "evaluate across the ranks of an MPI job: mpirun -np N formica ... --mpi")->excludes(t);
 }
 
+void AddFailureOption(CLI::App& app, double& max_failed) {
+  app.add_option("--max-failed", max_failed,
+                 "largest share of a batch of evaluations that may fail (default 0: any failure ends the command, "
+                 "exit code 1); failed evaluations are counted, reported and never scored")
+      ->check(CLI::Range(0.0, 1.0));
+}
+
+void RefuseWhereInapplicable(CLI::App& app, std::vector<ApplicableWhen> rules) {
+  app.callback([&app, rules = std::move(rules)] {
+    for (const ApplicableWhen& r : rules) {
+      if (app.count(r.option) > 0 && !r.applies()) throw CLI::ValidationError(r.option, "does not apply: " + r.why);
+    }
+  });
+}
+
 }  // namespace formica::app

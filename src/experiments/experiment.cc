@@ -24,6 +24,21 @@ WorldSpec ConditionWorld(const ExperimentSpec& spec, const ConfigNode& at, const
   }
 }
 
+// A condition's name becomes a folder (runs/NAME), a file (genomes/NAME.yaml) and
+// CSV cells: refuse what would leave the folder or is no file name.
+void CheckPathName(const ConfigNode& at, const std::string& name) {
+  auto refuse = [&](const std::string& why) {
+    at.Fail("condition name '" + name + "' cannot name a folder: " + why);
+  };
+  if (name.empty()) refuse("it is empty");
+  if (name.size() > 200) refuse("longer than 200 characters");
+  if (name.front() == '.') refuse("it starts with '.'");
+  if (name.find_first_of("/\\") != std::string::npos) refuse("it holds '/' or '\\'");
+  for (unsigned char c : name) {
+    if (c < 0x20 || c == 0x7f) refuse("it holds a control character");
+  }
+}
+
 }  // namespace
 
 const Condition& ExperimentSpec::condition(const std::string& n) const {
@@ -106,6 +121,7 @@ ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registr
   if (items.empty()) list.Fail("needs at least one condition");
   std::set<std::string> names;
   auto add = [&](const ConfigNode& at, std::string name, std::vector<ConfigOverride> sets) {
+    CheckPathName(at, name);
     if (!names.insert(name).second) at.Fail("duplicate condition name '" + name + "'");
     // Both sigma readings in one condition is ambiguous: refuse it here, at the condition.
     bool cells = false, metres = false;

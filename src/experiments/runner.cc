@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/csv.h"
 #include "core/hash.h"
 #include "core/io.h"
 #include "core/stats.h"
@@ -42,13 +43,27 @@ std::vector<ga::GenerationRecord> ReadGenerations(const std::string& path, std::
   return rows;
 }
 
-// Collected on each of `n` layouts, for one genome in one world.
-std::vector<double> Collect(const WorldSpec& w, const Genome& g, EvaluationSeeds (*seeds)(const ExperimentSpec&, int),
-                            const ExperimentSpec& spec, int n, ga::BatchEvaluator& ev) {
+// One genome's evaluations on each of `n` layouts in one world, under the failure
+// policy (`what` names the batch in its message).
+std::vector<EvaluationResult> Collect(const WorldSpec& w, const Genome& g,
+                                      EvaluationSeeds (*seeds)(const ExperimentSpec&, int), const ExperimentSpec& spec,
+                                      int n, ga::BatchEvaluator& ev, const RunOptions& o, const std::string& what,
+                                      std::ostream& log) {
   std::vector<ga::EvaluationTask> tasks;
   for (int i = 0; i < n; ++i) tasks.push_back({0, seeds(spec, i)});
+  std::vector<EvaluationResult> results = ev.EvaluateAll(w, {g}, tasks);
+  auto label = [](std::size_t i) { return "layout " + std::to_string(i); };
+  const ga::FailureCount c = ga::ApplyFailurePolicy(results, o.failures, what, label);
+  if (c.failed > 0) log << ga::DescribeFailures(results, c, o.failures, what, label) << "\n";
+  return results;
+}
+
+// What the completed evaluations collected (failed ones are never scored).
+std::vector<double> Completed(const std::vector<EvaluationResult>& results) {
   std::vector<double> out;
-  for (const EvaluationResult& r : ev.EvaluateAll(w, {g}, tasks)) out.push_back(r.ok ? r.collected : 0.0);
+  for (const EvaluationResult& r : results) {
+    if (r.ok) out.push_back(r.collected);
+  }
   return out;
 }
 
@@ -72,6 +87,7 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
   }
   fs::create_directories(dir / "tables");
   fs::create_directories(dir / "genomes");
+  for (const char* sub : {"", "tables", "genomes"}) RemoveStaleTempFiles((dir / sub).string());
   WriteFileAtomic(stamp.string(), id);
   const auto& specs = spec.conditions.front().world.controller->parameters();
   ga::ThreadEvaluator threads(o.threads);
@@ -91,6 +107,8 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
       eo.settings.seed = ReplicateSeed(spec, c.name, r);
       eo.out_dir = rdir.string();
       eo.resume = true;
+      eo.failures = o.failures;
+      eo.warnings = &log;
       const auto t0 = std::chrono::steady_clock::now();
       const ga::GenerationRecord last = ga::RunEvolution(eo, c.world, ev);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -121,12 +139,14 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
     int best = 0;
     for (int r = 0; r < spec.replicates; ++r) {
       Replicate& rep = reps[c.name][static_cast<std::size_t>(r)];
-      rep.validation = Collect(c.world, rep.mean_genome, ValidationSeeds, spec, spec.validation_layouts, ev);
+      const std::string what = "condition " + c.name + " replicate " + std::to_string(r) + " validation";
+      rep.validation = Completed(
+          Collect(c.world, rep.mean_genome, ValidationSeeds, spec, spec.validation_layouts, ev, o, what + " (mean genome)", log));
       const Summary s = Summarize(rep.validation);
-      const Summary sb =
-          Summarize(Collect(c.world, rep.best_genome, ValidationSeeds, spec, spec.validation_layouts, ev));
-      validation << c.name << "," << r << "," << F(s.mean) << "," << F(s.sd) << "," << F(sb.mean) << "," << F(sb.sd)
-                 << "\n";
+      const Summary sb = Summarize(Completed(Collect(c.world, rep.best_genome, ValidationSeeds, spec,
+                                                     spec.validation_layouts, ev, o, what + " (best genome)", log)));
+      validation << CsvCell(c.name) << "," << r << "," << F(s.mean) << "," << F(s.sd) << "," << F(sb.mean) << ","
+                 << F(sb.sd) << "\n";
       means.push_back(s.mean);
       best_means.push_back(sb.mean);
       if (s.mean > means[static_cast<std::size_t>(best)]) best = r;
@@ -135,14 +155,14 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
     const Summary s = Summarize(means);
     const Summary sbest = Summarize(best_means);
     const char* reading = c.world.errors.sigma_reading == ErrorSpec::SigmaReading::kCells ? "cells" : "metres";
-    resources << c.name << "," << F(c.world.errors.positional_sigma_cells) << "," << reading << ","
+    resources << CsvCell(c.name) << "," << F(c.world.errors.positional_sigma_cells) << "," << reading << ","
               << F(c.world.errors.detection_miss_rate) << "," << s.n << "," << F(s.mean) << "," << F(s.sd) << ","
               << (std::isfinite(s.ci95) ? F(s.ci95) : "") << "," << F(sbest.mean) << "," << F(sbest.sd) << ","
               << (std::isfinite(sbest.ci95) ? F(sbest.ci95) : "") << "\n";
     std::string sets;
     for (const ConfigOverride& ov : c.sets) sets += (sets.empty() ? "" : " ") + ov.path + "=" + ov.value;
-    conditions << c.name << "," << F(c.world.errors.positional_sigma_cells) << "," << reading << ","
-               << F(c.world.errors.detection_miss_rate) << "," << sets << "\n";
+    conditions << CsvCell(c.name) << "," << F(c.world.errors.positional_sigma_cells) << "," << reading << ","
+               << F(c.world.errors.detection_miss_rate) << "," << CsvCell(sets) << "\n";
     // The genome the swap uses: the replicate whose genome did best on the validation layouts.
     WriteFileAtomic((dir / "genomes" / (c.name + ".yaml")).string(),
                     GenomeToYaml(specs, reps[c.name][static_cast<std::size_t>(best)].mean_genome, c.world.controller_id,
@@ -163,7 +183,7 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
       std::vector<double> v;
       for (const Replicate& r : rs) v.push_back(r.mean_genome.values[j]);
       const Summary s = Summarize(v);
-      parameters << c.name << "," << specs[j].name << "," << F(s.mean) << "," << F(s.sd) << ","
+      parameters << CsvCell(c.name) << "," << specs[j].name << "," << F(s.mean) << "," << F(s.sd) << ","
                  << (std::isfinite(s.ci95) ? F(s.ci95) : "") << "\n";
     }
     for (std::size_t g = 0; g < rs.front().rows.size(); ++g) {
@@ -173,7 +193,7 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
         mean.push_back(r.rows[g].mean / spec.evaluations);
       }
       const Summary sb = Summarize(best), sm = Summarize(mean);
-      generations << c.name << "," << g + 1 << "," << F(sb.mean) << "," << (std::isfinite(sb.ci95) ? F(sb.ci95) : "")
+      generations << CsvCell(c.name) << "," << g + 1 << "," << F(sb.mean) << "," << (std::isfinite(sb.ci95) ? F(sb.ci95) : "")
                   << "," << F(sm.mean) << "," << (std::isfinite(sm.ci95) ? F(sm.ci95) : "");
       for (std::size_t j = 0; j < specs.size(); ++j) {
         double sum = 0;
@@ -194,15 +214,24 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
   for (const std::string& wname : spec.swap_worlds) {
     const Condition& c = spec.condition(wname);
     const Genome& own = reps[c.name][static_cast<std::size_t>(best_rep[c.name])].mean_genome;
-    const std::vector<double> a = Collect(c.world, base, SwapSeeds, spec, spec.swap_layouts, ev);
-    const std::vector<double> b = Collect(c.world, own, SwapSeeds, spec, spec.swap_layouts, ev);
-    for (std::size_t i = 0; i < a.size(); ++i) swap_raw << c.name << "," << i << "," << F(a[i]) << "," << F(b[i]) << "\n";
+    const std::vector<EvaluationResult> ra =
+        Collect(c.world, base, SwapSeeds, spec, spec.swap_layouts, ev, o, "swap in " + c.name + " (baseline genome)", log);
+    const std::vector<EvaluationResult> rb =
+        Collect(c.world, own, SwapSeeds, spec, spec.swap_layouts, ev, o, "swap in " + c.name + " (own genome)", log);
+    // Paired: a layout counts where both genomes' evaluations completed.
+    std::vector<double> a, b;
+    for (std::size_t i = 0; i < ra.size(); ++i) {
+      if (!ra[i].ok || !rb[i].ok) continue;
+      a.push_back(ra[i].collected);
+      b.push_back(rb[i].collected);
+      swap_raw << CsvCell(c.name) << "," << i << "," << F(a.back()) << "," << F(b.back()) << "\n";
+    }
     const Summary sa = Summarize(a), sb = Summarize(b);
     const bool testable = a.size() >= 2;
     const TTest st = testable ? StudentTTest(b, a) : TTest{}, wt = testable ? WelchTTest(b, a) : TTest{},
                 pt = testable ? PairedTTest(b, a) : TTest{};
     const double pct = sa.mean != 0 ? 100.0 * (sb.mean - sa.mean) / sa.mean : 0.0;
-    swap << c.name << "," << spec.baseline << "," << a.size() << "," << F(sa.mean) << "," << F(sa.sd) << "," << F(sb.mean)
+    swap << CsvCell(c.name) << "," << CsvCell(spec.baseline) << "," << a.size() << "," << F(sa.mean) << "," << F(sa.sd) << "," << F(sb.mean)
          << "," << F(sb.sd) << "," << F(pct) << "," << F(st.t) << "," << F(st.dof) << "," << F(st.p) << "," << F(wt.t)
          << "," << F(wt.dof) << "," << F(wt.p) << "," << F(pt.t) << "," << F(pt.dof) << "," << F(pt.p) << "\n";
   }

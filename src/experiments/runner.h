@@ -9,6 +9,7 @@
 
 #include "experiments/experiment.h"
 #include "ga/evaluator.h"
+#include "ga/failures.h"
 
 namespace formica::experiments {
 
@@ -18,10 +19,13 @@ struct RunOptions {
   ga::BatchEvaluator* evaluator = nullptr;  ///< where evaluations run (e.g. MPI); nullptr: `threads` threads
   bool resume = false;
   std::string plot_script;  ///< path of scripts/plot_experiment.py ("" = no figures)
+  ga::FailurePolicy failures;  ///< for every batch: each GA generation, each re-evaluation
 };
 
 /// Runs (or resumes) the experiment into options.out; progress lines go to `log`.
-/// Throws ConfigError (exit 2) if the folder holds another experiment.
+/// Throws ConfigError (exit 2) if the folder holds another experiment, and
+/// ga::EvaluationsFailed (exit 1) when a batch fails beyond options.failures
+/// (failed evaluations are never scored: left out of every mean and test).
 void RunExperiment(const ExperimentSpec& spec, const RunOptions& options, std::ostream& log);
 
 }  // namespace formica::experiments

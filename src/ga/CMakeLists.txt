@@ -1,6 +1,6 @@
 # formica_ga: genomes from declared parameters, the study's GA, CMA-ES (pagmo2),
 # the optimiser interface, batch evaluation and the resumable evolution driver.
-add_library(formica_ga cmaes_optimizer.cc evaluator.cc evolution.cc optimizer.cc study_ga.cc)
+add_library(formica_ga cmaes_optimizer.cc evaluator.cc evolution.cc failures.cc optimizer.cc study_ga.cc)
 target_link_libraries(formica_ga PUBLIC formica_core PRIVATE Pagmo::pagmo Boost::serialization)
 
 # formica_mpi: the batch evaluator across processes (OpenMPI); only the

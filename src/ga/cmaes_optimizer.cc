@@ -148,6 +148,10 @@ void CmaesOptimizer::LoadState(const std::string& state) {
   std::size_t bytes = 0;
   if (!(is >> word >> bytes) || word != "algorithm") throw std::runtime_error("CMA-ES state: missing algorithm");
   is.get();
+  if (bytes > state.size()) {
+    throw std::runtime_error("CMA-ES state: algorithm claims " + std::to_string(bytes) + " bytes of a " +
+                             std::to_string(state.size()) + "-byte state");
+  }
   std::string algo_text(bytes, '\0');
   if (!is.read(algo_text.data(), static_cast<std::streamsize>(bytes))) throw std::runtime_error("CMA-ES state: truncated");
   pagmo::algorithm algo;
@@ -160,6 +164,10 @@ void CmaesOptimizer::LoadState(const std::string& state) {
   }
   std::size_t evaluated = 0, pending = 0;
   if (!(is >> word >> evaluated) || word != "evaluated") throw std::runtime_error("CMA-ES state: missing population");
+  if (evaluated > static_cast<std::size_t>(settings_.population)) {
+    throw std::runtime_error("CMA-ES state: " + std::to_string(evaluated) + " evaluated points, more than the population " +
+                             std::to_string(settings_.population));
+  }
   std::optional<pagmo::population> pop;
   if (evaluated > 0) {
     pop.emplace(pagmo::problem(impl_->udp));

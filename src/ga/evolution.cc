@@ -80,6 +80,14 @@ Checkpoint Parse(const std::string& path, const std::string& text) {
     std::size_t n = 0;
     if (!(is >> word >> n) || word != name) throw corrupt("missing section " + name);
     is.get();
+    // A size is checked against what is left before anything is allocated.
+    const auto at = is.tellg();
+    const std::size_t left = at < 0 ? 0 : seal_at - static_cast<std::size_t>(at);
+    if (n > left) {
+      throw ConfigError(path, name,
+                        "corrupt checkpoint: section " + name + " claims " + std::to_string(n) + " bytes, " +
+                            std::to_string(left) + " are left");
+    }
     std::string body(n, '\0');
     if (!is.read(body.data(), static_cast<std::streamsize>(n))) throw corrupt("truncated section " + name);
     is.get();
@@ -106,6 +114,45 @@ Checkpoint Parse(const std::string& path, const std::string& text) {
   c.csv = read_section("csv");
   c.state = read_section("state");
   return c;
+}
+
+// Checks a parsed checkpoint's generations against its own CSV: the header is
+// this controller's, there is one row per generation done, numbered 1..next.
+void CheckGenerations(const std::string& path, const Checkpoint& c, const std::vector<ParameterSpec>& specs,
+                      int generations) {
+  auto fail = [&](const std::string& field, const std::string& why) {
+    return ConfigError(path, field, "corrupt checkpoint: " + why);
+  };
+  if (c.next_generation < 0 || c.next_generation > generations) {
+    throw fail("next_generation", "next_generation " + std::to_string(c.next_generation) + " is outside [0, " +
+                                      std::to_string(generations) + "]");
+  }
+  const std::string header = GenerationsHeader(specs);
+  if (c.csv.compare(0, header.size(), header) != 0) throw fail("csv", "the generations table's header is not this run's");
+  std::istringstream rows(c.csv.substr(header.size()));
+  int n = 0;
+  for (std::string line; std::getline(rows, line);) {
+    if (line.empty()) continue;
+    ++n;
+    GenerationRecord r;
+    try {
+      r = ParseGenerationRow(line, specs.size());
+    } catch (const std::exception& e) {
+      throw fail("csv", "row " + std::to_string(n) + ": " + e.what());
+    }
+    if (n > c.next_generation) {
+      throw fail("next_generation", "next_generation " + std::to_string(c.next_generation) +
+                                        " but the generations table has more rows");
+    }
+    if (r.generation != n) {
+      throw fail("csv", "row " + std::to_string(n) + " is generation " + std::to_string(r.generation) +
+                            " (next_generation " + std::to_string(c.next_generation) + ")");
+    }
+  }
+  if (n != c.next_generation) {
+    throw fail("next_generation", "next_generation " + std::to_string(c.next_generation) + " but the generations table has " +
+                                      std::to_string(n) + " rows");
+  }
 }
 
 std::string Row(const GenerationRecord& r, int evaluations) {
@@ -186,6 +233,11 @@ GenerationRecord ParseGenerationRow(const std::string& line, std::size_t genes) 
     throw std::runtime_error("generations.csv row has " + std::to_string(v.size()) + " columns, expected " +
                              std::to_string(9 + 2 * genes));
   }
+  for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{8}}) {
+    if (!(v[k] >= 0 && v[k] <= 2e9 && v[k] == std::floor(v[k]))) {
+      throw std::runtime_error("generations.csv row: column " + std::to_string(k + 1) + " is no count (" + FormatDouble(v[k]) + ")");
+    }
+  }
   GenerationRecord r;
   r.generation = static_cast<int>(v[0]);
   r.evaluations = static_cast<long>(v[1]);
@@ -238,9 +290,7 @@ GenerationRecord RunEvolution(const EvolutionOptions& o, const WorldSpec& world,
                               "; resume with the same settings or choose another --out");
       }
     }
-    if (saved.next_generation < 0 || saved.next_generation > o.generations) {
-      throw ConfigError(ckpt_path.string(), "next_generation", "corrupt checkpoint: generation out of range");
-    }
+    CheckGenerations(ckpt_path.string(), saved, specs, o.generations);
     try {
       opt->LoadState(saved.state);
     } catch (const std::exception& e) {
@@ -249,6 +299,7 @@ GenerationRecord RunEvolution(const EvolutionOptions& o, const WorldSpec& world,
     ck = saved;
   }
   fs::create_directories(dir);
+  RemoveStaleTempFiles(dir.string());  // what a killed run was writing
 
   GenerationRecord last;
   const auto t_start = std::chrono::steady_clock::now();
@@ -266,14 +317,26 @@ GenerationRecord RunEvolution(const EvolutionOptions& o, const WorldSpec& world,
       }
     }
     const std::vector<EvaluationResult> results = evaluator.EvaluateAll(world, pop, tasks);
+    // The failure policy first: a generation beyond it is not recorded.
+    const std::string what = "generation " + std::to_string(g + 1);
+    auto label = [&](std::size_t k) {
+      return "team " + std::to_string(tasks[k].genome) + ", evaluation " + std::to_string(k % static_cast<std::size_t>(o.evaluations));
+    };
+    const FailureCount failures = ApplyFailurePolicy(results, o.failures, what, label);
+    if (failures.failed > 0 && o.warnings) *o.warnings << DescribeFailures(results, failures, o.failures, what, label) << "\n";
+    // Fitness: the sum over a team's completed evaluations, scaled to all E when some failed.
     std::vector<double> fitness(pop.size(), 0.0);
-    int failed = 0;
+    std::vector<int> completed(pop.size(), 0);
     for (std::size_t k = 0; k < tasks.size(); ++k) {
-      if (results[k].ok) fitness[tasks[k].genome] += results[k].collected;
-      else ++failed;
+      if (!results[k].ok) continue;
+      fitness[tasks[k].genome] += results[k].collected;
+      ++completed[tasks[k].genome];
+    }
+    for (std::size_t t = 0; t < pop.size(); ++t) {
+      if (completed[t] > 0 && completed[t] < o.evaluations) fitness[t] = fitness[t] * o.evaluations / completed[t];
     }
     const long spent = static_cast<long>(g + 1) * static_cast<long>(tasks.size());
-    last = Summarize(g, spent, pop, fitness, failed);
+    last = Summarize(g, spent, pop, fitness, failures.failed);
     ck.csv += Row(last, o.evaluations);
 
     // Breed (not after the last generation), then save everything atomically:

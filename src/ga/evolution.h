@@ -5,12 +5,14 @@
 /// byte-identical outputs whether or not the run was interrupted.
 
 #include <cstdint>
+#include <ostream>
 #include <string>
 #include <vector>
 
 #include "core/engine.h"
 #include "core/world_spec.h"
 #include "ga/evaluator.h"
+#include "ga/failures.h"
 #include "ga/optimizer.h"
 
 namespace formica::ga {
@@ -24,6 +26,8 @@ struct EvolutionOptions {
   OptimizerSettings settings;
   std::string out_dir;
   bool resume = false;
+  FailurePolicy failures;            ///< how many failed evaluations a generation may hold
+  std::ostream* warnings = nullptr;  ///< where failures within the policy are reported (none if null)
 };
 
 /// One generation's summary, measured before breeding.
@@ -31,7 +35,7 @@ struct GenerationRecord {
   int generation = 0;       ///< 1-based
   long evaluations = 0;     ///< evaluations spent so far
   double best = 0, mean = 0, sd = 0;  ///< fitness over teams (sum over the E evaluations)
-  int failed = 0;           ///< evaluations that failed (counted as 0 collected)
+  int failed = 0;           ///< evaluations that failed (not scored; see ga/failures.h)
   Genome best_genome, mean_genome;
 };
 
@@ -51,6 +55,10 @@ EvaluationSeeds GenerationSeeds(std::uint64_t seed, int g, int team, int e);
 /// generations.csv, best.yaml, mean.yaml, checkpoint (after every generation,
 /// atomically) and timing.log. Throws ConfigError (exit code 2) when the folder
 /// holds another run, or its checkpoint is corrupt or does not match the options.
+/// A generation whose failed evaluations exceed options.failures is not recorded:
+/// EvaluationsFailed is thrown (exit code 1) with the last good checkpoint kept.
+/// A team's fitness is the sum of its completed evaluations scaled to all E of
+/// them (sum * E / completed); a team none of whose evaluations completed has 0.
 /// Returns the last generation's record (generation 0 if the run was already complete).
 GenerationRecord RunEvolution(const EvolutionOptions& options, const WorldSpec& world, BatchEvaluator& evaluator,
                               EvolutionObserver* observer = nullptr);

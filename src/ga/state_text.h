@@ -23,11 +23,13 @@ inline void WriteRows(std::ostream& os, const std::vector<Genome>& rows) {
 }
 
 /// Reads `n` rows of `width` numbers; throws std::runtime_error naming `who` if they are not there.
+/// Rows are allocated as they are read, so a corrupt count ends at the text's end, not in bad_alloc.
 inline std::vector<Genome> ReadRows(std::istream& is, std::size_t n, std::size_t width, const std::string& who) {
-  std::vector<Genome> rows(n);
-  for (Genome& g : rows) {
-    g.values.resize(width);
-    for (double& v : g.values) {
+  std::vector<Genome> rows;
+  for (std::size_t i = 0; i < n; ++i) {
+    Genome& g = rows.emplace_back();
+    for (std::size_t j = 0; j < width; ++j) {
+      double& v = g.values.emplace_back();
       std::string t;
       if (!(is >> t)) throw std::runtime_error(who + " state: truncated");
       const auto parsed = ParseDouble(t);

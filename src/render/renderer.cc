@@ -1,5 +1,7 @@
 #include "render/renderer.h"
 
+#include "core/error.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -477,11 +479,13 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
     if (!seen.empty()) {
       for (std::size_t b = 0; b < s.robot.size(); ++b) {
         for (const Part& part : s.robot[b].parts) {
-          if (part.mesh < 0 || part.mesh >= static_cast<int>(r.meshes.size())) continue;
+          // A part names a mesh and a texture of the scene, a body a pose of each robot: loud if not.
+          FORMICA_THROW_UNLESS(part.mesh >= 0 && part.mesh < static_cast<int>(r.meshes.size()), b, part.mesh, r.meshes.size());
+          FORMICA_THROW_UNLESS(part.texture < static_cast<int>(r.textures.size()), b, part.texture, r.textures.size());
           const GpuMesh& mesh = r.meshes[static_cast<std::size_t>(part.mesh)];
           const std::size_t first = r.instances.size();
           for (std::size_t i : seen) {
-            if (b >= state.robots[i].size()) continue;
+            FORMICA_THROW_UNLESS(b < state.robots[i].size(), i, b, state.robots[i].size());
             // Each part is culled on its own: a robot's camera sees little of its robot.
             const Eigen::Isometry3d X_WP = state.robots[i][b] * part.X_BP;
             if (!frustum.Sees((X_WP * mesh.centre.cast<double>()).cast<float>(), mesh.radius * kPartScale)) continue;

@@ -1,5 +1,7 @@
 #include "render/video_writer.h"
 
+#include "core/io.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -46,6 +48,7 @@ struct VideoWriter::Impl {
   long frames = 0;
   bool finished = false;  // renamed into place
   bool broken = false;    // an encoder or I/O error happened; the file is unusable
+  int temp_slot = -1;     // the temporary file's slot in the signal cleanup (core/io.h)
 
   AVFormatContext* format = nullptr;
   AVCodecContext* encoder = nullptr;
@@ -68,6 +71,7 @@ struct VideoWriter::Impl {
       std::error_code ec;
       std::filesystem::remove(tmp_path, ec);
     }
+    UnregisterTempFile(temp_slot);
   }
 
   [[noreturn]] void Fail(const std::string& what, int code) {
@@ -123,6 +127,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
 
   // The MP4 muxer, writing to a temporary name in the same directory.
   m.tmp_path = path + ".tmp-" + std::to_string(::getpid()) + ".mp4";
+  m.temp_slot = RegisterTempFile(m.tmp_path);  // a SIGINT or SIGTERM removes it
   int rc = avformat_alloc_output_context2(&m.format, nullptr, "mp4", m.tmp_path.c_str());
   if (rc < 0 || m.format == nullptr) {
     throw ConfigError(path, "", "cannot create an MP4 muxer: " + AvError(rc));
@@ -251,6 +256,8 @@ void VideoWriter::Finish() {
                              ec.message());
   }
   m.finished = true;
+  UnregisterTempFile(m.temp_slot);
+  m.temp_slot = -1;
 }
 
 long VideoWriter::frames() const { return impl_->frames; }

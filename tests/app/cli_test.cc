@@ -234,6 +234,24 @@ TEST(CliTest, EvolveGuardsItsFolder) {
   EXPECT_EQ(Slurp(dir / "run" / "generations.csv"), csv);
 }
 
+// Tests that `formica --version` is `git describe` of the source tree as it is now
+// (found at build time, not configure time; skipped outside a git checkout).
+TEST(CliTest, VersionIsTheCommitBuilt) {
+  const fs::path dir = Scratch();
+  const Outcome git = RunFormica("--version", dir);  // the binary's
+  const std::string cmd = std::string("git -C ") + FORMICA_SOURCE_DIR + " describe --always --dirty --tags >" +
+                          (dir / "describe.txt").string() + " 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
+  std::string describe = Slurp(dir / "describe.txt");
+  ASSERT_FALSE(describe.empty());
+  ASSERT_EQ(git.code, 0);
+  EXPECT_EQ(git.out, describe);
+  // Every manifest carries it.
+  ASSERT_EQ(RunFormica(Evaluate(kWorld, kParams, "--set evaluation.duration_s=8 --out " + (dir / "run").string(), 1), dir).code, 0);
+  describe.pop_back();
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir / "run" / "manifest.json"))["formica_version"], describe);
+}
+
 // Tests that `validate` reads a URDF: the iAnt model passes with exit code 0.
 TEST(CliTest, ValidateUrdfOk) {
   const fs::path dir = Scratch();
@@ -324,7 +342,9 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
   EXPECT_DOUBLE_EQ(std::stod(cells[5]), mean);
   // Search effort and yield, for the grid as for the physics world: the 16th and 17th
   // columns, search steps per evaluation and finds per search step.
-  EXPECT_EQ(summary.substr(0, summary.find('\n')).find("search_steps,finds_per_search_step,time_travelling,time_searching,time_returning,time_approaching,time_counting,wall_s"), summary.find("search_steps,"));
+  const std::string header = summary.substr(0, summary.find('\n'));
+  EXPECT_EQ(header.substr(header.find("search_steps,")),
+            "search_steps,finds_per_search_step,time_travelling,time_searching,time_returning,time_approaching,time_counting");
   const std::string rows[2] = {grid_row, LineStartingWith(summary, "paper-evolved,paper-physics,")};
   for (int row = 0; row < 2; ++row) {
     const std::string& line = rows[row];
@@ -455,6 +475,67 @@ TEST(CliTest, PerStepCalibrationMakesTheGridFindAsManyPerStepAsThePhysicsRobots)
   const double target = FindsPerStep(dir / "physics" / "evaluations.csv");
   ASSERT_GT(target, 0);
   EXPECT_NEAR(FindsPerStep(dir / "grid" / "evaluations.csv"), target, 0.02 * target);
+}
+
+}  // namespace
+
+namespace {
+
+// A physics world whose evaluations fail while they run (legal at load: a coarse
+// step with one solver iteration flips robots over within seconds).
+const std::string kFlipping = " --set physics.time_step_s=0.1 --set physics.solver_iterations=1 --set evaluation.duration_s=10";
+
+// Tests the one failed-evaluation policy across the commands that evaluate: with the
+// default --max-failed 0 each ends with exit code 1 naming the first failure's reason
+// (evolve used to exit 0 with "best 0, mean 0"); evaluate still writes its rows; within
+// --max-failed the failures are counted and left out of the mean.
+TEST(CliTest, FailedEvaluationsEndEveryCommand) {
+  const fs::path dir = Scratch();
+  const std::string src = FORMICA_SOURCE_DIR;
+  const std::string physics = src + "/worlds/paper-physics.yaml", params = src + "/worlds/params/paper-evolved.yaml";
+  auto expect_failed = [&](const Outcome& o, const std::string& what) {
+    EXPECT_EQ(o.code, 1) << what << ": " << o.err;
+    EXPECT_NE(o.err.find("evaluations failed"), std::string::npos) << what << ": " << o.err;
+    EXPECT_NE(o.err.find("flipped over"), std::string::npos) << what << ": " << o.err;
+  };
+  const Outcome ev = RunFormica("evaluate --world " + physics + " --params " + params + " --replicates 2" + kFlipping +
+                                    " --out " + (dir / "ev").string(), dir);
+  expect_failed(ev, "evaluate");
+  EXPECT_EQ(Lines(dir / "ev" / "evaluations.csv"), 3);
+  const Outcome evo = RunFormica("evolve --world " + physics + " --population 4 --generations 2 --evaluations 1" + kFlipping +
+                                     " --out " + (dir / "evo").string(), dir);
+  expect_failed(evo, "evolve");
+  EXPECT_EQ(evo.out.find("best"), std::string::npos) << evo.out;
+  // The failed generation is not recorded: the table holds the generations before it.
+  const auto at = evo.err.find("error: generation ");
+  ASSERT_NE(at, std::string::npos) << evo.err;
+  const int failed_generation = std::stoi(evo.err.substr(at + 18));
+  EXPECT_EQ(fs::exists(dir / "evo" / "generations.csv") ? Lines(dir / "evo" / "generations.csv") : 1, failed_generation);
+  expect_failed(RunFormica("compare --params " + params + " --worlds " + physics + "," + physics + " --replicates 2 --no-figures" +
+                               kFlipping + " --out " + (dir / "cmp").string(), dir),
+                "compare");
+  expect_failed(RunFormica("calibrate --world " + physics + " --params " + params + " --replicates 2" + kFlipping +
+                               " --out " + (dir / "cal.yaml").string(), dir),
+                "calibrate");
+  EXPECT_FALSE(fs::exists(dir / "cal.yaml"));
+  const fs::path exp = Write(dir, "exp.yaml", "world: " + physics + "\nreplicates: 1\nga: {population: 4, generations: 1, evaluations: 1}\n"
+                             "validation_layouts: 2\nswap_layouts: 2\nconditions:\n  - name: flipping\n    set: {physics.time_step_s: 0.1,"
+                             " physics.solver_iterations: 1, evaluation.duration_s: 10}\n");
+  expect_failed(RunFormica("experiment " + exp.string() + " --no-figures --out " + (dir / "exp").string(), dir), "experiment");
+
+  // Within the rule: a step of 0.05 s fails 1 of these 4 evaluations.
+  const std::string some = " --set physics.time_step_s=0.05 --set physics.solver_iterations=1 --set evaluation.duration_s=10";
+  const Outcome allowed = RunFormica("evaluate --world " + physics + " --params " + params + " --replicates 4 --format json"
+                                     " --max-failed 0.5" + some, dir);
+  ASSERT_EQ(allowed.code, 0) << allowed.err;
+  const nlohmann::json j = nlohmann::json::parse(allowed.out);
+  EXPECT_EQ(j["n"], 3);
+  EXPECT_EQ(j["failed"], 1);
+  EXPECT_NE(allowed.err.find("1 of 4 evaluations failed (within --max-failed 0.5)"), std::string::npos) << allowed.err;
+  const Outcome beyond = RunFormica("evaluate --world " + physics + " --params " + params + " --replicates 4 --max-failed 0.2" + some, dir);
+  EXPECT_EQ(beyond.code, 1) << beyond.err;
+  EXPECT_NE(beyond.err.find("1 of 4 evaluations failed (more than --max-failed 0.2 allows); first: replicate "), std::string::npos)
+      << beyond.err;
 }
 
 }  // namespace

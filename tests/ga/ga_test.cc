@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "core/hash.h"
 #include "core/io.h"
 #include "cpfa/cpfa_controller.h"
 #include "ga/cmaes_optimizer.h"
 #include "ga/evolution.h"
+#include "ga/failures.h"
 #include "ga/study_ga.h"
 #include "tests/test_worlds.h"
 
@@ -270,6 +272,146 @@ struct StopAfter final : EvolutionObserver {
     if (r.generation == stop) throw std::runtime_error("stopped");
   }
 };
+
+// An evaluator whose evaluations of team 0 fail (as a physics blow-up would), all of
+// them (`every` true) or only its first of each generation; the rest run for real.
+struct FailingEvaluator final : BatchEvaluator {
+  ThreadEvaluator inner{1};
+  bool all_teams = false;  // every evaluation of every team fails
+  std::vector<EvaluationResult> EvaluateAll(const WorldSpec& w, const std::vector<Genome>& g,
+                                            const std::vector<EvaluationTask>& tasks) override {
+    std::vector<EvaluationResult> r = inner.EvaluateAll(w, g, tasks);
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      if (all_teams || (tasks[k].genome == 0 && k % 2 == 0)) {
+        r[k].ok = false;
+        r[k].failure = "robot 3 at t = 12 s: left the arena";
+      }
+    }
+    return r;
+  }
+  int parallelism() const override { return 1; }
+};
+
+// Tests the failed-evaluation policy in evolve: by default a generation with a failure
+// is refused (EvaluationsFailed naming the generation, the team and the reason, nothing
+// recorded); within --max-failed it is counted in generations.csv and the failed
+// evaluation is not scored (the team's completed one is scaled to both); where every
+// evaluation fails the run stops whatever the rule.
+TEST(EvolutionTest, FailedEvaluationsFollowThePolicy) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  FailingEvaluator ev;
+  const fs::path dir = Scratch("failing");
+  EvolutionOptions o = Small(dir);
+  o.generations = 2;
+  try {
+    RunEvolution(o, w, ev);
+    FAIL();
+  } catch (const EvaluationsFailed& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("generation 1: 1 of 20 evaluations failed"), std::string::npos) << m;
+    EXPECT_NE(m.find("team 0, evaluation 0: robot 3 at t = 12 s: left the arena"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(dir / "generations.csv"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint"));
+
+  // Within the rule: counted, reported, and team 0 scored on its one completed evaluation.
+  const fs::path ok_dir = Scratch("failing-allowed");
+  EvolutionOptions allowed = Small(ok_dir);
+  allowed.generations = 1;
+  allowed.failures.max_failed = 0.1;
+  std::ostringstream warnings;
+  allowed.warnings = &warnings;
+  const GenerationRecord r = RunEvolution(allowed, w, ev);
+  EXPECT_EQ(r.failed, 1);
+  EXPECT_NE(warnings.str().find("generation 1: 1 of 20 evaluations failed (within --max-failed 0.1)"), std::string::npos)
+      << warnings.str();
+  std::istringstream csv(ReadFile((ok_dir / "generations.csv").string()));
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  EXPECT_EQ(ParseGenerationRow(row, Specs().size()).failed, 1);
+  // Team 0's fitness: twice its second evaluation, which ran.
+  StudyGa ga(Specs(), allowed.settings);
+  const double second = Evaluate(w, ga.population()[0], GenerationSeeds(allowed.settings.seed, 0, 0, 1)).collected;
+  double sum = 0;
+  for (std::size_t t = 0; t < ga.population().size(); ++t) {
+    for (int e = 0; e < 2; ++e) {
+      sum += t == 0 ? second : Evaluate(w, ga.population()[t], GenerationSeeds(allowed.settings.seed, 0, static_cast<int>(t), e)).collected;
+    }
+  }
+  EXPECT_DOUBLE_EQ(r.mean, sum / 10);
+
+  // Everything failed: nothing to score, whatever --max-failed says.
+  ev.all_teams = true;
+  EvolutionOptions all = Small(Scratch("failing-all"));
+  all.failures.max_failed = 1;
+  EXPECT_THROW(RunEvolution(all, w, ev), EvaluationsFailed);
+}
+
+// Re-seals a checkpoint's text after an edit (the seal is a hash of the rest).
+std::string Reseal(std::string ck) {
+  ck.erase(ck.rfind("seal "));
+  return ck + "seal " + Hex64(Fnv1a(ck)) + "\n";
+}
+
+// Tests that a re-sealed checkpoint is still checked: a section size beyond the file,
+// a next_generation that disagrees with its table, and optimiser states with sizes
+// beyond the population are refused as ConfigError naming the checkpoint and the field,
+// before anything is allocated for them.
+TEST(EvolutionTest, ResealedCheckpointsAreChecked) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  ThreadEvaluator ev(1);
+  for (const std::string opt : {"ga", "cmaes"}) {
+    const fs::path dir = Scratch("resealed-" + opt);
+    EvolutionOptions o = Small(dir, opt);
+    o.generations = 3;
+    StopAfter stopper(2);
+    EXPECT_THROW(RunEvolution(o, w, ev, &stopper), std::runtime_error);
+    const std::string ck = ReadFile((dir / "checkpoint").string());
+    const std::string csv = ReadFile((dir / "generations.csv").string());
+    auto edited = [&](const std::string& from, const std::string& to) {
+      std::string s = ck;
+      const auto at = s.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      return Reseal(s.replace(at, from.size(), to));
+    };
+    // An edit of the optimiser's state, with the state section's size kept right.
+    auto edited_state = [&](const std::string& from, const std::string& to) {
+      const auto head = ck.rfind("\nstate ") + 1;
+      const auto body = ck.find('\n', head) + 1;
+      std::string state = ck.substr(body, std::stoul(ck.substr(head + 6)));
+      const auto at = state.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      state.replace(at, from.size(), to);
+      return Reseal(ck.substr(0, head) + "state " + std::to_string(state.size()) + "\n" + state + "\n" +
+                    ck.substr(ck.rfind("seal ")));
+    };
+    const std::string csv_size = "csv " + std::to_string(csv.size()) + "\n";
+    std::vector<std::pair<std::string, std::string>> cases = {
+        {edited(csv_size, "csv 99999999999999\n"), "csv"},
+        {edited("next_generation 2\n", "next_generation 1\n"), "next_generation"},
+        {edited("next_generation 2\n", "next_generation 3\n"), "next_generation"},
+    };
+    if (opt == "ga") {
+      cases.push_back({edited_state("population 10 ", "population 1000000000000 "), "state"});
+    } else {
+      cases.push_back({edited_state("\nevaluated 10\n", "\nevaluated 100000000000\n"), "state"});
+      cases.push_back({edited_state("algorithm ", "algorithm 9999999999"), "state"});
+    }
+    o.resume = true;
+    for (const auto& [text, field] : cases) {
+      WriteFileAtomic((dir / "checkpoint").string(), text);
+      try {
+        RunEvolution(o, w, ev);
+        ADD_FAILURE() << opt << " " << field << ": accepted";
+      } catch (const ConfigError& e) {
+        EXPECT_EQ(e.location(), (dir / "checkpoint").string());
+        EXPECT_EQ(e.field(), field) << e.what();
+      }
+      EXPECT_EQ(ReadFile((dir / "generations.csv").string()), csv);
+    }
+  }
+}
 
 // Tests that a run stopped after any generation and resumed writes the same
 // generations.csv, best.yaml and mean.yaml as an uninterrupted run.

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <string>
 
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 #include "render/camera.h"
@@ -135,6 +137,36 @@ TEST(RenderTest, TagsOutsideTheViewAreCulledAndNotDrawn) {
   state.tags.pop_back();
   const Image without_far = renderer.Render(state, cam, 1);
   EXPECT_EQ(with_far.pixels, without_far.pixels);
+}
+
+// Tests that a part naming a mesh or texture the scene lacks, or a robot with fewer
+// poses than the scene has bodies, is a loud precondition failure with the values
+// (it was skipped silently).
+TEST(RenderTest, OutOfRangeIndicesAreRefused) {
+  REQUIRE_OFFSCREEN();
+  CameraView cam;
+  cam.K = Intrinsics{64, 48, 60.0 * M_PI / 180.0, 0.5, 50};
+  cam.X_WC = LookAt({0, 0, 5}, {0, 0, 0});
+  SceneState state;
+  state.robots.push_back({FloorPose(0, 0, 0.07, 0)});
+  auto render = [&](int mesh, int texture, int bodies) {
+    SceneDesc scene = PlainScene();
+    scene.meshes.push_back(LoadMesh(std::string(FORMICA_SOURCE_DIR) + "/models/iant/meshes/chassis.obj"));
+    BodyVisual body;
+    body.parts.push_back({mesh, Eigen::Isometry3d::Identity(), Eigen::Vector4f(0.1f, 0.2f, 0.9f, 1), texture});
+    for (int b = 0; b < bodies; ++b) scene.robot.push_back(body);
+    Renderer renderer(scene);
+    return renderer.Render(state, cam, 3);
+  };
+  EXPECT_NO_THROW(render(0, -1, 1));
+  for (const auto& [mesh, texture, bodies] : {std::tuple{1, -1, 1}, std::tuple{-1, -1, 1}, std::tuple{0, 3, 1}, std::tuple{0, -1, 2}}) {
+    try {
+      render(mesh, texture, bodies);
+      ADD_FAILURE() << mesh << " " << texture << " " << bodies << ": accepted";
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find("renderer.cc"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(RenderTest, RobotMeshAppearsInTheOverviewWhereTheRobotIs) {

@@ -1,0 +1,107 @@
+#include "app/output.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/io.h"
+
+namespace formica::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void Refuse(const std::string& out, const std::string& why) {
+  throw ConfigError("--out", "", "'" + out + "': " + why);
+}
+
+// Creates and removes a probe file in folder `dir`; the reason it cannot, or "".
+std::string ProbeWritable(const fs::path& dir) {
+  const fs::path probe = dir / (".formica-probe-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) return std::strerror(errno);
+  ::close(fd);
+  if (::unlink(probe.c_str()) != 0) return std::string("cannot remove a probe file: ") + std::strerror(errno);
+  return "";
+}
+
+// The nearest ancestor of `p` (itself included) that exists.
+fs::path NearestExisting(fs::path p) {
+  std::error_code ec;
+  if (p.empty()) p = ".";
+  p = fs::absolute(p, ec).lexically_normal();
+  while (!fs::exists(fs::symlink_status(p, ec)) && p.has_relative_path()) p = p.parent_path();
+  return p;
+}
+
+// The command whose run folder `dir` holds ("" if none).
+std::string RunIn(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path manifest = dir / "manifest.json";
+  if (fs::exists(manifest, ec)) {
+    try {
+      const nlohmann::json m = nlohmann::json::parse(ReadFile(manifest.string()));
+      if (m.contains("subcommand") && m["subcommand"].is_string()) return m["subcommand"].get<std::string>();
+    } catch (const std::exception&) {
+      return "unknown";  // a manifest formica cannot read is no folder to write into
+    }
+  }
+  static const std::vector<std::pair<const char*, const char*>> kMarks = {
+      {"checkpoint", "evolve"},       {"generations.csv", "evolve"}, {"experiment.id", "experiment"},
+      {"evaluations.csv", "evaluate"}, {"summary.csv", "compare"},    {"paired.csv", "compare"}};
+  for (const auto& [file, command] : kMarks) {
+    if (fs::exists(dir / file, ec)) return command;
+  }
+  return "";
+}
+
+}  // namespace
+
+void PrepareOut(const std::string& out, OutKind kind, const std::string& subcommand) {
+  if (out.empty()) Refuse(out, "an empty path");
+  std::error_code ec;
+  const fs::path path(out);
+  const fs::file_status st = fs::status(path, ec);
+  fs::path folder;  // where the files go
+  if (kind == OutKind::kFolder) {
+    if (fs::exists(st) && !fs::is_directory(st)) Refuse(out, "exists and is not a folder");
+    folder = path;
+  } else {
+    if (fs::is_directory(st)) Refuse(out, "is a folder; a file is wanted");
+    if (fs::exists(st) && !fs::is_regular_file(st)) Refuse(out, "exists and is not a regular file");
+    folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+    if (!fs::is_directory(folder, ec)) {
+      Refuse(out, "'" + folder.string() + "' " + (fs::exists(folder, ec) ? "is not a folder" : "does not exist"));
+    }
+  }
+  // The folder, or its nearest existing ancestor, must be a folder we can write in.
+  const fs::path base = NearestExisting(folder);
+  if (!fs::is_directory(base, ec)) Refuse(out, "'" + base.string() + "' is not a folder");
+  if (const std::string why = ProbeWritable(base); !why.empty()) {
+    Refuse(out, "cannot write in '" + base.string() + "': " + why);
+  }
+  if (kind == OutKind::kFolder && fs::is_directory(st)) {
+    const std::string other = RunIn(path);
+    if (!other.empty() && other != subcommand) {
+      Refuse(out, "this folder holds a formica " + other + " run; " + subcommand +
+                      " will not write into it: choose another --out");
+    }
+  }
+  InstallSignalCleanup();
+  if (kind == OutKind::kFolder) {
+    RemoveStaleTempFiles(folder.string());
+  } else {
+    RemoveStaleTempFiles(folder.string(), path.filename().string());
+  }
+}
+
+}  // namespace formica::app

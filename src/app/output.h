@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// `--out` of every command, checked before any work (docs/errors.md).
+
+#include <string>
+
+namespace formica::app {
+
+/// What a command's --out names.
+enum class OutKind {
+  kFolder,  ///< a folder of results (evaluate, evolve, experiment, compare); made if absent
+  kFile,    ///< one file in an existing folder (calibrate's world, render's video or still)
+};
+
+/// Checks `out` before any work and prepares for writing it: a folder must be a
+/// folder (or not exist yet) whose nearest existing ancestor is a folder that a
+/// probe file can be created in and removed from, and must hold no other
+/// command's run (its manifest.json's subcommand, or the files that mark a run:
+/// evaluations.csv, checkpoint or generations.csv, experiment.id, summary.csv);
+/// a file must not be a folder or a special file, and its folder must exist and
+/// take a probe file. Throws ConfigError("--out", ...) (exit code 2) naming the
+/// path and the reason; nothing is created. Then installs the signal cleanup
+/// (core/io.h) and removes stale temporary files of formica's naming in the
+/// folder (of `out`'s name only, for a file).
+void PrepareOut(const std::string& out, OutKind kind, const std::string& subcommand);
+
+}  // namespace formica::app
