@@ -514,7 +514,8 @@ TEST(CliTest, FailedEvaluationsEndEveryCommand) {
   expect_failed(RunFormica("compare --params " + params + " --worlds " + physics + "," + physics + " --replicates 2 --no-figures" +
                                kFlipping + " --out " + (dir / "cmp").string(), dir),
                 "compare");
-  expect_failed(RunFormica("calibrate --world " + physics + " --params " + params + " --replicates 2" + kFlipping +
+  expect_failed(RunFormica("calibrate --world " + physics + " --params " + params + " --grid " + src +
+                               "/worlds/paper-grid.yaml --replicates 2" + kFlipping +
                                " --out " + (dir / "cal.yaml").string(), dir),
                 "calibrate");
   EXPECT_FALSE(fs::exists(dir / "cal.yaml"));
