@@ -18,14 +18,35 @@ int PilesLayout::resource_count() const {
   return n;
 }
 
+std::string PilesLayout::Misfit(const ArenaGeometry& arena) const {
+  const long long n = arena.cells;
+  const long long cells = n * n;
+  long long total = singles_, piles = 0;
+  for (const PileGroup& g : piles_) {
+    total += static_cast<long long>(g.count) * g.size;
+    piles += g.count;
+  }
+  const std::string lattice = std::to_string(n) + "x" + std::to_string(n) + " lattice";
+  if (total > cells / 2) {
+    return "a layout of " + std::to_string(total) + " resources does not fit a " + lattice + ": at most " +
+           std::to_string(cells / 2) + " (half its cells)";
+  }
+  if (piles == 0) return "";
+  if (n < 7) {
+    return "pile centres lie in [2, cells-5] per axis, so piles need arena.cells >= 7 (got " + std::to_string(n) + ")";
+  }
+  const long long room = (n - 6) * (n - 6);
+  if (9 * piles > room / 2) {
+    return std::to_string(piles) + " piles cannot be kept 2 cells apart with centres in [2, " + std::to_string(n - 5) +
+           "] on a " + lattice + ": at most " + std::to_string(room / 18);
+  }
+  return "";
+}
+
 Layout PilesLayout::Generate(const ArenaGeometry& arena, Rng& rng) const {
   const int n = arena.cells;
   const long cells = static_cast<long>(n) * n;
-  if (resource_count() > cells / 2) {
-    throw std::runtime_error("layout of " + std::to_string(resource_count()) +
-                             " resources does not fit a " + std::to_string(n) + "x" +
-                             std::to_string(n) + " lattice (at most half its cells)");
-  }
+  if (const std::string why = Misfit(arena); !why.empty()) throw std::runtime_error(why);
   std::vector<std::uint8_t> occupied(static_cast<std::size_t>(cells), 0);
   auto at = [&](Cell c) -> std::uint8_t& {
     return occupied[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(c.x)];
@@ -48,8 +69,7 @@ Layout PilesLayout::Generate(const ArenaGeometry& arena, Rng& rng) const {
   }
 
   // Piles: a centre away from earlier centres, then each resource on its own.
-  const int lo = 2, hi = n - 5;
-  if (hi < lo) throw std::runtime_error("lattice too small for piles: " + std::to_string(n));
+  const int lo = 2, hi = n - 5;  // hi >= lo wherever there are piles (Misfit)
   std::vector<Cell> centres;
   auto clip = [n](long v) { return static_cast<int>(v < 0 ? 0 : (v >= n ? n - 1 : v)); };
   for (const PileGroup& g : piles_) {
@@ -115,14 +135,20 @@ std::shared_ptr<const LayoutGenerator> PilesLayoutPlugin::Configure(const Config
     if (v < 0 || v > 1000000) s->Fail("must be in [0, 1000000] (got " + std::to_string(v) + ")");
     singles = static_cast<int>(v);
   }
+  long long total = singles;
   if (auto p = layout.Find("piles")) {
     piles.clear();
     for (const ConfigNode& e : p->Elements()) {
       e.ExpectKeys({"count", "size"});
       const long long count = e.Child("count").AsInt();
       const long long size = e.Child("size").AsInt();
-      if (count < 0 || count > 100000) e.Child("count").Fail("must be in [0, 100000]");
-      if (size < 1 || size > 100000) e.Child("size").Fail("must be in [1, 100000]");
+      if (count < 0 || count > 100000) e.Child("count").Fail("must be in [0, 100000] (got " + std::to_string(count) + ")");
+      if (size < 1 || size > 100000) e.Child("size").Fail("must be in [1, 100000] (got " + std::to_string(size) + ")");
+      total += count * size;  // at most 1e10 a group: no overflow before the check below
+      if (total > kMaxResources) {
+        e.Fail("the layout holds " + std::to_string(total) + " resources so far; at most " +
+               std::to_string(kMaxResources) + " (half the largest lattice's cells)");
+      }
       piles.push_back(PileGroup{static_cast<int>(count), static_cast<int>(size)});
     }
   }

@@ -27,6 +27,11 @@ class PilesLayout final : public LayoutGenerator {
   PilesLayout(int singles, std::vector<PileGroup> piles);
   Layout Generate(const ArenaGeometry& arena, Rng& rng) const override;
   int resource_count() const override;
+  /// Too many resources (more than half the lattice's cells), piles on a lattice
+  /// with no room for their centres ([2, cells-5] per axis), or more piles than can
+  /// be kept 2 cells apart there with room to spare (each centre rules out at most
+  /// 9 cells; at most half the room may be ruled out).
+  std::string Misfit(const ArenaGeometry& arena) const override;
   int singles() const { return singles_; }
   const std::vector<PileGroup>& piles() const { return piles_; }
 
@@ -34,6 +39,9 @@ class PilesLayout final : public LayoutGenerator {
   int singles_;
   std::vector<PileGroup> piles_;
 };
+
+/// Most resources a layout may hold (half the largest lattice's cells).
+inline constexpr long long kMaxResources = 50000000;
 
 /// A layout type with preset counts ("power_law", "clustered", "random"); the
 /// `singles` and `piles` keys override the preset.

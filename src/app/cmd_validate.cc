@@ -24,21 +24,6 @@ int Report(const std::string& path, const std::function<void()>& check) {
   return 0;
 }
 
-// Where a URDF's package:// URIs are looked for: the folder above its own (so that
-// models/iant/iant.urdf finds package://iant/...), then the project's models/.
-physics::UrdfOptions UrdfPackagePaths(const std::string& path) {
-  namespace fs = std::filesystem;
-  physics::UrdfOptions options;
-  const fs::path dir = fs::absolute(fs::path(path)).parent_path();
-  options.package_paths.push_back(dir.parent_path().string());
-#ifdef FORMICA_SCRIPTS_DIR
-  const fs::path models = fs::path(FORMICA_SCRIPTS_DIR).parent_path() / "models";
-  std::error_code ec;
-  if (fs::is_directory(models, ec)) options.package_paths.push_back(models.string());
-#endif
-  return options;
-}
-
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
@@ -49,7 +34,7 @@ int RunValidate(const std::vector<std::string>& paths, const Registry& registry)
   for (const std::string& path : paths) {
     problems += Report(path, [&] {
       if (EndsWith(path, ".urdf")) {
-        physics::LoadRobotModel(path, UrdfPackagePaths(path));
+        physics::LoadRobotModel(path, physics::DefaultUrdfOptions(path));
         return;
       }
       const ConfigNode root = ConfigNode::LoadFile(path);

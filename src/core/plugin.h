@@ -133,6 +133,12 @@ class LayoutGenerator {
   virtual Layout Generate(const ArenaGeometry& arena, Rng& rng) const = 0;
   /// Number of resources every layout has.
   virtual int resource_count() const = 0;
+  /// Why `arena` cannot hold this layout ("" if it can): checked at load, so that
+  /// Generate never fails on a world that loaded.
+  virtual std::string Misfit(const ArenaGeometry& arena) const {
+    (void)arena;
+    return "";
+  }
 };
 
 /// A registered layout type (e.g. "power_law").

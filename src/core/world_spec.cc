@@ -70,6 +70,7 @@ std::vector<KeyDoc> WorldKeys() {
 WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   WorldSpec w;
   w.file = root.file();
+  w.duration_location = root.file();
   Problems problems;
   root.RequireMap();
   // Engine (first: it names the extra sections the file may hold).
@@ -106,7 +107,10 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     problems.Try([&] {
       if (auto s = arena->Find("size_m")) {
         const double v = s->AsDouble();
-        if (v <= 0) s->Fail("must be > 0 (got " + FormatDouble(v) + ")");
+        if (!(v >= kMinArenaM && v <= kMaxArenaM)) {
+          s->Fail("must be in [" + FormatDouble(kMinArenaM) + ", " + FormatDouble(kMaxArenaM) + "] m (got " +
+                  FormatDouble(v) + ")");
+        }
         w.arena.size_m = v;
       }
     });
@@ -189,13 +193,23 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     }
     if (auto t = ev->Find("ticks"); t && use_ticks) {
       const long long v = t->AsInt();
-      if (v < 1) t->Fail("must be >= 1 (got " + std::to_string(v) + ")");
+      const long long max_ticks = std::llround(SecondsToTicks(kMaxDurationS));
+      if (v < 1 || v > max_ticks) {
+        t->Fail("must be in [1, " + std::to_string(max_ticks) + "] ticks (at most " + FormatDouble(kMaxDurationS) +
+                " s; got " + std::to_string(v) + ")");
+      }
       w.duration_s = TicksToSeconds(static_cast<double>(v));
+      w.duration_location = t->Location();
+      w.duration_key = "evaluation.ticks";
     }
     if (auto d = ev->Find("duration_s"); d && use_duration) {
       const double v = d->AsDouble();
-      if (v <= 0) d->Fail("must be > 0 (got " + FormatDouble(v) + ")");
+      if (!(v > 0 && v <= kMaxDurationS)) {
+        d->Fail("must be > 0 and <= " + FormatDouble(kMaxDurationS) + " s (got " + FormatDouble(v) + ")");
+      }
       w.duration_s = v;
+      w.duration_location = d->Location();
+      w.duration_key = "evaluation.duration_s";
     }
   });
 
@@ -212,7 +226,9 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     problems.Try([&] {
       if (auto s = er->Find("positional_sigma_cells")) {
         const double v = s->AsDouble();
-        if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+        if (!(v >= 0 && v <= kMaxSigmaCells)) {
+          s->Fail("must be in [0, " + FormatDouble(kMaxSigmaCells) + "] cells (got " + FormatDouble(v) + ")");
+        }
         w.errors.positional_sigma_cells = v;
         w.errors.sigma_reading = ErrorSpec::SigmaReading::kCells;
       }
@@ -221,6 +237,10 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
       if (auto s = er->Find("positional_sigma_m")) {
         const double v = s->AsDouble();
         if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+        if (!(v / w.arena.cell_m() <= kMaxSigmaCells)) {
+          s->Fail(FormatDouble(v) + " m is " + FormatDouble(v / w.arena.cell_m()) + " cells of " +
+                  FormatDouble(w.arena.cell_m()) + " m; at most " + FormatDouble(kMaxSigmaCells) + " cells");
+        }
         w.errors.positional_sigma_cells = v / w.arena.cell_m();
         w.errors.sigma_reading = ErrorSpec::SigmaReading::kMetres;
       }
@@ -235,6 +255,13 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   });
 
   problems.ThrowIfAny();
+  // The layout must fit the arena (so that drawing one never fails in a run).
+  if (const std::string why = w.layout->Misfit(w.arena); !why.empty()) {
+    auto layout = root.Find("layout");
+    auto arena = root.Find("arena");
+    const ConfigNode at = layout ? *layout : arena && arena->Has("cells") ? arena->Child("cells") : root;
+    problems.Add(ConfigError(at.Location(), "layout", why));
+  }
   if (w.engine) {
     for (const ConfigError& e : w.engine->Validate(w)) problems.Add(e);
   }

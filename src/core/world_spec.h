@@ -36,6 +36,10 @@ struct WorldSpec {
   ArenaGeometry arena;
   int robots = 6;
   double duration_s = 1800.0;
+  /// Where the length was given ("file:line", or "--set key=value"; the file alone
+  /// for the default) and under which key, for the engines' checks of it.
+  std::string duration_location;
+  std::string duration_key = "evaluation.duration_s";
   ErrorSpec errors;
 
   std::string engine_id;
@@ -58,5 +62,14 @@ WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverrid
 
 /// The keys of the world file itself, for `formica plugins` and docs.
 std::vector<KeyDoc> WorldKeys();
+
+/// Bounds of the world file's numbers (SPEC §2): an evaluation lasts at most
+/// kMaxDurationS seconds (116 days: tick and step counters cannot overflow), an
+/// arena side lies in [kMinArenaM, kMaxArenaM] metres and a positional sigma is at
+/// most kMaxSigmaCells cells.
+inline constexpr double kMaxDurationS = 1e7;
+inline constexpr double kMinArenaM = 0.01;
+inline constexpr double kMaxArenaM = 1e4;
+inline constexpr double kMaxSigmaCells = 1e4;
 
 }  // namespace formica

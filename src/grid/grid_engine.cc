@@ -346,8 +346,12 @@ std::vector<ConfigError> GridEngine::Validate(const WorldSpec& world) const {
   std::vector<ConfigError> problems;
   const double ticks = SecondsToTicks(world.duration_s);
   if (std::fabs(ticks - std::round(ticks)) > 1e-6) {
-    problems.emplace_back(world.file, "evaluation.duration_s",
+    problems.emplace_back(world.duration_location, world.duration_key,
                           "the grid runs whole ticks of 1800/6750 s; " + FormatDouble(world.duration_s) +
+                              " s is " + FormatDouble(ticks) + " ticks");
+  } else if (std::round(ticks) < 1) {
+    problems.emplace_back(world.duration_location, world.duration_key,
+                          "the grid runs at least one tick of 1800/6750 s; " + FormatDouble(world.duration_s) +
                               " s is " + FormatDouble(ticks) + " ticks");
   }
   return problems;

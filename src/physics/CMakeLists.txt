@@ -4,3 +4,5 @@ add_library(formica_physics robot_model.cc physics_spec.cc robot_builder.cc phys
 target_link_libraries(formica_physics
   PUBLIC formica_core formica_bullet formica_render
   PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2)
+# Where package:// URIs of a URDF are looked for after its own parent folder.
+target_compile_definitions(formica_physics PRIVATE FORMICA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -206,20 +206,13 @@ void PhysicsSim::BuildWorld(const Layout& layout, const std::vector<Vec2>& tags_
   // Robots on rings around the nest, facing outwards.
   const int n = world_.robots;
   robots_.resize(static_cast<std::size_t>(n));
-  const double spacing = 2 * plan_.radius_m + 0.1;
-  int placed = 0;
-  for (int ring = 0; placed < n; ++ring) {
-    const double radius = spec_.nest_radius_m + plan_.radius_m + 0.05 + ring * spacing;
-    const int fit = std::max(1, static_cast<int>(kTwoPi * radius / spacing));
-    const int here = std::min(fit, n - placed);
-    for (int j = 0; j < here; ++j, ++placed) {
-      const double a = kTwoPi * j / here + (ring % 2) * kPi / here;
-      const Vec2 p = nest_W_ + radius * Vec2(std::cos(a), std::sin(a));
-      PhysicsRobot& r = robots_[static_cast<std::size_t>(placed)];
-      r.bodies = BuildRobot(plan_, spec_, PlanarPose(p.x(), p.y(), plan_.spawn_height_m, a), placed, *dynamics_, shapes_);
-      r.p_est = p;
-      r.yaw_est = Wrap(a);
-    }
+  const std::vector<StartPose> starts = StartPoses(nest_W_, spec_.nest_radius_m, plan_.radius_m, n);
+  for (int placed = 0; placed < n; ++placed) {
+    const StartPose& at = starts[static_cast<std::size_t>(placed)];
+    PhysicsRobot& r = robots_[static_cast<std::size_t>(placed)];
+    r.bodies = BuildRobot(plan_, spec_, PlanarPose(at.x, at.y, plan_.spawn_height_m, at.yaw), placed, *dynamics_, shapes_);
+    r.p_est = Vec2(at.x, at.y);
+    r.yaw_est = Wrap(at.yaw);
   }
   last_touch_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n + 1), -1000000);
 }
@@ -1141,26 +1134,10 @@ std::shared_ptr<const EngineData> PhysicsEngine::Prepare(const WorldSpec& world,
   auto data = std::make_shared<PhysicsData>();
   data->spec = ReadPhysicsSpec(root);
   const PhysicsSpec& s = data->spec;
-  const double steps = 1.0 / (s.control_rate_hz * s.time_step_s);
-  if (std::fabs(steps - std::round(steps)) > 1e-6 || std::round(steps) < 1) {
-    throw ConfigError(root.Child("physics").Location(), "physics.time_step_s",
-                      "the control period (1 / robot.control_rate_hz) must be a whole number of time steps (got " +
-                          FormatDouble(steps) + ")");
-  }
-  const double every = s.control_rate_hz / s.camera_rate_hz;
-  if (std::fabs(every - std::round(every)) > 1e-6 || std::round(every) < 1) {
-    throw ConfigError(root.Child("sensing").Location(), "sensing.camera.rate_hz",
-                      "must divide robot.control_rate_hz (" + FormatDouble(s.control_rate_hz) + " Hz) into whole periods (got " +
-                          FormatDouble(s.camera_rate_hz) + " Hz)");
-  }
-  const double periods = world.duration_s * s.control_rate_hz;
-  if (std::fabs(periods - std::round(periods)) > 1e-6) {
-    throw ConfigError(world.file, "evaluation.duration_s",
-                      "must be a whole number of control periods (got " + FormatDouble(periods) + ")");
-  }
-  UrdfOptions options;
-  data->model = LoadRobotModel(s.model_file, options);
+  CheckTimeBase(world, root, s);
+  data->model = LoadRobotModel(s.model_file, DefaultUrdfOptions(s.model_file));
   data->plan = PlanRobot(data->model, s);
+  CheckStart(world, root, s, data->plan);
   data->scene = MakeRenderScene(world, s, data->model, data->plan);
   const double need = std::max(s.travel_speed_m_s, s.search_speed_m_s) / data->plan.wheel_radius_m;
   if (need > std::min(data->plan.left_max_speed, data->plan.right_max_speed)) {

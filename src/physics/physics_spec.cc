@@ -5,12 +5,13 @@
 #include <functional>
 #include <numbers>
 
+#include "core/world_spec.h"
+
 namespace formica::physics {
 
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kInf = INFINITY;
 
 // One numeric key: where it lives, its range, and how it maps to the spec.
 struct NumberKey {
@@ -26,30 +27,30 @@ struct NumberKey {
 
 const std::vector<NumberKey>& NumberKeys() {
   static const std::vector<NumberKey> keys = {
-      {"physics", "time_step_s", "s", 0, 0.1, true, 1, &PhysicsSpec::time_step_s, "fixed physics time step"},
+      {"physics", "time_step_s", "s", kMinTimeStepS, kMaxTimeStepS, false, 1, &PhysicsSpec::time_step_s, "fixed physics time step"},
       {"physics", "joint_erp", "", 0, 1, true, 1, &PhysicsSpec::joint_erp, "share of a joint's error corrected per step"},
       {"physics", "contact_erp", "", 0, 1, true, 1, &PhysicsSpec::contact_erp, "share of a contact's penetration corrected per step"},
       {"physics", "gravity_m_s2", "m/s^2", 0, 100, true, 1, &PhysicsSpec::gravity_m_s2, "gravity"},
-      {"physics", "nest_radius_m", "m", 0, kInf, true, 1, &PhysicsSpec::nest_radius_m, "radius of the nest disc at the nest cell's centre"},
-      {"physics", "fence_height_m", "m", 0, 10, true, 1, &PhysicsSpec::fence_height_m, "height of the arena fence"},
+      {"physics", "nest_radius_m", "m", 0, 100, true, 1, &PhysicsSpec::nest_radius_m, "radius of the nest disc at the nest cell's centre"},
+      {"physics", "fence_height_m", "m", 0.01, 10, false, 1, &PhysicsSpec::fence_height_m, "height of the arena fence"},
       {"physics", "floor_friction", "", 0, 10, false, 1, &PhysicsSpec::floor_friction, "Coulomb friction of the floor"},
-      {"physics", "tag.size_m", "m", 0, 1, true, 1, nullptr, "side of a square tag"},
-      {"physics", "tag.thickness_m", "m", 0, 0.1, true, 1, nullptr, "thickness of a tag"},
-      {"physics", "tag.mass_kg", "kg", 0, 10, true, 1, nullptr, "mass of a tag"},
+      {"physics", "tag.size_m", "m", 0.01, 1, false, 1, nullptr, "side of a square tag"},
+      {"physics", "tag.thickness_m", "m", 0.001, 0.1, false, 1, nullptr, "thickness of a tag"},
+      {"physics", "tag.mass_kg", "kg", kMinMassKg, 10, false, 1, nullptr, "mass of a tag"},
       {"physics", "tag.friction", "", 0, 10, false, 1, nullptr, "Coulomb friction of a tag"},
       {"physics", "tag.margin_m", "m", 0, 0.01, true, 1, nullptr, "Bullet collision margin of a tag (inside the box)"},
       {"robot", "wheel_friction", "", 0, 10, true, 1, &PhysicsSpec::wheel_friction, "Coulomb friction of the wheels"},
       {"robot", "body_friction", "", 0, 10, false, 1, &PhysicsSpec::body_friction, "friction of the chassis and its passive caster"},
-      {"robot", "travel_speed_m_s", "m/s", 0, 10, true, 1, &PhysicsSpec::travel_speed_m_s, "speed on trips out and back"},
-      {"robot", "search_speed_m_s", "m/s", 0, 10, true, 1, &PhysicsSpec::search_speed_m_s, "speed of search steps"},
-      {"robot", "turn_speed_rad_s", "rad/s", 0, 50, true, 1, &PhysicsSpec::turn_speed_rad_s, "rate of turns in place"},
+      {"robot", "travel_speed_m_s", "m/s", 1e-3, 10, false, 1, &PhysicsSpec::travel_speed_m_s, "speed on trips out and back"},
+      {"robot", "search_speed_m_s", "m/s", 1e-3, 10, false, 1, &PhysicsSpec::search_speed_m_s, "speed of search steps"},
+      {"robot", "turn_speed_rad_s", "rad/s", 1e-3, 50, false, 1, &PhysicsSpec::turn_speed_rad_s, "rate of turns in place"},
       {"robot", "gripper_reach_m", "m", 0, 1, true, 1, &PhysicsSpec::gripper_reach_m, "greatest distance from the carry point to a tag it can take"},
-      {"robot", "control_rate_hz", "Hz", 0, 1000, true, 1, &PhysicsSpec::control_rate_hz, "rate of the controller and the sensors"},
-      {"robot", "approach_timeout_s", "s", 0, kInf, true, 1, &PhysicsSpec::approach_timeout_s, "time allowed to reach a seen tag"},
-      {"robot", "beacon_range_m", "m", 0, kInf, false, 1, &PhysicsSpec::beacon_range_m, "range of the nest beacon a returning robot homes on"},
+      {"robot", "control_rate_hz", "Hz", 0.1, 1000, false, 1, &PhysicsSpec::control_rate_hz, "rate of the controller and the sensors"},
+      {"robot", "approach_timeout_s", "s", 0, kMaxDurationS, true, 1, &PhysicsSpec::approach_timeout_s, "time allowed to reach a seen tag"},
+      {"robot", "beacon_range_m", "m", 0, kMaxArenaM, false, 1, &PhysicsSpec::beacon_range_m, "range of the nest beacon a returning robot homes on"},
       {"robot", "heading_gain", "1/s", 0, 100, true, 1, &PhysicsSpec::heading_gain, "turn rate per radian of heading error while driving"},
       {"sensing", "camera.hfov_deg", "deg", 1, 170, false, kDeg, &PhysicsSpec::camera_hfov_rad, "horizontal field of view of the down camera"},
-      {"sensing", "camera.rate_hz", "Hz", 0, 1000, true, 1, &PhysicsSpec::camera_rate_hz, "camera frames per second (camera detector); must divide robot.control_rate_hz"},
+      {"sensing", "camera.rate_hz", "Hz", 0.1, 1000, false, 1, &PhysicsSpec::camera_rate_hz, "camera frames per second (camera detector); must divide robot.control_rate_hz"},
       {"sensing", "camera.decimate", "", 1, 8, false, 1, &PhysicsSpec::camera_decimate, "the tag detector's quad decimation (1 finds smaller tags, 2 is faster)"},
       {"sensing", "camera.noise_sigma", "grey levels", 0, 255, false, 1, &PhysicsSpec::camera_noise_sigma, "sd of Gaussian noise added to each pixel of each frame"},
       {"sensing", "footprint.miss_rate", "probability", 0, 1, false, 1, &PhysicsSpec::footprint_miss_rate, "chance to miss a tag each time it enters the footprint, in [0, 1)"},
@@ -61,7 +62,7 @@ const std::vector<NumberKey>& NumberKeys() {
       {"sensing", "range.sigma_m", "m", 0, 1, false, 1, &PhysicsSpec::range_sigma_m, "sd of each range reading"},
       {"sensing", "range.fov_deg", "deg", 0, 180, false, kDeg, &PhysicsSpec::range_fov_rad, "angle between the outer rays (3 rays)"},
       {"sensing", "range.avoid_distance_m", "m", 0, 10, true, 1, &PhysicsSpec::avoid_distance_m, "a robot turns away from an obstacle nearer than this"},
-      {"render", "floor_tile_m", "m", 0, 1000, true, 1, &PhysicsSpec::floor_tile_m, "floor length one copy of the floor texture covers"},
+      {"render", "floor_tile_m", "m", 0.01, 1000, false, 1, &PhysicsSpec::floor_tile_m, "floor length one copy of the floor texture covers"},
   };
   return keys;
 }
@@ -310,6 +311,54 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   if (problems.size() == 1) throw problems.front();
   if (!problems.empty()) throw ConfigErrors(problems);
   return s;
+}
+
+}  // namespace formica::physics
+
+namespace formica::physics {
+
+std::string LocationOf(const ConfigNode& root, const std::string& dotted) {
+  // Recursive: a ConfigNode is never assigned (assigning a YAML::Node writes into its tree).
+  if (!root.IsMap()) return root.Location();
+  const std::size_t dot = dotted.find('.');
+  const auto next = root.Find(dotted.substr(0, dot));
+  if (!next) return root.path().empty() ? root.file() : root.Location();
+  return dot == std::string::npos ? next->Location() : LocationOf(*next, dotted.substr(dot + 1));
+}
+
+void CheckTimeBase(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& s) {
+  std::vector<ConfigError> problems;
+  const double steps = 1.0 / (s.control_rate_hz * s.time_step_s);
+  if (std::fabs(steps - std::round(steps)) > 1e-6 || std::round(steps) < 1) {
+    problems.emplace_back(LocationOf(root, "physics.time_step_s"), "physics.time_step_s",
+                          "the control period (1 / robot.control_rate_hz = " + Fmt(1.0 / s.control_rate_hz) +
+                              " s) must be a whole number of time steps (got " + Fmt(steps) + ")");
+  }
+  if (s.detector == Detector::kCamera) {
+    const double every = s.control_rate_hz / s.camera_rate_hz;
+    if (std::fabs(every - std::round(every)) > 1e-6 || std::round(every) < 1) {
+      problems.emplace_back(LocationOf(root, "sensing.camera.rate_hz"), "sensing.camera.rate_hz",
+                            "the camera rate (" + Fmt(s.camera_rate_hz) + " Hz) must divide robot.control_rate_hz (" +
+                                Fmt(s.control_rate_hz) + " Hz) into whole periods (got " + Fmt(every) + ")");
+    }
+  }
+  const double periods = world.duration_s * s.control_rate_hz;
+  if (std::fabs(periods - std::round(periods)) > 1e-6) {
+    problems.emplace_back(world.duration_location, world.duration_key,
+                          "must be a whole number of control periods of " + Fmt(1.0 / s.control_rate_hz) + " s (got " +
+                              Fmt(periods) + ")");
+  } else if (std::round(periods) < 1) {
+    problems.emplace_back(world.duration_location, world.duration_key,
+                          "must last at least one control period of " + Fmt(1.0 / s.control_rate_hz) + " s (got " +
+                              Fmt(world.duration_s) + " s)");
+  } else if (std::round(periods) * std::round(steps) > kMaxPhysicsSteps) {
+    problems.emplace_back(world.duration_location, world.duration_key,
+                          Fmt(world.duration_s) + " s is " + Fmt(std::round(periods) * std::round(steps)) +
+                              " physics steps of " + Fmt(s.time_step_s) + " s; at most " + Fmt(kMaxPhysicsSteps) +
+                              " steps per evaluation");
+  }
+  if (problems.size() == 1) throw problems.front();
+  if (!problems.empty()) throw ConfigErrors(problems);
 }
 
 }  // namespace formica::physics

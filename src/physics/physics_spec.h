@@ -11,7 +11,19 @@
 #include "core/plugin.h"
 #include "physics/robot_model.h"
 
+namespace formica {
+struct WorldSpec;
+}
+
 namespace formica::physics {
+
+/// Bounds of the physics world (with the ranges of each key in physics_spec.cc):
+/// a time step in [kMinTimeStepS, kMaxTimeStepS] s, at most kMaxPhysicsSteps physics
+/// steps per evaluation (a run cannot silently last for days); a tag's mass at least
+/// kMinMassKg, as a link's (robot_model.h).
+inline constexpr double kMinTimeStepS = 1e-4;
+inline constexpr double kMaxTimeStepS = 0.1;
+inline constexpr double kMaxPhysicsSteps = 1e8;
 
 /// How a robot sees resources.
 enum class Detector { kFootprint, kCamera };
@@ -90,5 +102,15 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root);
 
 /// The keys of those sections, for `formica plugins` and docs.
 std::vector<KeyDoc> PhysicsKeys();
+
+/// Where the dotted key (e.g. "physics.time_step_s") is given in `root`; where the
+/// nearest section above it is when it is not; the file when neither is.
+std::string LocationOf(const ConfigNode& root, const std::string& dotted);
+
+/// Checks the world's time base: the control period a whole number of time steps,
+/// the camera's rate dividing the control rate (camera detector), the evaluation a
+/// whole number of control periods, at least one, and at most kMaxPhysicsSteps
+/// physics steps. Throws ConfigErrors listing every problem.
+void CheckTimeBase(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& spec);
 
 }  // namespace formica::physics

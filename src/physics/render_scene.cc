@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/error.h"
 #include "render/image.h"
@@ -91,16 +92,29 @@ std::shared_ptr<const render::SceneDesc> MakeRenderScene(const WorldSpec& world,
 
   // Each visual in the frame of its Bullet body: X_BP = (X_RG X_GB)^-1 X_RL X_LS.
   double bound = 0;
+  std::map<std::string, const Link*> link_of;
+  for (const Link& l : model.links) link_of.emplace(l.name, &l);
+  const std::map<std::string, Eigen::Isometry3d> X_R = model.LinkPoses();
   for (const BodyPlan& body : plan.bodies) {
     const Eigen::Isometry3d X_RB = body.X_RG * body.X_GB;
     const Eigen::Isometry3d X_BR = X_RB.inverse();
     render::BodyVisual visual;
     for (const std::string& name : body.merged) {
-      const Link* link = model.FindLink(name);
-      if (link == nullptr) continue;
-      const Eigen::Isometry3d X_RL = model.X_RootLink(name);
-      for (const Visual& v : link->visuals) {
-        render::MeshData mesh = MeshOf(v.shape);
+      const auto found = link_of.find(name);
+      if (found == link_of.end()) continue;
+      const Link* link = found->second;
+      const Eigen::Isometry3d X_RL = X_R.at(name);
+      for (std::size_t k = 0; k < link->visuals.size(); ++k) {
+        const Visual& v = link->visuals[k];
+        render::MeshData mesh;
+        try {
+          mesh = MeshOf(v.shape);
+        } catch (const ConfigError& e) {
+          // Named by the URDF's element, with the mesh file's own problem.
+          throw ConfigError(model.file + ":" + std::to_string(v.shape.line),
+                            "link[" + name + "]/visual[" + std::to_string(k) + "]/geometry/mesh",
+                            "mesh '" + v.shape.mesh_file + "': " + e.message());
+        }
         render::Part part;
         part.X_BP = X_BR * X_RL * v.shape.X_LS;
         part.rgba = v.rgba.cast<float>();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 
 #include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
@@ -63,16 +64,32 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
 
   // Each link belongs to the body of its nearest ancestor-or-self that is the root
   // or the child of a moving joint.
+  // Indexed once (the model's own lookups are linear scans: a walk of the tree
+  // through them is quadratic in its size).
+  std::map<std::string, const Link*> link_of;
+  for (const Link& l : model.links) link_of.emplace(l.name, &l);
+  std::map<std::string, const Joint*> parent_joint;
+  std::map<std::string, std::vector<const Joint*>> child_joints;
+  for (const Joint& j : model.joints) {
+    parent_joint.emplace(j.child, &j);
+    child_joints[j.parent].push_back(&j);
+  }
   std::map<std::string, int> body_of;
+  const std::map<std::string, Eigen::Isometry3d> X_R = model.LinkPoses();  // joints at zero
   std::vector<std::string> order;  // links, parents before children
   order.push_back(model.root_link);
   for (std::size_t k = 0; k < order.size(); ++k) {
-    for (const Joint& j : model.joints) {
-      if (j.parent == order[k]) order.push_back(j.child);
-    }
+    const auto kids = child_joints.find(order[k]);
+    if (kids == child_joints.end()) continue;
+    for (const Joint* j : kids->second) order.push_back(j->child);
   }
+  auto find_link = [&](const std::string& name) -> const Link* {
+    const auto it = link_of.find(name);
+    return it == link_of.end() ? nullptr : it->second;
+  };
   for (const std::string& link : order) {
-    const Joint* j = model.ParentJoint(link);
+    const auto pj = parent_joint.find(link);
+    const Joint* j = pj == parent_joint.end() ? nullptr : pj->second;
     if (j == nullptr || j->type != Joint::Type::kFixed) {
       if (j != nullptr && j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute) {
         problems.emplace_back(At(model, j->line), "joint[" + j->name + "]",
@@ -81,7 +98,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
       }
       BodyPlan b;
       b.link = link;
-      b.X_RG = model.X_RootLink(link);
+      b.X_RG = X_R.at(link);
       b.joint = j;
       if (j != nullptr) b.parent = body_of.count(j->parent) ? body_of[j->parent] : -1;
       body_of[link] = static_cast<int>(plan.bodies.size());
@@ -99,14 +116,14 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     double m = 0;
     Eigen::Vector3d mc = Eigen::Vector3d::Zero();
     for (const std::string& name : b.merged) {
-      const Link* l = model.FindLink(name);
+      const Link* l = find_link(name);
       if (!l->has_inertial) continue;
-      const Eigen::Isometry3d X_GL = X_GR * model.X_RootLink(name);
+      const Eigen::Isometry3d X_GL = X_GR * X_R.at(name);
       m += l->inertial.mass;
       mc += l->inertial.mass * (X_GL * l->inertial.p_LCom);
     }
     if (!(m > 0)) {
-      const Link* l = model.FindLink(b.link);
+      const Link* l = find_link(b.link);
       problems.emplace_back(At(model, l->line), "link[" + b.link + "]",
                             "a moving body needs mass: give it (or a link fixed to it) an <inertial>");
       continue;
@@ -114,9 +131,9 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     const Eigen::Vector3d com = mc / m;
     Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
     for (const std::string& name : b.merged) {
-      const Link* l = model.FindLink(name);
+      const Link* l = find_link(name);
       if (!l->has_inertial) continue;
-      const Eigen::Isometry3d X_GL = X_GR * model.X_RootLink(name);
+      const Eigen::Isometry3d X_GL = X_GR * X_R.at(name);
       const Eigen::Matrix3d R = X_GL.linear();
       const Eigen::Vector3d d = X_GL * l->inertial.p_LCom - com;
       I += R * l->inertial.I_Com * R.transpose() +
@@ -140,8 +157,8 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     b.X_GB.translation() = com;
     const Eigen::Isometry3d X_BG = b.X_GB.inverse();
     for (const std::string& name : b.merged) {
-      const Link* l = model.FindLink(name);
-      const Eigen::Isometry3d X_GL = X_GR * model.X_RootLink(name);
+      const Link* l = find_link(name);
+      const Eigen::Isometry3d X_GL = X_GR * X_R.at(name);
       for (const Shape& s : l->collisions) {
         if (s.kind == Shape::Kind::kMesh) {
           problems.emplace_back(At(model, l->line), "link[" + name + "]/collision",
@@ -188,14 +205,14 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     if (model.FindLink(name) == nullptr) {
       problems.emplace_back(model.file, std::string("robot.") + key, "the model has no link '" + name + "'");
     } else {
-      *X = model.X_RootLink(name);
+      *X = X_R.at(name);
     }
   }
   if (problems.size() == 1) throw problems.front();
   if (!problems.empty()) throw ConfigErrors(problems);
 
-  const Eigen::Vector3d pl = model.X_RootLink(model.FindJoint(spec.left_wheel_joint)->child).translation();
-  const Eigen::Vector3d pr = model.X_RootLink(model.FindJoint(spec.right_wheel_joint)->child).translation();
+  const Eigen::Vector3d pl = X_R.at(model.FindJoint(spec.left_wheel_joint)->child).translation();
+  const Eigen::Vector3d pr = X_R.at(model.FindJoint(spec.right_wheel_joint)->child).translation();
   plan.track_m = (pl - pr).norm();
   if (!(plan.track_m > 0) || pl.y() <= pr.y()) {
     throw ConfigError(model.file, "robot.left_wheel_joint",
@@ -318,6 +335,92 @@ RobotBodies BuildRobot(const RobotPlan& plan, const PhysicsSpec& spec, const Eig
     if (static_cast<int>(i) == plan.right_wheel) out.right = hinge;
   }
   return out;
+}
+
+}  // namespace formica::physics
+
+namespace formica::physics {
+
+namespace {
+// Throws the problems found: one as a ConfigError, several as ConfigErrors.
+void ThrowAll(const std::vector<ConfigError>& problems) {
+  if (problems.size() == 1) throw problems.front();
+  if (!problems.empty()) throw ConfigErrors(problems);
+}
+}  // namespace
+
+std::vector<StartPose> StartPoses(const Vec2& nest_W, double nest_radius_m, double robot_radius_m, int robots) {
+  constexpr double kPi = std::numbers::pi;
+  constexpr double kTwoPi = 2 * kPi;
+  std::vector<StartPose> out;
+  out.reserve(static_cast<std::size_t>(std::max(robots, 0)));
+  const double spacing = 2 * robot_radius_m + 0.1;
+  int placed = 0;
+  for (int ring = 0; placed < robots; ++ring) {
+    const double radius = nest_radius_m + robot_radius_m + 0.05 + ring * spacing;
+    const int fit = std::max(1, static_cast<int>(kTwoPi * radius / spacing));
+    const int here = std::min(fit, robots - placed);
+    for (int j = 0; j < here; ++j, ++placed) {
+      const double a = kTwoPi * j / here + (ring % 2) * kPi / here;
+      const Vec2 p = nest_W + radius * Vec2(std::cos(a), std::sin(a));
+      out.push_back({p.x(), p.y(), a});
+    }
+  }
+  return out;
+}
+
+void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& spec, const RobotPlan& plan) {
+  std::vector<ConfigError> problems;
+  const double half = 0.5 * world.arena.size_m;
+  if (world.arena.size_m > kMaxPhysicsArenaM) {
+    problems.emplace_back(LocationOf(root, "arena.size_m"), "arena.size_m",
+                          "the physics world's arena is at most " + FormatDouble(kMaxPhysicsArenaM) + " m a side (got " +
+                              FormatDouble(world.arena.size_m) + ")");
+  }
+  if (world.robots > kMaxPhysicsRobots) {
+    problems.emplace_back(LocationOf(root, "robots.count"), "robots.count",
+                          "the physics world runs at most " + std::to_string(kMaxPhysicsRobots) + " robots (got " +
+                              std::to_string(world.robots) + ")");
+  }
+  ThrowAll(problems);
+
+  const Vec2 nest = world.arena.CellToWorld(world.arena.nest);
+  const double reach = std::max(std::fabs(nest.x()), std::fabs(nest.y())) + spec.nest_radius_m;
+  if (reach > half) {
+    // Blamed on the radius where a nest of the default radius would fit at that cell.
+    const bool radius = std::max(std::fabs(nest.x()), std::fabs(nest.y())) + PhysicsSpec().nest_radius_m <= half;
+    const std::string key = radius ? "physics.nest_radius_m" : "nest.cell";
+    problems.emplace_back(LocationOf(root, key), key,
+                          "the nest disc (radius " + FormatDouble(spec.nest_radius_m) + " m at (" + FormatDouble(nest.x()) +
+                              ", " + FormatDouble(nest.y()) + ") m) reaches " + FormatDouble(reach) +
+                              " m from the centre, beyond the fence at " + FormatDouble(half) + " m (nest.cell and physics.nest_radius_m)");
+  }
+  const double r = plan.radius_m;
+  const std::vector<StartPose> poses = StartPoses(nest, spec.nest_radius_m, r, world.robots);
+  for (std::size_t i = 0; i < poses.size() && problems.empty(); ++i) {
+    const double out = std::max(std::fabs(poses[i].x), std::fabs(poses[i].y)) + r;
+    if (out > half) {
+      problems.emplace_back(LocationOf(root, "robots.count"), "robots.count",
+                            std::to_string(world.robots) + " robots do not fit around the nest: robot " +
+                                std::to_string(i) + " would start at (" + FormatDouble(poses[i].x) + ", " +
+                                FormatDouble(poses[i].y) + ") m, its footprint (radius " + FormatDouble(r) +
+                                " m) beyond the fence at " + FormatDouble(half) + " m (see also nest.cell, arena.size_m)");
+    }
+  }
+  // Every pair (at most 1000 robots: half a million pairs, once per world).
+  for (std::size_t i = 0; i < poses.size() && problems.empty(); ++i) {
+    for (std::size_t j = i + 1; j < poses.size(); ++j) {
+      const double d = std::hypot(poses[i].x - poses[j].x, poses[i].y - poses[j].y);
+      if (d < 2 * r) {
+        problems.emplace_back(LocationOf(root, "robots.count"), "robots.count",
+                              "robots " + std::to_string(i) + " and " + std::to_string(j) + " would start " +
+                                  FormatDouble(d) + " m apart, closer than two footprint radii (" +
+                                  FormatDouble(2 * r) + " m)");
+        break;
+      }
+    }
+  }
+  ThrowAll(problems);
 }
 
 }  // namespace formica::physics

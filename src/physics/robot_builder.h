@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
+#include "core/world_spec.h"
 #include "physics/physics_spec.h"
 #include "physics/robot_model.h"
 
@@ -61,6 +62,27 @@ struct RobotPlan {
 /// unsupported joint types, missing named joints or links, wheels without a round
 /// collision, a moving body without mass.
 RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec);
+
+/// Where a robot starts: its root on the floor at (x, y), heading `yaw`.
+struct StartPose {
+  double x = 0, y = 0, yaw = 0;
+};
+
+/// The robots' start poses: rings around the nest disc (centre `nest_W`), facing
+/// outwards, 2 r + 0.1 m apart along each ring and between rings, for robots whose
+/// footprint radius is `robot_radius_m`.
+std::vector<StartPose> StartPoses(const Vec2& nest_W, double nest_radius_m, double robot_radius_m, int robots);
+
+/// The physics world's bounds on its arena and team: a side of at most
+/// kMaxPhysicsArenaM metres, at most kMaxPhysicsRobots robots.
+inline constexpr double kMaxPhysicsArenaM = 200;
+inline constexpr int kMaxPhysicsRobots = 1000;
+
+/// Checks at load what the start of an evaluation needs: the arena and team within
+/// the bounds above, the nest disc inside the fence, and every robot's footprint (at
+/// StartPoses) inside the fence and clear of the others. Throws ConfigErrors naming
+/// the keys (located in `root`) for every problem.
+void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& spec, const RobotPlan& plan);
 
 /// Collision filter groups.
 enum CollisionGroup : int { kGroupFloor = 1, kGroupFence = 2, kGroupRobot = 4, kGroupTag = 8, kGroupSensor = 16 };

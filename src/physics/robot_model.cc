@@ -1,5 +1,6 @@
 #include "physics/robot_model.h"
 
+#include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -106,6 +108,32 @@ const XMLElement* TooDeep(const XMLElement* e, int depth, int limit) {
   return nullptr;
 }
 
+/// Collects urdfdom's console_bridge messages instead of printing them.
+class Collect final : public console_bridge::OutputHandler {
+ public:
+  explicit Collect(std::string& out) : out_(out) {}
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    out_ += (out_.empty() ? "" : "; ") + text;
+  }
+
+ private:
+  std::string& out_;
+};
+
+/// urdf::parseURDF with its console messages (errors only) appended to `said`. The
+/// console handler is process-wide, so parses take turns.
+urdf::ModelInterfaceSharedPtr ParseQuietly(const std::string& text, std::string& said) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  Collect collect(said);
+  console_bridge::useOutputHandler(&collect);
+  struct Restore {
+    ~Restore() { console_bridge::restorePreviousOutputHandler(); }
+  } restore;
+  return urdf::parseURDF(text);
+}
+
 /// A colour and texture, from a top-level <material> or one inside a <visual>.
 struct MaterialDef {
   int line = 0;
@@ -138,6 +166,15 @@ class Reader {
     } else if (const XMLElement* deep = TooDeep(robot, 1, kMaxDepth)) {
       Fail(deep->GetLineNum(), deep->Name(),
            "elements nested more than " + std::to_string(kMaxDepth) + " levels deep");
+    }
+    ThrowIfAny();
+    for (const char* kind : {"link", "joint"}) {
+      int n = 0;
+      for (const XMLElement* e = robot->FirstChildElement(kind); e; e = e->NextSiblingElement(kind)) ++n;
+      if (n > kMaxUrdfLinks) {
+        Fail(robot, "robot", "has " + std::to_string(n) + " <" + kind + "> elements; at most " +
+                                 std::to_string(kMaxUrdfLinks) + " are supported");
+      }
     }
     ThrowIfAny();
     ReadRobot(robot);
@@ -181,13 +218,21 @@ class Reader {
     return true;
   }
 
-  // Reads a required number that must be > 0 (sizes, radii, mass).
-  double ReadPositive(const XMLElement* e, const char* attr, const std::string& field) {
+  // Reads a required number that must be > 0 and within [lo, hi] (sizes, radii, mass).
+  double ReadPositive(const XMLElement* e, const char* attr, const std::string& field, double lo, double hi,
+                      const char* unit) {
     double v = 0;
-    if (ReadNumbers(e, attr, field, 1, &v, true) && v <= 0) {
-      Fail(e, field, std::string(attr) + "=" + Fmt(v) + " must be > 0");
+    if (ReadNumbers(e, attr, field, 1, &v, true)) {
+      if (v <= 0) {
+        Fail(e, field, std::string(attr) + "=" + Fmt(v) + " must be > 0");
+      } else if (v < lo || v > hi) {
+        Fail(e, field, std::string(attr) + "=" + Fmt(v) + " must be in [" + Fmt(lo) + ", " + Fmt(hi) + "] " + unit);
+      }
     }
     return v;
+  }
+  double ReadLength(const XMLElement* e, const char* attr, const std::string& field) {
+    return ReadPositive(e, attr, field, kMinLengthM, kMaxLengthM, "m");
   }
 
   // The pose of the <origin> child of `e`, identity when there is none.
@@ -196,7 +241,11 @@ class Reader {
     const XMLElement* o = e->FirstChildElement("origin");
     if (!o) return X;
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
-    ReadNumbers(o, "xyz", field + "/origin", 3, xyz.data(), false);
+    if (ReadNumbers(o, "xyz", field + "/origin", 3, xyz.data(), false) && xyz.cwiseAbs().maxCoeff() > kMaxLengthM) {
+      Fail(o, field + "/origin", std::string("xyz='") + o->Attribute("xyz") + "': an offset must lie within " +
+                                     Fmt(kMaxLengthM) + " m of its frame");
+      xyz.setZero();
+    }
     ReadNumbers(o, "rpy", field + "/origin", 3, rpy.data(), false);
     X.translation() = xyz;
     X.linear() = Rpy(rpy);
@@ -273,18 +322,24 @@ class Reader {
     if (k->NextSiblingElement()) Fail(k->NextSiblingElement(), field + "/geometry", "holds more than one shape");
     const std::string kind = k->Name();
     const std::string f = field + "/geometry/" + kind;
+    s.line = k->GetLineNum();
     if (kind == "box") {
       s.kind = Shape::Kind::kBox;
-      if (ReadNumbers(k, "size", f, 3, s.box_size.data(), true) && (s.box_size.array() <= 0).any()) {
-        Fail(k, f, std::string("size='") + k->Attribute("size") + "': every extent must be > 0");
+      if (ReadNumbers(k, "size", f, 3, s.box_size.data(), true)) {
+        if ((s.box_size.array() <= 0).any()) {
+          Fail(k, f, std::string("size='") + k->Attribute("size") + "': every extent must be > 0");
+        } else if ((s.box_size.array() < kMinLengthM).any() || (s.box_size.array() > kMaxLengthM).any()) {
+          Fail(k, f, std::string("size='") + k->Attribute("size") + "': every extent must be in [" + Fmt(kMinLengthM) +
+                         ", " + Fmt(kMaxLengthM) + "] m");
+        }
       }
     } else if (kind == "cylinder") {
       s.kind = Shape::Kind::kCylinder;
-      s.radius = ReadPositive(k, "radius", f);
-      s.length = ReadPositive(k, "length", f);
+      s.radius = ReadLength(k, "radius", f);
+      s.length = ReadLength(k, "length", f);
     } else if (kind == "sphere") {
       s.kind = Shape::Kind::kSphere;
-      s.radius = ReadPositive(k, "radius", f);
+      s.radius = ReadLength(k, "radius", f);
     } else if (kind == "mesh") {
       s.kind = Shape::Kind::kMesh;
       const char* name = k->Attribute("filename");
@@ -293,8 +348,13 @@ class Reader {
       } else {
         s.mesh_file = Resolve(k, f, name);
       }
-      if (ReadNumbers(k, "scale", f, 3, s.mesh_scale.data(), false) && (s.mesh_scale.array() == 0).any()) {
-        Fail(k, f, std::string("scale='") + k->Attribute("scale") + "': a zero scale flattens the mesh");
+      if (ReadNumbers(k, "scale", f, 3, s.mesh_scale.data(), false)) {
+        if ((s.mesh_scale.array() == 0).any()) {
+          Fail(k, f, std::string("scale='") + k->Attribute("scale") + "': a zero scale flattens the mesh");
+        } else if (s.mesh_scale.cwiseAbs().maxCoeff() > kMaxLengthM / kMinLengthM) {
+          Fail(k, f, std::string("scale='") + k->Attribute("scale") + "': each factor must be at most " +
+                         Fmt(kMaxLengthM / kMinLengthM) + " in size");
+        }
       }
     } else {
       Fail(k, f, "unknown shape <" + kind + ">: expected <box>, <cylinder>, <sphere> or <mesh>");
@@ -308,7 +368,7 @@ class Reader {
     const Eigen::Isometry3d X = ReadOrigin(in, field);
     r.p_LCom = X.translation();
     if (const XMLElement* m = in->FirstChildElement("mass")) {
-      r.mass = ReadPositive(m, "value", field + "/mass");
+      r.mass = ReadPositive(m, "value", field + "/mass", kMinMassKg, kMaxMassKg, "kg");
     } else {
       Fail(in, field + "/mass", "missing <mass>: a link with <inertial> needs a mass");
     }
@@ -325,6 +385,15 @@ class Reader {
     for (int k : {0, 3, 5}) {
       if (ok && v[k] < 0) {
         Fail(i, f, std::string(kNames[k]) + "=" + Fmt(v[k]) + " is negative");
+        ok = false;
+      } else if (ok && v[k] == 0) {
+        Fail(i, f, std::string(kNames[k]) + "=0: a body needs a moment of inertia > 0 about each axis");
+        ok = false;
+      }
+    }
+    for (int k = 0; k < 6 && ok; ++k) {
+      if (std::fabs(v[k]) > kMaxInertia) {
+        Fail(i, f, std::string(kNames[k]) + "=" + Fmt(v[k]) + " must be at most " + Fmt(kMaxInertia) + " kg m^2 in size");
         ok = false;
       }
     }
@@ -357,6 +426,7 @@ class Reader {
       Fail(e, field, "duplicate link name (first defined at line " + std::to_string(first->line) + ")");
       return;
     }
+    link_index_.emplace(link.name, model_.links.size());
     if (const XMLElement* in = e->FirstChildElement("inertial")) {
       link.has_inertial = true;  // even when broken, so that it is not also reported as massless
       link.inertial = ReadInertial(in, field + "/inertial");
@@ -410,11 +480,9 @@ class Reader {
     }
     j.name = name;
     const std::string field = "joint[" + j.name + "]";
-    for (const Joint& other : model_.joints) {
-      if (other.name == j.name) {
-        Fail(e, field, "duplicate joint name (first defined at line " + std::to_string(other.line) + ")");
-        break;  // read on: its links are still checked and still have a parent
-      }
+    if (const auto [it, fresh] = joint_line_.emplace(j.name, j.line); !fresh) {
+      // Read on: its links are still checked and still have a parent.
+      Fail(e, field, "duplicate joint name (first defined at line " + std::to_string(it->second) + ")");
     }
     static const std::map<std::string, Joint::Type> kTypes = {
         {"fixed", Joint::Type::kFixed},         {"continuous", Joint::Type::kContinuous},
@@ -461,6 +529,8 @@ class Reader {
       for (const auto& [attr, value] : {std::pair{"effort", &j.effort}, std::pair{"velocity", &j.velocity}}) {
         if (ReadNumbers(l, attr, f, 1, value, true) && *value < 0) {
           Fail(l, f, std::string(attr) + "=" + Fmt(*value) + " is negative");
+        } else if (*value > kMaxJointLimit) {
+          Fail(l, f, std::string(attr) + "=" + Fmt(*value) + " must be at most " + Fmt(kMaxJointLimit));
         }
       }
       const bool lo = ReadNumbers(l, "lower", f, 1, &j.lower, false);
@@ -478,6 +548,8 @@ class Reader {
       if (!d->Attribute("damping") && !d->Attribute("friction")) Fail(d, f, "has neither damping nor friction");
       if ((damping && j.damping < 0) || (friction && j.friction < 0)) {
         Fail(d, f, "damping and friction must be >= 0");
+      } else if (j.damping > kMaxJointLimit || j.friction > kMaxJointLimit) {
+        Fail(d, f, "damping and friction must be at most " + Fmt(kMaxJointLimit));
       }
     }
     model_.joints.push_back(std::move(j));
@@ -508,9 +580,10 @@ class Reader {
     std::set<std::string> done;
     for (const Link& link : model_.links) {
       std::vector<std::string> path;
+      std::set<std::string> on_path;
       for (std::string cur = link.name; !done.count(cur);) {
-        const auto seen = std::find(path.begin(), path.end(), cur);
-        if (seen != path.end()) {
+        if (on_path.count(cur)) {
+          const auto seen = std::find(path.begin(), path.end(), cur);  // once, for the message
           // path[k + 1] is the parent of path[k]; name the ring from parent to child.
           std::string ring = cur;
           for (auto k = path.size() - 1; k > static_cast<std::size_t>(seen - path.begin()); --k) {
@@ -521,6 +594,7 @@ class Reader {
           break;
         }
         path.push_back(cur);
+        on_path.insert(cur);
         const auto up = parent.find(cur);
         if (up == parent.end()) break;
         cur = up->second;
@@ -577,17 +651,19 @@ class Reader {
     CheckTree(robot);
   }
 
-  // Hands the checked file to urdfdom as well: it must read the same tree.
+  // Hands the checked file to urdfdom as well: it must read the same tree. Its
+  // console messages are kept for the error, never printed.
   void CrossCheck(const std::string& text) {
     urdf::ModelInterfaceSharedPtr parsed;
+    std::string said;
     try {
-      parsed = urdf::parseURDF(text);
+      parsed = ParseQuietly(text, said);
     } catch (const std::exception& ex) {
       Fail(0, "robot", std::string("urdfdom could not read the file: ") + ex.what());
       return;
     }
     if (!parsed) {
-      Fail(0, "robot", "urdfdom could not read the file (its message is above)");
+      Fail(0, "robot", "urdfdom could not read the file" + (said.empty() ? std::string() : ": " + said));
     } else if (parsed->links_.size() != model_.links.size() || parsed->joints_.size() != model_.joints.size() ||
                !parsed->getRoot() || parsed->getRoot()->name != model_.root_link) {
       Fail(0, "robot", "urdfdom reads a different tree from this file (root '" +
@@ -595,7 +671,10 @@ class Reader {
     }
   }
 
-  const Link* Find(const std::string& name) const { return model_.FindLink(name); }
+  const Link* Find(const std::string& name) const {
+    const auto it = link_index_.find(name);
+    return it == link_index_.end() ? nullptr : &model_.links[it->second];
+  }
 
   std::string file_;
   fs::path dir_;
@@ -603,6 +682,8 @@ class Reader {
   RobotModel model_;
   std::map<std::string, MaterialDef> materials_;
   std::map<std::string, std::size_t> parent_joint_;  // child link -> index of its joint
+  std::map<std::string, std::size_t> link_index_;    // link name -> index in model_.links
+  std::map<std::string, int> joint_line_;            // joint name -> line of its first definition
   std::vector<ConfigError> errors_;
 };
 
@@ -640,6 +721,37 @@ Eigen::Isometry3d RobotModel::X_RootLink(const std::string& link) const {
     cur = j->parent;
   }
   throw std::logic_error("the joints of robot '" + name + "' form a cycle");
+}
+
+std::map<std::string, Eigen::Isometry3d> RobotModel::LinkPoses() const {
+  std::map<std::string, std::vector<const Joint*>> below;
+  for (const Joint& j : joints) below[j.parent].push_back(&j);
+  std::map<std::string, Eigen::Isometry3d> X;
+  if (root_link.empty()) return X;
+  std::vector<std::string> todo = {root_link};
+  X[root_link] = Eigen::Isometry3d::Identity();
+  while (!todo.empty()) {
+    const std::string link = std::move(todo.back());
+    todo.pop_back();
+    const auto kids = below.find(link);
+    if (kids == below.end()) continue;
+    for (const Joint* j : kids->second) {
+      if (!X.emplace(j->child, X.at(link) * j->X_PC).second) continue;  // (a cycle: not in a validated model)
+      todo.push_back(j->child);
+    }
+  }
+  return X;
+}
+
+UrdfOptions DefaultUrdfOptions(const std::string& path) {
+  UrdfOptions options;
+  const fs::path dir = fs::absolute(fs::path(path)).parent_path();
+  options.package_paths.push_back(dir.parent_path().string());
+#ifdef FORMICA_MODELS_DIR
+  std::error_code ec;
+  if (fs::is_directory(FORMICA_MODELS_DIR, ec)) options.package_paths.push_back(FORMICA_MODELS_DIR);
+#endif
+  return options;
 }
 
 RobotModel LoadRobotModel(const std::string& path, const UrdfOptions& options) {

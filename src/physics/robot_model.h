@@ -4,6 +4,7 @@
 /// resolved. Nothing here knows Bullet; src/physics/robot_builder turns a model
 /// into bodies and src/render draws its visuals.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@ struct Shape {
   std::string mesh_file;              ///< absolute path after resolution (kMesh)
   Eigen::Vector3d mesh_scale{1, 1, 1};
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< shape S in link frame L
+  int line = 0;                       ///< line of the shape's element (<mesh>, <box>...) in the file
 };
 
 /// A visual: a shape and its material.
@@ -77,6 +79,9 @@ struct RobotModel {
   /// Pose of `link` in the root link's frame, composing every joint at its zero position.
   /// Throws std::out_of_range for an unknown link.
   Eigen::Isometry3d X_RootLink(const std::string& link) const;
+  /// X_RootLink of every link reached from the root, in one walk of the tree (linear;
+  /// calling X_RootLink per link is quadratic).
+  std::map<std::string, Eigen::Isometry3d> LinkPoses() const;
 };
 
 /// Where `package://name/...` URIs are looked for: each directory in turn is tried
@@ -84,6 +89,24 @@ struct RobotModel {
 struct UrdfOptions {
   std::vector<std::string> package_paths;
 };
+
+/// The package paths every command uses for the URDF at `path` (validate and a run
+/// alike): the folder above the file's own (so that models/iant/iant.urdf finds
+/// package://iant/...), then the project's models/.
+UrdfOptions DefaultUrdfOptions(const std::string& path);
+
+/// What a URDF may hold (the simulation cannot represent more): at most kMaxUrdfLinks
+/// links and as many joints; link masses in [kMinMassKg, kMaxMassKg]; principal
+/// moments of inertia at most kMaxInertia; shape sizes in [kMinLengthM, kMaxLengthM];
+/// every offset (origin) within kMaxLengthM of its parent frame; joint effort and
+/// velocity limits, damping and friction at most kMaxJointLimit.
+inline constexpr int kMaxUrdfLinks = 1000;
+inline constexpr double kMinMassKg = 1e-4;
+inline constexpr double kMaxMassKg = 1e4;
+inline constexpr double kMaxInertia = 1e4;
+inline constexpr double kMinLengthM = 1e-4;
+inline constexpr double kMaxLengthM = 100;
+inline constexpr double kMaxJointLimit = 1e4;
 
 /// Reads and validates a URDF file. Reports every problem it finds at once: throws
 /// ConfigErrors (or a single ConfigError) whose entries read `file:line: element: message`.

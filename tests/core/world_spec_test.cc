@@ -1,6 +1,8 @@
 #include "core/world_spec.h"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -64,7 +66,7 @@ TEST(WorldSpecTest, BothSigmaKeysRefused) {
 // Tests the bad values: negative, NaN, out of range, wrong type, unknown key.
 TEST(WorldSpecTest, BadValuesNameLineAndField) {
   ExpectError("engine: grid\nerrors:\n  positional_sigma_cells: -1\n", "w.yaml:3",
-              "errors.positional_sigma_cells", ">= 0");
+              "errors.positional_sigma_cells", "[0, 10000] cells");
   ExpectError("engine: grid\nerrors:\n  detection_miss_rate: .nan\n", "w.yaml:3",
               "errors.detection_miss_rate", "finite");
   ExpectError("engine: grid\nerrors:\n  detection_miss_rate: 1.0\n", "w.yaml:3",
@@ -90,7 +92,7 @@ TEST(WorldSpecTest, EveryProblemReported) {
 
 // Tests that a duration that is not a whole number of ticks is refused by the grid.
 TEST(WorldSpecTest, GridNeedsWholeTicks) {
-  ExpectError("engine: grid\nevaluation: {duration_s: 100.1}\n", "w.yaml", "evaluation.duration_s",
+  ExpectError("engine: grid\nevaluation: {duration_s: 100.1}\n", "w.yaml:2", "evaluation.duration_s",
               "whole ticks");
   const WorldSpec w = Read("engine: grid\nevaluation: {duration_s: 1800}\n");
   EXPECT_NEAR(w.duration_s, 1800, 1e-9);
@@ -125,6 +127,115 @@ TEST(WorldSpecTest, AnOverriddenLengthReplacesTheFilesOther) {
                              {ConfigOverride::Parse("evaluation.duration_s=60"), ConfigOverride::Parse("evaluation.ticks=10")},
                              TestRegistry()),
                ConfigError);
+}
+
+
+// ---- issue 14: every world that loads can run ----
+
+// The one problem a --set (or the file) gives the world at `file`, or a failure.
+ConfigError LoadError(const std::string& file, const std::vector<std::string>& sets) {
+  std::vector<ConfigOverride> o;
+  for (const std::string& s : sets) o.push_back(ConfigOverride::Parse(s));
+  try {
+    LoadWorldFile(file, o, TestRegistry());
+  } catch (const ConfigError& e) {
+    return e;
+  } catch (const ConfigErrors& es) {
+    return es.errors().front();
+  }
+  ADD_FAILURE() << "no error for " << (sets.empty() ? file : sets.front());
+  return ConfigError("", "", "");
+}
+
+const std::string kGrid = FORMICA_SOURCE_DIR "/worlds/paper-grid.yaml";
+const std::string kPhysics = FORMICA_SOURCE_DIR "/worlds/paper-physics.yaml";
+
+// Expects the world at `file` with `sets` refused on `field`, located at the first
+// override (or at `location` when given), the message holding `words`.
+void ExpectRefused(const std::string& file, const std::vector<std::string>& sets, const std::string& field,
+                   const std::string& words, const std::string& location = "") {
+  const ConfigError e = LoadError(file, sets);
+  EXPECT_EQ(e.field(), field) << e.what();
+  EXPECT_EQ(e.location(), location.empty() ? "--set " + sets.front() : location) << e.what();
+  EXPECT_NE(e.message().find(words), std::string::npos) << e.what();
+}
+
+// Tests that evaluation lengths that round to no tick or step, or overflow the tick
+// counters, are refused at load naming the key and the bound (issue 14, defect 1).
+TEST(WorldBounds, LengthsThatRoundToNothingOrOverflowAreRefused) {
+  ExpectRefused(kGrid, {"evaluation.duration_s=1e300"}, "evaluation.duration_s", "<= 1e+07 s");
+  ExpectRefused(kGrid, {"evaluation.duration_s=1e-7"}, "evaluation.duration_s", "at least one tick");
+  ExpectRefused(kGrid, {"evaluation.ticks=9223372036854775807"}, "evaluation.ticks", "[1, 37500000]");
+  ExpectRefused(kGrid, {"evaluation.ticks=37500001"}, "evaluation.ticks", "[1, 37500000]");
+  ExpectRefused(kPhysics, {"evaluation.duration_s=1e300"}, "evaluation.duration_s", "<= 1e+07 s");
+  ExpectRefused(kPhysics, {"evaluation.duration_s=1e-8"}, "evaluation.duration_s", "at least one control period");
+  // A file's own value is located at its line.
+  ExpectError("engine: grid\nevaluation:\n  ticks: 0\n", "w.yaml:3", "evaluation.ticks", "[1, 37500000]");
+  // The longest grid evaluation still loads.
+  EXPECT_NO_THROW(LoadWorldFile(kGrid, {ConfigOverride::Parse("evaluation.ticks=37500000")}, TestRegistry()));
+}
+
+// Tests that the physics time step and the steps of an evaluation are bounded, each
+// error giving the bound (issue 14, defect 16).
+TEST(WorldBounds, PhysicsTimeStepAndStepCountAreBounded) {
+  ExpectRefused(kPhysics, {"physics.time_step_s=1e-7"}, "physics.time_step_s", ">= 1e-04 and <= 0.1");
+  ExpectRefused(kPhysics, {"physics.time_step_s=0.5"}, "physics.time_step_s", ">= 1e-04 and <= 0.1");
+  ExpectRefused(kPhysics, {"robot.control_rate_hz=1e-9"}, "robot.control_rate_hz", ">= 0.1");
+  // 1e7 s at 60 steps a second: 6e8 steps.
+  ExpectRefused(kPhysics, {"evaluation.duration_s=1e7"}, "evaluation.duration_s", "at most 1e+08 steps");
+  ExpectRefused(kPhysics, {"evaluation.duration_s=1e12"}, "evaluation.duration_s", "<= 1e+07 s");
+}
+
+// Tests that a camera rate is only checked against the control rate where the camera
+// detector runs, and that its error names the rates, not a missing section (defect 6).
+TEST(WorldBounds, RatesThatDoNotDivideAreBlamedOnTheRates) {
+  // No sensing section in play: the footprint detector never uses the camera rate.
+  EXPECT_NO_THROW(LoadWorldFile(kPhysics, {ConfigOverride::Parse("robot.control_rate_hz=15"),
+                                           ConfigOverride::Parse("physics.time_step_s=0.022222222222222223")},
+                                TestRegistry()));
+  const ConfigError e = LoadError(kPhysics, {"sensing.detector=camera", "robot.control_rate_hz=15",
+                                             "physics.time_step_s=0.022222222222222223"});
+  EXPECT_EQ(e.field(), "sensing.camera.rate_hz") << e.what();
+  EXPECT_NE(e.message().find("must divide robot.control_rate_hz (15 Hz)"), std::string::npos) << e.what();
+}
+
+// Tests that layouts whose sizes overflow, or that hold more resources than the
+// lattice can take, are refused at load with the count and the capacity (defects 4, 5).
+TEST(WorldBounds, LayoutsThatCannotBePlacedAreRefusedAtLoad) {
+  ExpectError("engine: grid\nlayout:\n  piles: [{count: 30000, size: 100000}]\n", "w.yaml:3", "layout.piles[0]",
+              "3000000064 resources so far; at most 50000000");
+  ExpectError("engine: grid\nlayout:\n  piles: [{count: 100000, size: 100000}]\n", "w.yaml:3", "layout.piles[0]",
+              "10000000064 resources");
+  ExpectError("engine: grid\nlayout:\n  singles: 5000\n", "w.yaml:3", "layout",
+              "5192 resources does not fit a 90x90 lattice: at most 4050");
+  ExpectError("engine: grid\narena: {cells: 5}\nlayout:\n  singles: 0\n  piles: [{count: 1, size: 1}]\n", "w.yaml:4", "layout",
+              "piles need arena.cells >= 7 (got 5)");
+  ExpectError("engine: grid\narena: {cells: 20}\nlayout:\n  piles: [{count: 20, size: 1}]\n", "w.yaml:4", "layout",
+              "20 piles cannot be kept 2 cells apart");
+  // Small lattices without piles still load (and draw their layout).
+  const WorldSpec w = Read("engine: grid\narena: {cells: 5}\nlayout: {type: random, singles: 12}\n");
+  Rng rng(1);
+  EXPECT_EQ(w.layout->Generate(w.arena, rng).resources.size(), 12u);
+}
+
+// Tests that a physics arena is bounded (a 1e6 m arena allocated its tag buckets per
+// evaluation: bad_alloc), with the bound in the error (defect 5).
+TEST(WorldBounds, PhysicsArenaAndTeamAreBounded) {
+  ExpectRefused(kPhysics, {"arena.size_m=1e6"}, "arena.size_m", "[0.01, 10000] m");
+  ExpectRefused(kPhysics, {"arena.size_m=1000"}, "arena.size_m", "at most 200 m a side");
+  ExpectRefused(kPhysics, {"robots.count=5000", "arena.size_m=200"}, "robots.count", "at most 1000 robots");
+}
+
+// Tests that the nest disc and every robot's start lie inside the fence and clear of
+// each other where the engine places them (defect 7).
+TEST(WorldBounds, StartPositionsOutsideTheFenceAreRefused) {
+  ExpectRefused(kPhysics, {"nest.cell=[0, 0]"}, "nest.cell", "beyond the fence at 5 m");
+  ExpectRefused(kPhysics, {"physics.nest_radius_m=1e300"}, "physics.nest_radius_m", "<= 100");
+  ExpectRefused(kPhysics, {"physics.nest_radius_m=6"}, "physics.nest_radius_m", "beyond the fence");
+  ExpectRefused(kPhysics, {"robots.count=200", "arena.size_m=1"}, "robots.count", "do not fit around the nest");
+  // The same team in a large enough arena loads, and the engine puts each robot where the check did.
+  const WorldSpec w = LoadWorldFile(kPhysics, {ConfigOverride::Parse("robots.count=200")}, TestRegistry());
+  EXPECT_EQ(w.robots, 200);
 }
 
 }  // namespace

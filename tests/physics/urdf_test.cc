@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/world_spec.h"
 #include "physics/robot_model.h"
+#include "tests/test_worlds.h"
 
 namespace formica::physics {
 namespace {
@@ -101,6 +103,21 @@ std::string JointXml(const std::string& name, const std::string& type, const std
 std::string Wheel(const std::string& inside, const std::string& type = "continuous") {
   return LinkXml("base") + LinkXml("wheel") + "  <joint name=\"j\" type=\"" + type +
          "\">\n    <parent link=\"base\"/><child link=\"wheel\"/>\n    " + inside + "\n  </joint>\n";
+}
+
+/// A chain of `links` links on fixed joints, listed leaf first (the worst order for a tree walk).
+std::string Chain(int links) {
+  const auto name = [](char kind, int i) {
+    std::string n(1, kind);
+    n += std::to_string(i);
+    return n;
+  };
+  std::string body;
+  for (int i = links - 1; i >= 0; --i) body += LinkXml(name('l', i));
+  for (int i = links - 1; i >= 1; --i) {
+    body += JointXml(name('j', i), "fixed", name('l', i - 1), name('l', i), "<origin xyz=\"0.001 0 0\"/>");
+  }
+  return Robot(body);
 }
 
 std::string DeepNesting(int levels) {
@@ -287,6 +304,76 @@ TEST(UrdfTest, UnreadableFile) {
   ExpectProblem(Problems(kOut), kOut, 0, "", "is a directory");
 }
 
+// Tests that a legal long chain loads, every link at its place: validation is linear
+// in the links (100,000 took 3 minutes; issue 14, defect 17).
+TEST(UrdfTest, ALongChainLoads) {
+  const fs::path file = WriteFile(kOut / "chain500.urdf", Chain(500));
+  const RobotModel m = LoadRobotModel(file.string());
+  ASSERT_EQ(m.links.size(), 500u);
+  EXPECT_EQ(m.root_link, "l0");
+  const auto poses = m.LinkPoses();
+  ASSERT_EQ(poses.size(), 500u);
+  EXPECT_NEAR(poses.at("l499").translation().x(), 0.499, 1e-12);
+  EXPECT_TRUE(poses.at("l499").isApprox(m.X_RootLink("l499")));
+}
+
+/// A copy of the iAnt at `dir`/iant/iant.urdf (meshes alongside) with its chassis
+/// mesh named `mesh_uri`; returns the URDF's path.
+fs::path IantCopy(const fs::path& dir, const std::string& mesh_uri, const std::string& mesh_text = "") {
+  fs::remove_all(dir);
+  const fs::path src = fs::path(kIant).parent_path();
+  fs::create_directories(dir / "iant");
+  fs::copy(src / "meshes", dir / "iant" / "meshes", fs::copy_options::recursive);
+  if (!mesh_text.empty()) WriteFile(dir / "iant" / "meshes" / "chassis.obj", mesh_text);
+  std::ifstream in(kIant);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string from = "meshes/chassis.obj";
+  text.replace(text.find(from), from.size(), mesh_uri);
+  return WriteFile(dir / "iant" / "iant.urdf", text);
+}
+
+/// The problem loading the physics world with robot.model = `urdf`, or a failure.
+ConfigError WorldProblem(const fs::path& urdf) {
+  try {
+    LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",
+                  {ConfigOverride::Parse("robot.model=" + urdf.string())}, formica::testing::TestRegistry());
+  } catch (const ConfigError& e) {
+    return e;
+  } catch (const ConfigErrors& es) {
+    return es.errors().front();
+  }
+  ADD_FAILURE() << "the world loaded";
+  return ConfigError("", "", "");
+}
+
+// Tests that a run resolves package:// meshes as validate does: a world whose robot
+// names its mesh by package loads, and a package mesh that is not there is refused
+// at load with the URDF's line (issue 14, defect 15).
+TEST(UrdfTest, PackageMeshesResolveInAWorldAsInValidate) {
+  const fs::path urdf = IantCopy(kOut / "package-mesh", "package://iant/meshes/chassis.obj");
+  EXPECT_NO_THROW(LoadRobotModel(urdf.string(), DefaultUrdfOptions(urdf.string())));
+  EXPECT_NO_THROW(LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",
+                                {ConfigOverride::Parse("robot.model=" + urdf.string())},
+                                formica::testing::TestRegistry()));
+  const fs::path missing = IantCopy(kOut / "package-mesh-missing", "package://iant/meshes/none.obj");
+  const ConfigError e = WorldProblem(missing);
+  EXPECT_EQ(e.location(), missing.string() + ":23") << e.what();
+  EXPECT_EQ(e.field(), "link[base_link]/visual[0]/geometry/mesh") << e.what();
+  EXPECT_NE(e.message().find("not found"), std::string::npos) << e.what();
+}
+
+// Tests that a mesh that cannot be read is blamed on the URDF's <mesh> element, file and
+// line, with the mesh file's own problem (issue 14, defect 19).
+TEST(UrdfTest, AnUnreadableMeshNamesTheUrdfAndItsLine) {
+  const fs::path urdf = IantCopy(kOut / "bad-mesh", "meshes/chassis.obj", "this is not a mesh\n");
+  const ConfigError e = WorldProblem(urdf);
+  EXPECT_EQ(e.location(), urdf.string() + ":23") << e.what();
+  EXPECT_EQ(e.field(), "link[base_link]/visual[0]/geometry/mesh") << e.what();
+  EXPECT_NE(e.message().find("chassis.obj"), std::string::npos) << e.what();
+}
+
 // ---- broken files, one ctest entry each ----
 
 struct BadCase {
@@ -419,6 +506,28 @@ std::vector<BadCase> BadCases() {
        "a revolute joint needs a <limit>", 5},
       {"LimitNotANumber", Robot(Wheel("<limit effort=\"1\" velocity=\"fast\"/>" + kHere)), "joint[j]/limit",
        "velocity='fast'"},
+      // What the simulation cannot represent (issue 14, defect 25).
+      {"MassHuge", Robot(InertialLink(R"(<mass value="1e30"/>)" + kHere, kInertia)), "link[base]/inertial/mass",
+       "value=1e+30 must be in [0.0001, 10000] kg"},
+      {"MassTiny", Robot(InertialLink(R"(<mass value="1e-300"/>)" + kHere, kInertia)), "link[base]/inertial/mass",
+       "must be in [0.0001, 10000] kg"},
+      {"CameraFarAway", Robot(LinkXml("base") + LinkXml("camera_link") +
+                              JointXml("j", "fixed", "base", "camera_link", "<origin xyz=\"1e200 0 0\"/>")),
+       "joint[j]/origin", "an offset must lie within 100 m", 5},
+      {"ZeroIxx", Robot(InertialLink(kMass, R"(<inertia ixx="0" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>)" + kHere)),
+       "link[base]/inertial/inertia", "ixx=0: a body needs a moment of inertia > 0"},
+      {"InertiaHuge", Robot(InertialLink(kMass, R"(<inertia ixx="1e200" ixy="0" ixz="0" iyy="1e200" iyz="0" izz="1e200"/>)" + kHere)),
+       "link[base]/inertial/inertia", "must be at most 10000 kg m^2"},
+      {"BoxHuge", Robot(ShapeLink(R"(<geometry><box size="0.1 1e200 0.1"/></geometry>)" + kHere)),
+       "link[base]/visual[0]/geometry/box", "every extent must be in [0.0001, 100] m"},
+      {"RadiusTiny", Robot(ShapeLink(R"(<geometry><sphere radius="1e-300"/></geometry>)" + kHere, "collision")),
+       "link[base]/collision[0]/geometry/sphere", "must be in [0.0001, 100] m"},
+      {"EffortHuge", Robot(Wheel("<limit effort=\"1e30\" velocity=\"15\"/>" + kHere)), "joint[j]/limit",
+       "effort=1e+30 must be at most 10000"},
+      {"MeshScaleHuge", Robot(ShapeLink(R"(<geometry><mesh filename="r.urdf" scale="1e300 1 1"/></geometry>)" + kHere)),
+       "link[base]/visual[0]/geometry/mesh", "at most 1e+06"},
+      // Size caps (defect 17): refused before any of it is read.
+      {"TooManyLinks", Chain(2000), "robot", "has 2000 <link> elements; at most 1000", 2},
   };
 }
 
