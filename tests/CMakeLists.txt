@@ -25,6 +25,15 @@ target_compile_definitions(cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>"
 target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(cli_test formica)
 
+# Every numeric world key against hostile values (issue 14): loads, a few evaluations
+# and a few runs of the binary.
+formica_add_test(world_property_test
+  SOURCES app/world_property_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS integration)
+target_compile_definitions(world_property_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+target_include_directories(world_property_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(world_property_test formica)
+
 formica_add_test(ga_test
   SOURCES ga/ga_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)

@@ -124,7 +124,7 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& na
 
 std::string ConfigNode::Location() const {
   for (const auto& [p, v] : source_->overrides) {
-    if (path_ == p || path_.rfind(p + ".", 0) == 0) return "--set " + p + "=" + v;
+    if (path_ == p || path_.rfind(p + ".", 0) == 0 || path_.rfind(p + "[", 0) == 0) return "--set " + p + "=" + v;
   }
   if (line_ >= 0) return source_->file + ":" + std::to_string(line_ + 1);
   return source_->file;
