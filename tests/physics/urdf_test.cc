@@ -374,6 +374,20 @@ TEST(UrdfTest, AnUnreadableMeshNamesTheUrdfAndItsLine) {
   EXPECT_NE(e.message().find("chassis.obj"), std::string::npos) << e.what();
 }
 
+// Tests that what urdfdom says about a file it refuses goes into the error, not onto
+// stderr (issue 14, defect 19).
+TEST(UrdfTest, UrdfdomsMessagesGoIntoTheErrorNotStderr) {
+  // A <safety_controller> without k_velocity: only urdfdom checks it.
+  const fs::path file = WriteFile(kOut / "urdfdom-refuses.urdf",
+                                  Robot(Wheel("<limit effort=\"1\" velocity=\"1\"/><safety_controller/>")));
+  ::testing::internal::CaptureStderr();
+  const std::vector<ConfigError> errors = Problems(file);
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(printed, "");
+  ExpectProblem(errors, file, 0, "robot", "urdfdom could not read the file: ");
+  ExpectProblem(errors, file, 0, "robot", "k_velocity");
+}
+
 // ---- broken files, one ctest entry each ----
 
 struct BadCase {
