@@ -226,9 +226,8 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     problems.Try([&] {
       if (auto s = er->Find("positional_sigma_cells")) {
         const double v = s->AsDouble();
-        if (!(v >= 0 && v <= kMaxSigmaCells)) {
-          s->Fail("must be in [0, " + FormatDouble(kMaxSigmaCells) + "] cells (got " + FormatDouble(v) + ")");
-        }
+        if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+        if (v > kMaxSigmaCells) s->Fail("must be at most " + FormatDouble(kMaxSigmaCells) + " cells (got " + FormatDouble(v) + ")");
         w.errors.positional_sigma_cells = v;
         w.errors.sigma_reading = ErrorSpec::SigmaReading::kCells;
       }

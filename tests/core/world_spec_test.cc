@@ -66,7 +66,7 @@ TEST(WorldSpecTest, BothSigmaKeysRefused) {
 // Tests the bad values: negative, NaN, out of range, wrong type, unknown key.
 TEST(WorldSpecTest, BadValuesNameLineAndField) {
   ExpectError("engine: grid\nerrors:\n  positional_sigma_cells: -1\n", "w.yaml:3",
-              "errors.positional_sigma_cells", "[0, 10000] cells");
+              "errors.positional_sigma_cells", ">= 0");
   ExpectError("engine: grid\nerrors:\n  detection_miss_rate: .nan\n", "w.yaml:3",
               "errors.detection_miss_rate", "finite");
   ExpectError("engine: grid\nerrors:\n  detection_miss_rate: 1.0\n", "w.yaml:3",
