@@ -1,6 +1,11 @@
 # formica_physics: URDF loading and validation, the Bullet world, differential
-# drive, tag bodies, carrying, odometry and compass (SPEC §6).
-add_library(formica_physics robot_model.cc physics_spec.cc robot_builder.cc physics_sim.cc render_scene.cc register.cc)
+# drive, tag bodies, carrying, the sensors (sensors/), the executive and the metrics (SPEC §6).
+add_library(formica_physics
+  robot_model.cc physics_spec.cc robot_builder.cc render_scene.cc register.cc
+  physics_world.cc metrics.cc executive.cc physics_sim.cc
+  sensors/localiser.cc sensors/perfect_localiser.cc sensors/odometry_localiser.cc sensors/wheel_encoders.cc
+  sensors/compass.cc sensors/range_sensor.cc sensors/footprint.cc sensors/footprint_detector.cc
+  sensors/camera_detector.cc sensors/tag_sensing.cc)
 target_link_libraries(formica_physics
   PUBLIC formica_core formica_bullet formica_render
   PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2)

@@ -6,6 +6,7 @@
 /// The renderer's OpenGL and image conventions live in src/render/camera.h.
 
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <LinearMath/btTransform.h>
@@ -33,6 +34,9 @@ inline Eigen::Isometry3d FromBt(const btTransform& t) {
   X.translation() = FromBt(t.getOrigin());
   return X;
 }
+
+/// An angle wrapped to [-pi, pi], rad.
+inline double WrapAngle(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
 /// Heading (yaw about W's z) of a frame's x axis projected on the floor, in (-pi, pi].
 inline double Yaw(const Eigen::Isometry3d& X_WF) {

@@ -85,7 +85,7 @@ TEST(PhysicsDrive, EqualWheelSpeedsDriveStraightAndOdometryAgrees) {
   EXPECT_LT(moved.dot(along), 1.03 * 6 * 0.2);
   // Noise off: odometry agrees with the ground truth within 1% of the distance
   // (what remains is wheel slip and the caster's drag, both emergent).
-  EXPECT_LT((sim->robot(0).p_est - Xy(X)).norm(), 0.01 * moved.norm());
+  EXPECT_LT((sim->estimate(0).p_W - Xy(X)).norm(), 0.01 * moved.norm());
 }
 
 TEST(PhysicsDrive, UnequalWheelSpeedsTurnTowardTheSlowerWheel) {
@@ -270,12 +270,12 @@ NoiseProbe Probe(const std::vector<std::string>& sets, std::uint64_t seed) {
   out.detected = sim->Detect(0);
   out.range = sim->RangeReadings(1);
   sim->SendTo(1, Vec2(3, 3), TripKind::kPheromone);
-  out.target = sim->robot(1).target_W;
+  out.target = sim->executive(1).target_W;
   sim->Script(0, 5.0, 5.0);
   sim->Script(1, 0.0, 0.0);
   for (int k = 0; k < 30; ++k) sim->Step();
-  out.p_est = sim->robot(0).p_est;
-  out.yaw_est = sim->robot(0).yaw_est;
+  out.p_est = sim->estimate(0).p_W;
+  out.yaw_est = sim->estimate(0).yaw;
   return out;
 }
 

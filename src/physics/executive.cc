@@ -1,0 +1,396 @@
+// The executive: the CPFA's intents as wheel commands (see executive.h).
+#include "physics/executive.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "physics/frames.h"
+#include "physics/metrics.h"
+#include "physics/physics_world.h"
+#include "physics/sensors/detector.h"
+#include "physics/sensors/localiser.h"
+#include "physics/sensors/range_sensor.h"
+#include "physics/sensors/tag_sensing.h"
+
+namespace formica::physics {
+
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+// Heading error below which a turn in place is done, rad.
+constexpr double kTurnDone = 0.05;
+// Heading error above which a travelling robot stops and turns in place, rad.
+constexpr double kTurnInPlace = 0.6;
+// Time an avoiding robot drives straight once its way is clear, s.
+constexpr double kAvoidHold = 1.0;
+
+}  // namespace
+
+Executive::Executive(const WorldSpec& world, const PhysicsSpec& spec, const RobotPlan& plan, PhysicsWorld& physics,
+                     Localiser& localiser, RangeSensor& range, TagSensing& sensing, TeamController& team,
+                     PhysicsMetrics& metrics, const long& period, std::uint64_t behaviour_seed)
+    : world_(world),
+      spec_(spec),
+      plan_(plan),
+      physics_(physics),
+      localiser_(localiser),
+      range_(range),
+      sensing_(sensing),
+      team_(team),
+      metrics_(metrics),
+      period_(period),
+      cell_m_(world.arena.cell_m()),
+      nest_W_(world.arena.CellToWorld(world.arena.nest)),
+      robots_(static_cast<std::size_t>(world.robots)) {
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    motion_.emplace_back(DeriveSeed(behaviour_seed, StreamTag::kMotion, i));
+    noise_.emplace_back(DeriveSeed(behaviour_seed, StreamTag::kSensorNoise, i));
+    robots_[i].search_heading = WrapAngle(motion_[i].Uniform(0.0, kTwoPi));
+  }
+}
+
+double Executive::time_s() const { return static_cast<double>(period_) / spec_.control_rate_hz; }
+
+double Executive::ArenaHalfInner() const {
+  return 0.5 * world_.arena.size_m - plan_.radius_m - 0.05;
+}
+
+Observation Executive::Observe(int i) const {
+  const ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  Observation o;
+  o.time_s = time_s();
+  o.p_WR_est = localiser_.estimate(i).p_W;
+  o.at_nest = physics_.InNest(i) || !r.began;
+  return o;
+}
+
+void Executive::AddTravelled(int i, double wheel_distance_m) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  r.travelled += std::fabs(wheel_distance_m);
+  r.step_travelled += wheel_distance_m;
+}
+
+void Executive::Script(int i, double left_rad_s, double right_rad_s) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  r.mode = PhysicsMode::kScripted;
+  r.began = true;
+  r.script_left = left_rad_s;
+  r.script_right = right_rad_s;
+}
+
+void Executive::SendTo(int i, Vec2 target_W, TripKind kind) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  r.began = true;
+  Trip trip;
+  trip.kind = kind;
+  trip.target_W = target_W;
+  StartTrip(i, trip);
+}
+
+void Executive::Drive(int i, double v, double omega) {
+  const ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  const double half_track = 0.5 * plan_.track_m;
+  double wl = (v - omega * half_track) / plan_.wheel_radius_m;
+  double wr = (v + omega * half_track) / plan_.wheel_radius_m;
+  if (r.mode == PhysicsMode::kScripted) {
+    wl = r.script_left;
+    wr = r.script_right;
+  }
+  // Keep the ratio (the path's curvature) when a wheel would pass its limit.
+  const double scale = std::max({1.0, std::fabs(wl) / plan_.left_max_speed, std::fabs(wr) / plan_.right_max_speed});
+  physics_.SetWheelSpeeds(i, wl / scale, wr / scale);
+}
+
+void Executive::SteerTo(int i, Vec2 goal_W, double speed) {
+  const PoseEstimate& est = localiser_.estimate(i);
+  const Vec2 to = goal_W - est.p_W;
+  const double err = WrapAngle(std::atan2(to.y(), to.x()) - est.yaw);
+  if (std::fabs(err) > kTurnInPlace) {
+    Drive(i, 0, std::copysign(spec_.turn_speed_rad_s, err));
+    return;
+  }
+  const double v = std::min(speed, to.norm() * spec_.control_rate_hz);
+  Drive(i, v, std::clamp(spec_.heading_gain * err, -spec_.turn_speed_rad_s, spec_.turn_speed_rad_s));
+}
+
+bool Executive::Avoid(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  const std::array<double, 3> reading = range_.Readings(i);
+  const double nearest = std::min({reading[0], reading[1], reading[2]});
+  if (nearest >= spec_.avoid_distance_m) return false;
+  ++metrics_.avoid_periods;
+  // Turn in place away from the nearer side (right on a tie), then hold the new heading.
+  const double dir = reading[0] < reading[2] ? -1.0 : (reading[2] < reading[0] ? 1.0 : -1.0);
+  Drive(i, 0, dir * spec_.turn_speed_rad_s);
+  r.avoid_hold_s = kAvoidHold;
+  return true;
+}
+
+void Executive::Travel(int i, Vec2 goal_W, double speed) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  if (Avoid(i)) return;
+  if (r.avoid_hold_s > 0) {
+    r.avoid_hold_s -= 1.0 / spec_.control_rate_hz;
+    Drive(i, speed, 0);
+    return;
+  }
+  SteerTo(i, goal_W, speed);
+}
+
+void Executive::StartTrip(int i, const Trip& trip) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  r.trip = trip.kind;
+  Vec2 target = trip.target_W;
+  // Injected positional error on the way out: pheromone and site-fidelity targets only.
+  const double sigma_m = world_.errors.positional_sigma_cells * cell_m_;
+  if (trip.kind != TripKind::kUninformed && sigma_m > 0) {
+    Rng& rng = noise_[static_cast<std::size_t>(i)];
+    const double dx = rng.Normal(0.0, sigma_m);
+    const double dy = rng.Normal(0.0, sigma_m);
+    target += Vec2(dx, dy);
+  }
+  const double lim = ArenaHalfInner();
+  r.target_W = Vec2(std::clamp(target.x(), -lim, lim), std::clamp(target.y(), -lim, lim));
+  r.mode = PhysicsMode::kDeparting;
+  r.travelled = 0;
+}
+
+void Executive::BeginSearchStep(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  const SearchAction a = team_.SearchStep(i, Observe(i));
+  if (a.give_up) {
+    r.mode = PhysicsMode::kReturning;
+    sensing_.Forget(i);
+    return;
+  }
+  if (a.turn) r.search_heading = WrapAngle(r.search_heading + a.turn_rad);
+  // A step that would leave the arena: a fresh heading, as in the grid.
+  const double lim = ArenaHalfInner();
+  const Vec2 p_est = localiser_.estimate(i).p_W;
+  for (int tries = 0; tries < 64; ++tries) {
+    const Vec2 dest = p_est + cell_m_ * Vec2(std::cos(r.search_heading), std::sin(r.search_heading));
+    if (std::fabs(dest.x()) <= lim && std::fabs(dest.y()) <= lim) break;
+    r.search_heading = WrapAngle(motion_[static_cast<std::size_t>(i)].Uniform(0.0, kTwoPi));
+    ++metrics_.redraws;
+  }
+  r.step_travelled = 0;
+  ++metrics_.search_steps;
+  r.mode = std::fabs(WrapAngle(r.search_heading - localiser_.estimate(i).yaw)) > kTurnDone ? PhysicsMode::kSearchTurn
+                                                                                             : PhysicsMode::kSearchMove;
+}
+
+void Executive::Deliver(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  NestVisit visit;
+  visit.carrying = physics_.robot(i).carrying;
+  if (visit.carrying) {
+    physics_.Release(i);
+    ++metrics_.collected;
+    r.last_find_true = r.found_true;
+    r.has_find = true;
+    visit.neighbours = r.neighbours;
+    Vec2 found = r.found_est;
+    const double sigma_m = world_.errors.positional_sigma_cells * cell_m_;
+    if (sigma_m > 0) {
+      Rng& rng = noise_[static_cast<std::size_t>(i)];
+      const double dx = rng.Normal(0.0, sigma_m);
+      const double dy = rng.Normal(0.0, sigma_m);
+      found += Vec2(dx, dy);
+    }
+    const double half = 0.5 * world_.arena.size_m;
+    visit.found_W_est = Vec2(std::clamp(found.x(), -half, half), std::clamp(found.y(), -half, half));
+  }
+  localiser_.AtNest(i);
+  StartTrip(i, team_.AtNest(i, Observe(i), visit));
+}
+
+void Executive::Control(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  if (!r.began) {
+    r.began = true;
+    StartTrip(i, team_.Begin(i, Observe(i)));
+  }
+  switch (r.mode) {
+    case PhysicsMode::kScripted: Drive(i, 0, 0); return;
+    case PhysicsMode::kDeparting: {
+      const Vec2 p_est = localiser_.estimate(i).p_W;
+      if ((r.target_W - p_est).norm() <= 0.5 * cell_m_) {
+        if (r.trip != TripKind::kUninformed) {
+          const Eigen::Vector3d p = physics_.RootPose(i).translation();
+          const double e = (Vec2(p.x(), p.y()) - p_est).norm();
+          metrics_.arrival_err_sum += e;
+          metrics_.arrival_err_sq += e * e;
+          ++metrics_.arrivals;
+        }
+        if (r.trip == TripKind::kSiteFidelity && r.has_find) {
+          // The whole error of a return to one's own find, as the grid's σ models it (at the
+          // recording and again on the way out): where the robot is against where it found.
+          const Eigen::Vector3d p = physics_.RootPose(i).translation();
+          metrics_.return_err_sq += (Vec2(p.x(), p.y()) - r.last_find_true).squaredNorm();
+          ++metrics_.returns;
+        }
+        team_.Arrived(i, Observe(i));
+        BeginSearchStep(i);
+        break;
+      }
+      bool gave_up = false;
+      while (r.travelled >= cell_m_ && !gave_up) {
+        r.travelled -= cell_m_;
+        ++metrics_.travel_steps;
+        gave_up = team_.GiveUpTravel(i, Observe(i));
+      }
+      if (gave_up) {
+        BeginSearchStep(i);
+        break;
+      }
+      Travel(i, r.target_W, spec_.travel_speed_m_s);
+      return;
+    }
+    case PhysicsMode::kReturning: {
+      if (physics_.InNest(i)) {
+        Deliver(i);
+        Control(i);  // the new trip's first command
+        return;
+      }
+      const PoseEstimate& est = localiser_.estimate(i);
+      Vec2 goal = nest_W_;
+      const Eigen::Isometry3d X = physics_.RootPose(i);
+      const Vec2 p(X.translation().x(), X.translation().y());
+      if ((p - nest_W_).norm() <= spec_.beacon_range_m) {
+        // The beacon gives the nest's bearing relative to the robot, read in the compass frame.
+        const double rot = est.yaw - Yaw(X);
+        goal = est.p_W + Eigen::Rotation2Dd(rot) * (nest_W_ - p);
+      }
+      Travel(i, goal, spec_.travel_speed_m_s);
+      return;
+    }
+    default: break;
+  }
+
+  // Searching, approaching and counting (a departure that just ended goes on here).
+  switch (r.mode) {
+    case PhysicsMode::kSearchTurn:
+    case PhysicsMode::kSearchMove: Search(i); return;
+    case PhysicsMode::kApproaching: Approach(i); return;
+    case PhysicsMode::kCounting: Count(i); return;
+    default: return;
+  }
+}
+
+void Executive::Search(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  if (r.mode == PhysicsMode::kSearchMove && r.step_travelled >= cell_m_) {
+    BeginSearchStep(i);
+    if (r.mode == PhysicsMode::kReturning) {
+      Control(i);
+      return;
+    }
+  }
+  const std::vector<Sighting> seen = sensing_.Sightings(i, period_);
+  if (!seen.empty()) {
+    // Approach the seen tag nearest the gripper, at its position measured from the robot.
+    const Vec2 carry_R(plan_.X_RCarry.translation().x(), plan_.X_RCarry.translation().y());
+    Sighting best = seen[0];
+    double best_d = INFINITY;
+    for (const Sighting& k : seen) {
+      const double dk = (k.p_R - carry_R).norm();
+      if (dk < best_d) best_d = dk, best = k;
+    }
+    const PoseEstimate& est = localiser_.estimate(i);
+    r.tag = best.tag;
+    r.tag_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * best.p_R;
+    r.approach_s = 0;
+    r.mode = PhysicsMode::kApproaching;
+    sensing_.Forget(i);
+    Control(i);
+    return;
+  }
+  if (r.mode == PhysicsMode::kSearchTurn) {
+    const double err = WrapAngle(r.search_heading - localiser_.estimate(i).yaw);
+    if (std::fabs(err) <= kTurnDone) {
+      r.mode = PhysicsMode::kSearchMove;
+    } else {
+      Drive(i, 0, std::copysign(std::min(spec_.turn_speed_rad_s, std::fabs(err) * spec_.control_rate_hz), err));
+      return;
+    }
+  }
+  if (Avoid(i)) return;
+  const double err = WrapAngle(r.search_heading - localiser_.estimate(i).yaw);
+  Drive(i, spec_.search_speed_m_s, std::clamp(spec_.heading_gain * err, -spec_.turn_speed_rad_s, spec_.turn_speed_rad_s));
+}
+
+void Executive::Approach(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  const PhysicsTag& t = physics_.tags()[static_cast<std::size_t>(r.tag)];
+  const PoseEstimate& est = localiser_.estimate(i);
+  const Eigen::Vector3d c = physics_.CarryPose(i).translation();
+  if (t.available && (t.p_W - Vec2(c.x(), c.y())).norm() <= spec_.gripper_reach_m) {
+    // Picked up: the emergent positional error is measured here.
+    const Eigen::Vector3d p = physics_.RootPose(i).translation();
+    const double e = (Vec2(p.x(), p.y()) - est.p_W).norm();
+    metrics_.pickup_err_sum += e;
+    metrics_.pickup_err_sq += e * e;
+    ++metrics_.pickups;
+    const Vec2 carry_R(plan_.X_RCarry.translation().x(), plan_.X_RCarry.translation().y());
+    r.found_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * carry_R;
+    r.found_true = Vec2(c.x(), c.y());
+    const int k = r.tag;
+    r.tag = -1;
+    physics_.Attach(i, k);
+    r.mode = PhysicsMode::kCounting;
+    r.counted_turn = 0;
+    r.counted.clear();
+    r.counted_true.clear();
+    sensing_.Forget(i);
+    Control(i);
+    return;
+  }
+  r.approach_s += 1.0 / spec_.control_rate_hz;
+  if (!t.available || r.approach_s > spec_.approach_timeout_s) {
+    ++metrics_.approach_failures;
+    r.tag = -1;
+    r.mode = PhysicsMode::kSearchMove;
+    Drive(i, 0, 0);
+    return;
+  }
+  const Vec2 rel = r.tag_est - est.p_W;
+  const double reach_x = plan_.X_RCarry.translation().x();
+  if (rel.norm() < reach_x - 0.5 * spec_.gripper_reach_m) {
+    // The tag is between the wheels and the gripper: back off first.
+    Drive(i, -spec_.search_speed_m_s, 0);
+    return;
+  }
+  const double err = WrapAngle(std::atan2(rel.y(), rel.x()) - est.yaw);
+  if (std::fabs(err) > 0.3) {
+    Drive(i, 0, std::copysign(std::min(spec_.turn_speed_rad_s, std::fabs(err) * spec_.control_rate_hz), err));
+    return;
+  }
+  const double v = std::clamp((rel.norm() - reach_x) * spec_.control_rate_hz, 0.02, spec_.search_speed_m_s);
+  Drive(i, v, std::clamp(spec_.heading_gain * err, -spec_.turn_speed_rad_s, spec_.turn_speed_rad_s));
+}
+
+void Executive::Count(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  for (const Sighting& s : sensing_.Sightings(i, period_)) {
+    if (std::find(r.counted.begin(), r.counted.end(), s.tag) == r.counted.end()) r.counted.push_back(s.tag);
+  }
+  for (const InView& e : sensing_.in_view(i)) {
+    if (std::find(r.counted_true.begin(), r.counted_true.end(), e.tag) == r.counted_true.end()) r.counted_true.push_back(e.tag);
+  }
+  r.counted_turn += std::fabs(localiser_.estimate(i).dyaw);
+  if (r.counted_turn >= kTwoPi) {
+    r.neighbours = static_cast<int>(r.counted.size());
+    ++metrics_.neighbour_counts;
+    metrics_.neighbours_true += static_cast<long>(r.counted_true.size());
+    metrics_.neighbours_counted += r.neighbours;
+    sensing_.Forget(i);
+    team_.PickedUp(i, Observe(i), r.neighbours);
+    r.mode = PhysicsMode::kReturning;
+    Control(i);
+    return;
+  }
+  Drive(i, 0, spec_.turn_speed_rad_s);
+}
+
+}  // namespace formica::physics

@@ -1,0 +1,117 @@
+#pragma once
+/// @file
+/// The executive (SPEC §6): turns the CPFA's intents (trips, search steps, give-ups,
+/// pickups, nest visits) into wheel commands, once per control period, from the robot's
+/// pose estimate and sensors: travel with a heading controller, search steps, the
+/// approach to a seen tag and its pickup, the neighbour count's turn in place, the
+/// return home by the nest's beacon, and avoidance on the range readings. Owns each
+/// robot's mode and task state and the motion and injected-error streams; asks the
+/// team controller for decisions and records the emergent errors it measures.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/plugin.h"
+#include "core/random.h"
+#include "core/world_spec.h"
+#include "physics/physics_spec.h"
+#include "physics/robot_builder.h"
+
+namespace formica::physics {
+
+class Localiser;
+class PhysicsWorld;
+class RangeSensor;
+class TagSensing;
+struct PhysicsMetrics;
+
+/// What a physics robot is doing.
+enum class PhysicsMode : std::uint8_t {
+  kDeparting,    ///< travelling to the trip's target
+  kSearchTurn,   ///< turning in place to the search heading
+  kSearchMove,   ///< driving one search step
+  kApproaching,  ///< driving to a seen tag
+  kCounting,     ///< turning once in place, counting tags around a pickup
+  kReturning,    ///< travelling to the nest
+  kScripted,     ///< under a test's direct wheel commands
+};
+
+/// One robot's task state.
+struct ExecutiveState {
+  PhysicsMode mode = PhysicsMode::kDeparting;
+  TripKind trip = TripKind::kUninformed;
+  Vec2 target_W{0, 0};       ///< travel target, estimated frame
+  double avoid_hold_s = 0;   ///< time left driving straight after an avoidance turn
+  bool began = false;        ///< the first trip has been asked for
+  double travelled = 0;      ///< metres since the last travel step decision
+  double step_travelled = 0; ///< metres of the current search step
+  double search_heading = 0; ///< rad, estimated frame
+  // Approach and pickup.
+  int tag = -1;              ///< tag being approached
+  Vec2 tag_est{0, 0};
+  double approach_s = 0;
+  Vec2 found_est{0, 0};
+  Vec2 found_true{0, 0};       ///< where the carried tag truly was taken (calibration)
+  Vec2 last_find_true{0, 0};   ///< the last delivered find's true place
+  bool has_find = false;
+  // Neighbour count.
+  double counted_turn = 0;
+  std::vector<int> counted;       ///< tags the detector reported while turning
+  std::vector<int> counted_true;  ///< tags that passed through the view while turning (by geometry)
+  int neighbours = 0;
+  // Scripted wheel speeds (tests), rad/s.
+  double script_left = 0, script_right = 0;
+};
+
+class Executive {
+ public:
+  /// `period` is the evaluation's control period count (read for the time and the
+  /// detector's frames). Draws each robot's first search heading.
+  Executive(const WorldSpec& world, const PhysicsSpec& spec, const RobotPlan& plan, PhysicsWorld& physics,
+            Localiser& localiser, RangeSensor& range, TagSensing& sensing, TeamController& team,
+            PhysicsMetrics& metrics, const long& period, std::uint64_t behaviour_seed);
+
+  /// Robot i's decisions and wheel commands for this control period.
+  void Control(int i);
+  /// Adds the wheel distance robot i's encoders measured (metres, signed) to its travel
+  /// and search-step distances.
+  void AddTravelled(int i, double wheel_distance_m);
+  /// Puts robot i under direct wheel commands (rad/s) for tests.
+  void Script(int i, double left_rad_s, double right_rad_s);
+  /// Sends robot i to a point (estimated frame) as a trip of the given kind.
+  void SendTo(int i, Vec2 target_W, TripKind kind);
+  const ExecutiveState& state(int i) const { return robots_[static_cast<std::size_t>(i)]; }
+  PhysicsMode mode(int i) const { return state(i).mode; }
+
+ private:
+  double time_s() const;
+  double ArenaHalfInner() const;
+  Observation Observe(int i) const;
+  void Drive(int i, double v, double omega);
+  void SteerTo(int i, Vec2 goal_W, double speed);
+  bool Avoid(int i);
+  void StartTrip(int i, const Trip& trip);
+  void BeginSearchStep(int i);
+  void Deliver(int i);
+  void Travel(int i, Vec2 goal_W, double speed);
+  void Search(int i);
+  void Approach(int i);
+  void Count(int i);
+
+  const WorldSpec& world_;
+  const PhysicsSpec& spec_;
+  const RobotPlan& plan_;
+  PhysicsWorld& physics_;
+  Localiser& localiser_;
+  RangeSensor& range_;
+  TagSensing& sensing_;
+  TeamController& team_;
+  PhysicsMetrics& metrics_;
+  const long& period_;
+  double cell_m_;
+  Vec2 nest_W_;
+  std::vector<ExecutiveState> robots_;
+  std::vector<Rng> motion_, noise_;
+};
+
+}  // namespace formica::physics

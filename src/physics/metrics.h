@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// The tallies of one physics evaluation and the metric list they become (SPEC §6):
+/// what was collected, the emergent errors (pickup, arrival, site-fidelity return),
+/// contacts, the detector's passes and the camera's frames, the neighbour counts, the
+/// executive's steps and the robot-seconds spent in each mode; and, apart from them, the
+/// CPU time of each phase (benchmarks only). The part that sees an
+/// event counts it here (the world its contacts, the detectors their passes and frames,
+/// the executive its trips); nothing here decides anything.
+
+#include <array>
+#include <cstdint>
+
+#include "core/plugin.h"
+
+namespace formica::physics {
+
+enum class PhysicsMode : std::uint8_t;
+
+/// CPU time spent in each phase of an evaluation (for benchmarks; never part of results).
+struct PhaseTimes {
+  double physics_s = 0, sensing_s = 0, control_s = 0;
+  double render_s = 0, detect_s = 0;  ///< camera detector: parts of sensing_s
+};
+
+struct PhysicsMetrics {
+  int collected = 0;
+  // Executive.
+  long pickups = 0, approach_failures = 0, travel_steps = 0, search_steps = 0, redraws = 0, avoid_periods = 0;
+  std::array<long, 7> mode_periods{};  // robot control periods spent in each PhysicsMode
+  // Emergent positional errors (estimate against truth).
+  double pickup_err_sum = 0, pickup_err_sq = 0, arrival_err_sum = 0, arrival_err_sq = 0;
+  long arrivals = 0, returns = 0;
+  double return_err_sq = 0;
+  // World: contact onsets.
+  long robot_collisions = 0, fence_collisions = 0;
+  // Detectors: passes through the view and camera frames.
+  long tag_passes = 0, tag_detections = 0, tag_passes_whole = 0, tag_detections_whole = 0;
+  long frames_rendered = 0, frames_gated = 0, tags_decoded = 0, decoded_unusable = 0;
+  // Neighbour counts.
+  long neighbour_counts = 0, neighbours_true = 0, neighbours_counted = 0;
+
+  /// Counts a control period of a robot in mode `m`.
+  void CountMode(PhysicsMode m) { ++mode_periods[static_cast<std::size_t>(m)]; }
+  /// The metric list of an evaluation (fixed order), for `control_rate_hz` and `simulated_s`.
+  Metrics List(double control_rate_hz, double simulated_s) const;
+};
+
+}  // namespace formica::physics

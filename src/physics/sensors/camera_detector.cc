@@ -1,0 +1,132 @@
+// The camera detector: render, image noise, decode, match (see camera_detector.h).
+#include "physics/sensors/camera_detector.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <btBulletDynamicsCommon.h>
+
+#include "physics/frames.h"
+#include "physics/metrics.h"
+#include "physics/physics_world.h"
+#include "physics/render_scene.h"
+#include "physics/sensors/footprint.h"
+#include "render/renderer.h"
+#include "vision/tag_detector.h"
+
+namespace formica::physics {
+
+render::CameraView DownCameraView(const PhysicsSpec& spec, const PhysicsWorld& world, int i) {
+  render::CameraView cam;
+  cam.X_WC = world.CameraPose(i);
+  cam.K = render::Intrinsics{spec.camera_width, spec.camera_height, spec.camera_hfov_rad, 0.01, 50};
+  return cam;
+}
+
+CameraDetector::CameraDetector(const PhysicsSpec& spec, const RobotPlan& plan, const render::SceneDesc& scene,
+                               const PhysicsWorld& world, const FootprintGeometry& view, std::uint64_t behaviour_seed,
+                               PhysicsMetrics& metrics)
+    : spec_(spec), plan_(plan), world_(world), view_(view), metrics_(metrics) {
+  camera_every_ = static_cast<int>(std::lround(spec_.control_rate_hz / spec_.camera_rate_hz));
+  image_seed_ = DeriveSeed(behaviour_seed, StreamTag::kImage);
+  renderer_ = std::make_unique<render::Renderer>(scene);
+  vision::DetectorOptions options;
+  options.decimate = spec_.camera_decimate;
+  tag_detector_ = std::make_unique<vision::TagDetector>(options);
+}
+
+CameraDetector::~CameraDetector() = default;
+
+bool CameraDetector::SeesPass(Rng& draws) {
+  (void)draws;
+  return false;
+}
+
+bool CameraDetector::Senses(int k, bool pass_sees) const {
+  (void)pass_sees;
+  return std::find(decoded_.begin(), decoded_.end(), k) != decoded_.end();
+}
+
+void CameraDetector::Measure(int i, int k, std::vector<Sighting>& seen) const {
+  (void)i;
+  for (const Sighting& m : measured_) {
+    if (m.tag == k) seen.push_back(m);
+  }
+}
+
+bool CameraDetector::WholeInView(int i, int k) const {
+  const render::CameraView cam = DownCameraView(spec_, world_, i);
+  const Eigen::Isometry3d X_WT = FromBt(world_.tags()[static_cast<std::size_t>(k)].body->getWorldTransform());
+  // The black square (8 of the image's 10 cells) is what the detector must see whole.
+  const double h = 0.4 * spec_.tag.size_m, z = 0.5 * spec_.tag.thickness_m;
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(h, h, z), Eigen::Vector3d(-h, h, z), Eigen::Vector3d(-h, -h, z), Eigen::Vector3d(h, -h, z)}) {
+    const auto uv = render::ProjectToPixel(cam, X_WT * c);
+    if (!uv || uv->x() < 0 || uv->y() < 0 || uv->x() >= cam.K.width || uv->y() >= cam.K.height) return false;
+  }
+  return true;
+}
+
+int CameraDetector::MatchTag(int id, Vec2 p_W) const {
+  // The tag whose image the detector decoded: of those printed with `id`, the one
+  // lying nearest the decoded position (ids repeat only beyond 587 tags).
+  const std::vector<PhysicsTag>& tags = world_.tags();
+  int best = -1;
+  double best_d = 0.15;  // a decoded position is never this far from its tag
+  for (std::size_t k = static_cast<std::size_t>(id); k < tags.size(); k += kTag36h11Ids) {  // TagId(k) == id
+    const btVector3& o = tags[k].body->getWorldTransform().getOrigin();
+    const double d = (Vec2(o.x(), o.y()) - p_W).norm();
+    if (d < best_d) best_d = d, best = static_cast<int>(k);
+  }
+  return best;
+}
+
+void CameraDetector::TakeFrame(int i, long period) {
+  decoded_.clear();
+  measured_.clear();
+  if (spec_.camera_gating && !view_.MayBeInView(i)) {
+    ++metrics_.frames_gated;
+    return;
+  }
+  using Clock = std::chrono::steady_clock;
+  const bool timing = times_ != nullptr;
+  const auto t0 = timing ? Clock::now() : Clock::time_point{};
+  const render::CameraView cam = DownCameraView(spec_, world_, i);
+  const Eigen::Isometry3d& X_WC = cam.X_WC;
+  renderer_->Render(world_.Snapshot(), cam, frame_, 1);
+  ++metrics_.frames_rendered;
+  if (spec_.camera_noise_sigma > 0) {
+    // One stream per robot and frame, so skipping a frame (gating) moves no other draw.
+    Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period)));
+    for (std::uint8_t& px : frame_.pixels) {
+      const double v = px + noise.Normal(0.0, spec_.camera_noise_sigma);
+      px = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    }
+  }
+  const auto t1 = timing ? Clock::now() : Clock::time_point{};
+  const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};
+  // The tag's black square is 8 of its image's 10 cells across (tag36h11).
+  const std::vector<vision::Detection> found =
+      tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m);
+  for (const vision::Detection& d : found) {
+    ++metrics_.tags_decoded;
+    const Eigen::Vector3d p_C = render::R_CO() * d.p_OT;
+    const Eigen::Vector3d p_W = X_WC * p_C;
+    const int k = MatchTag(d.id, Vec2(p_W.x(), p_W.y()));
+    if (k < 0 || !world_.tags()[static_cast<std::size_t>(k)].available) {
+      ++metrics_.decoded_unusable;  // a carried or delivered tag, or (never seen) a false positive
+      continue;
+    }
+    // Where the robot measures it: through its camera's mount, never the ground truth.
+    const Eigen::Vector3d p_R = plan_.X_RCamera * p_C;
+    decoded_.push_back(k);
+    measured_.push_back({k, Vec2(p_R.x(), p_R.y())});
+  }
+  if (timing) {
+    const auto t2 = Clock::now();
+    times_->render_s += std::chrono::duration<double>(t1 - t0).count();
+    times_->detect_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+}
+
+}  // namespace formica::physics

@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// The camera detector (SPEC §6, `sensing.detector: camera`): at `sensing.camera.rate_hz`
+/// the robot's down camera is rendered (with optional image noise from a stream per
+/// robot and frame) and goes through the tag36h11 detector; a decoded tag is found where
+/// the detection places it through the robot's own camera mount. Frames in which no tag
+/// can be in view are skipped (gating; changes no result). Owns this evaluation's
+/// renderer, tag detector and last image, and counts frames and decodes.
+
+#include <cstdint>
+#include <memory>
+
+#include "physics/physics_spec.h"
+#include "physics/robot_builder.h"
+#include "physics/sensors/detector.h"
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/scene.h"
+
+namespace formica::render {
+class Renderer;
+}
+namespace formica::vision {
+class TagDetector;
+}
+
+namespace formica::physics {
+
+class PhysicsWorld;
+class FootprintGeometry;
+struct PhysicsMetrics;
+struct PhaseTimes;
+
+/// Robot i's down camera: its pose and the world's intrinsics.
+render::CameraView DownCameraView(const PhysicsSpec& spec, const PhysicsWorld& world, int i);
+
+class CameraDetector final : public ResourceDetector {
+ public:
+  /// Made on the evaluation's thread (its renderer's context is that thread's).
+  CameraDetector(const PhysicsSpec& spec, const RobotPlan& plan, const render::SceneDesc& scene,
+                 const PhysicsWorld& world, const FootprintGeometry& view, std::uint64_t behaviour_seed,
+                 PhysicsMetrics& metrics);
+  ~CameraDetector() override;
+
+  /// The last image taken (empty before the first frame).
+  const render::Image& last_frame() const { return frame_; }
+  /// Adds render and decode times to `times` (nullptr: not timed).
+  void set_timing(PhaseTimes* times) { times_ = times; }
+
+  // The camera takes a frame every camera_every_ control periods.
+  bool FrameDue(long period) const override { return period % camera_every_ == 0; }
+  void TakeFrame(int i, long period) override;
+  // Decided per frame, by the decoder: no per-pass draw.
+  bool SeesPass(Rng& draws) override;
+  bool Senses(int k, bool pass_sees) const override;
+  bool WholeInView(int i, int k) const override;
+  void Measure(int i, int k, std::vector<Sighting>& seen) const override;
+
+ private:
+  int MatchTag(int id, Vec2 p_W) const;
+
+  const PhysicsSpec& spec_;
+  const RobotPlan& plan_;
+  const PhysicsWorld& world_;
+  const FootprintGeometry& view_;
+  PhysicsMetrics& metrics_;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<vision::TagDetector> tag_detector_;
+  render::Image frame_;
+  int camera_every_ = 1;          // control periods per camera frame
+  std::uint64_t image_seed_ = 0;  // image noise: one stream per robot and frame
+  PhaseTimes* times_ = nullptr;
+  std::vector<int> decoded_;        // this frame's decoded, usable tags
+  std::vector<Sighting> measured_;  // and where the robot measured them
+};
+
+}  // namespace formica::physics

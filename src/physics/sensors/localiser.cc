@@ -1,0 +1,21 @@
+// The localisers' shared part and the choice among them (see localiser.h).
+#include "physics/sensors/localiser.h"
+
+#include <cmath>
+#include "physics/frames.h"
+
+namespace formica::physics {
+
+void Localiser::Reset(int i, Vec2 p_W, double yaw) {
+  PoseEstimate& e = est(i);
+  e.p_W = p_W;
+  e.yaw = WrapAngle(yaw);
+}
+
+std::unique_ptr<Localiser> MakeLocaliser(const PhysicsSpec& spec, const PhysicsWorld& world, Compass& compass,
+                                         int robots) {
+  if (spec.localisation == Localisation::kPerfect) return MakePerfectLocaliser(world, robots);
+  return MakeOdometryLocaliser(world, compass, robots);
+}
+
+}  // namespace formica::physics

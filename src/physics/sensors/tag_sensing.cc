@@ -1,0 +1,64 @@
+// Passes through the view, the injected miss and the detector's answer (see tag_sensing.h).
+#include "physics/sensors/tag_sensing.h"
+
+#include <algorithm>
+
+#include "physics/metrics.h"
+#include "physics/sensors/footprint.h"
+
+namespace formica::physics {
+
+TagSensing::TagSensing(const WorldSpec& world, const FootprintGeometry& view, ResourceDetector& detector,
+                       std::uint64_t behaviour_seed, int robots, PhysicsMetrics& metrics)
+    : world_(world), view_(view), detector_(detector), metrics_(metrics), in_view_(static_cast<std::size_t>(robots)) {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(robots); ++i) {
+    rng_.emplace_back(DeriveSeed(behaviour_seed, StreamTag::kDetector, i));
+  }
+}
+
+std::vector<Sighting> TagSensing::Sightings(int i, long period) {
+  if (!detector_.FrameDue(period)) return {};
+  detector_.TakeFrame(i, period);
+
+  // Passes through the view by geometry. Per pass, a detector that decides per pass draws
+  // its own miss (sensing.footprint.miss_rate: part of the measured detection miss rate)
+  // and either detector the injected one (errors.detection_miss_rate, on top).
+  std::vector<InView>& in_view = in_view_[static_cast<std::size_t>(i)];
+  const double injected = world_.errors.detection_miss_rate;
+  std::vector<InView> now;
+  std::vector<Sighting> seen;
+  Rng& draws = rng_[static_cast<std::size_t>(i)];
+  for (int k : view_.TagsInFootprint(i)) {
+    auto it = std::find_if(in_view.begin(), in_view.end(), [k](const auto& e) { return e.tag == k; });
+    InView e{k, true, false};
+    bool pass_sees = false;
+    if (it != in_view.end()) {
+      e = *it;  // still the same pass through the view
+      pass_sees = e.detected;
+    } else {
+      ++metrics_.tag_passes;
+      pass_sees = detector_.SeesPass(draws);
+      e.keep = !(injected > 0) || draws.Uniform() >= injected;
+    }
+    if (!e.whole && detector_.WholeInView(i, k)) {
+      e.whole = true;
+      ++metrics_.tag_passes_whole;
+    }
+    const bool sensed = detector_.Senses(k, pass_sees);
+    if (sensed && !e.detected) {
+      e.detected = true;
+      if (e.keep) ++metrics_.tag_detections;  // passes reported to the controller (detector and injected miss)
+    }
+    if (e.whole && e.detected && !e.counted_whole) {
+      e.counted_whole = true;
+      ++metrics_.tag_detections_whole;
+    }
+    now.push_back(e);
+    if (!e.keep || !sensed) continue;
+    detector_.Measure(i, k, seen);
+  }
+  in_view = std::move(now);
+  return seen;
+}
+
+}  // namespace formica::physics

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// What each robot senses of the tags (SPEC §6): every frame of its detector, the tags
+/// whose centres lie in its camera's footprint are in view (by geometry); each pass of a
+/// tag through the view draws the injected miss (`errors.detection_miss_rate`) once from
+/// the robot's detector stream, and the detector says whether it senses the tag. Owns
+/// each robot's passes in progress and the streams; counts passes and detections.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/random.h"
+#include "core/world_spec.h"
+#include "physics/sensors/detector.h"
+
+namespace formica::physics {
+
+class FootprintGeometry;
+struct PhysicsMetrics;
+
+/// A tag in a robot's view at its last frame, through one pass.
+struct InView {
+  int tag;
+  bool keep;      ///< not dropped by the injected miss (drawn once per pass)
+  bool detected;  ///< the detector has sensed it in this pass
+  bool whole = false;  ///< the tag's black square lay wholly inside the image in some frame of the pass
+  bool counted_whole = false;
+};
+
+class TagSensing {
+ public:
+  TagSensing(const WorldSpec& world, const FootprintGeometry& view, ResourceDetector& detector, std::uint64_t behaviour_seed,
+             int robots, PhysicsMetrics& metrics);
+  /// The detector's answer for robot i in control period `period`: the tags it reports
+  /// (empty when no frame is due). Consumes detector draws.
+  std::vector<Sighting> Sightings(int i, long period);
+  /// The tags in robot i's view at its last frame, by geometry.
+  const std::vector<InView>& in_view(int i) const { return in_view_[static_cast<std::size_t>(i)]; }
+  /// Ends robot i's passes (it stops looking: a new task).
+  void Forget(int i) { in_view_[static_cast<std::size_t>(i)].clear(); }
+
+ private:
+  const WorldSpec& world_;
+  const FootprintGeometry& view_;
+  ResourceDetector& detector_;
+  PhysicsMetrics& metrics_;
+  std::vector<Rng> rng_;
+  std::vector<std::vector<InView>> in_view_;
+};
+
+}  // namespace formica::physics
