@@ -5,9 +5,11 @@
 /// encoders, compass, range sensor, footprint geometry, the footprint and camera
 /// detectors behind one interface, tag passes), the executive that turns the
 /// controller's intents into wheel commands (executive.h) and the metrics (metrics.h).
-/// Each control period runs in three phases: commands (the executive) -> physics steps
-/// (the world) -> sensing and health checks (read-only on the world). Owns the
-/// evaluation's clock, its parts and the order in which they run.
+/// Each control period runs in three phases: decisions and commands (the executive,
+/// which polls the detector as it searches and counts) -> physics steps (the world;
+/// then resting tags are frozen and its health checked) -> odometry sensing (encoders,
+/// compass, localiser; read-only on the world). Owns the evaluation's clock, its parts
+/// and the order in which they are made and run.
 
 #include <array>
 #include <functional>
@@ -21,6 +23,7 @@
 #include "core/random.h"
 #include "physics/executive.h"
 #include "physics/metrics.h"
+#include "physics/physics_engine.h"
 #include "physics/physics_spec.h"
 #include "physics/physics_world.h"
 #include "physics/robot_builder.h"
@@ -38,18 +41,6 @@ class Compass;
 class FootprintGeometry;
 class RangeSensor;
 class WheelEncoders;
-
-/// What the physics engine derives from a world once: the configuration, the
-/// robot model and its body plan (immutable, shared by every evaluation).
-struct PhysicsData final : EngineData {
-  PhysicsSpec spec;
-  RobotModel model;
-  RobotPlan plan;
-  std::shared_ptr<const render::SceneDesc> scene;  ///< what the renderer draws (meshes loaded at load time)
-};
-
-/// The physics world's data of a loaded world (throws if it is not a physics world).
-const PhysicsData& PhysicsDataOf(const WorldSpec& world);
 
 class PhysicsSim {
  public:
@@ -151,20 +142,6 @@ class PhysicsSim {
   PhaseTimes times_;
   bool timing_ = false;
   std::function<void(double)> step_observer_;
-};
-
-/// The physics engine, id "physics".
-class PhysicsEngine final : public Engine {
- public:
-  PhysicsEngine();
-  std::string id() const override { return "physics"; }
-  std::string description() const override;
-  std::vector<std::string> WorldSections() const override { return {"physics", "robot", "sensing", "render"}; }
-  std::vector<KeyDoc> keys() const override { return PhysicsKeys(); }
-  std::vector<ConfigError> Validate(const WorldSpec& world) const override;
-  std::shared_ptr<const EngineData> Prepare(const WorldSpec& world, const ConfigNode& root) const override;
-  EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
-                            const EvaluationSeeds& seeds) const override;
 };
 
 }  // namespace formica::physics

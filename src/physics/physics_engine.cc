@@ -1,0 +1,86 @@
+// The physics engine: load-time preparation and checks, and one evaluation (see
+// physics_engine.h).
+#include "physics/physics_engine.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <btBulletDynamicsCommon.h>
+
+#include "physics/physics_sim.h"
+#include "physics/render_scene.h"
+
+namespace formica::physics {
+
+namespace {
+
+void NoProfileEnter(const char*) {}
+void NoProfileLeave() {}
+
+}  // namespace
+
+const PhysicsData& PhysicsDataOf(const WorldSpec& world) {
+  const auto* d = dynamic_cast<const PhysicsData*>(world.engine_data.get());
+  FORMICA_THROW_UNLESS(d != nullptr, world.file, world.engine_id);
+  return *d;
+}
+
+PhysicsEngine::PhysicsEngine() {
+  // Bullet's built-in profiler keeps process-wide state on every step; formica
+  // measures its own phases, so the profiler's zones are made no-ops.
+  btSetCustomEnterProfileZoneFunc(&NoProfileEnter);
+  btSetCustomLeaveProfileZoneFunc(&NoProfileLeave);
+}
+
+std::string PhysicsEngine::description() const {
+  return "Bullet (double precision) world: iAnt robots from URDF with motor-driven wheels, rigid-body "
+         "tags, odometry and compass localisation, footprint detector or rendered camera + AprilTag detector";
+}
+
+std::vector<ConfigError> PhysicsEngine::Validate(const WorldSpec& world) const {
+  (void)world;
+  return {};
+}
+
+std::shared_ptr<const EngineData> PhysicsEngine::Prepare(const WorldSpec& world, const ConfigNode& root) const {
+  auto data = std::make_shared<PhysicsData>();
+  data->spec = ReadPhysicsSpec(root);
+  const PhysicsSpec& s = data->spec;
+  const double steps = 1.0 / (s.control_rate_hz * s.time_step_s);
+  if (std::fabs(steps - std::round(steps)) > 1e-6 || std::round(steps) < 1) {
+    throw ConfigError(root.Child("physics").Location(), "physics.time_step_s",
+                      "the control period (1 / robot.control_rate_hz) must be a whole number of time steps (got " +
+                          FormatDouble(steps) + ")");
+  }
+  const double every = s.control_rate_hz / s.camera_rate_hz;
+  if (std::fabs(every - std::round(every)) > 1e-6 || std::round(every) < 1) {
+    throw ConfigError(root.Child("sensing").Location(), "sensing.camera.rate_hz",
+                      "must divide robot.control_rate_hz (" + FormatDouble(s.control_rate_hz) + " Hz) into whole periods (got " +
+                          FormatDouble(s.camera_rate_hz) + " Hz)");
+  }
+  const double periods = world.duration_s * s.control_rate_hz;
+  if (std::fabs(periods - std::round(periods)) > 1e-6) {
+    throw ConfigError(world.file, "evaluation.duration_s",
+                      "must be a whole number of control periods (got " + FormatDouble(periods) + ")");
+  }
+  UrdfOptions options;
+  data->model = LoadRobotModel(s.model_file, options);
+  data->plan = PlanRobot(data->model, s);
+  data->scene = MakeRenderScene(world, s, data->model, data->plan);
+  const double need = std::max(s.travel_speed_m_s, s.search_speed_m_s) / data->plan.wheel_radius_m;
+  if (need > std::min(data->plan.left_max_speed, data->plan.right_max_speed)) {
+    throw ConfigError(root.Child("robot").Location(), "robot.travel_speed_m_s",
+                      FormatDouble(std::max(s.travel_speed_m_s, s.search_speed_m_s)) + " m/s needs " + FormatDouble(need) +
+                          " rad/s of the wheels, above the model's joint velocity limit");
+  }
+  return data;
+}
+
+EvaluationResult PhysicsEngine::Evaluate(const WorldSpec& world, const Genome& genome,
+                                         const EvaluationSeeds& seeds) const {
+  PhysicsSim sim(world, genome, seeds);
+  sim.Run();
+  return sim.Result();
+}
+
+}  // namespace formica::physics
