@@ -20,7 +20,7 @@ enum class PhysicsMode : std::uint8_t;
 /// CPU time spent in each phase of an evaluation (for benchmarks; never part of results).
 struct PhaseTimes {
   double physics_s = 0, sensing_s = 0, control_s = 0;
-  double render_s = 0, detect_s = 0;  ///< camera detector: parts of sensing_s
+  double render_s = 0, detect_s = 0;  ///< camera detector: parts of control_s (the executive polls it)
 };
 
 struct PhysicsMetrics {
