@@ -3,7 +3,7 @@
 set(FORMICA_TEST_LIBS formica_builtins)
 
 formica_add_test(core_test
-  SOURCES core/random_test.cc core/config_test.cc core/world_spec_test.cc core/params_test.cc
+  SOURCES core/random_test.cc core/config_test.cc core/diagnostics_test.cc core/world_spec_test.cc core/params_test.cc
           core/stats_test.cc core/parallel_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
 target_include_directories(core_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

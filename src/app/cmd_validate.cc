@@ -13,12 +13,10 @@ namespace {
 int Report(const std::string& path, const std::function<void()>& check) {
   try {
     check();
-  } catch (const ConfigErrors& es) {
-    for (const ConfigError& e : es.errors()) std::cerr << e.what() << "\n";
-    return static_cast<int>(es.errors().size());
   } catch (const ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return 1;
+    const std::vector<ConfigError> problems = e.problems();
+    for (const ConfigError& p : problems) std::cerr << p.what() << "\n";
+    return static_cast<int>(problems.size());
   }
   std::cout << path << ": ok\n";
   return 0;

@@ -94,10 +94,7 @@ int main(int argc, char** argv) {
     if (*render) return app::RunRender(ren, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
     if (*plugins) return app::RunPlugins(registry);
-  } catch (const ConfigErrors& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  } catch (const ConfigError& e) {
+  } catch (const ConfigError& e) {  // one problem or several (ConfigErrors)
     std::cerr << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

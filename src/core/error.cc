@@ -29,8 +29,17 @@ ConfigError::ConfigError(std::string location, std::string field, std::string me
       field_(std::move(field)),
       message_(std::move(message)) {}
 
+ConfigError::ConfigError(const std::string& what, const ConfigError& first)
+    : std::runtime_error(what), location_(first.location_), field_(first.field_), message_(first.message_) {}
+
+std::vector<ConfigError> ConfigError::problems() const {
+  if (const auto* many = dynamic_cast<const ConfigErrors*>(this)) return many->errors();
+  return {*this};
+}
+
 ConfigErrors::ConfigErrors(const std::vector<ConfigError>& errors)
-    : std::runtime_error(ComposeAll(errors)), errors_(errors) {}
+    : ConfigError(ComposeAll(errors), errors.empty() ? ConfigError("", "", "no problems") : errors.front()),
+      errors_(errors) {}
 
 namespace internal {
 void ThrowPrecondition(const char* condition, const char* file, int line,

@@ -22,6 +22,12 @@ class ConfigError : public std::runtime_error {
   const std::string& location() const { return location_; }
   const std::string& field() const { return field_; }
   const std::string& message() const { return message_; }
+  /// The problems this error stands for: itself, or each entry of a ConfigErrors.
+  std::vector<ConfigError> problems() const;
+
+ protected:
+  /// For ConfigErrors: `what` is the whole text; the parts are the first problem's.
+  ConfigError(const std::string& what, const ConfigError& first);
 
  private:
   std::string location_;
@@ -29,9 +35,12 @@ class ConfigError : public std::runtime_error {
   std::string message_;
 };
 
-/// Several problems found in one file; what() lists them one per line.
-class ConfigErrors : public std::runtime_error {
+/// Several problems found in one input; what() lists them one per line. It is a
+/// ConfigError (located at the first problem), so one `catch (const ConfigError&)`
+/// handles one problem and many alike.
+class ConfigErrors : public ConfigError {
  public:
+  /// @param errors  the problems, at least one.
   explicit ConfigErrors(const std::vector<ConfigError>& errors);
   const std::vector<ConfigError>& errors() const { return errors_; }
 

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <functional>
 #include <sstream>
 
+#include "core/diagnostics.h"
 #include "core/engine.h"
 #include "core/hash.h"
 #include "core/registry.h"
@@ -12,29 +12,6 @@
 namespace formica {
 
 namespace {
-
-// Collects the problems of a file, so that one run reports all of them.
-class Problems {
- public:
-  // Runs `f`, keeping a ConfigError (or each of a ConfigErrors) it throws.
-  void Try(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const ConfigErrors& es) {
-      for (const ConfigError& e : es.errors()) list_.push_back(e);
-    } catch (const ConfigError& e) {
-      list_.push_back(e);
-    }
-  }
-  void Add(const ConfigError& e) { list_.push_back(e); }
-  void ThrowIfAny() const {
-    if (list_.size() == 1) throw list_.front();
-    if (!list_.empty()) throw ConfigErrors(list_);
-  }
-
- private:
-  std::vector<ConfigError> list_;
-};
 
 // Reads a `[x, y]` cell.
 Cell ReadCell(const ConfigNode& n) {
@@ -70,7 +47,7 @@ std::vector<KeyDoc> WorldKeys() {
 WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   WorldSpec w;
   w.file = root.file();
-  Problems problems;
+  Diagnostics problems;
   root.RequireMap();
   // Engine (first: it names the extra sections the file may hold).
   problems.Try([&] {

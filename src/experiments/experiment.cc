@@ -17,9 +17,7 @@ WorldSpec ConditionWorld(const ExperimentSpec& spec, const ConfigNode& at, const
                          const Registry& registry) {
   try {
     return LoadWorldFile(spec.world_file, sets, registry);
-  } catch (const ConfigErrors& es) {
-    at.Fail("this condition's world is invalid: " + es.errors().front().message() + " (" + es.errors().front().field() + ")");
-  } catch (const ConfigError& e) {
+  } catch (const ConfigError& e) {  // the first problem, when there are several
     at.Fail("this condition's world is invalid: " + e.field() + ": " + e.message());
   }
 }

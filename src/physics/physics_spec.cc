@@ -5,6 +5,8 @@
 #include <functional>
 #include <numbers>
 
+#include "core/diagnostics.h"
+
 namespace formica::physics {
 
 namespace {
@@ -109,16 +111,8 @@ std::vector<KeyDoc> PhysicsKeys() {
 
 PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   PhysicsSpec s;
-  std::vector<ConfigError> problems;
-  auto attempt = [&](const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const ConfigErrors& es) {
-      for (const ConfigError& e : es.errors()) problems.push_back(e);
-    } catch (const ConfigError& e) {
-      problems.push_back(e);
-    }
-  };
+  Diagnostics problems;
+  auto attempt = [&](const std::function<void()>& f) { problems.Try(f); };
 
   // The sections and their sub-mappings accept only the keys listed.
   auto keys_of = [](const std::string& section, const std::string& sub) {
@@ -222,7 +216,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
 
   // Robot: the model file (relative to the world file) and the names in it.
   if (!sections[1]) {
-    problems.push_back(root.Error("robot: missing required section (robot.model names the URDF)"));
+    problems.Add(root.Error("robot: missing required section (robot.model names the URDF)"));
   } else if (sections[1]->IsMap()) {
     attempt([&] {
       const ConfigNode m = sections[1]->Child("model");
@@ -307,8 +301,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
     });
   }
 
-  if (problems.size() == 1) throw problems.front();
-  if (!problems.empty()) throw ConfigErrors(problems);
+  problems.ThrowIfAny();
   return s;
 }
 

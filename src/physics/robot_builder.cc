@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
 
+#include "core/diagnostics.h"
 #include "physics/frames.h"
 
 namespace formica::physics {
@@ -58,7 +59,7 @@ double Extent(const Shape& s, const Eigen::Isometry3d& X_RS, const Eigen::Vector
 }  // namespace
 
 RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
-  std::vector<ConfigError> problems;
+  Diagnostics problems;
   RobotPlan plan;
 
   // Each link belongs to the body of its nearest ancestor-or-self that is the root
@@ -75,7 +76,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     const Joint* j = model.ParentJoint(link);
     if (j == nullptr || j->type != Joint::Type::kFixed) {
       if (j != nullptr && j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute) {
-        problems.emplace_back(At(model, j->line), "joint[" + j->name + "]",
+        problems.Add(At(model, j->line), "joint[" + j->name + "]",
                               "the physics world builds fixed, continuous and revolute joints only");
         continue;
       }
@@ -107,7 +108,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     }
     if (!(m > 0)) {
       const Link* l = model.FindLink(b.link);
-      problems.emplace_back(At(model, l->line), "link[" + b.link + "]",
+      problems.Add(At(model, l->line), "link[" + b.link + "]",
                             "a moving body needs mass: give it (or a link fixed to it) an <inertial>");
       continue;
     }
@@ -144,7 +145,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
       const Eigen::Isometry3d X_GL = X_GR * model.X_RootLink(name);
       for (const Shape& s : l->collisions) {
         if (s.kind == Shape::Kind::kMesh) {
-          problems.emplace_back(At(model, l->line), "link[" + name + "]/collision",
+          problems.Add(At(model, l->line), "link[" + name + "]/collision",
                                 "collision meshes are not supported by the physics world; use "
                                 "box, cylinder or sphere (meshes are for visuals)");
           continue;
@@ -159,12 +160,12 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
                    const char* key) {
     const Joint* j = model.FindJoint(joint_name);
     if (j == nullptr || (j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute)) {
-      problems.emplace_back(model.file, std::string("robot.") + key,
+      problems.Add(model.file, std::string("robot.") + key,
                             "'" + joint_name + "' is not a continuous or revolute joint of the model");
       return;
     }
     if (!j->has_limit || !(j->effort > 0) || !(j->velocity > 0)) {
-      problems.emplace_back(At(model, j->line), "joint[" + j->name + "]/limit",
+      problems.Add(At(model, j->line), "joint[" + j->name + "]/limit",
                             "a driven wheel needs <limit effort> > 0 and <limit velocity> > 0");
     }
     index = body_of.count(j->child) ? body_of[j->child] : -1;
@@ -176,7 +177,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
       if (s.kind == Shape::Kind::kCylinder || s.kind == Shape::Kind::kSphere) r = std::max(r, s.radius);
     }
     if (!(r > 0)) {
-      problems.emplace_back(At(model, l->line), "link[" + l->name + "]/collision",
+      problems.Add(At(model, l->line), "link[" + l->name + "]/collision",
                             "a driven wheel needs a cylinder or sphere collision");
     }
     plan.wheel_radius_m = std::max(plan.wheel_radius_m, r);
@@ -186,13 +187,12 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
   for (auto [name, X, key] : {std::tuple{spec.camera_link, &plan.X_RCamera, "camera_link"},
                               std::tuple{spec.carry_link, &plan.X_RCarry, "carry_link"}}) {
     if (model.FindLink(name) == nullptr) {
-      problems.emplace_back(model.file, std::string("robot.") + key, "the model has no link '" + name + "'");
+      problems.Add(model.file, std::string("robot.") + key, "the model has no link '" + name + "'");
     } else {
       *X = model.X_RootLink(name);
     }
   }
-  if (problems.size() == 1) throw problems.front();
-  if (!problems.empty()) throw ConfigErrors(problems);
+  problems.ThrowIfAny();
 
   const Eigen::Vector3d pl = model.X_RootLink(model.FindJoint(spec.left_wheel_joint)->child).translation();
   const Eigen::Vector3d pr = model.X_RootLink(model.FindJoint(spec.right_wheel_joint)->child).translation();

@@ -19,6 +19,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "core/diagnostics.h"
 #include "core/error.h"
 
 namespace formica::physics {
@@ -150,15 +151,12 @@ class Reader {
  private:
   // Records a problem at `line` (0: the file as a whole).
   void Fail(int line, const std::string& field, const std::string& message) {
-    errors_.emplace_back(line > 0 ? file_ + ":" + std::to_string(line) : file_, field, message);
+    errors_.Add(line > 0 ? file_ + ":" + std::to_string(line) : file_, field, message);
   }
   void Fail(const XMLElement* e, const std::string& field, const std::string& message) {
     Fail(e->GetLineNum(), field, message);
   }
-  void ThrowIfAny() const {
-    if (errors_.size() == 1) throw errors_.front();
-    if (!errors_.empty()) throw ConfigErrors(errors_);
-  }
+  void ThrowIfAny() const { errors_.ThrowIfAny(); }
 
   // Reads attribute `attr` of `e` as exactly `n` finite numbers into `out`. Returns
   // false, leaving `out` alone, when it is absent (a problem only if `required`) or bad.
@@ -603,7 +601,7 @@ class Reader {
   RobotModel model_;
   std::map<std::string, MaterialDef> materials_;
   std::map<std::string, std::size_t> parent_joint_;  // child link -> index of its joint
-  std::vector<ConfigError> errors_;
+  Diagnostics errors_;
 };
 
 }  // namespace

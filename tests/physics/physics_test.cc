@@ -328,9 +328,6 @@ void ExpectWorldError(const std::vector<std::string>& sets, const std::string& f
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  } catch (const ConfigErrors& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
   }
 }
 
