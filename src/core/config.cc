@@ -1,9 +1,19 @@
 #include "core/config.h"
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
+
+#include <yaml-cpp/depthguard.h>
+
+#include "core/diagnostics.h"
 
 namespace formica {
 
@@ -59,6 +69,40 @@ void ApplyOverride(YAML::Node root, const ConfigOverride& o, const std::string& 
   cur[parts.back()] = value;
 }
 
+// "file:line" of a parsed node (just the file when it has no position).
+std::string At(const std::string& name, const YAML::Mark& mark) {
+  return mark.is_null() || mark.line < 0 ? name : name + ":" + std::to_string(mark.line + 1);
+}
+
+// Checks what yaml-cpp accepts silently: a key given twice in one mapping (it would
+// keep one of them) and nesting deeper than any formica file needs. An aliased
+// mapping is walked once.
+void CheckTree(const YAML::Node& node, const std::string& name, int depth, std::set<int>& walked,
+               Diagnostics& problems) {
+  if (!node.IsMap() && !node.IsSequence()) return;
+  if (depth > kMaxYamlDepth) {
+    throw ConfigError(At(name, node.Mark()), "",
+                      "nested more than " + std::to_string(kMaxYamlDepth) + " levels deep");
+  }
+  if (!walked.insert(node.Mark().pos).second) return;
+  if (node.IsSequence()) {
+    for (const YAML::Node& e : node) CheckTree(e, name, depth + 1, walked, problems);
+    return;
+  }
+  std::map<std::string, int> first_line;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    if (it->first.IsScalar()) {
+      const std::string key = it->first.Scalar();
+      const auto [at, fresh] = first_line.emplace(key, it->first.Mark().line + 1);
+      if (!fresh) {
+        problems.Add(At(name, it->first.Mark()), key,
+                     "duplicate key (first given at line " + std::to_string(at->second) + ")");
+      }
+    }
+    CheckTree(it->second, name, depth + 1, walked, problems);
+  }
+}
+
 ConfigNode Finish(YAML::Node root, const std::string& name,
                   const std::vector<ConfigOverride>& overrides) {
   auto source = std::make_shared<ConfigSource>();
@@ -101,13 +145,36 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const ConfigSource> sour
   if (node_.IsDefined() && node_.Mark().line >= 0 && node_.Mark().pos >= 0) line_ = node_.Mark().line;
 }
 
+std::string ReadInputFile(const std::string& path) {
+  constexpr std::uintmax_t kMiB = 1u << 20;
+  const std::string limit = std::to_string(kMaxInputFileBytes / kMiB) + " MiB";
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    throw ConfigError(path, "", std::string("cannot read the file: cannot open it (") + std::strerror(errno) + ")");
+  }
+  if (S_ISDIR(st.st_mode)) throw ConfigError(path, "", "is a directory, not a regular file");
+  if (!S_ISREG(st.st_mode)) throw ConfigError(path, "", "is not a regular file (a device, pipe or socket)");
+  const auto too_large = [&](std::uintmax_t bytes) {
+    return ConfigError(path, "", "is larger than " + limit + " (" + std::to_string(bytes) +
+                                     " bytes); formica reads input files of at most " + limit);
+  };
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxInputFileBytes) throw too_large(st.st_size);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError(path, "", std::string("cannot read the file: cannot open it (") + std::strerror(errno) + ")");
+  }
+  // Read at most one byte past the limit: the file may have grown since stat.
+  std::string text(kMaxInputFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ConfigError(path, "", std::string("cannot read the file: ") + std::strerror(errno));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxInputFileBytes) throw too_large(text.size());
+  return text;
+}
+
 ConfigNode ConfigNode::LoadFile(const std::string& file,
                                 const std::vector<ConfigOverride>& overrides) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file, "", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return LoadString(ss.str(), file, overrides);
+  return LoadString(ReadInputFile(file), file, overrides);
 }
 
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& name,
@@ -115,16 +182,28 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& na
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ConfigError(At(name, e.mark), "", "nested more than " + std::to_string(kMaxYamlDepth) + " levels deep");
   } catch (const YAML::Exception& e) {
-    const std::string loc = e.mark.is_null() ? name : name + ":" + std::to_string(e.mark.line + 1);
-    throw ConfigError(loc, "", "malformed YAML: " + e.msg);
+    throw ConfigError(At(name, e.mark), "", "malformed YAML: " + e.msg);
   }
+  Diagnostics problems;
+  std::set<int> walked;
+  problems.Try([&] { CheckTree(root, name, 0, walked, problems); });
+  problems.ThrowIfAny();
   return Finish(root, name, overrides);
 }
 
 std::string ConfigNode::Location() const {
   for (const auto& [p, v] : source_->overrides) {
     if (path_ == p || path_.rfind(p + ".", 0) == 0) return "--set " + p + "=" + v;
+  }
+  // A node with no place in the file that leads to an override was made by it
+  // (`--set bogus.key=1` makes the mapping `bogus`).
+  if (line_ < 0) {
+    for (const auto& [p, v] : source_->overrides) {
+      if (!path_.empty() && p.rfind(path_ + ".", 0) == 0) return "--set " + p + "=" + v;
+    }
   }
   if (line_ >= 0) return source_->file + ":" + std::to_string(line_ + 1);
   return source_->file;
@@ -147,6 +226,7 @@ void ConfigNode::ExpectKeys(std::initializer_list<std::string_view> allowed) con
 
 void ConfigNode::ExpectKeys(const std::vector<std::string>& allowed) const {
   RequireMap();
+  Diagnostics problems;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.as<std::string>();
     bool ok = false;
@@ -155,9 +235,10 @@ void ConfigNode::ExpectKeys(const std::vector<std::string>& allowed) const {
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       ConfigNode at(it->first, source_, ChildPath(key));
-      at.Fail("unknown key (expected one of: " + list + ")");
+      problems.Add(at.Error("unknown key (expected one of: " + list + ")"));
     }
   }
+  problems.ThrowIfAny();
 }
 
 bool ConfigNode::Has(std::string_view key) const {

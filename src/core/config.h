@@ -6,6 +6,7 @@
 /// (file and line, or a `--set` override) and its dotted path. Mappings declare
 /// the keys they accept with `ExpectKeys`; any other key is an error.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,7 +40,8 @@ class ConfigNode {
   ConfigNode(YAML::Node node, std::shared_ptr<const ConfigSource> source, std::string path);
 
   /// Loads a YAML file and applies overrides (each must name a mapping path).
-  /// Throws ConfigError for a missing file, a YAML syntax error or a bad override.
+  /// Throws ConfigError for a file ReadInputFile refuses, a YAML syntax error, a key
+  /// given twice in one mapping, nesting deeper than kMaxYamlDepth or a bad override.
   static ConfigNode LoadFile(const std::string& file,
                              const std::vector<ConfigOverride>& overrides = {});
   /// Parses YAML text (tests and inline configs); `name` stands for the file.
@@ -60,7 +62,8 @@ class ConfigNode {
 
   /// Throws ConfigError at this node unless it is a mapping.
   void RequireMap() const;
-  /// Throws ConfigError for the first key not in `allowed` (naming the allowed ones).
+  /// Throws ConfigError (ConfigErrors when several) for each key not in `allowed`,
+  /// naming the allowed ones.
   void ExpectKeys(std::initializer_list<std::string_view> allowed) const;
   void ExpectKeys(const std::vector<std::string>& allowed) const;
   /// True if this mapping has the key.
@@ -99,6 +102,16 @@ class ConfigNode {
   std::string path_;
   int line_ = -1;  // 0-based line of the node, -1 if unknown
 };
+
+/// The largest input file formica reads (world, parameter, experiment, URDF files).
+inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{16} << 20;
+/// The deepest nesting of mappings and lists accepted in a YAML file.
+inline constexpr int kMaxYamlDepth = 64;
+
+/// Reads a whole input file. Throws ConfigError naming the file when it cannot be
+/// opened or read, is not a regular file (a directory, a device such as /dev/zero,
+/// a pipe) or is larger than kMaxInputFileBytes.
+std::string ReadInputFile(const std::string& path);
 
 /// Formats a double the shortest way that reads back to the same bits.
 std::string FormatDouble(double v);

@@ -19,6 +19,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "core/config.h"
 #include "core/diagnostics.h"
 #include "core/error.h"
 
@@ -641,13 +642,7 @@ Eigen::Isometry3d RobotModel::X_RootLink(const std::string& link) const {
 }
 
 RobotModel LoadRobotModel(const std::string& path, const UrdfOptions& options) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw ConfigError(path, "", "is a directory, not a URDF file");
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  if (in) text << in.rdbuf();
-  if (!in || in.bad()) throw ConfigError(path, "", std::string("cannot read the file: ") + std::strerror(errno));
-  RobotModel model = Reader(path, options).Read(text.str());
+  RobotModel model = Reader(path, options).Read(ReadInputFile(path));
   model.file = path;
   return model;
 }
