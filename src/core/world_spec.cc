@@ -181,13 +181,23 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     auto er = root.Find("errors");
     if (!er) return;
     er->ExpectKeys({"positional_sigma_cells", "positional_sigma_m", "detection_miss_rate"});
+    // Both readings written: an override of one replaces the file's other (as for the
+    // evaluation length); both in the file (or both overridden) is an error.
+    bool use_cells = true, use_metres = true;
     if (er->Has("positional_sigma_cells") && er->Has("positional_sigma_m")) {
-      problems.Add(er->Child("positional_sigma_m")
-                       .Error("set exactly one of errors.positional_sigma_cells and "
-                              "errors.positional_sigma_m, not both"));
+      const bool c_set = er->Child("positional_sigma_cells").Location().rfind("--set", 0) == 0;
+      const bool m_set = er->Child("positional_sigma_m").Location().rfind("--set", 0) == 0;
+      if (c_set == m_set) {
+        problems.Add(er->Child("positional_sigma_m")
+                         .Error("set exactly one of errors.positional_sigma_cells and "
+                                "errors.positional_sigma_m, not both"));
+      } else {
+        use_cells = c_set;
+        use_metres = m_set;
+      }
     }
     problems.Try([&] {
-      if (auto s = er->Find("positional_sigma_cells")) {
+      if (auto s = er->Find("positional_sigma_cells"); s && use_cells) {
         const double v = s->AsDouble();
         if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
         w.errors.positional_sigma_cells = v;
@@ -195,7 +205,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
       }
     });
     problems.Try([&] {
-      if (auto s = er->Find("positional_sigma_m")) {
+      if (auto s = er->Find("positional_sigma_m"); s && use_metres) {
         const double v = s->AsDouble();
         if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
         w.errors.positional_sigma_cells = v / w.arena.cell_m();
@@ -226,10 +236,7 @@ WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverrid
   const ConfigNode root = ConfigNode::LoadFile(path, overrides);
   WorldSpec w = ReadWorldSpec(root, registry);
   // Identify the input: the file's bytes and the overrides.
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::uint64_t h = Fnv1a(ss.str());
+  std::uint64_t h = Fnv1a(ReadInputFile(path));
   for (const ConfigOverride& o : overrides) h = Fnv1a(o.path + "=" + o.value + "\n", h);
   w.hash = h;
   w.overrides = overrides;
