@@ -4,6 +4,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/diagnostics.h"
+#include "core/registry.h"
+
 namespace formica {
 
 std::string InitialDistribution::ToString() const {
@@ -26,28 +29,72 @@ void ValidateGenome(const std::vector<ParameterSpec>& specs, const Genome& genom
   }
 }
 
+namespace {
+// Whether every key is the name of one of the parameters.
+bool AllParameters(const std::vector<std::string>& keys, const std::vector<ParameterSpec>& specs) {
+  for (const std::string& k : keys) {
+    bool found = false;
+    for (const ParameterSpec& p : specs) found = found || p.name == k;
+    if (!found) return false;
+  }
+  return true;
+}
+
+// The controller a parameter file is for: the one it names, else the registered one
+// whose parameters its keys all are (when they are not all the world's controller's);
+// the world's controller when it cannot tell.
+std::string ControllerOfFile(const ConfigNode& root, const std::vector<ParameterSpec>& specs,
+                             const std::string& controller_id, const Registry* registry) {
+  if (auto c = root.Find("controller")) return c->AsString();
+  const std::vector<std::string> keys = root.Keys();
+  if (registry == nullptr || keys.empty() || AllParameters(keys, specs)) return controller_id;
+  const std::string other = ControllerWithParameters(keys, *registry);
+  return other.empty() ? controller_id : other;
+}
+}  // namespace
+
+std::string ControllerWithParameters(const std::vector<std::string>& keys, const Registry& registry) {
+  if (keys.empty()) return "";
+  for (const auto& plugin : registry.controllers()) {
+    if (AllParameters(keys, plugin->parameters())) return plugin->id();
+  }
+  return "";
+}
+
 Genome ReadGenome(const ConfigNode& root, const std::vector<ParameterSpec>& specs,
-                  const std::string& controller_id) {
+                  const std::string& controller_id, const Registry* registry) {
+  root.RequireMap();
+  // The controller first: a file for another one fails on every key, for one reason.
+  const std::string file_controller = ControllerOfFile(root, specs, controller_id, registry);
+  if (file_controller != controller_id) {
+    if (auto c = root.Find("controller")) {
+      c->Fail("parameters are for controller '" + file_controller + "', the world uses '" + controller_id + "'");
+    }
+    root.Fail("these are parameters of controller '" + file_controller + "' (every key is one of its), the world uses '" +
+              controller_id + "'");
+  }
+  // Then every problem of the file at once.
+  Diagnostics problems;
   std::vector<std::string> allowed{"controller"};
   for (const ParameterSpec& s : specs) allowed.push_back(s.name);
-  root.ExpectKeys(allowed);
-  if (auto c = root.Find("controller"); c && c->AsString() != controller_id) {
-    c->Fail("parameters are for controller '" + c->AsString() + "', the world uses '" +
-            controller_id + "'");
-  }
+  problems.Try([&] { root.ExpectKeys(allowed); });
   Genome g;
   for (const ParameterSpec& s : specs) {
-    const ConfigNode n = root.Child(s.name);
-    const double v = n.AsDouble();
-    if (v < 0) n.Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+    double v = 0;
+    problems.Try([&] {
+      const ConfigNode n = root.Child(s.name);
+      v = n.AsDouble();
+      if (v < 0) n.Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+    });
     g.values.push_back(v);
   }
+  problems.ThrowIfAny();
   return g;
 }
 
 Genome LoadGenomeFile(const std::string& path, const std::vector<ParameterSpec>& specs,
-                      const std::string& controller_id) {
-  return ReadGenome(ConfigNode::LoadFile(path), specs, controller_id);
+                      const std::string& controller_id, const Registry* registry) {
+  return ReadGenome(ConfigNode::LoadFile(path), specs, controller_id, registry);
 }
 
 std::string GenomeToYaml(const std::vector<ParameterSpec>& specs, const Genome& genome,

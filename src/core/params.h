@@ -12,6 +12,8 @@
 
 namespace formica {
 
+class Registry;
+
 /// The distribution a GA draws a parameter's initial value from.
 struct InitialDistribution {
   enum class Kind { kUniform, kExponential };
@@ -52,13 +54,20 @@ void ValidateGenome(const std::vector<ParameterSpec>& specs, const Genome& genom
 /// Reads a parameter file: a YAML mapping from each declared name to a value
 /// (an optional `controller:` key names the controller it is for). Every
 /// parameter must be present, finite and >= 0; unknown keys are errors.
-/// Throws ConfigError naming file, line and field.
+/// A file for another controller (its `controller:` key, or, given `registry`,
+/// keys that are all another registered controller's parameters) is refused
+/// as that, alone. Otherwise throws ConfigError (ConfigErrors listing every
+/// problem) naming file, line and field.
 Genome ReadGenome(const ConfigNode& root, const std::vector<ParameterSpec>& specs,
-                  const std::string& controller_id);
+                  const std::string& controller_id, const Registry* registry = nullptr);
+
+/// The id of the first registered controller whose parameters include every one of
+/// `keys` ("" when none does, or when `keys` is empty).
+std::string ControllerWithParameters(const std::vector<std::string>& keys, const Registry& registry);
 
 /// Loads a parameter file from disk (see ReadGenome).
 Genome LoadGenomeFile(const std::string& path, const std::vector<ParameterSpec>& specs,
-                      const std::string& controller_id);
+                      const std::string& controller_id, const Registry* registry = nullptr);
 
 /// Writes a genome as a parameter file (with the units as comments), readable by
 /// LoadGenomeFile. `header` lines are written as comments at the top.

@@ -1,8 +1,12 @@
 #include "experiments/experiment.h"
 
 #include <filesystem>
+#include <functional>
+#include <limits>
+#include <optional>
 #include <set>
 
+#include "core/diagnostics.h"
 #include "core/hash.h"
 
 namespace formica::experiments {
@@ -45,63 +49,89 @@ EvaluationSeeds SwapSeeds(const ExperimentSpec& spec, int i) {
 
 ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registry& registry) {
   const ConfigNode root = ConfigNode::LoadFile(path);
-  root.ExpectKeys({"name", "description", "world", "seed", "replicates", "ga", "validation_layouts",
-                   "swap_layouts", "baseline", "swap_worlds", "curves", "conditions", "quick"});
+  root.RequireMap();
+  Diagnostics problems;  // every problem of the file, reported together
+  problems.Try([&] {
+    root.ExpectKeys({"name", "description", "world", "seed", "replicates", "ga", "validation_layouts",
+                     "swap_layouts", "baseline", "swap_worlds", "curves", "conditions", "quick"});
+  });
   ExperimentSpec s;
   s.file = path;
-  s.name = root.GetString("name", std::filesystem::path(path).stem().string());
+  problems.Try([&] {
+    s.name = root.GetString("name", std::filesystem::path(path).stem().string());
+    root.GetString("description", "");
+  });
   // The world, relative to the experiment file.
-  {
+  const bool world_ok = problems.Try([&] {
     const ConfigNode w = root.Child("world");
     std::filesystem::path p(w.AsString());
     if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
     s.world_file = p.lexically_normal().string();
     if (!std::filesystem::exists(s.world_file)) w.Fail("no such world file: " + s.world_file);
-  }
+  });
   // Budgets.
   auto positive = [](const ConfigNode& n, long long max) {
     const long long v = n.AsInt();
     if (v < 1 || v > max) n.Fail("must be in [1, " + std::to_string(max) + "] (got " + std::to_string(v) + ")");
     return static_cast<int>(v);
   };
-  auto budgets = [&](const ConfigNode& n, bool is_quick) {
-    if (auto v = n.Find("replicates")) s.replicates = positive(*v, 10000);
-    if (auto v = n.Find("validation_layouts")) s.validation_layouts = positive(*v, 1000000);
-    if (auto v = n.Find("swap_layouts")) s.swap_layouts = positive(*v, 1000000);
-    if (auto ga = is_quick ? std::optional<ConfigNode>(n) : n.Find("ga")) {
-      if (!is_quick) ga->ExpectKeys({"optimizer", "population", "generations", "evaluations", "crossover_rate",
-                                    "mutation_rate", "mutation_sd"});
-      if (auto v = ga->Find("population")) s.settings.population = positive(*v, 1000000);
-      if (auto v = ga->Find("generations")) s.generations = positive(*v, 1000000);
-      if (auto v = ga->Find("evaluations")) s.evaluations = positive(*v, 100000);
-      if (is_quick) return;
-      if (auto v = ga->Find("optimizer")) {
-        s.optimizer = v->AsString();
-        if (s.optimizer != "ga" && s.optimizer != "cmaes") v->Fail("unknown optimizer (known: ga, cmaes)");
-      }
-      for (auto [key, field] : {std::pair{"crossover_rate", &s.settings.crossover_rate},
-                                {"mutation_rate", &s.settings.mutation_rate}, {"mutation_sd", &s.settings.mutation_sd}}) {
-        if (auto v = ga->Find(key)) {
-          *field = v->AsDouble();
-          if (*field < 0 || *field > 1) v->Fail("must be in [0, 1]");
-        }
-      }
-    }
+  // Reads one optional key with `read`, collecting its problem.
+  auto key = [&](const ConfigNode& n, const char* k, const std::function<void(const ConfigNode&)>& read) {
+    problems.Try([&] {
+      if (auto v = n.Find(k)) read(*v);
+    });
   };
-  if (auto v = root.Find("seed")) s.seed = static_cast<std::uint64_t>(v->AsInt());
+  auto budgets = [&](const ConfigNode& n, bool is_quick) {
+    key(n, "replicates", [&](const ConfigNode& v) { s.replicates = positive(v, 10000); });
+    key(n, "validation_layouts", [&](const ConfigNode& v) { s.validation_layouts = positive(v, 1000000); });
+    key(n, "swap_layouts", [&](const ConfigNode& v) { s.swap_layouts = positive(v, 1000000); });
+    problems.Try([&] {
+      auto ga = is_quick ? std::optional<ConfigNode>(n) : n.Find("ga");
+      if (!ga) return;
+      if (!is_quick) {
+        problems.Try([&] {
+          ga->ExpectKeys({"optimizer", "population", "generations", "evaluations", "crossover_rate", "mutation_rate",
+                          "mutation_sd"});
+        });
+      }
+      key(*ga, "population", [&](const ConfigNode& v) { s.settings.population = positive(v, 1000000); });
+      key(*ga, "generations", [&](const ConfigNode& v) { s.generations = positive(v, 1000000); });
+      key(*ga, "evaluations", [&](const ConfigNode& v) { s.evaluations = positive(v, 100000); });
+      if (is_quick) return;
+      key(*ga, "optimizer", [&](const ConfigNode& v) {
+        s.optimizer = v.AsString();
+        if (s.optimizer != "ga" && s.optimizer != "cmaes") v.Fail("unknown optimizer (known: ga, cmaes)");
+      });
+      for (auto [k, field] : {std::pair{"crossover_rate", &s.settings.crossover_rate},
+                              {"mutation_rate", &s.settings.mutation_rate}, {"mutation_sd", &s.settings.mutation_sd}}) {
+        key(*ga, k, [&, field = field](const ConfigNode& v) {
+          *field = v.AsDouble();
+          if (*field < 0 || *field > 1) v.Fail("must be in [0, 1]");
+        });
+      }
+    });
+  };
+  key(root, "seed", [&](const ConfigNode& v) {
+    const long long seed = v.AsInt();
+    if (seed < 0) v.Fail("must be in [0, " + std::to_string(std::numeric_limits<long long>::max()) + "] (got " + std::to_string(seed) + ")");
+    s.seed = static_cast<std::uint64_t>(seed);
+  });
   budgets(root, false);
   if (quick) {
-    if (auto q = root.Find("quick")) {
-      q->ExpectKeys({"replicates", "population", "generations", "evaluations", "validation_layouts", "swap_layouts"});
-      budgets(*q, true);
-    }
+    problems.Try([&] {
+      if (auto q = root.Find("quick")) {
+        problems.Try([&] {
+          q->ExpectKeys({"replicates", "population", "generations", "evaluations", "validation_layouts", "swap_layouts"});
+        });
+        budgets(*q, true);
+      }
+    });
   }
-  if (s.optimizer == "cmaes" && s.settings.population < 5) root.Child("ga").Fail("CMA-ES needs a population of at least 5");
+  problems.Try([&] {
+    if (s.optimizer == "cmaes" && s.settings.population < 5) root.Child("ga").Fail("CMA-ES needs a population of at least 5");
+  });
 
   // Conditions: named ones and sweeps over one world key.
-  const ConfigNode list = root.Child("conditions");
-  const std::vector<ConfigNode> items = list.Elements();
-  if (items.empty()) list.Fail("needs at least one condition");
   std::set<std::string> names;
   auto add = [&](const ConfigNode& at, std::string name, std::vector<ConfigOverride> sets) {
     if (!names.insert(name).second) at.Fail("duplicate condition name '" + name + "'");
@@ -112,37 +142,48 @@ ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registr
       metres = metres || o.path == "errors.positional_sigma_m";
     }
     if (cells && metres) at.Fail("sets both errors.positional_sigma_cells and errors.positional_sigma_m; choose one reading");
+    // Without a world (its problem is reported) a condition cannot be loaded.
+    if (!world_ok) return;
     Condition c{std::move(name), sets, ConditionWorld(s, at, sets, registry)};
     s.conditions.push_back(std::move(c));
   };
-  for (const ConfigNode& item : items) {
-    item.RequireMap();
-    if (item.Has("sweep")) {
-      item.ExpectKeys({"sweep", "values", "set"});
-      const std::string key = item.Child("sweep").AsString();
-      const ConfigNode values = item.Child("values");
-      const std::vector<ConfigNode> vs = values.Elements();
-      if (vs.empty()) values.Fail("an empty sweep: give at least one value");
-      std::vector<ConfigOverride> common;
-      if (auto set = item.Find("set")) {
-        for (const std::string& k : set->Keys()) common.push_back({k, set->Child(k).AsString()});
-      }
-      const std::string short_key = key.substr(key.rfind('.') + 1);
-      for (const ConfigNode& v : vs) {
-        std::vector<ConfigOverride> sets = common;
-        sets.push_back({key, ValueText(v)});
-        add(v, short_key + "=" + ValueText(v), sets);
-      }
-    } else {
-      item.ExpectKeys({"name", "set"});
-      std::vector<ConfigOverride> sets;
-      if (auto set = item.Find("set")) {
-        set->RequireMap();
-        for (const std::string& k : set->Keys()) sets.push_back({k, set->Child(k).AsString()});
-      }
-      add(item, item.Child("name").AsString(), sets);
+  problems.Try([&] {
+    const ConfigNode list = root.Child("conditions");
+    const std::vector<ConfigNode> items = list.Elements();
+    if (items.empty()) list.Fail("needs at least one condition");
+    for (const ConfigNode& item : items) {
+      problems.Try([&] {
+        item.RequireMap();
+        if (item.Has("sweep")) {
+          item.ExpectKeys({"sweep", "values", "set"});
+          const std::string k = item.Child("sweep").AsString();
+          const ConfigNode values = item.Child("values");
+          const std::vector<ConfigNode> vs = values.Elements();
+          if (vs.empty()) values.Fail("an empty sweep: give at least one value");
+          std::vector<ConfigOverride> common;
+          if (auto set = item.Find("set")) {
+            for (const std::string& sk : set->Keys()) common.push_back({sk, set->Child(sk).AsString()});
+          }
+          const std::string short_key = k.substr(k.rfind('.') + 1);
+          for (const ConfigNode& v : vs) {
+            problems.Try([&] {
+              std::vector<ConfigOverride> sets = common;
+              sets.push_back({k, ValueText(v)});
+              add(v, short_key + "=" + ValueText(v), sets);
+            });
+          }
+        } else {
+          item.ExpectKeys({"name", "set"});
+          std::vector<ConfigOverride> sets;
+          if (auto set = item.Find("set")) {
+            set->RequireMap();
+            for (const std::string& sk : set->Keys()) sets.push_back({sk, set->Child(sk).AsString()});
+          }
+          add(item, item.Child("name").AsString(), sets);
+        }
+      });
     }
-  }
+  });
 
   // The swap and the curves name conditions.
   auto known = [&](const ConfigNode& n) {
@@ -150,19 +191,30 @@ ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registr
     if (!names.count(v)) n.Fail("no condition named '" + v + "'");
     return v;
   };
-  s.baseline = root.Has("baseline") ? known(root.Child("baseline")) : s.conditions.front().name;
-  if (auto sw = root.Find("swap_worlds")) {
-    for (const ConfigNode& n : sw->Elements()) s.swap_worlds.push_back(known(n));
-  } else {
-    for (const Condition& c : s.conditions) {
-      if (c.name != s.baseline) s.swap_worlds.push_back(c.name);
+  problems.Try([&] {
+    if (root.Has("baseline")) {
+      s.baseline = known(root.Child("baseline"));
+    } else if (!s.conditions.empty()) {
+      s.baseline = s.conditions.front().name;
     }
-  }
-  if (auto cv = root.Find("curves")) {
-    for (const ConfigNode& n : cv->Elements()) s.curves.push_back(known(n));
-  } else {
-    for (const Condition& c : s.conditions) s.curves.push_back(c.name);
-  }
+  });
+  problems.Try([&] {
+    if (auto sw = root.Find("swap_worlds")) {
+      for (const ConfigNode& n : sw->Elements()) problems.Try([&] { s.swap_worlds.push_back(known(n)); });
+    } else {
+      for (const Condition& c : s.conditions) {
+        if (c.name != s.baseline) s.swap_worlds.push_back(c.name);
+      }
+    }
+  });
+  problems.Try([&] {
+    if (auto cv = root.Find("curves")) {
+      for (const ConfigNode& n : cv->Elements()) problems.Try([&] { s.curves.push_back(known(n)); });
+    } else {
+      for (const Condition& c : s.conditions) s.curves.push_back(c.name);
+    }
+  });
+  problems.ThrowIfAny();
   return s;
 }
 

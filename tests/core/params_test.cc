@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "app/builtins.h"
+#include "core/registry.h"
 #include "cpfa/cpfa_controller.h"
 
 namespace formica {
@@ -52,6 +54,46 @@ TEST(ParamsTest, RefusesBadGenomes) {
   fails(missing, "search_give_up");
   fails(Full() + "search_giveup: 1\n", "search_giveup");
   fails("controller: formica.random_walk\n" + Full(), "controller");
+}
+
+// Tests that a parameter file's every problem is reported, each at its line.
+TEST(ParamsTest, EveryProblemIsReported) {
+  std::string text = Full("search_give_up: -1") + "bogus: 1\nother: 2\n";
+  text.erase(text.find("travel_give_up"), std::string("travel_give_up: 0.5\n").size());
+  try {
+    ReadGenome(ConfigNode::LoadString(text, "p.yaml"), Specs(), "formica.cpfa");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    std::vector<std::string> fields;
+    for (const ConfigError& p : e.problems()) fields.push_back(p.field());
+    EXPECT_EQ(fields, (std::vector<std::string>{"bogus", "other", "travel_give_up", "search_give_up"})) << e.what();
+  }
+}
+
+// Tests that a file for another controller is refused as that, not key by key: by its
+// `controller:` key, or (given the registry) by keys that are all the other's parameters.
+TEST(ParamsTest, AnotherControllersParametersAreNamedAsSuch) {
+  const Registry registry = BuiltinRegistry();
+  const std::string walk = "search_give_up: 0.002\nturn_sigma: 0.3\n";
+  for (const std::string& text : {"controller: formica.random_walk\n" + walk, walk}) {
+    try {
+      ReadGenome(ConfigNode::LoadString(text, "p.yaml"), Specs(), "formica.cpfa", &registry);
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.problems().size(), 1u) << e.what();
+      EXPECT_NE(std::string(e.what()).find("controller 'formica.random_walk'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("the world uses 'formica.cpfa'"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+    }
+  }
+  // A CPFA file with a typo stays a CPFA file with an unknown key.
+  try {
+    ReadGenome(ConfigNode::LoadString(Full() + "turn_sigma: 1\n", "p.yaml"), Specs(), "formica.cpfa", &registry);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "turn_sigma") << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+  }
 }
 
 // Tests ValidateGenome's refusals of in-memory genomes (GA and API use).
