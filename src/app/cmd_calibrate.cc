@@ -34,7 +34,7 @@ void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o) {
   app.add_option("--params", o.params, "parameter file (YAML) the robots run")->required();
   app.add_option("--grid", o.grid, "the grid world to calibrate (its errors section is replaced)");
   app.add_option("--replicates", o.replicates, "physics evaluations measured")->check(CLI::Range(1, 100000));
-  app.add_option("--seed", o.seed, "master seed");
+  AddSeedOption(app, o.seed, "master seed");
   AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a key of the physics world");
   app.add_option("--out", o.out, "the calibrated grid world (YAML)")->required();
@@ -57,7 +57,7 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
   }
   const WorldSpec grid = LoadWorldFile(o.grid, {}, registry);
   if (grid.engine_id != "grid") throw ConfigError(o.grid, "engine", "--grid must name a grid world (engine: grid)");
-  const Genome genome = LoadGenomeFile(o.params, physics.controller->parameters(), physics.controller_id);
+  const Genome genome = LoadGenomeFile(o.params, physics.controller->parameters(), physics.controller_id, &registry);
 
   ga::ThreadEvaluator threads(o.threads);
   ga::BatchEvaluator& evaluator = Pick(threads, mpi);
@@ -105,7 +105,7 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
                             ConfigOverride::Parse("errors.detection_miss_rate=" + FormatDouble(six(d)))},
                            registry);
     };
-    const Genome grid_genome = LoadGenomeFile(o.params, grid.controller->parameters(), grid.controller_id);
+    const Genome grid_genome = LoadGenomeFile(o.params, grid.controller->parameters(), grid.controller_id, &registry);
     const experiments::DetectionFit fit =
         experiments::FitDetectionMissRate(grid_at, grid_genome, target, o.grid_replicates, o.seed, evaluator, 1e-4);
     miss = six(fit.miss_rate);

@@ -55,7 +55,7 @@ void AddCompareOptions(CLI::App& app, CompareOptions& o) {
       ->required()
       ->delimiter(',');
   app.add_option("--replicates", o.replicates, "paired layouts and seeds per world")->check(CLI::Range(2, 100000));
-  app.add_option("--seed", o.seed, "master seed; replicate i uses the same seeds in every world");
+  AddSeedOption(app, o.seed, "master seed; replicate i uses the same seeds in every world");
   AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a key in every world, e.g. evaluation.duration_s=600");
   app.add_option("--out", o.out, "write the tables, report, figures and manifest here")->required();
@@ -80,7 +80,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   experiments::CheckPaired(ptrs, o.seed, o.replicates);
   std::vector<Genome> genomes;
   for (const std::string& p : o.params) {
-    genomes.push_back(LoadGenomeFile(p, worlds.front().controller->parameters(), worlds.front().controller_id));
+    genomes.push_back(LoadGenomeFile(p, worlds.front().controller->parameters(), worlds.front().controller_id, &registry));
   }
   fs::create_directories(o.out);
   const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = Labels(o.params);

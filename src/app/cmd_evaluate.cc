@@ -22,7 +22,7 @@ void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o) {
   app.add_option("--world", o.world, "world file (YAML)")->required();
   app.add_option("--params", o.params, "parameter file (YAML)")->required();
   app.add_option("--replicates", o.replicates, "number of evaluations")->check(CLI::Range(1, 100000000));
-  app.add_option("--seed", o.seed, "master seed; replicate seeds are derived from it");
+  AddSeedOption(app, o.seed, "master seed; replicate seeds are derived from it");
   AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a world key, e.g. errors.positional_sigma_cells=4.5");
   app.add_option("--out", o.out, "write evaluations.csv and manifest.json here");
@@ -35,7 +35,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
   const Genome genome =
-      LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id);
+      LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry);
 
   // Run the replicates through the batch evaluator; results are keyed by task,
   // so the thread count never matters.

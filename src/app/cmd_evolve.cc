@@ -41,7 +41,7 @@ void AddEvolveOptions(CLI::App& app, EvolveOptions& o) {
   app.add_option("--generations", o.generations, "generations")->check(CLI::Range(1, 1000000));
   app.add_option("--evaluations", o.evaluations, "layouts per team per generation")->check(CLI::Range(1, 100000));
   app.add_option("--optimizer", o.optimizer, "ga (the study's) or cmaes")->check(CLI::IsMember({"ga", "cmaes"}));
-  app.add_option("--seed", o.seed, "master seed");
+  AddSeedOption(app, o.seed, "master seed");
   AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a world key, e.g. errors.detection_miss_rate=0.4");
   app.add_option("--crossover-rate", o.crossover_rate, "GA: chance a gene comes from parent 2")->check(CLI::Range(0.0, 1.0));

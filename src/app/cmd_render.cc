@@ -123,7 +123,7 @@ void PictureInPicture(render::Image& frame, const render::Image& inset, int scal
 void AddRenderOptions(CLI::App& app, RenderCommandOptions& o) {
   app.add_option("--world", o.world, "a physics world file (YAML)")->required();
   app.add_option("--params", o.params, "parameter file (YAML)")->required();
-  app.add_option("--seed", o.seed, "master seed: the run is evaluate's first replicate with this seed");
+  AddSeedOption(app, o.seed, "master seed: the run is evaluate's first replicate with this seed");
   app.add_option("--duration", o.duration_s, "simulated seconds of video; for a .png, the time of the still")
       ->check(CLI::Range(0.0, 1e7));
   app.add_option("--fps", o.fps, "video frames per second")->check(CLI::Range(1, 240));
@@ -153,7 +153,7 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   if (world.engine_id != "physics") {
     throw ConfigError(o.world, "engine", "formica render draws the physics world; this world's engine is '" + world.engine_id + "'");
   }
-  const Genome genome = LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id);
+  const Genome genome = LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry);
   const physics::PhysicsSpec& spec = physics::PhysicsDataOf(world).spec;
   for (int n : {choice.kind == CameraChoice::Kind::kRobot || choice.kind == CameraChoice::Kind::kFollow ? choice.robot : 0,
                 o.pip}) {

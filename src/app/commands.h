@@ -25,6 +25,11 @@ namespace formica::app {
 /// Adds `--threads N` (0 = all cores) and `--mpi`, which exclude each other.
 void AddParallelOptions(CLI::App& app, int& threads, bool& mpi);
 
+/// Adds `--seed N`: a whole number in [0, 2^64 - 1]. Anything else (a sign, a
+/// fraction, a value past 2^64 - 1) is refused naming --seed and the range, where
+/// CLI11's own conversion would wrap `-1` to 2^64 - 1.
+CLI::Option* AddSeedOption(CLI::App& app, std::uint64_t& seed, const std::string& help);
+
 /// The evaluator a command uses: the MPI job's where there is one, else `threads`.
 inline ga::BatchEvaluator& Pick(ga::BatchEvaluator& threads, ga::BatchEvaluator* mpi) { return mpi ? *mpi : threads; }
 
