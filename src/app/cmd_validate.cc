@@ -9,19 +9,6 @@
 namespace formica::app {
 
 namespace {
-// Prints a file's problems; returns how many there were.
-int Report(const std::string& path, const std::function<void()>& check) {
-  try {
-    check();
-  } catch (const ConfigError& e) {
-    const std::vector<ConfigError> problems = e.problems();
-    for (const ConfigError& p : problems) std::cerr << p.what() << "\n";
-    return static_cast<int>(problems.size());
-  }
-  std::cout << path << ": ok\n";
-  return 0;
-}
-
 // Where a URDF's package:// URIs are looked for: the folder above its own (so that
 // models/iant/iant.urdf finds package://iant/...), then the project's models/.
 physics::UrdfOptions UrdfPackagePaths(const std::string& path) {
@@ -40,37 +27,80 @@ physics::UrdfOptions UrdfPackagePaths(const std::string& path) {
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
+
+
+// What kind of file `root` is, from strong evidence only, and why; kind "" when it
+// cannot tell.
+struct Kind {
+  std::string kind;    // "world", "experiment", "parameter" or ""
+  std::string reason;  // "it has an `engine` key", ...
+  std::string controller;  // for a parameter file: the controller it is for
+};
+
+Kind KindOf(const ConfigNode& root, const Registry& registry) {
+  if (!root.IsMap()) return {"", "it is not a mapping of keys", ""};
+  const std::vector<std::string> keys = root.Keys();
+  if (keys.empty()) return {"", "it is empty", ""};
+  if (root.Has("engine")) return {"world", "it has an `engine` key", ""};
+  for (const char* k : {"conditions", "world"}) {
+    if (root.Has(k)) return {"experiment", std::string("it has a `") + k + "` key", ""};
+  }
+  if (root.Has("controller")) {
+    const ConfigNode c = root.Child("controller");
+    const std::string id = c.AsString();
+    if (!registry.FindController(id)) {
+      c.Fail("unknown controller '" + id + "' (known: " + registry.ControllerIds() + ")");
+    }
+    return {"parameter", "it has a `controller` key", id};
+  }
+  if (const std::string id = ControllerWithParameters(keys, registry); !id.empty()) {
+    return {"parameter", "its keys are all parameters of " + id, id};
+  }
+  std::string list;
+  for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+  return {"", "it has no key that tells (keys: " + list + ")", ""};
+}
+
+// Checks one file as the kind it is, saying which kind and why.
+void Check(const std::string& path, const Registry& registry, std::string& said) {
+  if (EndsWith(path, ".urdf")) {
+    said = "checked as a URDF robot model (its name ends in .urdf)";
+    physics::LoadRobotModel(path, UrdfPackagePaths(path));
+    return;
+  }
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  const Kind k = KindOf(root, registry);
+  if (k.kind.empty()) {
+    throw ConfigError(path, "", "cannot tell what kind of file this is: " + k.reason +
+                                    "; a world file has an `engine` key, an experiment file `world` and "
+                                    "`conditions`, a parameter file a `controller` key or only a "
+                                    "controller's parameters, a robot model ends in .urdf");
+  }
+  said = "checked as " + std::string(k.kind == "experiment" ? "an " : "a ") + k.kind + " file (" + k.reason + ")";
+  if (k.kind == "world") {
+    ReadWorldSpec(root, registry);
+  } else if (k.kind == "experiment") {
+    experiments::LoadExperiment(path, false, registry);
+  } else {
+    ReadGenome(root, registry.FindController(k.controller)->parameters(), k.controller, &registry);
+  }
+}
+
 }  // namespace
 
 int RunValidate(const std::vector<std::string>& paths, const Registry& registry) {
   int problems = 0;
   for (const std::string& path : paths) {
-    problems += Report(path, [&] {
-      if (EndsWith(path, ".urdf")) {
-        physics::LoadRobotModel(path, UrdfPackagePaths(path));
-        return;
-      }
-      const ConfigNode root = ConfigNode::LoadFile(path);
-      // A world file names its engine, an experiment file its conditions;
-      // anything else is read as a parameter file.
-      if (root.IsMap() && root.Has("engine")) {
-        ReadWorldSpec(root, registry);
-        return;
-      }
-      if (root.IsMap() && root.Has("conditions")) {
-        experiments::LoadExperiment(path, false, registry);
-        return;
-      }
-      std::string controller = "formica.cpfa";
-      if (root.IsMap() && root.Has("controller")) {
-        const ConfigNode c = root.Child("controller");
-        controller = c.AsString();
-        if (!registry.FindController(controller)) {
-          c.Fail("unknown controller '" + controller + "' (known: " + registry.ControllerIds() + ")");
-        }
-      }
-      ReadGenome(root, registry.FindController(controller)->parameters(), controller);
-    });
+    std::string said;
+    try {
+      Check(path, registry, said);
+      std::cout << path << ": ok, " << said << "\n";
+    } catch (const ConfigError& e) {
+      if (!said.empty()) std::cerr << path << ": " << said << "\n";
+      const std::vector<ConfigError> list = e.problems();
+      for (const ConfigError& p : list) std::cerr << p.what() << "\n";
+      problems += static_cast<int>(list.size());
+    }
   }
   return problems == 0 ? 0 : 2;
 }
