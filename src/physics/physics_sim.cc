@@ -1148,7 +1148,7 @@ std::shared_ptr<const EngineData> PhysicsEngine::Prepare(const WorldSpec& world,
                           FormatDouble(steps) + ")");
   }
   const double every = s.control_rate_hz / s.camera_rate_hz;
-  if (std::fabs(every - std::round(every)) > 1e-6 || std::round(every) < 1) {
+  if (s.detector == Detector::kCamera && (std::fabs(every - std::round(every)) > 1e-6 || std::round(every) < 1)) {
     throw ConfigError(root.Child("sensing").Location(), "sensing.camera.rate_hz",
                       "must divide robot.control_rate_hz (" + FormatDouble(s.control_rate_hz) + " Hz) into whole periods (got " +
                           FormatDouble(s.camera_rate_hz) + " Hz)");

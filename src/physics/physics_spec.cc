@@ -109,6 +109,39 @@ std::vector<KeyDoc> PhysicsKeys() {
   return docs;
 }
 
+namespace {
+// The node of `section`.`key` ("camera.rate_hz": one level down), if the file gives it.
+std::optional<ConfigNode> FindKey(const ConfigNode& root, const std::string& section, const std::string& key) {
+  auto n = root.Find(section);
+  const auto dot = key.find('.');
+  if (n && n->IsMap() && dot != std::string::npos) n = n->Find(key.substr(0, dot));
+  if (!n || !n->IsMap()) return std::nullopt;
+  return n->Find(dot == std::string::npos ? key : key.substr(dot + 1));
+}
+
+// See ReadPhysicsSpec: a ratio of rates that must be a whole number >= 1.
+void CheckRates(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& problems) {
+  const auto whole = [](double r) { return std::fabs(r - std::round(r)) <= 1e-6 && std::round(r) >= 1; };
+  const auto control = FindKey(root, "robot", "control_rate_hz");
+  const auto step = FindKey(root, "physics", "time_step_s");
+  const auto camera = FindKey(root, "sensing", "camera.rate_hz");
+  const std::string control_text = "robot.control_rate_hz (" + Fmt(s.control_rate_hz) + " Hz" + (control ? "" : ", the default") + ")";
+  const double steps = 1.0 / (s.control_rate_hz * s.time_step_s);
+  if (!whole(steps)) {
+    const ConfigNode& at = control ? *control : step ? *step : root;
+    problems.Add(ConfigError(at.Location(), control ? "robot.control_rate_hz" : "physics.time_step_s",
+                             "the control period of " + control_text + " must be a whole number of physics.time_step_s (" +
+                                 Fmt(s.time_step_s) + " s" + (step ? "" : ", the default") + ") steps (got " + Fmt(steps) + ")"));
+  }
+  if (s.detector == Detector::kCamera && !whole(s.control_rate_hz / s.camera_rate_hz)) {
+    const ConfigNode& at = camera ? *camera : control ? *control : root;
+    problems.Add(ConfigError(at.Location(), camera || !control ? "sensing.camera.rate_hz" : "robot.control_rate_hz",
+                             "sensing.camera.rate_hz (" + Fmt(s.camera_rate_hz) + " Hz" + (camera ? "" : ", the default") +
+                                 ") must divide " + control_text + " into whole periods"));
+  }
+}
+}  // namespace
+
 PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   PhysicsSpec s;
   Diagnostics problems;
@@ -300,6 +333,12 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
       }
     });
   }
+
+  // Rates that must divide (once each rate is valid): the control period into time
+  // steps, and (camera detector) the control rate into camera frames. Each is blamed
+  // on a key the file gives, the one of the pair it sets, so a default never points at
+  // a section the file does not have.
+  if (problems.empty()) CheckRates(root, s, problems);
 
   problems.ThrowIfAny();
   return s;
