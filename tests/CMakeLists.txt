@@ -25,6 +25,14 @@ target_compile_definitions(cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>"
 target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(cli_test formica)
 
+# Bad input of every kind (issue 14): exit code 2 and where the problem is.
+formica_add_test(input_cli_test
+  SOURCES app/input_cli_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS integration)
+target_compile_definitions(input_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+target_include_directories(input_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(input_cli_test formica)
+
 formica_add_test(ga_test
   SOURCES ga/ga_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)

@@ -1,0 +1,291 @@
+// Bad input as a hostile user gives it (issue 14): every problem is refused with
+// exit code 2 and names where it is (file:line, the --set override or the option).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "tests/app/cli_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using formica::testing::Outcome;
+using formica::testing::RunFormica;
+using formica::testing::Slurp;
+
+fs::path Scratch() { return formica::testing::Scratch("input-cli"); }
+
+const std::string kSrc = FORMICA_SOURCE_DIR;
+const std::string kGrid = kSrc + "/worlds/paper-grid.yaml";
+const std::string kPhysics = kSrc + "/worlds/paper-physics.yaml";
+const std::string kParams = kSrc + "/worlds/params/example.yaml";
+
+fs::path Write(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Expects exit code 2 and each of `words` in stderr.
+void ExpectRefused(const Outcome& o, const std::vector<std::string>& words) {
+  EXPECT_EQ(o.code, 2) << o.err;
+  for (const std::string& w : words) EXPECT_NE(o.err.find(w), std::string::npos) << "no '" << w << "' in:\n" << o.err;
+}
+
+// A short evaluation of `world` (refused input never gets to run it).
+std::string Evaluate(const std::string& world, const std::string& extra = "") {
+  return "evaluate --world " + world + " --params " + kParams + " --replicates 2 --threads 1 " + extra;
+}
+
+// The lines of a file.
+std::vector<std::string> LinesOf(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// The dotted paths of every mapping in a YAML file ("" for the top).
+void MappingPaths(const YAML::Node& n, const std::string& path, std::vector<std::string>& out) {
+  if (!n.IsMap()) return;
+  out.push_back(path);
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    MappingPaths(it->second, path.empty() ? it->first.Scalar() : path + "." + it->first.Scalar(), out);
+  }
+}
+
+// Tests that a key given twice is refused at its second occurrence, for every key
+// (top-level and nested) of the shipped grid world (issue 14, defect 11).
+TEST(InputCli, EveryDuplicatedKeyOfTheGridWorldIsRefusedAtItsLine) {
+  const fs::path dir = Scratch();
+  const std::vector<std::string> lines = LinesOf(Slurp(kGrid));
+  int keys = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& l = lines[i];
+    const auto colon = l.find(':');
+    const auto start = l.find_first_not_of(' ');
+    if (start == std::string::npos || l[start] == '#' || colon == std::string::npos) continue;
+    const std::string key = l.substr(start, colon - start);
+    // The copy goes right after the line (a mapping's copy has no children: still a duplicate).
+    std::string text;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      text += lines[k] + "\n";
+      if (k == i) text += l + "\n";
+    }
+    const fs::path world = Write(dir / ("dup-" + std::to_string(i) + ".yaml"), text);
+    SCOPED_TRACE(key);
+    ExpectRefused(RunFormica(Evaluate(world.string()), dir),
+                  {world.string() + ":" + std::to_string(i + 2) + ": " + key + ": duplicate key (first given at line " +
+                   std::to_string(i + 1) + ")"});
+    ++keys;
+  }
+  EXPECT_GE(keys, 15);
+  // The issue's case: the first `engine` no longer wins silently.
+  const fs::path both = Write(dir / "engines.yaml", "engine: grid\n" + Slurp(kGrid) + "engine: physics\n");
+  ExpectRefused(RunFormica(Evaluate(both.string()), dir), {"engines.yaml:", "engine: duplicate key"});
+}
+
+// Tests that a duplicated key is refused in parameter and experiment files as well.
+TEST(InputCli, DuplicateKeysInParameterAndExperimentFiles) {
+  const fs::path dir = Scratch();
+  const fs::path params = Write(dir / "p.yaml", Slurp(kParams) + "search_give_up: 0.5\n");
+  ExpectRefused(RunFormica("evaluate --world " + kGrid + " --params " + params.string() + " --replicates 2", dir),
+                {"p.yaml:", "search_give_up: duplicate key"});
+  const fs::path exp = Write(dir / "e.yaml", "world: " + kGrid + "\nseed: 1\nseed: 2\nconditions: [{name: a}]\n");
+  ExpectRefused(RunFormica("validate " + exp.string(), dir), {"e.yaml:3: seed: duplicate key (first given at line 2)"});
+}
+
+// Tests that every --set of an unknown key, under every mapping of the grid and the
+// physics world, names the override, not the file (issue 14, defect 13).
+TEST(InputCli, EverySetOfAnUnknownKeyNamesTheOverride) {
+  const fs::path dir = Scratch();
+  for (const std::string& world : {kGrid, kPhysics}) {
+    std::vector<std::string> paths;
+    MappingPaths(YAML::LoadFile(world), "", paths);
+    ASSERT_GE(paths.size(), 5u);
+    for (const std::string& p : paths) {
+      for (const std::string& key : {std::string("bogus"), std::string("bogus.key")}) {
+        const std::string set = (p.empty() ? "" : p + ".") + key + "=1";
+        const std::string field = (p.empty() ? "" : p + ".") + "bogus";
+        SCOPED_TRACE(set);
+        const Outcome o = RunFormica(Evaluate(world, "--set " + set), dir);
+        ExpectRefused(o, {"--set " + set + ": " + field + ": unknown key"});
+        EXPECT_EQ(o.err.find(world + ":"), std::string::npos) << o.err;
+      }
+    }
+  }
+}
+
+// Tests that every command refuses a seed outside [0, 2^64 - 1] with exit 2, naming
+// --seed, where CLI11 wrapped -1 to 2^64 - 1 (issue 14, defect 10).
+TEST(InputCli, EveryCommandRefusesAnOutOfRangeSeed) {
+  const fs::path dir = Scratch();
+  const std::string out = (dir / "out").string();
+  const std::vector<std::string> commands = {
+      "evaluate --world " + kGrid + " --params " + kParams,
+      "evolve --world " + kGrid + " --out " + out,
+      "compare --worlds " + kGrid + "," + kGrid + " --params " + kParams + " --out " + out,
+      "calibrate --world " + kPhysics + " --params " + kParams + " --out " + out + ".yaml",
+      "render --world " + kPhysics + " --params " + kParams + " --out " + out + ".png",
+      "experiment " + kSrc + "/tests/testdata/tiny-experiment.yaml --out " + out,
+      "validate " + kGrid,
+  };
+  for (const std::string& c : commands) {
+    for (const char* seed : {"-1", "18446744073709551616"}) {
+      SCOPED_TRACE(c + " --seed " + seed);
+      ExpectRefused(RunFormica(c + " --seed " + seed, dir), {"--seed"});
+      EXPECT_FALSE(fs::exists(out));
+    }
+  }
+  // The ends of the range are accepted.
+  EXPECT_EQ(RunFormica("evaluate --world " + kGrid + " --params " + kParams +
+                           " --replicates 2 --set evaluation.ticks=10 --seed 18446744073709551615", dir).code, 0);
+}
+
+// Tests that an unknown command is named with the known ones (issue 14, defect 19).
+TEST(InputCli, AnUnknownCommandIsNamed) {
+  const fs::path dir = Scratch();
+  ExpectRefused(RunFormica("bogus", dir), {"unknown command 'bogus'", "known: evaluate, evolve"});
+  ExpectRefused(RunFormica("bogus --world x", dir), {"unknown command 'bogus'"});
+}
+
+// Tests that the YAML parser's depth limit reads as that, with the line (defect 19).
+TEST(InputCli, DeepNestingIsNamed) {
+  const fs::path dir = Scratch();
+  const fs::path deep = Write(dir / "deep.yaml", "engine: grid\nname: " + std::string(500, '[') + std::string(500, ']') + "\n");
+  ExpectRefused(RunFormica("validate " + deep.string(), dir), {"deep.yaml:2: nested more than", "levels deep"});
+}
+
+// Tests that random-walk parameters in a CPFA world are refused as that, with or
+// without a `controller:` key (defect 19).
+TEST(InputCli, ParametersOfAnotherControllerAreNamed) {
+  const fs::path dir = Scratch();
+  const fs::path keyless = Write(dir / "walk.yaml", "search_give_up: 0.002\nturn_sigma: 0.3\n");
+  for (const std::string& p : {kSrc + "/worlds/params/random-walk.yaml", keyless.string()}) {
+    const Outcome o = RunFormica("evaluate --world " + kGrid + " --params " + p + " --replicates 2", dir);
+    ExpectRefused(o, {p + ":", "controller 'formica.random_walk'", "the world uses 'formica.cpfa'"});
+    EXPECT_EQ(o.err.find("unknown key"), std::string::npos) << o.err;
+  }
+}
+
+// Tests that input files that are not regular or too large are refused as that, exit
+// 2, whichever reader takes them (issue 14, defect 18).
+TEST(InputCli, InputFilesMustBeRegularAndSmall) {
+  const fs::path dir = Scratch();
+  const fs::path big = Write(dir / "big.yaml", "engine: grid\n");
+  fs::resize_file(big, (std::uintmax_t{16} << 20) + 1);
+  for (const std::string& bad : {std::string("/dev/zero"), dir.string(), big.string()}) {
+    const std::string words = bad == big.string() ? "larger than 16 MiB" : "not a regular file";
+    SCOPED_TRACE(bad);
+    ExpectRefused(RunFormica(Evaluate(bad), dir), {bad + ": ", words});
+    ExpectRefused(RunFormica("evaluate --world " + kGrid + " --params " + bad, dir), {bad + ": ", words});
+    ExpectRefused(RunFormica("validate " + bad, dir), {bad + ": ", words});
+    ExpectRefused(RunFormica("experiment " + bad + " --out " + (dir / "x").string(), dir), {bad + ": ", words});
+  }
+  const fs::path urdf = dir / "big.urdf";
+  fs::copy_file(big, urdf);
+  ExpectRefused(RunFormica("validate " + urdf.string(), dir), {urdf.string() + ": ", "larger than 16 MiB"});
+}
+
+// Tests that an override of one sigma reading replaces the file's other, by --set and
+// by an experiment's condition, and gives the result of the same sigma in the other
+// reading; both in one file stays an error at its line (issue 14, defect 14).
+TEST(InputCli, AnOverrideOfOneSigmaReadingReplacesTheOther) {
+  const fs::path dir = Scratch();
+  auto mean = [&](const std::string& set) {
+    const Outcome o = RunFormica(Evaluate(kGrid, "--set evaluation.ticks=200 --format json --set " + set), dir);
+    EXPECT_EQ(o.code, 0) << o.err;
+    return o.out;
+  };
+  // 0.45 m is 4.05 cells of 10/90 m.
+  const std::string metres = mean("errors.positional_sigma_m=0.45");
+  EXPECT_FALSE(metres.empty());
+  // The results (the JSON up to the file names and the wall time).
+  const auto numbers = [](const std::string& json) { return json.substr(0, json.find(",\"params\"")); };
+  EXPECT_EQ(numbers(metres), numbers(mean("errors.positional_sigma_cells=4.05")));
+  EXPECT_NE(numbers(metres), numbers(mean("errors.positional_sigma_cells=0")));
+  const fs::path both = Write(dir / "both.yaml", Slurp(kGrid) + "  positional_sigma_m: 0.1\n");
+  ExpectRefused(RunFormica(Evaluate(both.string()), dir), {"both.yaml:", "errors.positional_sigma_m: set exactly one"});
+  // An experiment's condition that sets metres on the grid world (which sets cells).
+  const fs::path exp = Write(dir / "e.yaml", "world: " + kGrid + "\nconditions:\n  - name: metres\n    set: {errors.positional_sigma_m: 0.45}\n");
+  const Outcome v = RunFormica("validate " + exp.string(), dir);
+  EXPECT_EQ(v.code, 0) << v.err;
+}
+
+// Tests that validate says which kind it took each file as and why, and refuses
+// files it cannot tell (a misspelt engine, an empty file, keys of no kind) with the
+// keys it saw (issue 14, defect 12).
+TEST(InputCli, ValidateSaysWhichKindAndWhy) {
+  const fs::path dir = Scratch();
+  const Outcome ok = RunFormica("validate " + kGrid + " " + kParams + " " + kSrc + "/worlds/params/random-walk.yaml " + kSrc +
+                                    "/worlds/experiments/paper.yaml " + kSrc + "/models/iant/iant.urdf",
+                                dir);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  for (const char* w : {"paper-grid.yaml: ok, checked as a world file (it has an `engine` key)",
+                        "example.yaml: ok, checked as a parameter file", "random-walk.yaml: ok, checked as a parameter file",
+                        "paper.yaml: ok, checked as an experiment file", "iant.urdf: ok, checked as a URDF"}) {
+    EXPECT_NE(ok.out.find(w), std::string::npos) << w << " not in\n" << ok.out;
+  }
+  std::string misspelt = Slurp(kGrid);
+  misspelt.replace(misspelt.find("engine:"), 7, "engin:");
+  const fs::path typo = Write(dir / "typo.yaml", misspelt);
+  ExpectRefused(RunFormica("validate " + typo.string(), dir),
+                {"typo.yaml: cannot tell what kind of file this is", "keys: name, engin, arena"});
+  ExpectRefused(RunFormica("validate " + Write(dir / "empty.yaml", "# nothing\n").string(), dir),
+                {"empty.yaml: cannot tell what kind of file this is: it is empty"});
+  ExpectRefused(RunFormica("validate " + Write(dir / "list.yaml", "- 1\n").string(), dir),
+                {"list.yaml: cannot tell", "not a mapping"});
+  // An experiment without conditions is checked as one (and its problem named).
+  const fs::path noconds = Write(dir / "noconds.yaml", "world: " + kGrid + "\n");
+  ExpectRefused(RunFormica("validate " + noconds.string(), dir),
+                {"noconds.yaml: checked as an experiment file (it has a `world` key)", "conditions: missing required field"});
+}
+
+// Tests that validate lists every problem of parameter and experiment files, not the
+// first (issue 14, defect 20).
+TEST(InputCli, ValidateListsEveryProblemOfParameterAndExperimentFiles) {
+  const fs::path dir = Scratch();
+  std::string text = Slurp(kParams);
+  text.replace(text.find("search_give_up:"), 15, "search_giveup:");
+  const fs::path params = Write(dir / "p.yaml", text + "bogus: 1\n");
+  const Outcome p = RunFormica("validate " + params.string(), dir);
+  ExpectRefused(p, {"search_giveup: unknown key", "bogus: unknown key", "search_give_up: missing required field"});
+  const fs::path exp = Write(dir / "e.yaml",
+                             "world: " + kGrid + "\nseed: -1\nreplicates: 0\nga: {population: 0, mutation_rate: 2}\n"
+                             "conditions:\n  - name: a\n    set: {errors.detection_miss_rate: 3}\n  - name: b\n"
+                             "curves: [nope]\n");
+  const Outcome e = RunFormica("validate " + exp.string(), dir);
+  ExpectRefused(e, {"e.yaml:2: seed: must be in [0, ", "e.yaml:3: replicates", "e.yaml:4: ga.population",
+                    "e.yaml:4: ga.mutation_rate", "e.yaml:6: conditions[0]", "e.yaml:9: curves[0]: no condition named 'nope'"});
+}
+
+// Tests that a physics world without a sensing section whose control rate does not
+// divide into time steps is blamed on the rate, not on the missing section, and that
+// the camera's rate does not bind the footprint detector (issue 14, defect 6).
+TEST(InputCli, RatesThatDoNotDivideAreBlamedOnTheRate) {
+  const fs::path dir = Scratch();
+  std::string text = Slurp(kPhysics);
+  text = text.substr(0, text.find("\nsensing:")) + "\n";  // sensing is the file's last section
+  text.replace(text.find("../models/iant/iant.urdf"), 24, kSrc + "/models/iant/iant.urdf");
+  auto with_rate = [&](const std::string& rate, const std::string& extra) {
+    std::string t = text;
+    t.replace(t.find("control_rate_hz: 10"), 19, "control_rate_hz: " + rate);
+    return Write(dir / ("rate-" + rate + (extra.empty() ? "" : "-camera") + ".yaml"), t + extra).string();
+  };
+  const std::string seven = with_rate("7", "");
+  const Outcome o7 = RunFormica("validate " + seven, dir);
+  ExpectRefused(o7, {seven + ":", ": robot.control_rate_hz: the control period of robot.control_rate_hz (7 Hz)",
+                     "whole number of physics.time_step_s"});
+  EXPECT_EQ(o7.err.find("missing required field"), std::string::npos) << o7.err;
+  const Outcome o15 = RunFormica("validate " + with_rate("15", ""), dir);
+  EXPECT_EQ(o15.code, 0) << o15.err;
+  const std::string camera = with_rate("15", "sensing: {detector: camera}\n");
+  ExpectRefused(RunFormica("validate " + camera, dir),
+                {camera + ":", ": robot.control_rate_hz: sensing.camera.rate_hz (10 Hz, the default) must divide"});
+}
+
+}  // namespace
