@@ -3,7 +3,7 @@
 set(FORMICA_TEST_LIBS formica_builtins)
 
 formica_add_test(core_test
-  SOURCES core/random_test.cc core/config_test.cc core/world_spec_test.cc core/params_test.cc
+  SOURCES core/random_test.cc core/config_test.cc core/diagnostics_test.cc core/world_spec_test.cc core/params_test.cc
           core/stats_test.cc core/parallel_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
 target_include_directories(core_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -46,6 +46,14 @@ formica_add_test(world_property_test
 target_compile_definitions(world_property_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
 target_include_directories(world_property_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(world_property_test formica)
+
+# Bad input of every kind (issue 14): exit code 2 and where the problem is.
+formica_add_test(input_cli_test
+  SOURCES app/input_cli_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS integration)
+target_compile_definitions(input_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
+target_include_directories(input_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(input_cli_test formica)
 
 formica_add_test(ga_test
   SOURCES ga/ga_test.cc

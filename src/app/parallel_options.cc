@@ -1,5 +1,8 @@
 #include "app/commands.h"
 
+#include <charconv>
+#include <limits>
+
 namespace formica::app {
 
 void AddParallelOptions(CLI::App& app, int& threads, bool& mpi) {
@@ -20,6 +23,22 @@ void RefuseWhereInapplicable(CLI::App& app, std::vector<ApplicableWhen> rules) {
       if (app.count(r.option) > 0 && !r.applies()) throw CLI::ValidationError(r.option, "does not apply: " + r.why);
     }
   });
+}
+
+CLI::Option* AddSeedOption(CLI::App& app, std::uint64_t& seed, const std::string& help) {
+  const CLI::Validator whole_number(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc() || ptr != end) {
+          return "must be a whole number in [0, " + std::to_string(std::numeric_limits<std::uint64_t>::max()) +
+                 "] (got '" + text + "')";
+        }
+        return "";
+      },
+      "UINT64");
+  return app.add_option("--seed", seed, help)->check(whole_number);
 }
 
 }  // namespace formica::app

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <functional>
 #include <sstream>
 
+#include "core/diagnostics.h"
 #include "core/engine.h"
 #include "core/hash.h"
 #include "core/registry.h"
@@ -12,29 +12,6 @@
 namespace formica {
 
 namespace {
-
-// Collects the problems of a file, so that one run reports all of them.
-class Problems {
- public:
-  // Runs `f`, keeping a ConfigError (or each of a ConfigErrors) it throws.
-  void Try(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const ConfigErrors& es) {
-      for (const ConfigError& e : es.errors()) list_.push_back(e);
-    } catch (const ConfigError& e) {
-      list_.push_back(e);
-    }
-  }
-  void Add(const ConfigError& e) { list_.push_back(e); }
-  void ThrowIfAny() const {
-    if (list_.size() == 1) throw list_.front();
-    if (!list_.empty()) throw ConfigErrors(list_);
-  }
-
- private:
-  std::vector<ConfigError> list_;
-};
 
 // Reads a `[x, y]` cell.
 Cell ReadCell(const ConfigNode& n) {
@@ -71,7 +48,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   WorldSpec w;
   w.file = root.file();
   w.duration_location = root.file();
-  Problems problems;
+  Diagnostics problems;
   root.RequireMap();
   // Engine (first: it names the extra sections the file may hold).
   problems.Try([&] {
@@ -218,13 +195,23 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     auto er = root.Find("errors");
     if (!er) return;
     er->ExpectKeys({"positional_sigma_cells", "positional_sigma_m", "detection_miss_rate"});
+    // Both readings written: an override of one replaces the file's other (as for the
+    // evaluation length); both in the file (or both overridden) is an error.
+    bool use_cells = true, use_metres = true;
     if (er->Has("positional_sigma_cells") && er->Has("positional_sigma_m")) {
-      problems.Add(er->Child("positional_sigma_m")
-                       .Error("set exactly one of errors.positional_sigma_cells and "
-                              "errors.positional_sigma_m, not both"));
+      const bool c_set = er->Child("positional_sigma_cells").Location().rfind("--set", 0) == 0;
+      const bool m_set = er->Child("positional_sigma_m").Location().rfind("--set", 0) == 0;
+      if (c_set == m_set) {
+        problems.Add(er->Child("positional_sigma_m")
+                         .Error("set exactly one of errors.positional_sigma_cells and "
+                                "errors.positional_sigma_m, not both"));
+      } else {
+        use_cells = c_set;
+        use_metres = m_set;
+      }
     }
     problems.Try([&] {
-      if (auto s = er->Find("positional_sigma_cells")) {
+      if (auto s = er->Find("positional_sigma_cells"); s && use_cells) {
         const double v = s->AsDouble();
         if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
         if (v > kMaxSigmaCells) s->Fail("must be at most " + FormatDouble(kMaxSigmaCells) + " cells (got " + FormatDouble(v) + ")");
@@ -233,7 +220,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
       }
     });
     problems.Try([&] {
-      if (auto s = er->Find("positional_sigma_m")) {
+      if (auto s = er->Find("positional_sigma_m"); s && use_metres) {
         const double v = s->AsDouble();
         if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
         if (!(v / w.arena.cell_m() <= kMaxSigmaCells)) {
@@ -275,10 +262,7 @@ WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverrid
   const ConfigNode root = ConfigNode::LoadFile(path, overrides);
   WorldSpec w = ReadWorldSpec(root, registry);
   // Identify the input: the file's bytes and the overrides.
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::uint64_t h = Fnv1a(ss.str());
+  std::uint64_t h = Fnv1a(ReadInputFile(path));
   for (const ConfigOverride& o : overrides) h = Fnv1a(o.path + "=" + o.value + "\n", h);
   w.hash = h;
   w.overrides = overrides;

@@ -5,6 +5,7 @@
 #include <functional>
 #include <numbers>
 
+#include "core/diagnostics.h"
 #include "core/world_spec.h"
 
 namespace formica::physics {
@@ -108,18 +109,43 @@ std::vector<KeyDoc> PhysicsKeys() {
   return docs;
 }
 
+namespace {
+// The node of `section`.`key` ("camera.rate_hz": one level down), if the file gives it.
+std::optional<ConfigNode> FindKey(const ConfigNode& root, const std::string& section, const std::string& key) {
+  auto n = root.Find(section);
+  const auto dot = key.find('.');
+  if (n && n->IsMap() && dot != std::string::npos) n = n->Find(key.substr(0, dot));
+  if (!n || !n->IsMap()) return std::nullopt;
+  return n->Find(dot == std::string::npos ? key : key.substr(dot + 1));
+}
+
+// See ReadPhysicsSpec: a ratio of rates that must be a whole number >= 1.
+void CheckRates(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& problems) {
+  const auto whole = [](double r) { return std::fabs(r - std::round(r)) <= 1e-6 && std::round(r) >= 1; };
+  const auto control = FindKey(root, "robot", "control_rate_hz");
+  const auto step = FindKey(root, "physics", "time_step_s");
+  const auto camera = FindKey(root, "sensing", "camera.rate_hz");
+  const std::string control_text = "robot.control_rate_hz (" + Fmt(s.control_rate_hz) + " Hz" + (control ? "" : ", the default") + ")";
+  const double steps = 1.0 / (s.control_rate_hz * s.time_step_s);
+  if (!whole(steps)) {
+    const ConfigNode& at = control ? *control : step ? *step : root;
+    problems.Add(ConfigError(at.Location(), control ? "robot.control_rate_hz" : "physics.time_step_s",
+                             "the control period of " + control_text + " must be a whole number of physics.time_step_s (" +
+                                 Fmt(s.time_step_s) + " s" + (step ? "" : ", the default") + ") steps (got " + Fmt(steps) + ")"));
+  }
+  if (s.detector == Detector::kCamera && !whole(s.control_rate_hz / s.camera_rate_hz)) {
+    const ConfigNode& at = camera ? *camera : control ? *control : root;
+    problems.Add(ConfigError(at.Location(), camera || !control ? "sensing.camera.rate_hz" : "robot.control_rate_hz",
+                             "sensing.camera.rate_hz (" + Fmt(s.camera_rate_hz) + " Hz" + (camera ? "" : ", the default") +
+                                 ") must divide " + control_text + " into whole periods"));
+  }
+}
+}  // namespace
+
 PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   PhysicsSpec s;
-  std::vector<ConfigError> problems;
-  auto attempt = [&](const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const ConfigErrors& es) {
-      for (const ConfigError& e : es.errors()) problems.push_back(e);
-    } catch (const ConfigError& e) {
-      problems.push_back(e);
-    }
-  };
+  Diagnostics problems;
+  auto attempt = [&](const std::function<void()>& f) { problems.Try(f); };
 
   // The sections and their sub-mappings accept only the keys listed.
   auto keys_of = [](const std::string& section, const std::string& sub) {
@@ -223,7 +249,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
 
   // Robot: the model file (relative to the world file) and the names in it.
   if (!sections[1]) {
-    problems.push_back(root.Error("robot: missing required section (robot.model names the URDF)"));
+    problems.Add(root.Error("robot: missing required section (robot.model names the URDF)"));
   } else if (sections[1]->IsMap()) {
     attempt([&] {
       const ConfigNode m = sections[1]->Child("model");
@@ -308,8 +334,13 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
     });
   }
 
-  if (problems.size() == 1) throw problems.front();
-  if (!problems.empty()) throw ConfigErrors(problems);
+  // Rates that must divide (once each rate is valid): the control period into time
+  // steps, and (camera detector) the control rate into camera frames. Each is blamed
+  // on a key the file gives, the one of the pair it sets, so a default never points at
+  // a section the file does not have.
+  if (problems.empty()) CheckRates(root, s, problems);
+
+  problems.ThrowIfAny();
   return s;
 }
 
@@ -327,38 +358,26 @@ std::string LocationOf(const ConfigNode& root, const std::string& dotted) {
 }
 
 void CheckTimeBase(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& s) {
-  std::vector<ConfigError> problems;
+  Diagnostics problems;
   const double steps = 1.0 / (s.control_rate_hz * s.time_step_s);
-  if (std::fabs(steps - std::round(steps)) > 1e-6 || std::round(steps) < 1) {
-    problems.emplace_back(LocationOf(root, "physics.time_step_s"), "physics.time_step_s",
-                          "the control period (1 / robot.control_rate_hz = " + Fmt(1.0 / s.control_rate_hz) +
-                              " s) must be a whole number of time steps (got " + Fmt(steps) + ")");
-  }
-  if (s.detector == Detector::kCamera) {
-    const double every = s.control_rate_hz / s.camera_rate_hz;
-    if (std::fabs(every - std::round(every)) > 1e-6 || std::round(every) < 1) {
-      problems.emplace_back(LocationOf(root, "sensing.camera.rate_hz"), "sensing.camera.rate_hz",
-                            "the camera rate (" + Fmt(s.camera_rate_hz) + " Hz) must divide robot.control_rate_hz (" +
-                                Fmt(s.control_rate_hz) + " Hz) into whole periods (got " + Fmt(every) + ")");
-    }
-  }
+  // (That the control period is a whole number of steps, and the camera's of control
+  // periods, ReadPhysicsSpec has checked, blaming the key the file sets.)
   const double periods = world.duration_s * s.control_rate_hz;
   if (std::fabs(periods - std::round(periods)) > 1e-6) {
-    problems.emplace_back(world.duration_location, world.duration_key,
-                          "must be a whole number of control periods of " + Fmt(1.0 / s.control_rate_hz) + " s (got " +
-                              Fmt(periods) + ")");
+    problems.Add(world.duration_location, world.duration_key,
+                 "must be a whole number of control periods of " + Fmt(1.0 / s.control_rate_hz) + " s (got " +
+                     Fmt(periods) + ")");
   } else if (std::round(periods) < 1) {
-    problems.emplace_back(world.duration_location, world.duration_key,
-                          "must last at least one control period of " + Fmt(1.0 / s.control_rate_hz) + " s (got " +
-                              Fmt(world.duration_s) + " s)");
+    problems.Add(world.duration_location, world.duration_key,
+                 "must last at least one control period of " + Fmt(1.0 / s.control_rate_hz) + " s (got " +
+                     Fmt(world.duration_s) + " s)");
   } else if (std::round(periods) * std::round(steps) > kMaxPhysicsSteps) {
-    problems.emplace_back(world.duration_location, world.duration_key,
+    problems.Add(world.duration_location, world.duration_key,
                           Fmt(world.duration_s) + " s is " + Fmt(std::round(periods) * std::round(steps)) +
-                              " physics steps of " + Fmt(s.time_step_s) + " s; at most " + Fmt(kMaxPhysicsSteps) +
-                              " steps per evaluation");
+                     " physics steps of " + Fmt(s.time_step_s) + " s; at most " + Fmt(kMaxPhysicsSteps) +
+                     " steps per evaluation");
   }
-  if (problems.size() == 1) throw problems.front();
-  if (!problems.empty()) throw ConfigErrors(problems);
+  problems.ThrowIfAny();
 }
 
 }  // namespace formica::physics

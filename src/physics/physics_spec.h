@@ -107,10 +107,9 @@ std::vector<KeyDoc> PhysicsKeys();
 /// nearest section above it is when it is not; the file when neither is.
 std::string LocationOf(const ConfigNode& root, const std::string& dotted);
 
-/// Checks the world's time base: the control period a whole number of time steps,
-/// the camera's rate dividing the control rate (camera detector), the evaluation a
-/// whole number of control periods, at least one, and at most kMaxPhysicsSteps
-/// physics steps. Throws ConfigErrors listing every problem.
+/// Checks the evaluation's length against the time base (whose rates ReadPhysicsSpec
+/// checked): a whole number of control periods, at least one, and at most
+/// kMaxPhysicsSteps physics steps. Throws a ConfigError at the length's key.
 void CheckTimeBase(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& spec);
 
 }  // namespace formica::physics

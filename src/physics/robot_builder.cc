@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
 
+#include "core/diagnostics.h"
 #include "physics/frames.h"
 
 namespace formica::physics {
@@ -59,7 +60,7 @@ double Extent(const Shape& s, const Eigen::Isometry3d& X_RS, const Eigen::Vector
 }  // namespace
 
 RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
-  std::vector<ConfigError> problems;
+  Diagnostics problems;
   RobotPlan plan;
 
   // Each link belongs to the body of its nearest ancestor-or-self that is the root
@@ -92,7 +93,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     const Joint* j = pj == parent_joint.end() ? nullptr : pj->second;
     if (j == nullptr || j->type != Joint::Type::kFixed) {
       if (j != nullptr && j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute) {
-        problems.emplace_back(At(model, j->line), "joint[" + j->name + "]",
+        problems.Add(At(model, j->line), "joint[" + j->name + "]",
                               "the physics world builds fixed, continuous and revolute joints only");
         continue;
       }
@@ -124,7 +125,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     }
     if (!(m > 0)) {
       const Link* l = find_link(b.link);
-      problems.emplace_back(At(model, l->line), "link[" + b.link + "]",
+      problems.Add(At(model, l->line), "link[" + b.link + "]",
                             "a moving body needs mass: give it (or a link fixed to it) an <inertial>");
       continue;
     }
@@ -161,7 +162,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
       const Eigen::Isometry3d X_GL = X_GR * X_R.at(name);
       for (const Shape& s : l->collisions) {
         if (s.kind == Shape::Kind::kMesh) {
-          problems.emplace_back(At(model, l->line), "link[" + name + "]/collision",
+          problems.Add(At(model, l->line), "link[" + name + "]/collision",
                                 "collision meshes are not supported by the physics world; use "
                                 "box, cylinder or sphere (meshes are for visuals)");
           continue;
@@ -176,12 +177,12 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
                    const char* key) {
     const Joint* j = model.FindJoint(joint_name);
     if (j == nullptr || (j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute)) {
-      problems.emplace_back(model.file, std::string("robot.") + key,
+      problems.Add(model.file, std::string("robot.") + key,
                             "'" + joint_name + "' is not a continuous or revolute joint of the model");
       return;
     }
     if (!j->has_limit || !(j->effort > 0) || !(j->velocity > 0)) {
-      problems.emplace_back(At(model, j->line), "joint[" + j->name + "]/limit",
+      problems.Add(At(model, j->line), "joint[" + j->name + "]/limit",
                             "a driven wheel needs <limit effort> > 0 and <limit velocity> > 0");
     }
     index = body_of.count(j->child) ? body_of[j->child] : -1;
@@ -193,7 +194,7 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
       if (s.kind == Shape::Kind::kCylinder || s.kind == Shape::Kind::kSphere) r = std::max(r, s.radius);
     }
     if (!(r > 0)) {
-      problems.emplace_back(At(model, l->line), "link[" + l->name + "]/collision",
+      problems.Add(At(model, l->line), "link[" + l->name + "]/collision",
                             "a driven wheel needs a cylinder or sphere collision");
     }
     plan.wheel_radius_m = std::max(plan.wheel_radius_m, r);
@@ -203,13 +204,12 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
   for (auto [name, X, key] : {std::tuple{spec.camera_link, &plan.X_RCamera, "camera_link"},
                               std::tuple{spec.carry_link, &plan.X_RCarry, "carry_link"}}) {
     if (model.FindLink(name) == nullptr) {
-      problems.emplace_back(model.file, std::string("robot.") + key, "the model has no link '" + name + "'");
+      problems.Add(model.file, std::string("robot.") + key, "the model has no link '" + name + "'");
     } else {
       *X = X_R.at(name);
     }
   }
-  if (problems.size() == 1) throw problems.front();
-  if (!problems.empty()) throw ConfigErrors(problems);
+  problems.ThrowIfAny();
 
   const Eigen::Vector3d pl = X_R.at(model.FindJoint(spec.left_wheel_joint)->child).translation();
   const Eigen::Vector3d pr = X_R.at(model.FindJoint(spec.right_wheel_joint)->child).translation();
@@ -337,18 +337,6 @@ RobotBodies BuildRobot(const RobotPlan& plan, const PhysicsSpec& spec, const Eig
   return out;
 }
 
-}  // namespace formica::physics
-
-namespace formica::physics {
-
-namespace {
-// Throws the problems found: one as a ConfigError, several as ConfigErrors.
-void ThrowAll(const std::vector<ConfigError>& problems) {
-  if (problems.size() == 1) throw problems.front();
-  if (!problems.empty()) throw ConfigErrors(problems);
-}
-}  // namespace
-
 std::vector<StartPose> StartPoses(const Vec2& nest_W, double nest_radius_m, double robot_radius_m, int robots) {
   constexpr double kPi = std::numbers::pi;
   constexpr double kTwoPi = 2 * kPi;
@@ -370,19 +358,19 @@ std::vector<StartPose> StartPoses(const Vec2& nest_W, double nest_radius_m, doub
 }
 
 void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& spec, const RobotPlan& plan) {
-  std::vector<ConfigError> problems;
+  Diagnostics problems;
   const double half = 0.5 * world.arena.size_m;
   if (world.arena.size_m > kMaxPhysicsArenaM) {
-    problems.emplace_back(LocationOf(root, "arena.size_m"), "arena.size_m",
+    problems.Add(LocationOf(root, "arena.size_m"), "arena.size_m",
                           "the physics world's arena is at most " + FormatDouble(kMaxPhysicsArenaM) + " m a side (got " +
                               FormatDouble(world.arena.size_m) + ")");
   }
   if (world.robots > kMaxPhysicsRobots) {
-    problems.emplace_back(LocationOf(root, "robots.count"), "robots.count",
+    problems.Add(LocationOf(root, "robots.count"), "robots.count",
                           "the physics world runs at most " + std::to_string(kMaxPhysicsRobots) + " robots (got " +
                               std::to_string(world.robots) + ")");
   }
-  ThrowAll(problems);
+  problems.ThrowIfAny();
 
   const Vec2 nest = world.arena.CellToWorld(world.arena.nest);
   const double reach = std::max(std::fabs(nest.x()), std::fabs(nest.y())) + spec.nest_radius_m;
@@ -390,7 +378,7 @@ void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpe
     // Blamed on the radius where a nest of the default radius would fit at that cell.
     const bool radius = std::max(std::fabs(nest.x()), std::fabs(nest.y())) + PhysicsSpec().nest_radius_m <= half;
     const std::string key = radius ? "physics.nest_radius_m" : "nest.cell";
-    problems.emplace_back(LocationOf(root, key), key,
+    problems.Add(LocationOf(root, key), key,
                           "the nest disc (radius " + FormatDouble(spec.nest_radius_m) + " m at (" + FormatDouble(nest.x()) +
                               ", " + FormatDouble(nest.y()) + ") m) reaches " + FormatDouble(reach) +
                               " m from the centre, beyond the fence at " + FormatDouble(half) + " m (nest.cell and physics.nest_radius_m)");
@@ -400,7 +388,7 @@ void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpe
   for (std::size_t i = 0; i < poses.size() && problems.empty(); ++i) {
     const double out = std::max(std::fabs(poses[i].x), std::fabs(poses[i].y)) + r;
     if (out > half) {
-      problems.emplace_back(LocationOf(root, "robots.count"), "robots.count",
+      problems.Add(LocationOf(root, "robots.count"), "robots.count",
                             std::to_string(world.robots) + " robots do not fit around the nest: robot " +
                                 std::to_string(i) + " would start at (" + FormatDouble(poses[i].x) + ", " +
                                 FormatDouble(poses[i].y) + ") m, its footprint (radius " + FormatDouble(r) +
@@ -412,7 +400,7 @@ void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpe
     for (std::size_t j = i + 1; j < poses.size(); ++j) {
       const double d = std::hypot(poses[i].x - poses[j].x, poses[i].y - poses[j].y);
       if (d < 2 * r) {
-        problems.emplace_back(LocationOf(root, "robots.count"), "robots.count",
+        problems.Add(LocationOf(root, "robots.count"), "robots.count",
                               "robots " + std::to_string(i) + " and " + std::to_string(j) + " would start " +
                                   FormatDouble(d) + " m apart, closer than two footprint radii (" +
                                   FormatDouble(2 * r) + " m)");
@@ -420,7 +408,7 @@ void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpe
       }
     }
   }
-  ThrowAll(problems);
+  problems.ThrowIfAny();
 }
 
 }  // namespace formica::physics

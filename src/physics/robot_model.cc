@@ -21,6 +21,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "core/config.h"
+#include "core/diagnostics.h"
 #include "core/error.h"
 
 namespace formica::physics {
@@ -187,15 +189,12 @@ class Reader {
  private:
   // Records a problem at `line` (0: the file as a whole).
   void Fail(int line, const std::string& field, const std::string& message) {
-    errors_.emplace_back(line > 0 ? file_ + ":" + std::to_string(line) : file_, field, message);
+    errors_.Add(line > 0 ? file_ + ":" + std::to_string(line) : file_, field, message);
   }
   void Fail(const XMLElement* e, const std::string& field, const std::string& message) {
     Fail(e->GetLineNum(), field, message);
   }
-  void ThrowIfAny() const {
-    if (errors_.size() == 1) throw errors_.front();
-    if (!errors_.empty()) throw ConfigErrors(errors_);
-  }
+  void ThrowIfAny() const { errors_.ThrowIfAny(); }
 
   // Reads attribute `attr` of `e` as exactly `n` finite numbers into `out`. Returns
   // false, leaving `out` alone, when it is absent (a problem only if `required`) or bad.
@@ -684,7 +683,7 @@ class Reader {
   std::map<std::string, std::size_t> parent_joint_;  // child link -> index of its joint
   std::map<std::string, std::size_t> link_index_;    // link name -> index in model_.links
   std::map<std::string, int> joint_line_;            // joint name -> line of its first definition
-  std::vector<ConfigError> errors_;
+  Diagnostics errors_;
 };
 
 }  // namespace
@@ -755,13 +754,7 @@ UrdfOptions DefaultUrdfOptions(const std::string& path) {
 }
 
 RobotModel LoadRobotModel(const std::string& path, const UrdfOptions& options) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw ConfigError(path, "", "is a directory, not a URDF file");
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  if (in) text << in.rdbuf();
-  if (!in || in.bad()) throw ConfigError(path, "", std::string("cannot read the file: ") + std::strerror(errno));
-  RobotModel model = Reader(path, options).Read(text.str());
+  RobotModel model = Reader(path, options).Read(ReadInputFile(path));
   model.file = path;
   return model;
 }
