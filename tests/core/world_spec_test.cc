@@ -195,7 +195,8 @@ TEST(WorldBounds, RatesThatDoNotDivideAreBlamedOnTheRates) {
                                 TestRegistry()));
   const ConfigError e = LoadError(kPhysics, {"sensing.detector=camera", "robot.control_rate_hz=15",
                                              "physics.time_step_s=0.022222222222222223"});
-  EXPECT_EQ(e.field(), "sensing.camera.rate_hz") << e.what();
+  // The camera rate is the default, so the rate the file sets is blamed.
+  EXPECT_EQ(e.field(), "robot.control_rate_hz") << e.what();
   EXPECT_NE(e.message().find("must divide robot.control_rate_hz (15 Hz)"), std::string::npos) << e.what();
 }
 
