@@ -58,6 +58,82 @@ TEST(ExperimentTest, PaperFileHasTheStudysConditions) {
   EXPECT_EQ(q.generations, 6);
 }
 
+// The conditions every reading's file holds (SPEC §5), by the sweep key of its positional error.
+std::vector<std::string> StudyConditions(const std::string& sigma_key, const std::vector<std::string>& sigmas) {
+  std::vector<std::string> names{"no-error"};
+  for (const std::string& v : sigmas) names.push_back(sigma_key + "=" + v);
+  for (const char* d : {"0.2", "0.4", "0.6", "0.8"}) names.push_back(std::string("detection_miss_rate=") + d);
+  names.push_back("combined");
+  return names;
+}
+
+std::vector<std::string> Names(const ExperimentSpec& s) {
+  std::vector<std::string> names;
+  for (const Condition& c : s.conditions) names.push_back(c.name);
+  return names;
+}
+
+// Tests that the three readings' experiment files (cells, metres, 8 cm cells)
+// load with every condition of the study, 10 replicates and the quick budget,
+// and that each condition's world has the sigma in cells its reading gives:
+// the number as cells; metres over the 10/90 m cell (0.45 m is 4.05 cells);
+// cm / 8 (45 cm is 5.625 cells).
+TEST(ExperimentTest, EveryReadingsFileHasTheStudysConditionsAndSigmas) {
+  const std::vector<double> cm{15, 30, 45, 60, 75, 90, 100};
+  struct Reading {
+    const char* file;
+    std::vector<std::string> sigma_names;
+    const char* sigma_key;
+    double cells_per_cm;
+    ErrorSpec::SigmaReading reading;
+  };
+  const double cell_m = 10.0 / 90;
+  const Reading readings[] = {
+      {"paper.yaml", {"15", "30", "45", "60", "75", "90", "100"}, "positional_sigma_cells", 1.0,
+       ErrorSpec::SigmaReading::kCells},
+      {"paper-metres.yaml", {"0.15", "0.3", "0.45", "0.6", "0.75", "0.9", "1"}, "positional_sigma_m", 0.01 / cell_m,
+       ErrorSpec::SigmaReading::kMetres},
+      {"paper-8cm.yaml", {"1.875", "3.75", "5.625", "7.5", "9.375", "11.25", "12.5"}, "positional_sigma_cells", 1.0 / 8,
+       ErrorSpec::SigmaReading::kCells},
+  };
+  for (const Reading& r : readings) {
+    SCOPED_TRACE(r.file);
+    const std::string path = std::string(FORMICA_SOURCE_DIR) + "/worlds/experiments/" + r.file;
+    const ExperimentSpec s = LoadExperiment(path, false, testing::TestRegistry());
+    EXPECT_EQ(Names(s), StudyConditions(r.sigma_key, r.sigma_names));
+    EXPECT_EQ(s.replicates, 10);
+    EXPECT_EQ(s.settings.population, 100);
+    EXPECT_EQ(s.generations, 100);
+    EXPECT_EQ(s.evaluations, 8);
+    EXPECT_EQ(s.validation_layouts, 100);
+    EXPECT_EQ(s.swap_layouts, 100);
+    EXPECT_EQ(s.baseline, "no-error");
+    EXPECT_EQ(s.swap_worlds.size(), 12u);
+    EXPECT_EQ(s.condition("no-error").world.errors.positional_sigma_cells, 0);
+    EXPECT_EQ(s.condition("no-error").world.errors.detection_miss_rate, 0);
+    for (std::size_t k = 0; k < cm.size(); ++k) {
+      const Condition& c = s.condition(std::string(r.sigma_key) + "=" + r.sigma_names[k]);
+      EXPECT_NEAR(c.world.errors.positional_sigma_cells, cm[k] * r.cells_per_cm, 1e-12) << c.name;
+      EXPECT_EQ(c.world.errors.sigma_reading, r.reading) << c.name;
+      EXPECT_EQ(c.world.errors.detection_miss_rate, 0) << c.name;
+    }
+    const Condition& combined = s.condition("combined");
+    EXPECT_NEAR(combined.world.errors.positional_sigma_cells, 45 * r.cells_per_cm, 1e-12);
+    EXPECT_EQ(combined.world.errors.sigma_reading, r.reading);
+    EXPECT_EQ(combined.world.errors.detection_miss_rate, 0.4);
+    EXPECT_EQ(s.condition("detection_miss_rate=0.8").world.errors.positional_sigma_cells, 0);
+    const ExperimentSpec q = LoadExperiment(path, true, testing::TestRegistry());
+    EXPECT_EQ(q.replicates, 2);
+    EXPECT_EQ(q.generations, 6);
+    EXPECT_EQ(q.swap_layouts, 10);
+  }
+  // The two figures the issue names, exactly as the world converts them.
+  const ExperimentSpec m = LoadExperiment(FORMICA_SOURCE_DIR "/worlds/experiments/paper-metres.yaml", false, testing::TestRegistry());
+  EXPECT_DOUBLE_EQ(m.condition("positional_sigma_m=0.45").world.errors.positional_sigma_cells, 0.45 / cell_m);
+  const ExperimentSpec e = LoadExperiment(FORMICA_SOURCE_DIR "/worlds/experiments/paper-8cm.yaml", false, testing::TestRegistry());
+  EXPECT_EQ(e.condition("positional_sigma_cells=5.625").world.errors.positional_sigma_cells, 5.625);
+}
+
 // Tests bad experiment files: unknown keys, empty sweeps, both sigma readings in one condition.
 TEST(ExperimentTest, BadFilesNameLineAndField) {
   ExpectError("conditions:\n  - name: a\n    sett: {}\n", 4, "conditions[0].sett", "unknown key");
