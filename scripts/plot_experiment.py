@@ -162,6 +162,12 @@ def main():
     res = read(os.path.join(t, "resources_vs_error.csv"))
     params = read(os.path.join(t, "parameters.csv"))
     swap = read(os.path.join(t, "swap.csv"))
+    swap_all_path = os.path.join(t, "swap_all.csv")
+    swap_all = read(swap_all_path) if os.path.exists(swap_all_path) else []
+    for r in swap_all:
+        lo, hi = r["pct_ci95_low"], r["pct_ci95_high"]
+        r["pct_interval"] = "[%.2f, %.2f]" % (float(lo), float(hi)) if lo and hi else ""
+        r["pairs_won"] = f"{r['pairs_evolved_better']} of {r['pairs']}"
     conditions = [r["condition"] for r in res]
     for cond in conditions:
         fitness_figure(gens, cond, os.path.join(f, f"fitness_{cond}.png"))
@@ -207,6 +213,21 @@ def main():
               {"mean_baseline_genome": two, "mean_evolved_genome": two, "pct_difference": two, "t": two, "p": pval}),
         "",
         "![](figures/swap.png)" if swap else "",
+        "",
+        "## Parameter swapping over all replicates",
+        "",
+        f"In each error world, every replicate's final mean genome of that world against every replicate's of "
+        f"`{meta['baseline']}`, on the same {meta['swap_layouts']} layouts (not one chosen genome each). Difference = "
+        "mean of the world's replicate means minus the baseline's (= the mean over the replicate pairs); 95% "
+        "interval: Welch's two-sample t-interval over the two sets of replicate means (docs/experiments.md); "
+        "per pair in tables/swap_pairs.csv.",
+        "",
+        table(swap_all, [("world", "world"), ("replicates", "replicates"), (f"{meta['baseline']} genomes", "mean_baseline_genomes"),
+                         ("evolved genomes", "mean_evolved_genomes"), ("difference", "difference"),
+                         ("difference %", "pct_difference"), ("95% interval %", "pct_interval"), ("p (Welch)", "welch_p"),
+                         ("pairs won", "pairs_won")],
+              {"mean_baseline_genomes": two, "mean_evolved_genomes": two, "difference": two, "pct_difference": two,
+               "welch_p": lambda v: pval(v) if v else ""}) if swap_all else "",
         "",
         "## Evolved parameters (final mean genomes, mean over replicates)",
         "",

@@ -67,6 +67,90 @@ std::vector<double> Completed(const std::vector<EvaluationResult>& results) {
   return out;
 }
 
+// The swap test's evaluations in one world: [replicate][layout] for the world's
+// own replicates' final mean genomes and for the baseline's.
+struct SwapRuns {
+  std::vector<std::vector<EvaluationResult>> own, base;
+};
+
+// Runs every replicate's final mean genome of the world and of the baseline on
+// the swap layouts, as one batch: each genome once per layout.
+SwapRuns RunSwap(const Condition& c, const std::vector<Replicate>& own, const std::vector<Replicate>& base,
+                 const ExperimentSpec& spec, ga::BatchEvaluator& ev, const RunOptions& o, std::ostream& log) {
+  std::vector<Genome> genomes;  // the world's replicates, then the baseline's
+  for (const Replicate& r : own) genomes.push_back(r.mean_genome);
+  for (const Replicate& r : base) genomes.push_back(r.mean_genome);
+  const auto n = static_cast<std::size_t>(spec.swap_layouts);
+  std::vector<ga::EvaluationTask> tasks;
+  for (std::size_t g = 0; g < genomes.size(); ++g) {
+    for (std::size_t i = 0; i < n; ++i) tasks.push_back({g, SwapSeeds(spec, static_cast<int>(i))});
+  }
+  const std::vector<EvaluationResult> results = ev.EvaluateAll(c.world, genomes, tasks);
+  const std::string what = "swap in " + c.name;
+  auto label = [&](std::size_t k) {
+    const std::size_t g = k / n;
+    return (g < own.size() ? "own replicate " + std::to_string(g) : "baseline replicate " + std::to_string(g - own.size())) +
+           " layout " + std::to_string(k % n);
+  };
+  const ga::FailureCount count = ga::ApplyFailurePolicy(results, o.failures, what, label);
+  if (count.failed > 0) log << ga::DescribeFailures(results, count, o.failures, what, label) << "\n";
+  SwapRuns runs;
+  for (std::size_t g = 0; g < genomes.size(); ++g) {
+    (g < own.size() ? runs.own : runs.base).emplace_back(results.begin() + static_cast<std::ptrdiff_t>(g * n),
+                                                          results.begin() + static_cast<std::ptrdiff_t>((g + 1) * n));
+  }
+  return runs;
+}
+
+// The swap over all replicates in one world (docs/experiments.md, "The swap
+// over all replicates"). With every genome on the same layouts, the mean of the
+// R x R pair differences is the world's replicate mean minus the baseline's, so
+// its interval is Welch's over the two sets of replicate means.
+struct AllReplicatesSwap {
+  std::vector<std::size_t> layouts;  // the layouts where every genome completed
+  std::vector<double> own, base;     // each replicate's mean over those layouts
+  double own_mean = NAN, own_sd = NAN, base_mean = NAN, base_sd = NAN;
+  double difference = NAN, half_width = NAN;  // own - baseline, and its 95% half-width
+  double pct = NAN, pct_half_width = NAN;     // the same as % of the baseline mean
+  TTest welch{NAN, NAN, NAN};
+  int pairs_better = 0;  // replicate pairs whose own genome collected more
+};
+
+AllReplicatesSwap SummarizeAllReplicates(const SwapRuns& runs) {
+  AllReplicatesSwap s;
+  const std::size_t n = runs.own.front().size();
+  for (std::size_t i = 0; i < n; ++i) {
+    bool all_ok = true;
+    for (const auto* side : {&runs.own, &runs.base}) {
+      for (const auto& r : *side) all_ok = all_ok && r[i].ok;
+    }
+    if (all_ok) s.layouts.push_back(i);
+  }
+  if (s.layouts.empty()) return s;
+  for (const auto& [side, means] : {std::pair{&runs.own, &s.own}, std::pair{&runs.base, &s.base}}) {
+    for (const auto& r : *side) {
+      double sum = 0;
+      for (std::size_t i : s.layouts) sum += r[i].collected;
+      means->push_back(sum / static_cast<double>(s.layouts.size()));
+    }
+  }
+  for (double a : s.own) {
+    for (double b : s.base) s.pairs_better += a > b ? 1 : 0;
+  }
+  const Summary so = Summarize(s.own), sb = Summarize(s.base);
+  s.own_mean = so.mean;
+  s.base_mean = sb.mean;
+  s.difference = so.mean - sb.mean;
+  s.pct = sb.mean != 0 ? 100.0 * s.difference / sb.mean : NAN;
+  if (so.n < 2 || sb.n < 2) return s;
+  s.own_sd = so.sd;
+  s.base_sd = sb.sd;
+  s.welch = WelchTTest(s.own, s.base);
+  s.half_width = StudentTQuantile(0.05, s.welch.dof) * std::sqrt(so.sd * so.sd / so.n + sb.sd * sb.sd / sb.n);
+  s.pct_half_width = sb.mean != 0 ? 100.0 * s.half_width / sb.mean : NAN;
+  return s;
+}
+
 }  // namespace
 
 void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream& log) {
@@ -204,21 +288,28 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
     }
   }
 
-  // 4. Parameter swapping: in each error world, the baseline's genome and the
-  //    world's own genome on the same layouts (the same seeds for both).
-  std::ostringstream swap, swap_raw;
+  // 4. Parameter swapping. In each swap world, every replicate's final mean genome
+  //    of that world and of the baseline run on the same swap layouts (the same
+  //    seeds for all; one batch, each genome once per layout). The study's form
+  //    takes one genome each (the replicate best on the validation layouts); the
+  //    all-replicates form sets every own replicate against every baseline one.
+  std::ostringstream swap, swap_raw, swap_all, swap_pairs, swap_all_raw;
   swap << "world,baseline,n,mean_baseline_genome,sd_baseline_genome,mean_evolved_genome,sd_evolved_genome,"
           "pct_difference,t,dof,p,welch_t,welch_dof,welch_p,paired_t,paired_dof,paired_p\n";
   swap_raw << "world,layout,baseline_genome,evolved_genome\n";
-  const Genome& base = reps[spec.baseline][static_cast<std::size_t>(best_rep[spec.baseline])].mean_genome;
+  swap_all << "world,baseline,replicates,baseline_replicates,layouts,mean_baseline_genomes,sd_baseline_genomes,"
+              "mean_evolved_genomes,sd_evolved_genomes,difference,difference_ci95_low,difference_ci95_high,"
+              "pct_difference,pct_ci95_low,pct_ci95_high,welch_t,welch_dof,welch_p,pairs,pairs_evolved_better\n";
+  swap_pairs << "world,replicate,baseline_replicate,layouts,mean_baseline_genome,mean_evolved_genome,difference,"
+                "pct_difference\n";
+  swap_all_raw << "world,genome,replicate,layout,collected\n";
+  const std::vector<Replicate>& base_reps = reps[spec.baseline];
   for (const std::string& wname : spec.swap_worlds) {
     const Condition& c = spec.condition(wname);
-    const Genome& own = reps[c.name][static_cast<std::size_t>(best_rep[c.name])].mean_genome;
-    const std::vector<EvaluationResult> ra =
-        Collect(c.world, base, SwapSeeds, spec, spec.swap_layouts, ev, o, "swap in " + c.name + " (baseline genome)", log);
-    const std::vector<EvaluationResult> rb =
-        Collect(c.world, own, SwapSeeds, spec, spec.swap_layouts, ev, o, "swap in " + c.name + " (own genome)", log);
-    // Paired: a layout counts where both genomes' evaluations completed.
+    const SwapRuns runs = RunSwap(c, reps[c.name], base_reps, spec, ev, o, log);
+    // The study's form: the two chosen genomes, paired where both completed.
+    const std::vector<EvaluationResult>& ra = runs.base[static_cast<std::size_t>(best_rep[spec.baseline])];
+    const std::vector<EvaluationResult>& rb = runs.own[static_cast<std::size_t>(best_rep[c.name])];
     std::vector<double> a, b;
     for (std::size_t i = 0; i < ra.size(); ++i) {
       if (!ra[i].ok || !rb[i].ok) continue;
@@ -234,6 +325,29 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
     swap << CsvCell(c.name) << "," << CsvCell(spec.baseline) << "," << a.size() << "," << F(sa.mean) << "," << F(sa.sd) << "," << F(sb.mean)
          << "," << F(sb.sd) << "," << F(pct) << "," << F(st.t) << "," << F(st.dof) << "," << F(st.p) << "," << F(wt.t)
          << "," << F(wt.dof) << "," << F(wt.p) << "," << F(pt.t) << "," << F(pt.dof) << "," << F(pt.p) << "\n";
+    // Over all replicates: each genome's mean over the layouts where every genome completed.
+    const AllReplicatesSwap all = SummarizeAllReplicates(runs);
+    for (std::size_t i = 0; i < all.own.size(); ++i) {
+      for (std::size_t j = 0; j < all.base.size(); ++j) {
+        const double d = all.own[i] - all.base[j];
+        swap_pairs << CsvCell(c.name) << "," << i << "," << j << "," << all.layouts.size() << "," << F(all.base[j]) << ","
+                   << F(all.own[i]) << "," << F(d) << "," << (all.base[j] != 0 ? F(100.0 * d / all.base[j]) : "") << "\n";
+      }
+    }
+    for (const auto& [side, rs] : {std::pair{"evolved", &runs.own}, std::pair{"baseline", &runs.base}}) {
+      for (std::size_t r = 0; r < rs->size(); ++r) {
+        for (std::size_t i : all.layouts) {
+          swap_all_raw << CsvCell(c.name) << "," << side << "," << r << "," << i << "," << F((*rs)[r][i].collected) << "\n";
+        }
+      }
+    }
+    auto opt = [](double v) { return std::isfinite(v) ? F(v) : std::string(); };
+    swap_all << CsvCell(c.name) << "," << CsvCell(spec.baseline) << "," << all.own.size() << "," << all.base.size() << ","
+             << all.layouts.size() << "," << opt(all.base_mean) << "," << opt(all.base_sd) << "," << opt(all.own_mean) << ","
+             << opt(all.own_sd) << "," << opt(all.difference) << "," << opt(all.difference - all.half_width) << ","
+             << opt(all.difference + all.half_width) << "," << opt(all.pct) << "," << opt(all.pct - all.pct_half_width)
+             << "," << opt(all.pct + all.pct_half_width) << "," << opt(all.welch.t) << "," << opt(all.welch.dof) << ","
+             << opt(all.welch.p) << "," << all.own.size() * all.base.size() << "," << all.pairs_better << "\n";
   }
 
   // 5. Tables (atomic), figures (a script) and the report.
@@ -245,6 +359,9 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
   WriteFileAtomic((t / "generations.csv").string(), generations.str());
   WriteFileAtomic((t / "swap.csv").string(), swap.str());
   WriteFileAtomic((t / "swap_layouts.csv").string(), swap_raw.str());
+  WriteFileAtomic((t / "swap_all.csv").string(), swap_all.str());
+  WriteFileAtomic((t / "swap_pairs.csv").string(), swap_pairs.str());
+  WriteFileAtomic((t / "swap_all_layouts.csv").string(), swap_all_raw.str());
   nlohmann::json meta;
   meta["name"] = spec.name;
   meta["experiment_file"] = spec.file;

@@ -2,7 +2,8 @@
 /// @file
 /// Runs an experiment: every condition's GA replicates (resumable), then the
 /// re-evaluation of the evolved genomes, the evolved parameters, the parameter
-/// swap with t-tests, CSV tables, figures and a report.
+/// swap (the study's, one genome each, with t-tests; and over all replicates),
+/// CSV tables, figures and a report.
 
 #include <ostream>
 #include <string>

@@ -101,6 +101,7 @@ TEST(ExperimentCliTest, QuickPaperProducesEverything) {
   const std::string report = Slurp(dir / "q" / "report.md");
   EXPECT_NE(report.find("## Parameter swapping"), std::string::npos);
   EXPECT_NE(report.find("figures/swap.png"), std::string::npos);
+  EXPECT_NE(report.find("## Parameter swapping over all replicates"), std::string::npos);
 }
 #endif
 

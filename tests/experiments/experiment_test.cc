@@ -1,7 +1,9 @@
 #include "experiments/experiment.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -21,6 +23,14 @@ fs::path Scratch(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
+}
+
+// Run options for a test: into `dir`, on 2 threads.
+RunOptions Options(const fs::path& dir) {
+  RunOptions o;
+  o.out = dir.string();
+  o.threads = 2;
+  return o;
 }
 
 // Writes an experiment file next to the paper world's folder layout and loads it.
@@ -160,9 +170,7 @@ TEST(ExperimentTest, ReplicateSeedsByName) {
 TEST(ExperimentTest, SwapIsPairedAndRerunIsIdentical) {
   const ExperimentSpec s = LoadExperiment(kTiny, false, testing::TestRegistry());
   const fs::path dir = Scratch("tiny");
-  RunOptions o;
-  o.out = dir.string();
-  o.threads = 2;
+  RunOptions o = Options(dir);
   std::ostringstream log;
   RunExperiment(s, o, log);
   const std::string swap = ReadFile((dir / "tables" / "swap_layouts.csv").string());
@@ -178,7 +186,8 @@ TEST(ExperimentTest, SwapIsPairedAndRerunIsIdentical) {
   EXPECT_EQ(swap, expect.str());
   // Every table exists and is not empty.
   for (const char* t : {"conditions.csv", "validation.csv", "resources_vs_error.csv", "parameters.csv", "generations.csv",
-                        "swap.csv", "swap_layouts.csv", "experiment.json"}) {
+                        "swap.csv", "swap_layouts.csv", "swap_all.csv", "swap_pairs.csv", "swap_all_layouts.csv",
+                        "experiment.json"}) {
     EXPECT_GT(fs::file_size(dir / "tables" / t), 20u) << t;
   }
   std::map<std::string, std::string> before;
@@ -187,6 +196,100 @@ TEST(ExperimentTest, SwapIsPairedAndRerunIsIdentical) {
   o.resume = true;
   RunExperiment(s, o, log);
   for (const auto& [name, text] : before) EXPECT_EQ(ReadFile((dir / "tables" / name).string()), text) << name;
+}
+
+// The rows of a CSV text (no quoted commas in these tables), header first.
+std::vector<std::vector<std::string>> CsvRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream is(text);
+  for (std::string line; std::getline(is, line);) {
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// Tests the swap over all replicates on a tiny experiment whose swap worlds are
+// the baseline itself and an error world: one row per world with every
+// replicate; in the baseline world (the same genomes on both sides) the
+// difference is exactly 0, as is each genome's against itself; in the error world each
+// pair's means equal direct evaluations of the replicates' final mean genomes
+// on the swap layouts, and the world's difference is their mean; the study's
+// one-genome swap is unchanged beside it.
+TEST(ExperimentTest, SwapOverAllReplicates) {
+  const ExperimentSpec s = LoadText("all.yaml",
+                                    "name: tiny-all\nseed: 4\nreplicates: 2\n"
+                                    "ga: {population: 6, generations: 3, evaluations: 1}\n"
+                                    "validation_layouts: 4\nswap_layouts: 5\nbaseline: no-error\n"
+                                    "swap_worlds: [no-error, detection_miss_rate=0.5]\n"
+                                    "conditions:\n  - name: no-error\n"
+                                    "  - sweep: errors.detection_miss_rate\n    values: [0.5]\n");
+  const fs::path dir = Scratch("tiny-all");
+  std::ostringstream log;
+  RunExperiment(s, Options(dir), log);
+  const auto all = CsvRows(ReadFile((dir / "tables" / "swap_all.csv").string()));
+  ASSERT_EQ(all.size(), 3u);
+  const std::vector<std::string>& h = all[0];
+  auto col = [&](const std::vector<std::string>& row, const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    EXPECT_NE(it, h.end()) << name;
+    return it == h.end() ? std::string() : row[static_cast<std::size_t>(it - h.begin())];
+  };
+  EXPECT_EQ(col(all[1], "world"), "no-error");
+  EXPECT_EQ(col(all[2], "world"), "detection_miss_rate=0.5");
+  for (int k : {1, 2}) {
+    EXPECT_EQ(col(all[k], "replicates"), "2");
+    EXPECT_EQ(col(all[k], "baseline_replicates"), "2");
+    EXPECT_EQ(col(all[k], "layouts"), "5");
+    EXPECT_EQ(col(all[k], "pairs"), "4");
+  }
+  // The same genomes on both sides: exactly no difference, and an interval around it.
+  EXPECT_EQ(col(all[1], "difference"), "0");
+  EXPECT_EQ(col(all[1], "pct_difference"), "0");
+  EXPECT_EQ(col(all[1], "welch_p"), "1");
+  EXPECT_LE(std::stod(col(all[1], "difference_ci95_low")), 0);
+  EXPECT_GE(std::stod(col(all[1], "difference_ci95_high")), 0);
+  // The error world, against direct evaluations.
+  const Condition& w = s.condition("detection_miss_rate=0.5");
+  const auto& specs = w.world.controller->parameters();
+  auto mean_on_swap_layouts = [&](const std::string& cond, int r) {
+    const Genome g = LoadGenomeFile((dir / "runs" / cond / ("rep" + std::to_string(r)) / "mean.yaml").string(), specs,
+                                    "formica.cpfa");
+    double sum = 0;
+    for (int i = 0; i < s.swap_layouts; ++i) sum += Evaluate(w.world, g, SwapSeeds(s, i)).collected;
+    return sum / s.swap_layouts;
+  };
+  const double own[2] = {mean_on_swap_layouts(w.name, 0), mean_on_swap_layouts(w.name, 1)};
+  const double base[2] = {mean_on_swap_layouts("no-error", 0), mean_on_swap_layouts("no-error", 1)};
+  const auto pairs = CsvRows(ReadFile((dir / "tables" / "swap_pairs.csv").string()));
+  ASSERT_EQ(pairs.size(), 9u);  // header, 4 pairs in each of 2 worlds
+  // In the baseline world a pair (i, i) is one genome against itself, and (i, j) is (j, i) negated.
+  std::map<std::pair<int, int>, std::string> same;
+  for (const auto& row : pairs) {
+    if (row[0] == "no-error") same[{std::stoi(row[1]), std::stoi(row[2])}] = row[6];
+  }
+  ASSERT_EQ(same.size(), 4u);
+  EXPECT_EQ(same[std::pair(0, 0)], "0");
+  EXPECT_EQ(same[std::pair(1, 1)], "0");
+  EXPECT_EQ(std::stod(same[std::pair(0, 1)]), -std::stod(same[std::pair(1, 0)]));
+  int checked = 0;
+  for (const auto& row : pairs) {
+    if (row[0] != w.name) continue;
+    const int i = std::stoi(row[1]), j = std::stoi(row[2]);
+    EXPECT_DOUBLE_EQ(std::stod(row[4]), base[j]);
+    EXPECT_DOUBLE_EQ(std::stod(row[5]), own[i]);
+    EXPECT_DOUBLE_EQ(std::stod(row[6]), own[i] - base[j]);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+  EXPECT_DOUBLE_EQ(std::stod(col(all[2], "difference")), (own[0] + own[1]) / 2 - (base[0] + base[1]) / 2);
+  const double lo = std::stod(col(all[2], "difference_ci95_low")), hi = std::stod(col(all[2], "difference_ci95_high"));
+  EXPECT_NEAR((lo + hi) / 2, std::stod(col(all[2], "difference")), 1e-9);
+  EXPECT_EQ(CsvRows(ReadFile((dir / "tables" / "swap.csv").string())).size(), 3u);
+  EXPECT_EQ(CsvRows(ReadFile((dir / "tables" / "swap_all_layouts.csv").string())).size(), 1u + 2 * 2 * 2 * 5);
 }
 
 }  // namespace
