@@ -17,7 +17,7 @@ layout:
   type: power_law
 evaluation:
   duration_s: 1800
-errors:                          # injected errors (SPEC §3), on top of the emergent ones
+errors:                          # injected errors (docs/model.md §3), on top of the emergent ones
   positional_sigma_cells: 0
   detection_miss_rate: 0
 physics:

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The central-place foraging algorithm (CPFA) of SPEC §1: decisions only. It
+/// The central-place foraging algorithm (CPFA) of docs/model.md §1: decisions only. It
 /// includes nothing but src/core, so the same code drives grid and physics robots.
 
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Resource layouts of SPEC §2: singles and piles placed one resource at a time.
+/// Resource layouts of docs/model.md §2: singles and piles placed one resource at a time.
 
 #include <memory>
 #include <string>

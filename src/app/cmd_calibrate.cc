@@ -1,4 +1,4 @@
-// `formica calibrate`: fits the grid's error model (SPEC §3) to what a physics world
+// `formica calibrate`: fits the grid's error model (docs/model.md §3) to what a physics world
 // measured, and writes a grid world with those values.
 //
 // Positional error σ: the grid displaces a find when it is recorded and again on the

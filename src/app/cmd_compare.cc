@@ -1,5 +1,5 @@
 // `formica compare`: parameter sets evaluated in several worlds on paired layouts and
-// seeds (SPEC §8) — resources collected per world with 95% intervals, the gap to the
+// seeds (docs/model.md §8) — resources collected per world with 95% intervals, the gap to the
 // first world, paired differences with a paired t-test, each physics world's emergent
 // errors — written as CSV tables, a report, figures and a manifest.
 #include <algorithm>

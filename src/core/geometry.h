@@ -18,7 +18,7 @@ namespace formica {
 using Vec2 = Eigen::Vector2d;
 
 /// One tick of the study's model in seconds: 1800 s / 6750 ticks. The genome's
-/// rates are per tick, per travel or search step and per turn (SPEC §6).
+/// rates are per tick, per travel or search step and per turn (docs/model.md §6).
 inline constexpr double kTickSeconds = 1800.0 / 6750.0;
 
 /// Converts a duration in ticks to seconds.

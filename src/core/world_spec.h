@@ -17,7 +17,7 @@ class Engine;
 class EngineData;
 class Registry;
 
-/// Injected error models (SPEC §3). Both σ readings are kept explicit.
+/// Injected error models (docs/model.md §3). Both σ readings are kept explicit.
 struct ErrorSpec {
   /// How the positional σ was given in the file.
   enum class SigmaReading { kCells, kMetres };

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Calibrating the grid's detection error (SPEC §3, §8) from what a physics world
+/// Calibrating the grid's detection error (docs/model.md §3, §8) from what a physics world
 /// measured, in the grid's own unit. The grid misses a resource with probability d_e
 /// at each search step's look-ahead check, so what d_e governs is how many resources a
 /// searching robot finds per search step. The physics robot's camera (or footprint)

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Grid versus physics (SPEC §8): one parameter set evaluated in several worlds on
+/// Grid versus physics (docs/model.md §8): one parameter set evaluated in several worlds on
 /// paired layouts and seeds (replicate i uses the same layout seed, hence the same
 /// resource cells, in every world: cells in the grid, their centres in metres in the
 /// physics world), summarised per world and compared pairwise with the first world.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Experiments of the study (SPEC §5): conditions (error worlds), GA replicates
+/// Experiments of the study (docs/model.md §5): conditions (error worlds), GA replicates
 /// per condition, re-evaluation of the evolved genomes, parameter swapping.
 
 #include <cstdint>

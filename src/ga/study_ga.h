@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The genetic algorithm of the 2013 study (SPEC §4).
+/// The genetic algorithm of the 2013 study (docs/model.md §4).
 
 #include <vector>
 

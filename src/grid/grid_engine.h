@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The grid world (SPEC §2-3): the study's cellular model, executed tick by tick.
+/// The grid world (docs/model.md §2–3): the study's cellular model, executed tick by tick.
 
 #include <array>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One evaluation in the physics world (SPEC §6): a fresh Bullet world with the
+/// One evaluation in the physics world (docs/model.md §6): a fresh Bullet world with the
 /// floor, the fence, the tags of one layout and the robots, driven by the same
 /// controller plug-in as the grid. Each control period runs in three phases:
 /// commands -> physics steps -> sensors, scoring and decisions.

@@ -74,7 +74,7 @@ struct PhysicsSpec {
   double range_fov_rad = 60.0 * 3.14159265358979323846 / 180.0;  ///< spread of the 3 rays
   double avoid_distance_m = 0.25;
 
-  // Render: how the world looks (SPEC §7).
+  // Render: how the world looks (docs/model.md §7).
   bool textured_floor = false;
   std::string floor_texture;           ///< PNG path ("" = the built-in generated texture)
   std::string floor_texture_location;  ///< where the file named it (for errors)

@@ -1,5 +1,5 @@
 # formica_render: the OSMesa context, the scene (meshes, primitives, tag textures),
-# cameras, PNG and MP4 writers (SPEC §7). Knows nothing of Bullet: the physics
+# cameras, PNG and MP4 writers (docs/model.md §7). Knows nothing of Bullet: the physics
 # world hands it value types (src/render/scene.h).
 add_library(formica_render image.cc video_writer.cc mesh.cc gl.cc camera.cc renderer.cc)
 target_link_libraries(formica_render

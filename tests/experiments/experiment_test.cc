@@ -51,7 +51,7 @@ void ExpectError(const std::string& body, int line, const std::string& field, co
   }
 }
 
-// Tests that the paper's experiment file loads with every condition of SPEC §5.
+// Tests that the paper's experiment file loads with every condition of docs/model.md §5.
 TEST(ExperimentTest, PaperFileHasTheStudysConditions) {
   const ExperimentSpec s = LoadExperiment(FORMICA_SOURCE_DIR "/worlds/experiments/paper.yaml", false, testing::TestRegistry());
   EXPECT_EQ(s.conditions.size(), 13u);
@@ -68,7 +68,7 @@ TEST(ExperimentTest, PaperFileHasTheStudysConditions) {
   EXPECT_EQ(q.generations, 6);
 }
 
-// The conditions every reading's file holds (SPEC §5), by the sweep key of its positional error.
+// The conditions every reading's file holds (docs/model.md §5), by the sweep key of its positional error.
 std::vector<std::string> StudyConditions(const std::string& sigma_key, const std::vector<std::string>& sigmas) {
   std::vector<std::string> names{"no-error"};
   for (const std::string& v : sigmas) names.push_back(sigma_key + "=" + v);

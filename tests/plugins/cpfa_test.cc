@@ -27,7 +27,7 @@ Observation At(double ticks, Vec2 p = Vec2(0, 0)) {
 
 NestVisit Carrying(int c, Vec2 found) { return NestVisit{true, c, found}; }
 
-// Tests that the genome's names, order and initial distributions are those of SPEC §1.
+// Tests that the genome's names, order and initial distributions are those of docs/model.md §1.
 TEST(CpfaTest, ParameterDeclarations) {
   const auto& s = CpfaParams::Specs();
   const std::vector<std::string> names{"travel_give_up", "pheromone_give_up", "search_give_up",

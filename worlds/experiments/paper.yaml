@@ -1,4 +1,4 @@
-# The experiments of the 2013 study (SPEC §5): GA replicates evolved in each
+# The experiments of the 2013 study (docs/model.md §5): GA replicates evolved in each
 # error world, re-evaluated on fresh layouts, and parameter swapping.
 #   formica experiment worlds/experiments/paper.yaml --out runs/paper          # study size
 #   formica experiment worlds/experiments/paper.yaml --quick --out runs/quick  # minutes
