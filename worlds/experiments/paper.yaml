@@ -3,9 +3,12 @@
 #   formica experiment worlds/experiments/paper.yaml --out runs/paper          # study size
 #   formica experiment worlds/experiments/paper.yaml --quick --out runs/quick  # minutes
 #
-# Positional sigma uses the study code's reading: the quoted number used
-# directly as cells (errors.positional_sigma_cells). Use errors.positional_sigma_m
-# for the literal metres reading (0.45 for "45 cm").
+# Positional sigma in the CELLS reading, the study code's: the quoted number
+# used directly as cells (errors.positional_sigma_cells 15 ... 100). The other
+# readings: paper-metres.yaml (sigma in metres, 0.45 for "45 cm") and
+# paper-8cm.yaml (the lab's later 8 cm cells, 5.625 cells for "45 cm"); see
+# worlds/README.md. This reading's full run is in docs/results.md; which reading
+# matches the published study is not settled until the other two are run.
 name: paper
 world: ../paper-grid.yaml
 seed: 1
