@@ -1,5 +1,5 @@
 # formica_physics: URDF loading and validation, the Bullet world, differential
-# drive, tag bodies, carrying, the sensors (sensors/), the executive and the metrics (SPEC §6).
+# drive, tag bodies, carrying, the sensors (sensors/), the executive and the metrics (docs/model.md §6).
 add_library(formica_physics
   robot_model.cc physics_spec.cc robot_builder.cc render_scene.cc register.cc
   physics_engine.cc physics_world.cc metrics.cc executive.cc physics_sim.cc

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One evaluation in the physics world (SPEC §6), as the thin orchestrator of its
+/// One evaluation in the physics world (docs/model.md §6), as the thin orchestrator of its
 /// rooms: the Bullet world (physics_world.h), the sensors (sensors/: localiser, wheel
 /// encoders, compass, range sensor, footprint geometry, the footprint and camera
 /// detectors behind one interface, tag passes), the executive that turns the
