@@ -63,7 +63,7 @@ WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverrid
 /// The keys of the world file itself, for `formica plugins` and docs.
 std::vector<KeyDoc> WorldKeys();
 
-/// Bounds of the world file's numbers (SPEC §2): an evaluation lasts at most
+/// Bounds of the world file's numbers (docs/model.md §2): an evaluation lasts at most
 /// kMaxDurationS seconds (116 days: tick and step counters cannot overflow), an
 /// arena side lies in [kMinArenaM, kMaxArenaM] metres and a positional sigma is at
 /// most kMaxSigmaCells cells.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The executive (SPEC §6): turns the CPFA's intents (trips, search steps, give-ups,
+/// The executive (docs/model.md §6): turns the CPFA's intents (trips, search steps, give-ups,
 /// pickups, nest visits) into wheel commands, once per control period, from the robot's
 /// pose estimate and sensors: travel with a heading controller, search steps, the
 /// approach to a seen tag and its pickup, the neighbour count's turn in place, the

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The tallies of one physics evaluation and the metric list they become (SPEC §6):
+/// The tallies of one physics evaluation and the metric list they become (docs/model.md §6):
 /// what was collected, the emergent errors (pickup, arrival, site-fidelity return),
 /// contacts, the detector's passes and the camera's frames, the neighbour counts, the
 /// executive's steps and the robot-seconds spent in each mode; and, apart from them, the

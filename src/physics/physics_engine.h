@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The physics engine, id "physics" (SPEC §6): what it derives from a world once at load
+/// The physics engine, id "physics" (docs/model.md §6): what it derives from a world once at load
 /// (the configuration, the URDF model, its body plan and the render scene, with the
 /// checks that need them) and its one evaluation (a PhysicsSim run to the end).
 

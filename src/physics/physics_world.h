@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The Bullet world of one physics evaluation (SPEC §6). It owns every Bullet object:
+/// The Bullet world of one physics evaluation (docs/model.md §6). It owns every Bullet object:
 /// the dynamics world, the floor, the fence, the tags as bodies and the robots' bodies
 /// and hinges, and the gripper's hold on a carried tag. It steps the world, unwraps the
 /// wheels' joint angles each step, counts contact onsets (robot-robot, robot-fence),

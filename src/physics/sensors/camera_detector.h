@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The camera detector (SPEC §6, `sensing.detector: camera`): at `sensing.camera.rate_hz`
+/// The camera detector (docs/model.md §6, `sensing.detector: camera`): at `sensing.camera.rate_hz`
 /// the robot's down camera is rendered (with optional image noise from a stream per
 /// robot and frame) and goes through the tag36h11 detector; a decoded tag is found where
 /// the detection places it through the robot's own camera mount. Frames in which no tag

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The compass (SPEC §6): the robot's true heading plus a per-robot constant bias
+/// The compass (docs/model.md §6): the robot's true heading plus a per-robot constant bias
 /// N(0, bias_sigma), drawn once at the start, and N(0, sigma) per reading, from the
 /// robot's compass stream. Owns the biases and the streams.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The detectors' one interface (SPEC §6): how a robot's detector answers, frame by
+/// The detectors' one interface (docs/model.md §6): how a robot's detector answers, frame by
 /// frame, for the tags that lie in its camera's view by geometry. Implementations: the
 /// footprint detector (a tag in the footprint is seen, with a miss drawn once per pass)
 /// and the camera detector (the rendered image's decoded tags). TagSensing (tag_sensing.h)

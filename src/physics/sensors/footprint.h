@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The geometry of a robot's view (SPEC §6): the down camera's ground footprint (its
+/// The geometry of a robot's view (docs/model.md §6): the down camera's ground footprint (its
 /// four corner rays, from the URDF camera link, the horizontal FOV and the image
 /// aspect, meet the floor in a quadrilateral) and the available tags whose centres lie
 /// inside it, found through a bucket grid of the tags' places at the start. Both

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The footprint detector (SPEC §6, `sensing.detector: footprint`): every control
+/// The footprint detector (docs/model.md §6, `sensing.detector: footprint`): every control
 /// period, a tag whose centre lies in the camera's ground footprint is seen, at its true
 /// place, unless its pass through the view drew the footprint's miss
 /// (`sensing.footprint.miss_rate`). Owns nothing but the robot's pose of the frame.

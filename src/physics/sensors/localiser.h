@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The localisers' one interface (SPEC §6): each robot's pose estimate, owned here and
+/// The localisers' one interface (docs/model.md §6): each robot's pose estimate, owned here and
 /// updated once per control period from what the robot's sensors read. Implementations:
 /// perfect (the estimate is the true pose: the first step of decomposing the reality
 /// gap) and odometry (wheel encoders and compass, fixed by the nest's beacon). The

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The range sensor (SPEC §6): three rays (left, centre, right over `sensing.range.fov`)
+/// The range sensor (docs/model.md §6): three rays (left, centre, right over `sensing.range.fov`)
 /// from the chassis front, seeing robots and the fence up to `max_m`, each reading with
 /// N(0, sigma) noise from the robot's range stream. Owns the streams; the rays are the
 /// world's ray tests.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// What each robot senses of the tags (SPEC §6): every frame of its detector, the tags
+/// What each robot senses of the tags (docs/model.md §6): every frame of its detector, the tags
 /// whose centres lie in its camera's footprint are in view (by geometry); each pass of a
 /// tag through the view draws the injected miss (`errors.detection_miss_rate`) once from
 /// the robot's detector stream, and the detector says whether it senses the tag. Owns

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The wheel encoders (SPEC §6): each robot's two wheels' joint angles, read from the
+/// The wheel encoders (docs/model.md §6): each robot's two wheels' joint angles, read from the
 /// world once per control period, quantised to `sensing.encoder.ticks_per_rev`, each
 /// wheel's distance scaled by (1 + N(0, slip_sigma)) from the robot's encoder stream.
 /// Owns the angles at the last reading and the streams.
