@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/batch_progress.h"
 #include "app/commands.h"
 #include "app/emergent.h"
 #include "app/manifest.h"
@@ -49,8 +50,13 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   for (std::size_t i = 0; i < n; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, i)});
   ga::ThreadEvaluator threads(o.threads);
   ga::BatchEvaluator& evaluator = Pick(threads, mpi);
+  // On a terminal, the evaluations done and how far the running ones have got (threads
+  // only: MPI ranks send back results, not progress).
+  TerminalBatchProgress progress("evaluate", world.duration_s);
+  if (progress.on() && !mpi) threads.set_progress(&progress);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<EvaluationResult> results = evaluator.EvaluateAll(world, {genome}, tasks);
+  progress.Done();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // Failed evaluations are counted and never scored (ga/failures.h).

@@ -17,9 +17,10 @@ double EvaluationResult::metric(const std::string& name) const {
 }
 
 EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
-                          const EvaluationSeeds& seeds) {
+                          const EvaluationSeeds& seeds, const ProgressFn& progress) {
   FORMICA_THROW_UNLESS(world.engine != nullptr && world.controller != nullptr, world.file);
   ValidateGenome(world.controller->parameters(), genome);
+  if (progress) return world.engine->EvaluateWithProgress(world, genome, seeds, progress);
   return world.engine->Evaluate(world, genome, seeds);
 }
 

@@ -3,6 +3,7 @@
 /// The Evaluation contract: world + genome + seeds -> result.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +44,10 @@ class EngineData {
   virtual ~EngineData() = default;
 };
 
+/// Told, on the thread running an evaluation, how many simulated seconds it has
+/// covered so far (for showing progress; it must not touch the evaluation).
+using ProgressFn = std::function<void(double simulated_s)>;
+
 /// A simulation engine ("grid", later "physics").
 class Engine {
  public:
@@ -67,10 +72,19 @@ class Engine {
   /// Runs one evaluation. Thread-safe: it touches no shared mutable state.
   virtual EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
                                     const EvaluationSeeds& seeds) const = 0;
+  /// Evaluate, telling `progress` every few simulated seconds how far it has got;
+  /// the result is the same. The default tells nothing: engines whose evaluations
+  /// take seconds or more override it.
+  virtual EvaluationResult EvaluateWithProgress(const WorldSpec& world, const Genome& genome,
+                                                const EvaluationSeeds& seeds, const ProgressFn& progress) const {
+    (void)progress;
+    return Evaluate(world, genome, seeds);
+  }
 };
 
-/// Runs one evaluation of `genome` in `world` (validates the genome first).
+/// Runs one evaluation of `genome` in `world` (validates the genome first),
+/// telling `progress` (if given) how far it has got.
 EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
-                          const EvaluationSeeds& seeds);
+                          const EvaluationSeeds& seeds, const ProgressFn& progress = {});
 
 }  // namespace formica

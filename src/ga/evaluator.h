@@ -15,6 +15,19 @@ struct EvaluationTask {
   EvaluationSeeds seeds;
 };
 
+/// Told how a batch is getting on, from the threads that evaluate it: it must be
+/// thread-safe, and it never changes a result.
+class BatchProgress {
+ public:
+  virtual ~BatchProgress() = default;
+  /// A batch of `tasks` evaluations starts.
+  virtual void Started(std::size_t tasks) = 0;
+  /// Task `task` has covered `simulated_s` seconds (engines with long evaluations only).
+  virtual void Advanced(std::size_t task, double simulated_s) = 0;
+  /// Task `task` is done.
+  virtual void Finished(std::size_t task) = 0;
+};
+
 class BatchEvaluator {
  public:
   virtual ~BatchEvaluator() = default;
@@ -33,9 +46,13 @@ class ThreadEvaluator final : public BatchEvaluator {
   std::vector<EvaluationResult> EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
                                             const std::vector<EvaluationTask>& tasks) override;
   int parallelism() const override { return threads_; }
+  /// Reports every later batch's progress to `progress` (nullptr: none); it must
+  /// outlive those batches.
+  void set_progress(BatchProgress* progress) { progress_ = progress; }
 
  private:
   int threads_;
+  BatchProgress* progress_ = nullptr;
 };
 
 }  // namespace formica::ga

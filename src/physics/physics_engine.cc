@@ -67,4 +67,18 @@ EvaluationResult PhysicsEngine::Evaluate(const WorldSpec& world, const Genome& g
   return sim.Result();
 }
 
+EvaluationResult PhysicsEngine::EvaluateWithProgress(const WorldSpec& world, const Genome& genome,
+                                                     const EvaluationSeeds& seeds, const ProgressFn& progress) const {
+  constexpr double kEveryS = 10;  // simulated seconds between reports
+  PhysicsSim sim(world, genome, seeds);
+  double next_s = kEveryS;
+  sim.set_step_observer([&](double time_s) {
+    if (time_s < next_s) return;
+    next_s = (std::floor(time_s / kEveryS) + 1) * kEveryS;
+    progress(time_s);
+  });
+  sim.Run();
+  return sim.Result();
+}
+
 }  // namespace formica::physics

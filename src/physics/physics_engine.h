@@ -40,6 +40,9 @@ class PhysicsEngine final : public Engine {
   std::shared_ptr<const EngineData> Prepare(const WorldSpec& world, const ConfigNode& root) const override;
   EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
                             const EvaluationSeeds& seeds) const override;
+  /// Tells `progress` every 10 simulated seconds.
+  EvaluationResult EvaluateWithProgress(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+                                        const ProgressFn& progress) const override;
 };
 
 }  // namespace formica::physics

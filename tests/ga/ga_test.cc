@@ -1,5 +1,6 @@
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -490,3 +491,56 @@ TEST(EvolutionTest, EvolvesAnyController) {
 
 }  // namespace
 }  // namespace formica::ga
+
+namespace {
+// Records what a batch reports of its progress.
+class RecordedProgress final : public ga::BatchProgress {
+ public:
+  void Started(std::size_t tasks) override {
+    std::lock_guard<std::mutex> lock(mutex);
+    latest.assign(tasks, 0.0);
+    finished.assign(tasks, 0);
+  }
+  void Advanced(std::size_t task, double simulated_s) override {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (simulated_s <= latest[task]) backwards = true;
+    latest[task] = simulated_s;
+    ++reports;
+  }
+  void Finished(std::size_t task) override {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++finished[task];
+  }
+  std::mutex mutex;
+  std::vector<double> latest;
+  std::vector<int> finished;
+  int reports = 0;
+  bool backwards = false;
+};
+}  // namespace
+
+// Tests that a long (physics) evaluation tells its batch how far it has got every
+// 10 simulated seconds up to its end, that every task is reported finished once,
+// and that watching changes no result (issue 14, defect 16).
+TEST(BatchProgress, PhysicsEvaluationsReportHowFarTheyHaveGot) {
+  const WorldSpec world = LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",
+                                        {ConfigOverride::Parse("evaluation.duration_s=30")}, TestRegistry());
+  const Genome genome = LoadGenomeFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/params/paper-evolved.yaml",
+                                       world.controller->parameters(), world.controller_id);
+  const std::vector<ga::EvaluationTask> tasks = {{0, SeedsForReplicate(5, 0)}, {0, SeedsForReplicate(5, 1)}};
+  ga::ThreadEvaluator quiet(2);
+  const std::vector<EvaluationResult> plain = quiet.EvaluateAll(world, {genome}, tasks);
+  ga::ThreadEvaluator watched(2);
+  RecordedProgress progress;
+  watched.set_progress(&progress);
+  const std::vector<EvaluationResult> seen = watched.EvaluateAll(world, {genome}, tasks);
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    EXPECT_EQ(seen[i].collected, plain[i].collected);
+    ASSERT_EQ(seen[i].metrics.size(), plain[i].metrics.size());
+    for (std::size_t k = 0; k < plain[i].metrics.size(); ++k) EXPECT_EQ(seen[i].metrics[k].value, plain[i].metrics[k].value);
+    EXPECT_EQ(progress.finished[i], 1);
+    EXPECT_NEAR(progress.latest[i], 30.0, 1e-6);  // the last report is at the end
+  }
+  EXPECT_EQ(progress.reports, 6);  // 10, 20 and 30 s for each of the two
+  EXPECT_FALSE(progress.backwards);
+}
