@@ -24,3 +24,8 @@ add_executable(camera_bench camera_bench.cc)
 target_link_libraries(camera_bench PRIVATE formica_builtins)
 target_compile_definitions(camera_bench PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(camera_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(grid_distributions grid_distributions.cc)
+target_link_libraries(grid_distributions PRIVATE formica_builtins)
+target_compile_definitions(grid_distributions PRIVATE FORMICA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(grid_distributions PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
