@@ -284,7 +284,11 @@ void GridSim::Return(int i) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   KennethMove(r.pos, arena_.nest, arena_, motion_rng(i), world_.engine_data.get());
   ++return_steps_;
-  if (!(r.pos == arena_.nest)) return;
+  if (r.pos == arena_.nest) AtNest(i);
+}
+
+void GridSim::AtNest(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
   // At the nest: deliver, record the find with positional error, decide the next trip.
   NestVisit visit;
   visit.carrying = r.carrying;
@@ -296,6 +300,39 @@ void GridSim::Return(int i) {
   }
   SetTrip(i, team_->AtNest(i, Observe(r), visit));
   r.mode = Mode::kDeparting;
+}
+
+long GridSim::TravelAhead(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  Rng& motion = motion_rng(i);
+  const EngineData* data = world_.engine_data.get();
+  for (long s = tick_;; ++s) {
+    // Depart(i) at tick s.
+    if (team_->GiveUpTravel(i, ObserveAt(r, s))) {
+      r.mode = Mode::kSearching;
+      return s;
+    }
+    KennethMove(r.pos, r.target, arena_, motion, data);
+    ++travel_steps_;
+    if (r.pos == r.target) {
+      r.mode = Mode::kSearching;
+      team_->Arrived(i, ObserveAt(r, s));
+      return s;
+    }
+    if (s + 1 >= ticks_) return s;
+  }
+}
+
+long GridSim::ReturnAhead(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  Rng& motion = motion_rng(i);
+  const EngineData* data = world_.engine_data.get();
+  for (long s = tick_;; ++s) {
+    // Return(i) at tick s, up to the nest logic.
+    KennethMove(r.pos, arena_.nest, arena_, motion, data);
+    ++return_steps_;
+    if (r.pos == arena_.nest || s + 1 >= ticks_) return s;
+  }
 }
 
 void GridSim::Step() {
@@ -315,7 +352,62 @@ void GridSim::Step() {
 }
 
 void GridSim::Run() {
-  while (tick_ < ticks_) Step();
+  // The same ticks as Step() until the end, but each robot is woken only when it
+  // next acts on shared state or is due: a travel or a return (which touch only
+  // the robot's own position, its motion stream and its controller's travel
+  // calls) is run through at once, the return stopping short of the nest logic,
+  // which runs at its own tick in robot order; a search waits its four ticks
+  // unvisited. Every draw and every call happens in the same order per stream,
+  // so the result is bit-identical to stepping.
+  const std::size_t n = robots_.size();
+  std::vector<long> wake(n, tick_);   // the next tick robot k acts at
+  std::vector<long> since(n, tick_);  // the first tick not yet counted in its mode_ticks_
+  std::vector<char> nest_due(n, 0);   // its return reached the nest at tick wake[k]
+  while (tick_ < ticks_) {
+    long next = ticks_;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (wake[k] == tick_) {
+        const int i = static_cast<int>(k);
+        GridRobot& r = robots_[k];
+        const Mode before = r.mode;
+        long last = tick_;  // the last tick this action ran
+        switch (before) {
+          case Mode::kDeparting:
+            last = TravelAhead(i);
+            wake[k] = last + 1;
+            break;
+          case Mode::kSearching:
+            if (tick_ - r.last_moved >= kSearchStepTicks) Search(i);
+            wake[k] = r.mode == Mode::kSearching ? std::max(tick_ + 1, r.last_moved + kSearchStepTicks)
+                                                 : tick_ + 1;
+            break;
+          case Mode::kReturning:
+            if (!nest_due[k]) last = ReturnAhead(i);
+            if (!(r.pos == arena_.nest)) {
+              wake[k] = ticks_;  // the evaluation ends on the way
+            } else if (last == tick_) {
+              nest_due[k] = 0;
+              AtNest(i);
+              wake[k] = tick_ + 1;
+            } else {
+              nest_due[k] = 1;  // the nest logic at its own tick
+              wake[k] = last;
+              last = tick_;
+            }
+            break;
+        }
+        if (r.mode != before) {
+          mode_ticks_[static_cast<std::size_t>(before)] += last + 1 - since[k];
+          since[k] = last + 1;
+        }
+      }
+      next = std::min(next, wake[k]);
+    }
+    tick_ = next;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    mode_ticks_[static_cast<std::size_t>(robots_[k].mode)] += ticks_ - since[k];
+  }
 }
 
 EvaluationResult GridSim::Result() const {

@@ -54,7 +54,8 @@ class GridSim {
 
   /// Runs one tick: robots act in the order 0..n-1.
   void Step();
-  /// Runs until the evaluation's last tick.
+  /// Runs until the evaluation's last tick: bit-identical to calling Step() until
+  /// then, but a robot's travel and return moves run through without the other robots.
   void Run();
   /// The result so far (collected, metrics).
   EvaluationResult Result() const;
@@ -96,9 +97,10 @@ class GridSim {
     return static_cast<std::size_t>(c.y) * static_cast<std::size_t>(arena_.cells) + static_cast<std::size_t>(c.x);
   }
   // What the robot knows: the grid has no localisation error of its own.
-  Observation Observe(const GridRobot& r) const {
+  Observation Observe(const GridRobot& r) const { return ObserveAt(r, tick_); }
+  Observation ObserveAt(const GridRobot& r, long tick) const {
     Observation o;
-    o.time_s = TicksToSeconds(static_cast<double>(tick_));
+    o.time_s = TicksToSeconds(static_cast<double>(tick));
     o.p_WR_est = Vec2((r.pos.x + 0.5) * cell_m_ - half_m_, (r.pos.y + 0.5) * cell_m_ - half_m_);
     o.at_nest = r.pos == arena_.nest;
     return o;
@@ -107,6 +109,14 @@ class GridSim {
   void Depart(int i);
   void Search(int i);
   void Return(int i);
+  // The nest logic of a return that reached the nest: deliver, record, next trip.
+  void AtNest(int i);
+  // Run's fast paths: robot i's travel (its Depart calls) from tick_ on until it
+  // searches or the evaluation ends, and its return's moves until it reaches the
+  // nest (the nest logic left to the caller) or the evaluation ends; each returns
+  // the last tick it ran.
+  long TravelAhead(int i);
+  long ReturnAhead(int i);
 
   const WorldSpec& world_;
   ArenaGeometry arena_;

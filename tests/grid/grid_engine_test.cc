@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -411,6 +412,45 @@ TEST(GridSimTest, PaperWorldCollects) {
   EXPECT_GT(t, 0);
   EXPECT_GT(s, 0);
   EXPECT_GT(h, 0);
+}
+
+// Tests that Run() (travel and return run through per robot, searches waiting
+// unvisited) gives every metric bit-identical to stepping tick by tick, for both
+// genomes the benches use, with and without errors, and for a short world that
+// ends mid-trip; also after some ticks stepped first.
+TEST(GridSimTest, RunEqualsStepping) {
+  const std::vector<Genome> genomes{
+      Genome{{0.005, 0.005, 0.002, 0.4, 0.15, 0.8, 0.5, 1.5, 0.0005}},
+      Genome{{0.10346530241165543, 0.0002947279836887816, 0.00671798509610954, 0.3850148360792536,
+              0.3232787087939604, 0.5869846927911699, 0.6782914085302397, 0.5921901484342157,
+              0.0054351920510036875}}};
+  const std::vector<std::vector<std::string>> worlds{
+      {},
+      {"errors.positional_sigma_cells=2", "errors.detection_miss_rate=0.4"},
+      {"evaluation.ticks=333"}};
+  for (const auto& sets : worlds) {
+    const WorldSpec w = DefaultGridWorld(sets);
+    for (const Genome& g : genomes) {
+      for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        GridSim run(w, g, EvaluationSeeds{seed, seed + 10});
+        GridSim step(w, g, EvaluationSeeds{seed, seed + 10});
+        GridSim mixed(w, g, EvaluationSeeds{seed, seed + 10});
+        run.Run();
+        while (step.tick() < step.ticks()) step.Step();
+        for (int t = 0; t < 101; ++t) mixed.Step();
+        mixed.Run();
+        const EvaluationResult a = run.Result(), b = step.Result(), c = mixed.Result();
+        EXPECT_EQ(run.tick(), step.tick());
+        EXPECT_EQ(a.collected, b.collected);
+        EXPECT_EQ(c.collected, b.collected);
+        ASSERT_EQ(a.metrics.size(), b.metrics.size());
+        for (std::size_t m = 0; m < a.metrics.size(); ++m) {
+          EXPECT_EQ(a.metrics[m].value, b.metrics[m].value) << a.metrics[m].name << " seed " << seed;
+          EXPECT_EQ(c.metrics[m].value, b.metrics[m].value) << c.metrics[m].name << " seed " << seed;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
