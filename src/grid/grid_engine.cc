@@ -357,56 +357,69 @@ void GridSim::Run() {
   // the robot's own position, its motion stream and its controller's travel
   // calls) is run through at once, the return stopping short of the nest logic,
   // which runs at its own tick in robot order; a search waits its four ticks
-  // unvisited. Every draw and every call happens in the same order per stream,
-  // so the result is bit-identical to stepping.
+  // unvisited. Robots act in the order of (tick, robot), as Step() has them, so
+  // every stream sees the same draws in the same order and every shared change
+  // (resources, the controller's nest logic) comes in the same order: the result
+  // is bit-identical to stepping.
   const std::size_t n = robots_.size();
-  std::vector<long> wake(n, tick_);   // the next tick robot k acts at
-  std::vector<long> since(n, tick_);  // the first tick not yet counted in its mode_ticks_
-  std::vector<char> nest_due(n, 0);   // its return reached the nest at tick wake[k]
-  while (tick_ < ticks_) {
-    long next = ticks_;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (wake[k] == tick_) {
-        const int i = static_cast<int>(k);
-        GridRobot& r = robots_[k];
-        const Mode before = r.mode;
-        long last = tick_;  // the last tick this action ran
-        switch (before) {
-          case Mode::kDeparting:
-            last = TravelAhead(i);
-            wake[k] = last + 1;
-            break;
-          case Mode::kSearching:
-            if (tick_ - r.last_moved >= kSearchStepTicks) Search(i);
-            wake[k] = r.mode == Mode::kSearching ? std::max(tick_ + 1, r.last_moved + kSearchStepTicks)
-                                                 : tick_ + 1;
-            break;
-          case Mode::kReturning:
-            if (!nest_due[k]) last = ReturnAhead(i);
-            if (!(r.pos == arena_.nest)) {
-              wake[k] = ticks_;  // the evaluation ends on the way
-            } else if (last == tick_) {
-              nest_due[k] = 0;
-              AtNest(i);
-              wake[k] = tick_ + 1;
-            } else {
-              nest_due[k] = 1;  // the nest logic at its own tick
-              wake[k] = last;
-              last = tick_;
-            }
-            break;
-        }
-        if (r.mode != before) {
-          mode_ticks_[static_cast<std::size_t>(before)] += last + 1 - since[k];
-          since[k] = last + 1;
-        }
-      }
-      next = std::min(next, wake[k]);
-    }
-    tick_ = next;
+  if (n == 0) {
+    tick_ = std::max(tick_, ticks_);
+    return;
   }
+  // Each robot's next event as one key, (tick << bits) | robot, so the smallest
+  // key is the next (tick, robot) to act.
+  int bits = 0;
+  while ((std::size_t{1} << bits) < n) ++bits;
+  const std::uint64_t mask = (std::uint64_t{1} << bits) - 1;
+  std::vector<std::uint64_t> key(n);
+  std::vector<long> since(n, tick_);  // the first tick not yet counted in its mode_ticks_
+  std::vector<char> nest_due(n, 0);   // its return reached the nest at its key's tick
+  const long start = tick_;
+  for (std::size_t k = 0; k < n; ++k) key[k] = (static_cast<std::uint64_t>(start) << bits) | k;
+  for (;;) {
+    std::uint64_t first = key[0];
+    for (std::size_t k = 1; k < n; ++k) first = std::min(first, key[k]);
+    const long tick = static_cast<long>(first >> bits);
+    if (tick >= ticks_) break;
+    const std::size_t k = static_cast<std::size_t>(first & mask);
+    const int i = static_cast<int>(k);
+    tick_ = tick;
+    GridRobot& r = robots_[k];
+    const Mode before = r.mode;
+    long last = tick;  // the last tick this action ran
+    long wake = tick + 1;
+    switch (before) {
+      case Mode::kDeparting:
+        last = TravelAhead(i);
+        wake = last + 1;
+        break;
+      case Mode::kSearching:
+        if (tick - r.last_moved >= kSearchStepTicks) Search(i);
+        if (r.mode == Mode::kSearching) wake = std::max(tick + 1, r.last_moved + kSearchStepTicks);
+        break;
+      case Mode::kReturning:
+        if (!nest_due[k]) last = ReturnAhead(i);
+        if (!(r.pos == arena_.nest)) {
+          wake = ticks_;  // the evaluation ends on the way
+        } else if (last == tick) {
+          nest_due[k] = 0;
+          AtNest(i);
+        } else {
+          nest_due[k] = 1;  // the nest logic at its own tick
+          wake = last;
+          last = tick;
+        }
+        break;
+    }
+    if (r.mode != before) {
+      mode_ticks_[static_cast<std::size_t>(before)] += last + 1 - since[k];
+      since[k] = last + 1;
+    }
+    key[k] = (static_cast<std::uint64_t>(wake) << bits) | k;
+  }
+  tick_ = std::max(start, ticks_);
   for (std::size_t k = 0; k < n; ++k) {
-    mode_ticks_[static_cast<std::size_t>(robots_[k].mode)] += ticks_ - since[k];
+    mode_ticks_[static_cast<std::size_t>(robots_[k].mode)] += tick_ - since[k];
   }
 }
 
