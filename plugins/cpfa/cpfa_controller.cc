@@ -159,7 +159,14 @@ SearchAction CpfaTeam::SearchStep(int robot, const Observation& obs) {
   // last turn (the stamp is never reset, so a new search usually turns at once).
   const double turn_period = 3 * ctx_.search_step_period_s;
   if (obs.time_s - m.last_turn_s >= turn_period - 1e-9 * turn_period) {
-    const double sigma = TurnSigma(p_, m.informed, m.informed_turns);
+    double sigma = p_.uninformed_search_correlation;  // TurnSigma(p_, false, ...)
+    if (m.informed) {
+      const auto k = static_cast<std::size_t>(m.informed_turns);
+      while (informed_sigma_.size() <= k) {
+        informed_sigma_.push_back(TurnSigma(p_, true, static_cast<int>(informed_sigma_.size())));
+      }
+      sigma = informed_sigma_[k];
+    }
     if (m.informed) ++m.informed_turns;
     a.turn = true;
     a.turn_rad = std::clamp(r.Normal(0.0, sigma), -kPi, kPi);

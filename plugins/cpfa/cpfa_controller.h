@@ -91,6 +91,8 @@ class CpfaTeam final : public TeamController {
   std::vector<Rng> rng_;
   std::vector<Mind> minds_;
   std::vector<Waypoint> waypoints_;
+  // TurnSigma(p_, true, k) for k = 0.. as far as needed so far (each exp once).
+  std::vector<double> informed_sigma_;
   // Per-evaluation counters reported as metrics.
   long pheromones_laid_ = 0, trips_pheromone_ = 0, trips_site_fidelity_ = 0, trips_uninformed_ = 0,
        travel_give_ups_ = 0, search_give_ups_ = 0, turns_ = 0;
