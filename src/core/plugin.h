@@ -90,6 +90,10 @@ class TeamController {
   virtual Trip Begin(int robot, const Observation& obs) = 0;
   /// A travel step is due. Returns true to give up and begin an uninformed search
   /// where the robot stands, without moving this step.
+  /// GiveUpTravel and Arrived must depend on and change only this robot's own
+  /// state (team-wide counters aside): the grid runs one robot's whole travel at
+  /// once, ahead of the other robots' calls for the same ticks (obs.time_s is
+  /// each step's own time).
   virtual bool GiveUpTravel(int robot, const Observation& obs) = 0;
   /// The robot reached its trip's target and begins searching there.
   virtual void Arrived(int robot, const Observation& obs) = 0;
