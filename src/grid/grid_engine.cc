@@ -284,7 +284,11 @@ void GridSim::Return(int i) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   KennethMove(r.pos, arena_.nest, arena_, motion_rng(i), world_.engine_data.get());
   ++return_steps_;
-  if (!(r.pos == arena_.nest)) return;
+  if (r.pos == arena_.nest) AtNest(i);
+}
+
+void GridSim::AtNest(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
   // At the nest: deliver, record the find with positional error, decide the next trip.
   NestVisit visit;
   visit.carrying = r.carrying;
@@ -296,6 +300,39 @@ void GridSim::Return(int i) {
   }
   SetTrip(i, team_->AtNest(i, Observe(r), visit));
   r.mode = Mode::kDeparting;
+}
+
+long GridSim::TravelAhead(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  Rng& motion = motion_rng(i);
+  const EngineData* data = world_.engine_data.get();
+  for (long s = tick_;; ++s) {
+    // Depart(i) at tick s.
+    if (team_->GiveUpTravel(i, ObserveAt(r, s))) {
+      r.mode = Mode::kSearching;
+      return s;
+    }
+    KennethMove(r.pos, r.target, arena_, motion, data);
+    ++travel_steps_;
+    if (r.pos == r.target) {
+      r.mode = Mode::kSearching;
+      team_->Arrived(i, ObserveAt(r, s));
+      return s;
+    }
+    if (s + 1 >= ticks_) return s;
+  }
+}
+
+long GridSim::ReturnAhead(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  Rng& motion = motion_rng(i);
+  const EngineData* data = world_.engine_data.get();
+  for (long s = tick_;; ++s) {
+    // Return(i) at tick s, up to the nest logic.
+    KennethMove(r.pos, arena_.nest, arena_, motion, data);
+    ++return_steps_;
+    if (r.pos == arena_.nest || s + 1 >= ticks_) return s;
+  }
 }
 
 void GridSim::Step() {
@@ -315,7 +352,75 @@ void GridSim::Step() {
 }
 
 void GridSim::Run() {
-  while (tick_ < ticks_) Step();
+  // The same ticks as Step() until the end, but each robot is woken only when it
+  // next acts on shared state or is due: a travel or a return (which touch only
+  // the robot's own position, its motion stream and its controller's travel
+  // calls) is run through at once, the return stopping short of the nest logic,
+  // which runs at its own tick in robot order; a search waits its four ticks
+  // unvisited. Robots act in the order of (tick, robot), as Step() has them, so
+  // every stream sees the same draws in the same order and every shared change
+  // (resources, the controller's nest logic) comes in the same order: the result
+  // is bit-identical to stepping.
+  const std::size_t n = robots_.size();
+  if (n == 0) {
+    tick_ = std::max(tick_, ticks_);
+    return;
+  }
+  // Each robot's next event as one key, (tick << bits) | robot, so the smallest
+  // key is the next (tick, robot) to act.
+  int bits = 0;
+  while ((std::size_t{1} << bits) < n) ++bits;
+  const std::uint64_t mask = (std::uint64_t{1} << bits) - 1;
+  std::vector<std::uint64_t> key(n);
+  std::vector<long> since(n, tick_);  // the first tick not yet counted in its mode_ticks_
+  std::vector<char> nest_due(n, 0);   // its return reached the nest at its key's tick
+  const long start = tick_;
+  for (std::size_t k = 0; k < n; ++k) key[k] = (static_cast<std::uint64_t>(start) << bits) | k;
+  for (;;) {
+    std::uint64_t first = key[0];
+    for (std::size_t k = 1; k < n; ++k) first = std::min(first, key[k]);
+    const long tick = static_cast<long>(first >> bits);
+    if (tick >= ticks_) break;
+    const std::size_t k = static_cast<std::size_t>(first & mask);
+    const int i = static_cast<int>(k);
+    tick_ = tick;
+    GridRobot& r = robots_[k];
+    const Mode before = r.mode;
+    long last = tick;  // the last tick this action ran
+    long wake = tick + 1;
+    switch (before) {
+      case Mode::kDeparting:
+        last = TravelAhead(i);
+        wake = last + 1;
+        break;
+      case Mode::kSearching:
+        if (tick - r.last_moved >= kSearchStepTicks) Search(i);
+        if (r.mode == Mode::kSearching) wake = std::max(tick + 1, r.last_moved + kSearchStepTicks);
+        break;
+      case Mode::kReturning:
+        if (!nest_due[k]) last = ReturnAhead(i);
+        if (!(r.pos == arena_.nest)) {
+          wake = ticks_;  // the evaluation ends on the way
+        } else if (last == tick) {
+          nest_due[k] = 0;
+          AtNest(i);
+        } else {
+          nest_due[k] = 1;  // the nest logic at its own tick
+          wake = last;
+          last = tick;
+        }
+        break;
+    }
+    if (r.mode != before) {
+      mode_ticks_[static_cast<std::size_t>(before)] += last + 1 - since[k];
+      since[k] = last + 1;
+    }
+    key[k] = (static_cast<std::uint64_t>(wake) << bits) | k;
+  }
+  tick_ = std::max(start, ticks_);
+  for (std::size_t k = 0; k < n; ++k) {
+    mode_ticks_[static_cast<std::size_t>(robots_[k].mode)] += tick_ - since[k];
+  }
 }
 
 EvaluationResult GridSim::Result() const {
