@@ -489,12 +489,9 @@ TEST(EvolutionTest, EvolvesAnyController) {
   EXPECT_NE(ReadFile((dir / "best.yaml").string()).find("turn_sigma"), std::string::npos);
 }
 
-}  // namespace
-}  // namespace formica::ga
 
-namespace {
 // Records what a batch reports of its progress.
-class RecordedProgress final : public ga::BatchProgress {
+class RecordedProgress final : public BatchProgress {
  public:
   void Started(std::size_t tasks) override {
     std::lock_guard<std::mutex> lock(mutex);
@@ -517,20 +514,19 @@ class RecordedProgress final : public ga::BatchProgress {
   int reports = 0;
   bool backwards = false;
 };
-}  // namespace
 
 // Tests that a long (physics) evaluation tells its batch how far it has got every
 // 10 simulated seconds up to its end, that every task is reported finished once,
 // and that watching changes no result (issue 14, defect 16).
 TEST(BatchProgress, PhysicsEvaluationsReportHowFarTheyHaveGot) {
   const WorldSpec world = LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",
-                                        {ConfigOverride::Parse("evaluation.duration_s=30")}, TestRegistry());
+                                        {ConfigOverride::Parse("evaluation.duration_s=30")}, testing::TestRegistry());
   const Genome genome = LoadGenomeFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/params/paper-evolved.yaml",
                                        world.controller->parameters(), world.controller_id);
-  const std::vector<ga::EvaluationTask> tasks = {{0, SeedsForReplicate(5, 0)}, {0, SeedsForReplicate(5, 1)}};
-  ga::ThreadEvaluator quiet(2);
+  const std::vector<EvaluationTask> tasks = {{0, SeedsForReplicate(5, 0)}, {0, SeedsForReplicate(5, 1)}};
+  ThreadEvaluator quiet(2);
   const std::vector<EvaluationResult> plain = quiet.EvaluateAll(world, {genome}, tasks);
-  ga::ThreadEvaluator watched(2);
+  ThreadEvaluator watched(2);
   RecordedProgress progress;
   watched.set_progress(&progress);
   const std::vector<EvaluationResult> seen = watched.EvaluateAll(world, {genome}, tasks);
@@ -544,3 +540,6 @@ TEST(BatchProgress, PhysicsEvaluationsReportHowFarTheyHaveGot) {
   EXPECT_EQ(progress.reports, 6);  // 10, 20 and 30 s for each of the two
   EXPECT_FALSE(progress.backwards);
 }
+
+}  // namespace
+}  // namespace formica::ga
