@@ -46,7 +46,7 @@ std::shared_ptr<const EngineData> PhysicsEngine::Prepare(const WorldSpec& world,
   auto data = std::make_shared<PhysicsData>();
   data->spec = ReadPhysicsSpec(root);
   const PhysicsSpec& s = data->spec;
-  CheckTimeBase(world, root, s);
+  CheckTimeBase(world, s);
   data->model = LoadRobotModel(s.model_file, DefaultUrdfOptions(s.model_file));
   data->plan = PlanRobot(data->model, s);
   CheckStart(world, root, s, data->plan);

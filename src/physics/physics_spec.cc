@@ -357,7 +357,7 @@ std::string LocationOf(const ConfigNode& root, const std::string& dotted) {
   return dot == std::string::npos ? next->Location() : LocationOf(*next, dotted.substr(dot + 1));
 }
 
-void CheckTimeBase(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& s) {
+void CheckTimeBase(const WorldSpec& world, const PhysicsSpec& s) {
   Diagnostics problems;
   const double steps = 1.0 / (s.control_rate_hz * s.time_step_s);
   // (That the control period is a whole number of steps, and the camera's of control

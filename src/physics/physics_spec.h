@@ -110,6 +110,6 @@ std::string LocationOf(const ConfigNode& root, const std::string& dotted);
 /// Checks the evaluation's length against the time base (whose rates ReadPhysicsSpec
 /// checked): a whole number of control periods, at least one, and at most
 /// kMaxPhysicsSteps physics steps. Throws a ConfigError at the length's key.
-void CheckTimeBase(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& spec);
+void CheckTimeBase(const WorldSpec& world, const PhysicsSpec& spec);
 
 }  // namespace formica::physics

@@ -139,9 +139,7 @@ ConfigError LoadError(const std::string& file, const std::vector<std::string>& s
   try {
     LoadWorldFile(file, o, TestRegistry());
   } catch (const ConfigError& e) {
-    return e;
-  } catch (const ConfigErrors& es) {
-    return es.errors().front();
+    return e.problems().front();  // the first of several, or the one
   }
   ADD_FAILURE() << "no error for " << (sets.empty() ? file : sets.front());
   return ConfigError("", "", "");

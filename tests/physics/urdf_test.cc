@@ -340,9 +340,7 @@ ConfigError WorldProblem(const fs::path& urdf) {
     LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",
                   {ConfigOverride::Parse("robot.model=" + urdf.string())}, formica::testing::TestRegistry());
   } catch (const ConfigError& e) {
-    return e;
-  } catch (const ConfigErrors& es) {
-    return es.errors().front();
+    return e.problems().front();  // the first of several, or the one
   }
   ADD_FAILURE() << "the world loaded";
   return ConfigError("", "", "");
