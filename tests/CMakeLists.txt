@@ -6,138 +6,101 @@ formica_add_test(core_test
   SOURCES core/random_test.cc core/config_test.cc core/diagnostics_test.cc core/world_spec_test.cc core/params_test.cc
           core/stats_test.cc core/parallel_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
-target_include_directories(core_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(io_test
   SOURCES core/io_test.cc
   LIBS formica_core LABELS unit)
-target_include_directories(io_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(grid_test
   SOURCES grid/grid_engine_test.cc grid/determinism_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
-target_include_directories(grid_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(plugins_test
   SOURCES plugins/cpfa_test.cc plugins/foraging_test.cc plugins/random_walk_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
-target_include_directories(plugins_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(cli_test
   SOURCES app/cli_test.cc
-  LIBS ${FORMICA_TEST_LIBS} nlohmann_json::nlohmann_json LABELS integration)
-target_compile_definitions(cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
-target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(cli_test formica)
+  LIBS ${FORMICA_TEST_LIBS} nlohmann_json::nlohmann_json LABELS integration CLI)
 
 # Every command's --out and signals (docs/errors.md).
 formica_add_test(output_cli_test
   SOURCES app/output_cli_test.cc
-  LIBS formica_render LABELS integration)
-target_compile_definitions(output_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
-target_include_directories(output_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(output_cli_test formica)
+  LIBS formica_render LABELS integration CLI)
 
 # Every numeric world key against hostile values (issue 14): loads, a few evaluations
 # and a few runs of the binary.
 formica_add_test(world_property_test
   SOURCES app/world_property_test.cc
-  LIBS ${FORMICA_TEST_LIBS} LABELS integration)
-target_compile_definitions(world_property_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
-target_include_directories(world_property_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(world_property_test formica)
+  LIBS ${FORMICA_TEST_LIBS} LABELS integration CLI)
 
 # Bad input of every kind (issue 14): exit code 2 and where the problem is.
 formica_add_test(input_cli_test
   SOURCES app/input_cli_test.cc
-  LIBS ${FORMICA_TEST_LIBS} LABELS integration)
-target_compile_definitions(input_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
-target_include_directories(input_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(input_cli_test formica)
+  LIBS ${FORMICA_TEST_LIBS} LABELS integration CLI)
 
 formica_add_test(ga_test
   SOURCES ga/ga_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)
-target_include_directories(ga_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(experiments_test
   SOURCES experiments/experiment_test.cc experiments/compare_test.cc experiments/calibration_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_experiments LABELS unit)
-target_include_directories(experiments_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(experiment_cli_test
   SOURCES app/experiment_cli_test.cc
-  LIBS GTest::gtest LABELS integration)
-target_compile_definitions(experiment_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
-target_include_directories(experiment_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(experiment_cli_test formica)
+  LIBS GTest::gtest LABELS integration CLI)
 
 # The same file's slow part (the paper experiment's quick budget with figures).
 formica_add_test(experiment_quick_test
   SOURCES app/experiment_cli_test.cc
-  LIBS GTest::gtest LABELS slow)
-target_compile_definitions(experiment_quick_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>" FORMICA_SLOW_TESTS=1)
-target_include_directories(experiment_quick_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(experiment_quick_test formica)
+  LIBS GTest::gtest LABELS slow CLI)
+target_compile_definitions(experiment_quick_test PRIVATE FORMICA_SLOW_TESTS=1)
 
 formica_add_test(urdf_test
   SOURCES physics/urdf_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
-target_include_directories(urdf_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(physics_test
   SOURCES physics/physics_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)
-target_include_directories(physics_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 # Rendering: label `render` (they skip with a message where no off-screen context can be made).
 formica_add_test(render_io_test
   SOURCES render/image_test.cc render/video_test.cc
   LIBS formica_render PkgConfig::LIBAV LABELS unit render)
-target_include_directories(render_io_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(mesh_test
   SOURCES render/mesh_test.cc
   LIBS formica_render LABELS unit render)
-target_include_directories(mesh_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(render_test
   SOURCES render/render_test.cc
   LIBS formica_render formica_vision LABELS unit render)
-target_include_directories(render_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 formica_add_test(render_cli_test
   SOURCES app/render_cli_test.cc
-  LIBS formica_render nlohmann_json::nlohmann_json PkgConfig::LIBAV LABELS integration render)
-target_compile_definitions(render_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>")
-target_include_directories(render_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(render_cli_test formica)
+  LIBS formica_render nlohmann_json::nlohmann_json PkgConfig::LIBAV LABELS integration render CLI)
 
 formica_add_test(detector_test
   SOURCES vision/detector_test.cc
   LIBS formica_render formica_vision LABELS unit render)
-target_include_directories(detector_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 # Whole camera-mode evaluations (seconds each): integration, not unit.
 formica_add_test(camera_mode_test
   SOURCES physics/camera_mode_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS integration render)
-target_include_directories(camera_mode_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 # MPI: the evaluator's wire form (unit) and whole jobs under mpirun (integration).
 formica_add_test(mpi_test
   SOURCES ga/mpi_wire_test.cc
   LIBS formica_mpi LABELS unit)
-target_include_directories(mpi_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 if(FORMICA_MPIEXEC)
   formica_add_test(mpi_cli_test
     SOURCES app/mpi_cli_test.cc
-    LIBS formica_render LABELS integration)
-  target_compile_definitions(mpi_cli_test PRIVATE FORMICA_BIN="$<TARGET_FILE:formica>"
-                             FORMICA_MPIEXEC="${FORMICA_MPIEXEC}")
-  target_include_directories(mpi_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  add_dependencies(mpi_cli_test formica)
+    LIBS formica_render LABELS integration CLI)
+  target_compile_definitions(mpi_cli_test PRIVATE FORMICA_MPIEXEC="${FORMICA_MPIEXEC}")
 else()
   message(WARNING "mpirun not found (Debian: openmpi-bin): the MPI job tests are not built")
 endif()
