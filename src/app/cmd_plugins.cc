@@ -25,6 +25,9 @@ int RunPlugins(const Registry& registry) {
       std::cout << "    " << p.name << " [" << p.symbol << "], " << p.unit << ", "
                 << p.initial.ToString() << ": " << p.description << "\n";
     }
+    const std::vector<SettingSpec> settings = c->settings();
+    if (!settings.empty()) std::cout << "    fixed settings (under robots.settings:):\n";
+    for (const SettingSpec& s : settings) std::cout << "      " << DescribeSetting(s) << "\n";
   }
   std::cout << "\nlayouts (keys under layout:):\n";
   for (const auto& l : registry.layouts()) {

@@ -13,6 +13,7 @@
 #include "core/geometry.h"
 #include "core/params.h"
 #include "core/random.h"
+#include "core/settings.h"
 
 namespace formica {
 
@@ -43,10 +44,20 @@ using Metrics = std::vector<Metric>;
 enum class TripKind : std::uint8_t { kUninformed, kPheromone, kSiteFidelity };
 
 /// What a robot knows when a decision is due: only what a real robot could.
+/// (What each engine puts in each field: docs/plugins.md, "Engine semantics for
+/// controller authors".)
 struct Observation {
   double time_s = 0.0;  ///< simulated time since the evaluation started
   Vec2 p_WR_est{0, 0};  ///< the robot's estimate of its own position in W, metres
   bool at_nest = false;
+  /// The robot's estimate of its search heading in W, rad, CCW from +x, in [-pi, pi]:
+  /// the direction its next search step goes before any turn. It is kept across
+  /// trips (a travel does not change it) and changes only by the controller's turns
+  /// and by the world's redraw of a step that would leave the arena (see
+  /// TeamContext::search_edge_margin_m), which is how the controller learns of a
+  /// redraw. Grid: the true heading (no error). Physics: the heading the executive
+  /// holds the robot to with its compass estimate (frame of the pose estimate).
+  double heading_est_rad = 0.0;
 };
 
 /// An intent to travel: where, and why.
@@ -58,8 +69,13 @@ struct Trip {
 /// The decision for one search step.
 struct SearchAction {
   bool give_up = false;  ///< stop searching and return to the nest (no move this step)
-  bool turn = false;     ///< turn by turn_rad before moving
+  bool turn = false;     ///< turn by turn_rad (CCW positive) before moving
   double turn_rad = 0.0;
+  /// false: turn only (if `turn`), without stepping; nothing is detected and the heading
+  /// is not redrawn. Grid: the robot stays in its cell and the step's time (4 ticks)
+  /// passes. Physics: the robot turns in place and the next step is due once the turn
+  /// is done (at least one control period); its camera sees what it sees while turning.
+  bool move = true;
 };
 
 /// What the robot knows when it reaches the nest.
@@ -77,6 +93,14 @@ struct TeamContext {
   double search_step_period_s = 4 * kTickSeconds;
   /// Seed of the controllers' own random streams (one per robot is derived from it).
   std::uint64_t seed = 0;
+  /// A search step whose destination would lie closer than this to the arena's edge
+  /// (measured from the estimated position) is not taken: its heading is redrawn
+  /// uniformly until it is not. Grid: 0 (the destination cell must lie on the
+  /// lattice). Physics: the robot's radius plus a clearance of 0.05 m.
+  double search_edge_margin_m = 0.0;
+  /// The controller's fixed settings from the world's `robots.settings:`, validated
+  /// against ControllerPlugin::settings(), defaults filled in.
+  Settings settings;
 };
 
 /// The decisions of one team for one evaluation. The world calls it whenever a
@@ -115,6 +139,9 @@ class ControllerPlugin {
   virtual std::string description() const = 0;
   /// The evolvable parameters, in genome order.
   virtual const std::vector<ParameterSpec>& parameters() const = 0;
+  /// The fixed (non-evolvable) settings, read from the world file's
+  /// `robots.settings:` and handed to MakeTeam in TeamContext::settings. None by default.
+  virtual std::vector<SettingSpec> settings() const { return {}; }
   /// Makes the team's controllers for one evaluation. The genome has been validated.
   virtual std::unique_ptr<TeamController> MakeTeam(const Genome& genome,
                                                    const TeamContext& context) const = 0;

@@ -32,6 +32,8 @@ std::vector<KeyDoc> WorldKeys() {
       {"nest.cell", "[x, y]", "cells", "[45, 45]", "the nest cell"},
       {"robots.count", "integer", "", "6", "robots in the team"},
       {"robots.controller", "string", "", "formica.cpfa", "controller plug-in id"},
+      {"robots.settings", "mapping", "", "{}",
+       "the controller's fixed settings (its own keys, listed under it by `formica plugins`)"},
       {"layout.type", "string", "", "power_law", "layout plug-in id (see its keys)"},
       {"evaluation.ticks", "integer", "ticks", "6750", "evaluation length in ticks of 1800/6750 s"},
       {"evaluation.duration_s", "number", "s", "1800", "evaluation length (instead of ticks)"},
@@ -114,7 +116,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   problems.Try([&] {
     auto robots = root.Find("robots");
     if (robots) {
-      robots->ExpectKeys({"count", "controller"});
+      robots->ExpectKeys({"count", "controller", "settings"});
       problems.Try([&] {
         if (auto c = robots->Find("count")) {
           const long long v = c->AsInt();
@@ -134,6 +136,16 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
       w.controller = registry.FindController(w.controller_id);
       if (!w.controller) root.Fail("robots.controller: default controller formica.cpfa is not registered");
     }
+  });
+
+  // The controller's fixed settings (robots.settings), against its declarations.
+  problems.Try([&] {
+    if (!w.controller) return;
+    auto robots = root.Find("robots");
+    std::optional<ConfigNode> node;
+    if (robots && robots->IsMap()) node = robots->Find("settings");
+    w.settings = ReadSettings(node ? &*node : nullptr, w.controller->settings(), w.controller_id,
+                              robots ? robots->Location() : root.file());
   });
 
   // Layout.

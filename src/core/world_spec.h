@@ -47,6 +47,8 @@ struct WorldSpec {
   std::string layout_id;
   const Engine* engine = nullptr;
   const ControllerPlugin* controller = nullptr;
+  /// The controller's fixed settings (`robots.settings:`), validated, defaults filled in.
+  Settings settings;
   std::shared_ptr<const LayoutGenerator> layout;
   /// What the engine derived from this world at load (Engine::Prepare).
   std::shared_ptr<const EngineData> engine_data;

@@ -48,6 +48,8 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
   ctx.arena = arena_;
   ctx.search_step_period_s = TicksToSeconds(kSearchStepTicks);
   ctx.seed = DeriveSeed(seeds.behaviour, StreamTag::kController);
+  ctx.search_edge_margin_m = 0.0;  // a step's destination cell must lie on the lattice
+  ctx.settings = world.settings;
   team_ = world.controller->MakeTeam(genome, ctx);
 
   // Tick 0: everyone at the nest with a uniform heading, on the first trip.
@@ -253,6 +255,12 @@ void GridSim::Search(int i) {
     return;
   }
   if (a.turn) SetHeading(r, r.theta + a.turn_rad);
+  if (!a.move) {
+    // A turn alone: the robot stays in its cell, detects nothing (detection is on
+    // moving), and its next step is due kSearchStepTicks on, as after a move.
+    r.last_moved = tick_;
+    return;
+  }
   // Move one cell along the heading; off the grid, redraw the heading until not.
   Cell next = Ahead(r, r.pos);
   while (!arena_.InGrid(next)) {

@@ -96,13 +96,14 @@ class GridSim {
   std::size_t Index(Cell c) const {
     return static_cast<std::size_t>(c.y) * static_cast<std::size_t>(arena_.cells) + static_cast<std::size_t>(c.x);
   }
-  // What the robot knows: the grid has no localisation error of its own.
+  // What the robot knows: the grid has no localisation or heading error of its own.
   Observation Observe(const GridRobot& r) const { return ObserveAt(r, tick_); }
   Observation ObserveAt(const GridRobot& r, long tick) const {
     Observation o;
     o.time_s = TicksToSeconds(static_cast<double>(tick));
     o.p_WR_est = Vec2((r.pos.x + 0.5) * cell_m_ - half_m_, (r.pos.y + 0.5) * cell_m_ - half_m_);
     o.at_nest = r.pos == arena_.nest;
+    o.heading_est_rad = r.theta;
     return o;
   }
   void SetTrip(int i, const Trip& trip);

@@ -24,6 +24,9 @@ constexpr double kTurnDone = 0.05;
 constexpr double kTurnInPlace = 0.6;
 // Time an avoiding robot drives straight once its way is clear, s.
 constexpr double kAvoidHold = 1.0;
+// Clearance between the robot's footprint and the arena's edge that a search
+// step's destination and a travel target keep, m (TeamContext::search_edge_margin_m).
+constexpr double kWallClearanceM = 0.05;
 
 }  // namespace
 
@@ -53,8 +56,10 @@ Executive::Executive(const WorldSpec& world, const PhysicsSpec& spec, const Robo
 double Executive::time_s() const { return static_cast<double>(period_) / spec_.control_rate_hz; }
 
 double Executive::ArenaHalfInner() const {
-  return 0.5 * world_.arena.size_m - plan_.radius_m - 0.05;
+  return 0.5 * world_.arena.size_m - plan_.radius_m - kWallClearanceM;  // as EdgeMarginM, in this order (bits)
 }
+
+double Executive::EdgeMarginM(const RobotPlan& plan) { return plan.radius_m + kWallClearanceM; }
 
 Observation Executive::Observe(int i) const {
   const ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
@@ -62,6 +67,7 @@ Observation Executive::Observe(int i) const {
   o.time_s = time_s();
   o.p_WR_est = localiser_.estimate(i).p_W;
   o.at_nest = physics_.InNest(i) || !r.began;
+  o.heading_est_rad = r.search_heading;
   return o;
 }
 
@@ -165,6 +171,13 @@ void Executive::BeginSearchStep(int i) {
     return;
   }
   if (a.turn) r.search_heading = WrapAngle(r.search_heading + a.turn_rad);
+  r.step_moves = a.move;
+  if (!a.move) {
+    // A turn alone: turn in place to the new heading (the camera sees what it sees on
+    // the way); the next step is due when the turn is done, no redraw, no step counted.
+    r.mode = PhysicsMode::kSearchTurn;
+    return;
+  }
   // A step that would leave the arena: a fresh heading, as in the grid.
   const double lim = ArenaHalfInner();
   const Vec2 p_est = localiser_.estimate(i).p_W;
@@ -280,7 +293,7 @@ void Executive::Control(int i) {
 
 void Executive::Search(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
-  if (r.mode == PhysicsMode::kSearchMove && r.step_travelled >= cell_m_) {
+  if (r.mode == PhysicsMode::kSearchMove && (r.step_travelled >= cell_m_ || !r.step_moves)) {
     BeginSearchStep(i);
     if (r.mode == PhysicsMode::kReturning) {
       Control(i);
@@ -310,6 +323,11 @@ void Executive::Search(int i) {
     const double err = WrapAngle(r.search_heading - localiser_.estimate(i).yaw);
     if (std::fabs(err) <= kTurnDone) {
       r.mode = PhysicsMode::kSearchMove;
+      if (!r.step_moves) {
+        // A turn alone is done: the next step is due at the next control period.
+        Drive(i, 0, 0);
+        return;
+      }
     } else {
       Drive(i, 0, std::copysign(std::min(spec_.turn_speed_rad_s, std::fabs(err) * spec_.control_rate_hz), err));
       return;

@@ -45,7 +45,8 @@ struct ExecutiveState {
   bool began = false;        ///< the first trip has been asked for
   double travelled = 0;      ///< metres since the last travel step decision
   double step_travelled = 0; ///< metres of the current search step
-  double search_heading = 0; ///< rad, estimated frame
+  double search_heading = 0; ///< rad, estimated frame (Observation::heading_est_rad)
+  bool step_moves = true;    ///< the current search step moves (false: a turn alone)
   // Approach and pickup.
   int tag = -1;              ///< tag being approached
   Vec2 tag_est{0, 0};
@@ -82,6 +83,9 @@ class Executive {
   void SendTo(int i, Vec2 target_W, TripKind kind);
   const ExecutiveState& state(int i) const { return robots_[static_cast<std::size_t>(i)]; }
   PhysicsMode mode(int i) const { return state(i).mode; }
+  /// How close to the arena's edge a search step's destination may come, m: the
+  /// robot's footprint radius plus a fixed clearance (TeamContext::search_edge_margin_m).
+  static double EdgeMarginM(const RobotPlan& plan);
 
  private:
   double time_s() const;

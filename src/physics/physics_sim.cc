@@ -70,6 +70,8 @@ PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const Evalu
   ctx.arena = world.arena;
   ctx.search_step_period_s = world.arena.cell_m() / spec_.search_speed_m_s;
   ctx.seed = DeriveSeed(seed, StreamTag::kController);
+  ctx.search_edge_margin_m = Executive::EdgeMarginM(plan_);
+  ctx.settings = world.settings;
   team_ = world.controller->MakeTeam(genome, ctx);
   executive_ = std::make_unique<Executive>(world, spec_, plan_, *physics_, *localiser_, *range_, *sensing_, *team_,
                                            metrics_, period_, seed);
