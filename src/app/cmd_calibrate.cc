@@ -63,7 +63,7 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
   }
   const WorldSpec grid = LoadWorldFile(o.grid, {}, registry);
   if (grid.engine_id != "grid") throw ConfigError(o.grid, "engine", "--grid must name a grid world (engine: grid)");
-  const Genome genome = LoadGenomeFile(o.params, physics.controller->parameters(), physics.controller_id, &registry);
+  const Genome genome = LoadGenomeFile(o.params, physics.controller->parameters(), physics.controller_id, &registry, physics.file);
 
   ga::ThreadEvaluator threads(o.threads);
   ga::BatchEvaluator& evaluator = Pick(threads, mpi);
@@ -117,7 +117,7 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
                            registry);
     };
     ga::PolicedEvaluator policed(evaluator, policy, "calibrate: grid trial", &std::cerr);
-    const Genome grid_genome = LoadGenomeFile(o.params, grid.controller->parameters(), grid.controller_id, &registry);
+    const Genome grid_genome = LoadGenomeFile(o.params, grid.controller->parameters(), grid.controller_id, &registry, grid.file);
     const experiments::DetectionFit fit =
         experiments::FitDetectionMissRate(grid_at, grid_genome, target, o.grid_replicates, o.seed, policed, 1e-4);
     miss = six(fit.miss_rate);

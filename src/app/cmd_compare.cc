@@ -85,7 +85,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   experiments::CheckPaired(ptrs, o.seed, o.replicates);
   std::vector<Genome> genomes;
   for (const std::string& p : o.params) {
-    genomes.push_back(LoadGenomeFile(p, worlds.front().controller->parameters(), worlds.front().controller_id, &registry));
+    genomes.push_back(LoadGenomeFile(p, worlds.front().controller->parameters(), worlds.front().controller_id, &registry, worlds.front().file));
   }
   fs::create_directories(o.out);
   const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = Labels(o.params);

@@ -41,7 +41,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
   const Genome genome =
-      LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry);
+      LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry, world.file);
 
   // Run the replicates through the batch evaluator; results are keyed by task,
   // so the thread count never matters.

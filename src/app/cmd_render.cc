@@ -165,7 +165,7 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   if (world.engine_id != "physics") {
     throw ConfigError(o.world, "engine", "formica render draws the physics world; this world's engine is '" + world.engine_id + "'");
   }
-  const Genome genome = LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry);
+  const Genome genome = LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry, world.file);
   const physics::PhysicsSpec& spec = physics::PhysicsDataOf(world).spec;
   // Each robot number names its own option.
   auto check_robot = [&](const std::string& option, int n) {

@@ -45,14 +45,27 @@ Kind KindOf(const ConfigNode& root, const Registry& registry) {
   return {"", "it has no key that tells (keys: " + list + ")", ""};
 }
 
-// Checks one file as the kind it is, saying which kind and why.
-void Check(const std::string& path, const Registry& registry, std::string& said) {
+// The world a parameter file is checked against: the last world file before it.
+struct WorldContext {
+  std::string file;
+  std::string controller;
+};
+
+// Checks one file as the kind it is, saying which kind and why; a world that reads
+// becomes `world` for the parameter files after it.
+void Check(const std::string& path, const Registry& registry, std::string& said, WorldContext& world) {
   if (EndsWith(path, ".urdf")) {
     said = "checked as a URDF robot model (its name ends in .urdf)";
     physics::LoadRobotModel(path, physics::DefaultUrdfOptions(path));
     return;
   }
   const ConfigNode root = ConfigNode::LoadFile(path);
+  if (!world.file.empty() && root.IsMap() && !root.Has("engine") && !root.Has("conditions") && !root.Has("world")) {
+    // After a world: a parameter file for that world's controller.
+    said = "checked as a parameter file for the controller of " + world.file + " (" + world.controller + ")";
+    ReadGenome(root, registry.FindController(world.controller)->parameters(), world.controller, &registry, world.file);
+    return;
+  }
   const Kind k = KindOf(root, registry);
   if (k.kind.empty()) {
     throw ConfigError(path, "", "cannot tell what kind of file this is: " + k.reason +
@@ -62,7 +75,8 @@ void Check(const std::string& path, const Registry& registry, std::string& said)
   }
   said = "checked as " + std::string(k.kind == "experiment" ? "an " : "a ") + k.kind + " file (" + k.reason + ")";
   if (k.kind == "world") {
-    ReadWorldSpec(root, registry);
+    const WorldSpec w = ReadWorldSpec(root, registry);
+    world = WorldContext{path, w.controller_id};
   } else if (k.kind == "experiment") {
     experiments::LoadExperiment(path, false, registry);
   } else {
@@ -74,10 +88,11 @@ void Check(const std::string& path, const Registry& registry, std::string& said)
 
 int RunValidate(const std::vector<std::string>& paths, const Registry& registry) {
   int problems = 0;
+  WorldContext world;
   for (const std::string& path : paths) {
     std::string said;
     try {
-      Check(path, registry, said);
+      Check(path, registry, said, world);
       std::cout << path << ": ok, " << said << "\n";
     } catch (const ConfigError& e) {
       if (!said.empty()) std::cerr << path << ": " << said << "\n";

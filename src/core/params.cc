@@ -62,16 +62,21 @@ std::string ControllerWithParameters(const std::vector<std::string>& keys, const
 }
 
 Genome ReadGenome(const ConfigNode& root, const std::vector<ParameterSpec>& specs,
-                  const std::string& controller_id, const Registry* registry) {
+                  const std::string& controller_id, const Registry* registry,
+                  const std::string& world_file) {
   root.RequireMap();
   // The controller first: a file for another one fails on every key, for one reason.
   const std::string file_controller = ControllerOfFile(root, specs, controller_id, registry);
   if (file_controller != controller_id) {
-    if (auto c = root.Find("controller")) {
-      c->Fail("parameters are for controller '" + file_controller + "', the world uses '" + controller_id + "'");
+    std::string world = "the world uses '" + controller_id + "'";
+    if (!world_file.empty()) world += " (" + world_file + ")";
+    if (registry != nullptr && registry->FindController(file_controller) == nullptr) {
+      world += "; no controller '" + file_controller + "' is registered (a plug-in's? load it with --plugin)";
     }
-    root.Fail("these are parameters of controller '" + file_controller + "' (every key is one of its), the world uses '" +
-              controller_id + "'");
+    if (auto c = root.Find("controller")) {
+      c->Fail("parameters are for controller '" + file_controller + "', " + world);
+    }
+    root.Fail("these are parameters of controller '" + file_controller + "' (every key is one of its), " + world);
   }
   // Then every problem of the file at once.
   Diagnostics problems;
@@ -93,8 +98,9 @@ Genome ReadGenome(const ConfigNode& root, const std::vector<ParameterSpec>& spec
 }
 
 Genome LoadGenomeFile(const std::string& path, const std::vector<ParameterSpec>& specs,
-                      const std::string& controller_id, const Registry* registry) {
-  return ReadGenome(ConfigNode::LoadFile(path), specs, controller_id, registry);
+                      const std::string& controller_id, const Registry* registry,
+                      const std::string& world_file) {
+  return ReadGenome(ConfigNode::LoadFile(path), specs, controller_id, registry, world_file);
 }
 
 std::string GenomeToYaml(const std::vector<ParameterSpec>& specs, const Genome& genome,

@@ -56,10 +56,13 @@ void ValidateGenome(const std::vector<ParameterSpec>& specs, const Genome& genom
 /// parameter must be present, finite and >= 0; unknown keys are errors.
 /// A file for another controller (its `controller:` key, or, given `registry`,
 /// keys that are all another registered controller's parameters) is refused
-/// as that, alone. Otherwise throws ConfigError (ConfigErrors listing every
-/// problem) naming file, line and field.
+/// as that, alone: the error is at the `controller:` key (file:line) and names both
+/// controllers and, when given, `world_file` (the world whose controller it is not for).
+/// Otherwise throws ConfigError (ConfigErrors listing every problem) naming file,
+/// line and field.
 Genome ReadGenome(const ConfigNode& root, const std::vector<ParameterSpec>& specs,
-                  const std::string& controller_id, const Registry* registry = nullptr);
+                  const std::string& controller_id, const Registry* registry = nullptr,
+                  const std::string& world_file = "");
 
 /// The id of the first registered controller whose parameters include every one of
 /// `keys` ("" when none does, or when `keys` is empty).
@@ -67,7 +70,8 @@ std::string ControllerWithParameters(const std::vector<std::string>& keys, const
 
 /// Loads a parameter file from disk (see ReadGenome).
 Genome LoadGenomeFile(const std::string& path, const std::vector<ParameterSpec>& specs,
-                      const std::string& controller_id, const Registry* registry = nullptr);
+                      const std::string& controller_id, const Registry* registry = nullptr,
+                      const std::string& world_file = "");
 
 /// Writes a genome as a parameter file (with the units as comments), readable by
 /// LoadGenomeFile. `header` lines are written as comments at the top.

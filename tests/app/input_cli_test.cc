@@ -221,7 +221,8 @@ TEST(InputCli, AnOverrideOfOneSigmaReadingReplacesTheOther) {
 // keys it saw (issue 14, defect 12).
 TEST(InputCli, ValidateSaysWhichKindAndWhy) {
   const fs::path dir = Scratch();
-  const Outcome ok = RunFormica("validate " + kGrid + " " + kParams + " " + kSrc + "/worlds/params/random-walk.yaml " + kSrc +
+  // (random-walk.yaml first: after the CPFA world it would be checked against the CPFA.)
+  const Outcome ok = RunFormica("validate " + kSrc + "/worlds/params/random-walk.yaml " + kGrid + " " + kParams + " " + kSrc +
                                     "/worlds/experiments/paper.yaml " + kSrc + "/models/iant/iant.urdf",
                                 dir);
   EXPECT_EQ(ok.code, 0) << ok.err;
@@ -243,6 +244,45 @@ TEST(InputCli, ValidateSaysWhichKindAndWhy) {
   const fs::path noconds = Write(dir / "noconds.yaml", "world: " + kGrid + "\n");
   ExpectRefused(RunFormica("validate " + noconds.string(), dir),
                 {"noconds.yaml: checked as an experiment file (it has a `world` key)", "conditions: missing required field"});
+}
+
+// Tests that a parameter file for another controller than the world's is refused in
+// evaluate, compare and render, and by validate after that world, at its `controller:`
+// key's line and naming both controllers and the world's file, never as unknown keys;
+// alone it validates against the controller it names (issue 19).
+TEST(InputCli, ParametersForAnotherControllerNameBothAndTheWorld) {
+  const fs::path dir = Scratch();
+  const std::string walk = kSrc + "/worlds/params/random-walk.yaml";
+  const std::vector<std::string> words = {
+      "random-walk.yaml:2: controller: parameters are for controller 'formica.random_walk', the world uses "
+      "'formica.cpfa' (" + kGrid + ")"};
+  for (const std::string& args :
+       {"evaluate --world " + kGrid + " --params " + walk + " --replicates 1 --threads 1",
+        "compare --worlds " + kGrid + "," + Write(dir / "grid2.yaml", Slurp(kGrid)).string() + " --params " + walk +
+            " --replicates 2 --threads 1 --out " + (dir / "c").string(),
+        "validate " + kGrid + " " + walk}) {
+    const Outcome o = RunFormica(args, dir);
+    ExpectRefused(o, words);
+    EXPECT_EQ(o.err.find("unknown key"), std::string::npos) << o.err;
+  }
+  const Outcome render = RunFormica("render --world " + kPhysics + " --params " + walk + " --out " + (dir / "r.png").string(), dir);
+  ExpectRefused(render, {"random-walk.yaml:2: controller: parameters are for controller 'formica.random_walk'",
+                         "(" + kPhysics + ")"});
+  // Naming a controller that is not registered says so (a plug-in not loaded).
+  const fs::path other = Write(dir / "ddsa.yaml", "controller: x.ddsa\ngap: 1\n");
+  ExpectRefused(RunFormica("validate " + kGrid + " " + other.string(), dir),
+                {"ddsa.yaml:1: controller: parameters are for controller 'x.ddsa'", "no controller 'x.ddsa' is registered"});
+  // Alone, or after a world of the random walk, it is fine.
+  EXPECT_EQ(RunFormica("validate " + walk, dir).code, 0) << walk;
+  std::string text = Slurp(kGrid);
+  text.replace(text.find("formica.cpfa"), 12, "formica.random_walk");
+  const fs::path walk_world = Write(dir / "walk-world.yaml", text);
+  const Outcome after = RunFormica("validate " + walk_world.string() + " " + walk, dir);
+  EXPECT_EQ(after.code, 0) << after.err;
+  EXPECT_NE(after.out.find("random-walk.yaml: ok, checked as a parameter file for the controller of " +
+                           walk_world.string() + " (formica.random_walk)"),
+            std::string::npos)
+      << after.out;
 }
 
 // Tests that validate lists every problem of parameter and experiment files, not the

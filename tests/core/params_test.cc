@@ -96,6 +96,29 @@ TEST(ParamsTest, AnotherControllersParametersAreNamedAsSuch) {
   }
 }
 
+// Tests that a file whose `controller:` key names another controller is refused at that
+// key's line naming both controllers and the world's file, and says when the one it
+// names is not registered (a plug-in not loaded) (issue 19).
+TEST(ParamsTest, AnotherControllersFileNamesTheWorldFile) {
+  const Registry registry = BuiltinRegistry();
+  try {
+    ReadGenome(ConfigNode::LoadString("# walk\ncontroller: formica.random_walk\nturn_sigma: 1\n", "p.yaml"), Specs(),
+               "formica.cpfa", &registry, "worlds/w.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.location(), "p.yaml:2") << e.what();
+    EXPECT_EQ(e.field(), "controller") << e.what();
+    EXPECT_EQ(e.message(), "parameters are for controller 'formica.random_walk', the world uses 'formica.cpfa' (worlds/w.yaml)");
+  }
+  try {
+    ReadGenome(ConfigNode::LoadString("controller: my.spiral\ngap: 1\n", "p.yaml"), Specs(), "formica.cpfa", &registry,
+               "w.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no controller 'my.spiral' is registered"), std::string::npos) << e.what();
+  }
+}
+
 // Tests ValidateGenome's refusals of in-memory genomes (GA and API use).
 TEST(ParamsTest, ValidateGenome) {
   Genome g{std::vector<double>(9, 0.5)};
