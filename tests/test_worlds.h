@@ -46,6 +46,7 @@ struct Script {
   std::function<SearchAction(int, const Observation&)> search_step;
   std::function<void(int, const Observation&, int)> picked_up;
   std::function<Trip(int, const Observation&, const NestVisit&)> at_nest;
+  std::function<void(const TeamContext&)> made;  ///< told the context when the team is made
 };
 
 class ScriptedTeam final : public TeamController {
@@ -71,7 +72,8 @@ class ScriptedPlugin final : public ControllerPlugin {
   std::string id() const override { return "test.scripted"; }
   std::string description() const override { return "test controller"; }
   const std::vector<ParameterSpec>& parameters() const override { return none_; }
-  std::unique_ptr<TeamController> MakeTeam(const Genome&, const TeamContext&) const override {
+  std::unique_ptr<TeamController> MakeTeam(const Genome&, const TeamContext& context) const override {
+    if (script_->made) script_->made(context);
     return std::make_unique<ScriptedTeam>(*script_);
   }
 

@@ -293,6 +293,86 @@ TEST(GridSimTest, OffGridHeadingRedrawn) {
   EXPECT_EQ(sim.Result().metric("heading_redraws") > 0, true);
 }
 
+// Tests that every observation carries the robot's true heading: at the start, at
+// each search step (a turn shows in the next one), and after an off-grid redraw.
+TEST(GridSimTest, ObservationsCarryTheHeading) {
+  ScriptedWorld sw(1, {"nest.cell=[0, 45]"});
+  double begun = -10;
+  std::vector<double> seen;
+  sw.script.begin = [&](int, const Observation& o) {
+    begun = o.heading_est_rad;
+    return Trip{TripKind::kUninformed, o.p_WR_est};
+  };
+  sw.script.search_step = [&](int, const Observation& o) {
+    seen.push_back(o.heading_est_rad);
+    return SearchAction{false, seen.size() == 1, kPi / 2};
+  };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  EXPECT_EQ(begun, sim.robots()[0].theta);
+  GridSim::SetHeading(sim.robots()[0], kPi / 2);  // north
+  for (int t = 0; t < 9; ++t) sim.Step();  // steps at ticks 4 and 8
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0], kPi / 2);
+  EXPECT_EQ(seen[1], sim.robots()[0].theta);  // pi, less the redraw: west is off the grid
+  EXPECT_NE(seen[1], kPi);
+  EXPECT_GT(sim.Result().metric("heading_redraws"), 0);
+}
+
+// Tests a turn alone (move = false): the heading turns, the robot stays in its cell,
+// nothing is detected, and the next step is due four ticks on, as after a move.
+TEST(GridSimTest, TurnAloneStaysAndDetectsNothing) {
+  ScriptedWorld sw(1);
+  std::vector<long> ticks;
+  std::vector<double> headings;
+  sw.script.search_step = [&](int, const Observation& o) {
+    ticks.push_back(std::lround(SecondsToTicks(o.time_s)));
+    headings.push_back(o.heading_est_rad);
+    SearchAction a;
+    a.turn = true;
+    a.turn_rad = kPi / 2;
+    a.move = false;
+    return a;
+  };
+  int pickups = 0;
+  sw.script.picked_up = [&](int, const Observation&, int) { ++pickups; };
+  // A resource on every neighbour of the nest (each would be ahead of a move).
+  Layout around;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      if (dx != 0 || dy != 0) around.resources.push_back(Cell{45 + dx, 45 + dy});
+    }
+  }
+  for (int dx = -2; dx <= 2; ++dx) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      if (std::abs(dx) == 2 || std::abs(dy) == 2) around.resources.push_back(Cell{45 + dx, 45 + dy});
+    }
+  }
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, around);
+  GridSim::SetHeading(sim.robots()[0], 0.0);
+  for (int t = 0; t < 17; ++t) sim.Step();
+  EXPECT_EQ(ticks, (std::vector<long>{4, 8, 12, 16}));
+  ASSERT_EQ(headings.size(), 4u);
+  EXPECT_DOUBLE_EQ(headings[1], kPi / 2);
+  EXPECT_DOUBLE_EQ(headings[2], kPi);
+  EXPECT_EQ(sim.robots()[0].pos, (Cell{45, 45}));
+  EXPECT_EQ(pickups, 0);
+  EXPECT_EQ(sim.Result().metric("search_steps"), 0);
+}
+
+// Tests that the team is told the grid's edge margin (0) and the world's settings.
+TEST(GridSimTest, TeamContextHasEdgeMarginAndSettings) {
+  ScriptedWorld sw(1);
+  double margin = -1;
+  std::size_t settings = 99;
+  sw.script.made = [&](const TeamContext& c) {
+    margin = c.search_edge_margin_m;
+    settings = c.settings.Names().size();
+  };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{1, 2}, Layout{});
+  EXPECT_EQ(margin, 0.0);
+  EXPECT_EQ(settings, 0u);
+}
+
 // Tests the nest: a returning robot delivers, the nest logic runs in the same
 // tick, and its first travel step (with the give-up test) comes on the next tick.
 TEST(GridSimTest, DeliveryAndNestLogicSameTick) {

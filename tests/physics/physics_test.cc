@@ -117,6 +117,60 @@ TEST(PhysicsDrive, ARobotToldToReachAPointGetsThere) {
   EXPECT_LT((at - goal).norm(), 0.5 * 10.0 / 90 + 0.05 + 0.05);
 }
 
+// Tests a turn alone (move = false) in the physics world: the robot turns in place by
+// the controller's angle, its observed heading follows the turns, no search step is
+// counted, and the team is told the edge margin (the robot's radius plus 0.05 m).
+TEST(PhysicsSearch, ATurnAloneTurnsInPlaceAndTheHeadingIsObserved) {
+  ScriptedPhysics p(1);
+  std::vector<double> headings, yaws;
+  double margin = -1;
+  p.script.made = [&](const TeamContext& c) { margin = c.search_edge_margin_m; };
+  PhysicsSim* at = nullptr;
+  p.script.search_step = [&](int, const Observation& o) {
+    headings.push_back(o.heading_est_rad);
+    yaws.push_back(at->estimate(0).yaw);
+    SearchAction a;
+    a.turn = true;
+    a.turn_rad = std::numbers::pi / 2;
+    a.move = false;
+    return a;
+  };
+  auto sim = p.Sim();
+  at = sim.get();
+  EXPECT_GT(margin, 0.05);
+  EXPECT_LT(margin, 0.5);
+  sim->Place(0, -1.0, -1.0, 0.0);
+  sim->SendTo(0, Vec2(-1.0, -1.0));  // arrive at once and search there
+  const Vec2 start = Xy(sim->RootPose(0));
+  for (int k = 0; k < 300; ++k) sim->Step();  // 30 s
+  ASSERT_GE(headings.size(), 5u);
+  for (std::size_t k = 1; k < headings.size(); ++k) {
+    EXPECT_NEAR(WrapAngle(headings[k] - headings[k - 1]), std::numbers::pi / 2, 1e-9) << k;
+    // Each turn was done before the next decision (within the executive's 0.05 rad).
+    EXPECT_LT(std::fabs(WrapAngle(yaws[k] - headings[k])), 0.06) << k;
+  }
+  EXPECT_LT((Xy(sim->RootPose(0)) - start).norm(), 0.5 * 10.0 / 90);  // no step of a cell (0.11 m) taken
+  EXPECT_EQ(sim->Result().metric("search_steps"), 0);
+}
+
+// Tests the view docs/plugins.md states for controller authors: in the paper's world
+// the footprint is about 0.24 m across and 0.18 m along, centred 0.24 m ahead.
+TEST(PhysicsFootprint, TheViewIsAboutTwoCellsAcross) {
+  ScriptedPhysics p(1);
+  auto sim = p.Sim();
+  sim->Place(0, 0.0, 0.0, 0.0);  // facing +x
+  const std::vector<Vec2> corners = sim->Footprint(0);
+  ASSERT_EQ(corners.size(), 4u);
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  for (const Vec2& c : corners) {
+    x0 = std::min(x0, c.x()), x1 = std::max(x1, c.x());
+    y0 = std::min(y0, c.y()), y1 = std::max(y1, c.y());
+  }
+  EXPECT_NEAR(y1 - y0, 0.24, 0.01);
+  EXPECT_NEAR(x1 - x0, 0.18, 0.01);
+  EXPECT_NEAR(0.5 * (x0 + x1), 0.24, 0.01);
+}
+
 TEST(PhysicsFootprint, ATagInsideTheFootprintIsSeenAndOneOutsideIsNot) {
   ScriptedPhysics p(1);
   // Robot at the origin facing +x: the camera is cx = 0.24 m ahead, 0.20 m up, looking down;
