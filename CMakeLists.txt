@@ -10,6 +10,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(FORMICA_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(FORMICA_BUILD_TESTS "Build the tests" ON)
@@ -19,8 +20,10 @@ option(FORMICA_BUILD_BENCH "Build the benchmarks" ON)
 # contraction, no -march=native. The same seed must give the same bits on every
 # machine that runs this build. (-fno-math-errno changes no value: it only
 # lets sqrt compile to one instruction without setting errno.)
-add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wpedantic
-                    -Wshadow -Wnon-virtual-dtor)
+# formica_add_plugin (cmake/formicaPlugin.cmake) gives plug-ins built outside the
+# tree the same floating-point flags.
+set(FORMICA_FP_FLAGS -ffp-contract=off -fno-fast-math -fno-math-errno)
+add_compile_options(${FORMICA_FP_FLAGS} -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 if(FORMICA_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -97,6 +100,8 @@ add_subdirectory(plugins)
 add_subdirectory(src/ga)
 add_subdirectory(src/experiments)
 add_subdirectory(src/app)
+
+include(cmake/formicaPackage.cmake)
 
 if(FORMICA_BUILD_TESTS)
   add_subdirectory(tests)

@@ -104,3 +104,39 @@ if(FORMICA_MPIEXEC)
 else()
   message(WARNING "mpirun not found (Debian: openmpi-bin): the MPI job tests are not built")
 endif()
+
+# Plug-ins loaded at run time (issue 19): tiny plug-in libraries built with the
+# package's formica_add_plugin, one per variant of plugin_loading/test_plugin.cc,
+# into build/tests/plugin_loading/.
+include(${PROJECT_BINARY_DIR}/formicaPlugin.cmake)
+set(FORMICA_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/plugin_loading)
+set(FORMICA_TEST_PLUGINS)
+foreach(variant good no_entry api_next duplicate_id throws empty_name duplicate_param nonfinite_range eval_throws crash)
+  string(TOUPPER ${variant} VARIANT)
+  formica_add_plugin(formica_test_plugin_${variant} plugin_loading/test_plugin.cc)
+  target_compile_definitions(formica_test_plugin_${variant} PRIVATE FORMICA_TEST_PLUGIN_${VARIANT}=1)
+  set_target_properties(formica_test_plugin_${variant} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FORMICA_TEST_PLUGIN_DIR})
+  list(APPEND FORMICA_TEST_PLUGINS formica_test_plugin_${variant})
+endforeach()
+
+formica_add_test(registry_test
+  SOURCES plugin_loading/registry_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS unit)
+
+formica_add_test(plugin_loading_test
+  SOURCES plugin_loading/plugin_loading_test.cc
+  LIBS GTest::gtest LABELS integration CLI)
+add_dependencies(plugin_loading_test ${FORMICA_TEST_PLUGINS})
+target_compile_definitions(plugin_loading_test PRIVATE FORMICA_TEST_PLUGIN_DIR="${FORMICA_TEST_PLUGIN_DIR}")
+if(FORMICA_MPIEXEC)
+  target_compile_definitions(plugin_loading_test PRIVATE FORMICA_MPIEXEC="${FORMICA_MPIEXEC}")
+endif()
+
+# Install + out-of-tree build: installs this build into a temporary prefix,
+# builds tests/plugin_loading/outside against it with find_package(formica) and
+# runs the installed formica with --plugin on it (scripts/test_install_plugin.sh;
+# it takes any such project folder).
+add_test(NAME install_plugin_test
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/test_install_plugin.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/tests/plugin_loading/outside formica_test_outside)
+set_tests_properties(install_plugin_test PROPERTIES LABELS integration TIMEOUT 300)

@@ -170,7 +170,17 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
 /// `formica validate PATH...`: reports every problem of each file.
 int RunValidate(const std::vector<std::string>& paths, const Registry& registry);
 
-/// `formica plugins`: lists the registered plug-ins with their keys.
+/// `formica plugins`: lists the registered plug-ins with their keys and where
+/// each came from (built-in, or the plug-in library's path), and the libraries loaded.
 int RunPlugins(const Registry& registry);
+
+/// Adds `--plugin PATH` (repeatable): a plug-in library to load (core/plugin_loader.h).
+void AddPluginOption(CLI::App& app, std::vector<std::string>& paths);
+
+/// Loads every `--plugin` path, then every `plugins:` entry of `files` (world files,
+/// or an experiment file's world), each path once, before any world is read.
+/// Throws ConfigError naming the library and the reason.
+void LoadCommandPlugins(const std::vector<std::string>& plugin_paths, const std::vector<std::string>& files,
+                        Registry& registry);
 
 }  // namespace formica::app

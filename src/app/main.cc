@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "app/manifest.h"
 #include "core/error.h"
+#include "core/plugin_loader.h"
 #include "ga/mpi_evaluator.h"
 
 int main(int argc, char** argv) {
@@ -48,7 +49,15 @@ int main(int argc, char** argv) {
   CLI::App* validate = app.add_subcommand("validate", "check world, parameter or experiment files; list every problem");
   validate->add_option("paths", validate_paths, "files to check")->required();
 
-  CLI::App* plugins = app.add_subcommand("plugins", "list plug-ins with their keys, units and defaults");
+  CLI::App* plugins = app.add_subcommand("plugins", "list plug-ins with their keys, units and defaults, "
+                                         "and where each came from");
+
+  // `--plugin PATH` (repeatable) on every command: plug-in libraries loaded before
+  // any world is read, with those the command's world files name under `plugins:`.
+  std::vector<std::string> plugin_paths;
+  for (CLI::App* sub : {evaluate, evolve, experiment, compare, calibrate, render, validate, plugins}) {
+    app::AddPluginOption(*sub, plugin_paths);
+  }
 
   // The first word that is not an option names the command: say so when it names none
   // (CLI11 would only say that a subcommand is required).
@@ -88,12 +97,35 @@ int main(int argc, char** argv) {
   std::optional<ga::MpiSession> session;
   std::optional<ga::MpiEvaluator> farm;
   try {
-    const Registry registry = BuiltinRegistry();
+    Registry registry = BuiltinRegistry();
+    // The files whose `plugins:` the command loads (an experiment file's world too).
+    std::vector<std::string> files;
+    if (*evaluate) files = {eval.world};
+    if (*evolve) files = {evo.world};
+    if (*render) files = {ren.world};
+    if (*experiment) files = {exp.file};
+    if (*compare) files = cmp.worlds;
+    if (*calibrate) files = {cal.world, cal.grid};
+    if (*validate) files = validate_paths;
+    const auto load_plugins = [&] {
+      app::LoadCommandPlugins(plugin_paths, files, registry);
+      InstallPluginCrashReport(registry);
+      RecordPluginsInManifests(registry.plugins());
+    };
     if (eval.mpi || evo.mpi || exp.mpi || cmp.mpi || cal.mpi) {
       session.emplace();
       if (session->rank() != 0) {
+        // Every rank has the same command line, so loads the same plug-ins; one
+        // that cannot refuses the worlds rank 0 sends (naming its rank) rather
+        // than leave the job alone.
+        std::string plugin_error;
         try {
-          ga::RunMpiWorker(registry);
+          load_plugins();
+        } catch (const std::exception& e) {
+          plugin_error = e.what();
+        }
+        try {
+          ga::RunMpiWorker(registry, plugin_error);
         } catch (const std::exception& e) {
           // Out of step with rank 0: end the whole job rather than leave it waiting.
           std::cerr << "formica: rank " << session->rank() << ": " << e.what() << "; ending the MPI job\n";
@@ -103,6 +135,7 @@ int main(int argc, char** argv) {
       }
       farm.emplace(*session);
     }
+    load_plugins();
     ga::BatchEvaluator* mpi = farm ? &*farm : nullptr;
     if (*evaluate) return app::RunEvaluate(eval, registry, args, mpi);
     if (*evolve) return app::RunEvolve(evo, registry, args, mpi);

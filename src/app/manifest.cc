@@ -17,6 +17,11 @@ std::string BuiltVersion();  // generated at build time (cmake/version.cmake)
 std::string FormicaVersion() { return internal::BuiltVersion(); }
 
 namespace {
+std::vector<LoadedPlugin>& ManifestPlugins() {
+  static std::vector<LoadedPlugin> plugins;
+  return plugins;
+}
+
 std::string NowUtc() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};
@@ -26,6 +31,8 @@ std::string NowUtc() {
   return os.str();
 }
 }  // namespace
+
+void RecordPluginsInManifests(const std::vector<LoadedPlugin>& plugins) { ManifestPlugins() = plugins; }
 
 nlohmann::json MakeManifest(const std::vector<std::string>& argv, std::uint64_t seed,
                             const std::vector<ManifestInput>& inputs, const nlohmann::json& extra) {
@@ -43,6 +50,11 @@ nlohmann::json MakeManifest(const std::vector<std::string>& argv, std::uint64_t 
     in.push_back(e);
   }
   m["inputs"] = in;
+  if (!ManifestPlugins().empty()) {
+    nlohmann::json plugins = nlohmann::json::array();
+    for (const LoadedPlugin& p : ManifestPlugins()) plugins.push_back({{"path", p.path}, {"name", p.name}, {"fnv1a64", p.hash}});
+    m["plugins"] = plugins;
+  }
   for (auto it = extra.begin(); it != extra.end(); ++it) m[it.key()] = it.value();
   return m;
 }

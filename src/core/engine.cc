@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/registry.h"
+
 namespace formica {
 
 EvaluationSeeds SeedsForReplicate(std::uint64_t seed, std::uint64_t replicate) {
@@ -20,8 +22,21 @@ EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
                           const EvaluationSeeds& seeds, const ProgressFn& progress) {
   FORMICA_THROW_UNLESS(world.engine != nullptr && world.controller != nullptr, world.file);
   ValidateGenome(world.controller->parameters(), genome);
-  if (progress) return world.engine->EvaluateWithProgress(world, genome, seeds, progress);
-  return world.engine->Evaluate(world, genome, seeds);
+  const auto run = [&] {
+    if (progress) return world.engine->EvaluateWithProgress(world, genome, seeds, progress);
+    return world.engine->Evaluate(world, genome, seeds);
+  };
+  if (world.controller_origin.empty() || world.controller_origin == kBuiltinOrigin) return run();
+  // A plug-in controller's exception fails this evaluation (the failure policy,
+  // --max-failed, decides the rest), named for the plug-in.
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    EvaluationResult r;
+    r.ok = false;
+    r.failure = "controller '" + world.controller_id + "' (plug-in " + world.controller_origin + ") threw: " + e.what();
+    return r;
+  }
 }
 
 }  // namespace formica

@@ -7,6 +7,7 @@
 #include "core/diagnostics.h"
 #include "core/engine.h"
 #include "core/hash.h"
+#include "core/plugin_loader.h"
 #include "core/registry.h"
 
 namespace formica {
@@ -26,6 +27,8 @@ std::vector<KeyDoc> WorldKeys() {
   return {
       {"name", "string", "", "\"\"", "a short name for the world"},
       {"description", "string", "", "\"\"", "free text"},
+      {"plugins", "list", "", "[]",
+       "plug-in libraries (paths relative to the world file) loaded before the world is read"},
       {"engine", "string", "", "required", "engine id: grid or physics (whose own keys are listed under it)"},
       {"arena.cells", "integer", "cells", "90", "lattice cells per side"},
       {"arena.size_m", "number", "m", "10.0", "side length of the square arena"},
@@ -59,7 +62,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   });
   problems.Try([&] {
     std::vector<std::string> keys = {"name",   "description", "engine",     "arena", "nest",
-                                      "robots", "layout",      "evaluation", "errors"};
+                                      "robots", "layout",      "evaluation", "errors", "plugins"};
     if (w.engine) {
       for (const std::string& k : w.engine->WorldSections()) keys.push_back(k);
     }
@@ -68,6 +71,22 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   for (const char* k : {"name", "description"}) {
     problems.Try([&] { root.GetString(k, ""); });
   }
+  // Plug-in libraries: loaded before the world is read (formica does it; a
+  // program reading worlds itself calls LoadPlugin, core/plugin_loader.h).
+  problems.Try([&] {
+    auto list = root.Find("plugins");
+    if (!list) return;
+    if (!list->IsSequence()) list->Fail(kPluginsListExpected);
+    for (const ConfigNode& e : list->Elements()) {
+      problems.Try([&] {
+        const std::string path = CanonicalPluginPath(ResolvePluginEntry(e.AsString(), root.file()));
+        if (registry.FindPlugin(path) == nullptr) {
+          e.Fail("plug-in " + path + " is not loaded (load a world's plugins: before reading it: LoadPlugin, "
+                 "core/plugin_loader.h)");
+        }
+      });
+    }
+  });
 
   // Arena.
   problems.Try([&] {
@@ -241,6 +260,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   });
 
   problems.ThrowIfAny();
+  w.controller_origin = registry.Origin(w.controller);
   // The layout must fit the arena (so that drawing one never fails in a run).
   if (const std::string why = w.layout->Misfit(w.arena); !why.empty()) {
     auto layout = root.Find("layout");
@@ -259,6 +279,12 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
 
 WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
                         const Registry& registry) {
+  for (const ConfigOverride& o : overrides) {
+    if (o.path == "plugins" || o.path.rfind("plugins.", 0) == 0) {
+      throw ConfigError("--set " + o.path + "=" + o.value, "plugins",
+                        "plug-ins cannot be set with --set (they load before the world is read): use --plugin PATH");
+    }
+  }
   const ConfigNode root = ConfigNode::LoadFile(path, overrides);
   WorldSpec w = ReadWorldSpec(root, registry);
   // Identify the input: the file's bytes and the overrides.

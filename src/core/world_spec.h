@@ -47,6 +47,8 @@ struct WorldSpec {
   std::string layout_id;
   const Engine* engine = nullptr;
   const ControllerPlugin* controller = nullptr;
+  /// Where the controller came from: "built-in" or its plug-in library's path.
+  std::string controller_origin = "built-in";
   std::shared_ptr<const LayoutGenerator> layout;
   /// What the engine derived from this world at load (Engine::Prepare).
   std::shared_ptr<const EngineData> engine_data;

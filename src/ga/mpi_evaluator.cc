@@ -363,7 +363,7 @@ std::vector<EvaluationResult> MpiEvaluator::EvaluateAll(const WorldSpec& world, 
 // Workers
 // ---------------------------------------------------------------------------
 
-void RunMpiWorker(const Registry& registry) {
+void RunMpiWorker(const Registry& registry, const std::string& plugin_error) {
   std::vector<WorldSpec> worlds;  // those loaded and confirmed to rank 0
   for (;;) {
     const MPI_Status st = WaitForMessage(0, std::chrono::microseconds(1000));
@@ -372,17 +372,21 @@ void RunMpiWorker(const Registry& registry) {
     if (st.MPI_TAG == kTagWorld) {
       const WorldRef ref = DecodeWorld(bytes);
       std::string error;
-      try {
-        WorldSpec world = LoadWorldFile(ref.file, ref.overrides, registry);
-        if (world.hash == ref.hash) {
-          worlds.push_back(std::move(world));
-          Send({}, 0, kTagWorldOk);
-          continue;
+      if (!plugin_error.empty()) {
+        error = "cannot load a plug-in: " + plugin_error;  // nothing runs on this rank
+      } else {
+        try {
+          WorldSpec world = LoadWorldFile(ref.file, ref.overrides, registry);
+          if (world.hash == ref.hash) {
+            worlds.push_back(std::move(world));
+            Send({}, 0, kTagWorldOk);
+            continue;
+          }
+          error = ref.file + ": this rank's copy differs from rank 0's (hash " + Hex64(world.hash) +
+                  ", rank 0 has " + Hex64(ref.hash) + "): every rank must see the same files";
+        } catch (const std::exception& e) {
+          error = e.what();
         }
-        error = ref.file + ": this rank's copy differs from rank 0's (hash " + Hex64(world.hash) + ", rank 0 has " +
-                Hex64(ref.hash) + "): every rank must see the same files";
-      } catch (const std::exception& e) {
-        error = e.what();
       }
       std::vector<char> reply(1, static_cast<char>(kErrorWorld));
       reply.insert(reply.end(), error.begin(), error.end());

@@ -15,6 +15,7 @@
 /// command's checkpoints then resume it (e.g. `formica evolve --mpi --resume`).
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/registry.h"
@@ -73,8 +74,11 @@ class MpiEvaluator final : public BatchEvaluator {
 };
 
 /// A worker's life (ranks >= 1): load the worlds rank 0 describes, evaluate
-/// the tasks it sends, until it says stop.
-void RunMpiWorker(const Registry& registry);
+/// the tasks it sends, until it says stop. `plugin_error` is why this rank could
+/// not load the command's plug-ins ("" if it could): such a rank refuses every
+/// world with it, so rank 0 ends the job naming the rank, as for a world it
+/// cannot load.
+void RunMpiWorker(const Registry& registry, const std::string& plugin_error = "");
 
 /// A world as it travels: enough to load it again.
 struct WorldRef {

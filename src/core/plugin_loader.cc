@@ -1,0 +1,181 @@
+#include "core/plugin_loader.h"
+
+#include <dlfcn.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "core/config.h"
+#include "core/hash.h"
+#include "core/plugin_api.h"
+
+namespace formica {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kEntrySymbol = "formica_plugin_entry";
+
+// The library's bytes, for its content hash; throws when it cannot be read.
+std::string ReadLibrary(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw ConfigError(path, "", "plug-in not found: no such file");
+  if (!fs::is_regular_file(path, ec)) throw ConfigError(path, "", "plug-in is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", std::string("cannot read the plug-in: ") + std::strerror(errno));
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw ConfigError(path, "", std::string("cannot read the plug-in: ") + std::strerror(errno));
+  return bytes;
+}
+
+// The entry point, or a ConfigError saying why there is none.
+const PluginEntry& OpenEntry(const std::string& path, const std::string& canonical) {
+  void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* why = dlerror();
+    throw ConfigError(path, "", std::string("not a loadable shared library: ") + (why ? why : "dlopen failed"));
+  }
+  // Never dlclosed: the registry keeps objects whose code lives in the library.
+  dlerror();
+  void* symbol = dlsym(handle, kEntrySymbol);
+  if (symbol == nullptr) {
+    throw ConfigError(path, "", std::string("no entry point ") + kEntrySymbol +
+                                    " (a plug-in puts FORMICA_PLUGIN(name, register_function) from "
+                                    "core/plugin_api.h in one of its .cc files)");
+  }
+  using EntryFn = const PluginEntry* (*)();
+  const PluginEntry* entry = reinterpret_cast<EntryFn>(symbol)();
+  if (entry == nullptr) throw ConfigError(path, "", std::string(kEntrySymbol) + " returned no entry");
+  if (entry->api_version != kPluginApiVersion) {
+    throw ConfigError(path, "", "built against plug-in API version " + std::to_string(entry->api_version) +
+                                    ", this formica has version " + std::to_string(kPluginApiVersion) +
+                                    " (rebuild the plug-in against this formica)");
+  }
+  if (entry->register_plugin == nullptr) throw ConfigError(path, "", "the entry point has no registration function");
+  return *entry;
+}
+
+// --- the crash report (async-signal-safe: a fixed buffer, write(2), raise) ---
+constexpr std::size_t kCrashTextMax = 8192;
+char g_crash_paths[kCrashTextMax];  // the loaded paths, ", "-separated, NUL-terminated
+volatile sig_atomic_t g_crash_paths_ready = 0;
+
+void WriteAll(const char* s, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = write(STDERR_FILENO, s, n);
+    if (w <= 0) return;
+    s += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+void WriteText(const char* s) { WriteAll(s, std::strlen(s)); }
+
+void CrashHandler(int sig) {
+  char num[16];
+  int k = 0;
+  char rev[16];
+  int v = sig;
+  do {
+    rev[k++] = static_cast<char>('0' + v % 10);
+    v /= 10;
+  } while (v > 0 && k < 15);
+  for (int i = 0; i < k; ++i) num[i] = rev[k - 1 - i];
+  num[k] = '\0';
+  WriteText("formica: crashed (signal ");
+  WriteText(num);
+  WriteText("); plug-ins loaded: ");
+  if (g_crash_paths_ready) WriteText(g_crash_paths);
+  WriteText(" \xe2\x80\x94 a crash inside a plug-in's code is the plug-in's\n");
+  // SA_RESETHAND restored the default action; SA_NODEFER lets it act now.
+  raise(sig);
+}
+
+}  // namespace
+
+std::string CanonicalPluginPath(const std::string& path) {
+  std::error_code ec;
+  fs::path p = fs::canonical(path, ec);
+  if (ec) p = fs::absolute(path, ec).lexically_normal();
+  return p.string();
+}
+
+std::string LoadPlugin(const std::string& path, Registry& registry) {
+  const std::string bytes = ReadLibrary(path);
+  const std::string canonical = CanonicalPluginPath(path);
+  if (registry.FindPlugin(canonical) != nullptr) return canonical;
+  const PluginEntry& entry = OpenEntry(path, canonical);
+  // Registration into a registry of its own, merged only when all went well.
+  Registry staged;
+  staged.set_origin(canonical);
+  try {
+    entry.register_plugin(staged);
+  } catch (const ConfigError& e) {
+    // Registry refusals (invalid declarations, an id registered twice by this plug-in).
+    throw ConfigError(path, "", e.message());
+  } catch (const std::exception& e) {
+    throw ConfigError(path, "", std::string("its registration threw: ") + e.what());
+  } catch (...) {
+    throw ConfigError(path, "", "its registration threw a non-standard exception");
+  }
+  try {
+    registry.Merge(std::move(staged));
+  } catch (const ConfigError& e) {
+    throw ConfigError(path, "", e.message());
+  }
+  registry.AddLoadedPlugin({canonical, entry.name ? entry.name : fs::path(canonical).stem().string(),
+                            Hex64(Fnv1a(bytes))});
+  return canonical;
+}
+
+std::string ResolvePluginEntry(const std::string& entry, const std::string& world_file) {
+  fs::path p(entry);
+  if (p.is_relative()) p = fs::path(world_file).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+std::vector<PluginReference> PluginReferencesOfFile(const std::string& file) {
+  std::optional<ConfigNode> root;
+  try {
+    root = ConfigNode::LoadFile(file);
+  } catch (const ConfigError&) {
+    return {};  // reading the file for real says why
+  }
+  if (!root->IsMap()) return {};
+  std::vector<PluginReference> refs;
+  if (auto list = root->Find("plugins")) {
+    if (!list->IsSequence()) list->Fail(kPluginsListExpected);
+    for (const ConfigNode& e : list->Elements()) refs.push_back({ResolvePluginEntry(e.AsString(), file), e.Location()});
+  }
+  // An experiment file: its world, relative to it.
+  if (auto world = root->Find("world"); world && world->IsScalar()) {
+    const std::string w = ResolvePluginEntry(world->AsString(), file);
+    if (w != fs::path(file).lexically_normal().string()) {
+      for (PluginReference& r : PluginReferencesOfFile(w)) refs.push_back(std::move(r));
+    }
+  }
+  return refs;
+}
+
+void InstallPluginCrashReport(const Registry& registry) {
+  if (registry.plugins().empty()) return;
+  std::string text;
+  for (const LoadedPlugin& p : registry.plugins()) text += (text.empty() ? "" : ", ") + p.path;
+  g_crash_paths_ready = 0;
+  const std::size_t n = std::min(text.size(), kCrashTextMax - 1);
+  std::memcpy(g_crash_paths, text.data(), n);
+  g_crash_paths[n] = '\0';
+  g_crash_paths_ready = 1;
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = CrashHandler;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+  for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) sigaction(sig, &sa, nullptr);
+}
+
+}  // namespace formica

@@ -1,0 +1,2 @@
+controller: test.straight
+turn: 0.3

@@ -1,0 +1,228 @@
+// Plug-in libraries loaded at run time (issue 19): `--plugin PATH` and a world
+// file's `plugins:`, `formica plugins`, and every bad plug-in refused with exit
+// code 2 and a message naming the file and the reason, before anything runs.
+// The libraries are the variants of test_plugin.cc (tests/CMakeLists.txt).
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/app/cli_support.h"
+
+namespace {
+namespace fs = std::filesystem;
+using formica::testing::Outcome;
+using formica::testing::RunFormica;
+using formica::testing::Scratch;
+using formica::testing::Slurp;
+
+std::string Lib(const std::string& variant) {
+  return std::string(FORMICA_TEST_PLUGIN_DIR) + "/libformica_test_plugin_" + variant + ".so";
+}
+std::string Canonical(const std::string& p) { return fs::canonical(p).string(); }
+
+fs::path Write(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path p = dir / name;
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p;
+}
+
+// A small grid world run by `controller`, `extra` lines first (e.g. plugins:).
+std::string World(const std::string& controller, const std::string& extra = "") {
+  return extra + "engine: grid\narena: {cells: 30, size_m: 3.0}\nnest: {cell: [15, 15]}\nrobots: {count: 2, controller: " +
+         controller + "}\nlayout: {type: random, singles: 20}\nevaluation: {ticks: 400}\n";
+}
+
+// `formica evaluate` of the test controller in `world`, with `more` options.
+Outcome Evaluate(const fs::path& dir, const fs::path& world, const std::string& more) {
+  const fs::path params = Write(dir, "params.yaml", "turn: 0.3\n");
+  return RunFormica("evaluate --world " + world.string() + " --params " + params.string() +
+                        " --replicates 2 --threads 1 " + more,
+                    dir);
+}
+
+void ExpectRefused(const Outcome& o, const std::vector<std::string>& parts) {
+  EXPECT_EQ(o.code, 2) << o.err;
+  for (const std::string& p : parts) EXPECT_NE(o.err.find(p), std::string::npos) << "want '" << p << "' in: " << o.err;
+}
+
+// Tests that a good plug-in's controller is evaluated through --plugin (exit 0,
+// an evaluations table), and that the same library named twice loads once.
+TEST(PluginLoadingTest, GoodPluginThroughOption) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.straight"));
+  const Outcome o = Evaluate(dir, world, "--plugin " + Lib("good") + " --plugin " + Lib("good") + " --out " +
+                                             (dir / "out").string());
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(formica::testing::Lines(dir / "out" / "evaluations.csv"), 3) << o.err;
+  // The manifest names the library loaded, with its hash.
+  const std::string manifest = Slurp(dir / "out" / "manifest.json");
+  const std::string path = "\"path\": \"" + Canonical(Lib("good")) + "\"";
+  EXPECT_NE(manifest.find(path), std::string::npos) << manifest;
+  EXPECT_EQ(manifest.find(path), manifest.rfind(path)) << "loaded once: " << manifest;
+}
+
+// Tests that a world file's plugins: loads a library relative to the world
+// file (no --plugin), also when --plugin names the same library.
+TEST(PluginLoadingTest, GoodPluginThroughWorldKey) {
+  const fs::path dir = Scratch("plugin_loading");
+  fs::create_directories(dir / "lib");
+  fs::copy_file(Lib("good"), dir / "lib" / "libgood.so");
+  const fs::path world = Write(dir, "worlds/world.yaml", World("test.straight", "plugins: [../lib/libgood.so]\n"));
+  EXPECT_EQ(Evaluate(dir, world, "").code, 0) << Slurp(dir / "stderr.txt");
+  EXPECT_EQ(Evaluate(dir, world, "--plugin " + (dir / "lib" / "libgood.so").string()).code, 0)
+      << Slurp(dir / "stderr.txt");
+  // validate loads them too.
+  const Outcome v = RunFormica("validate " + world.string(), dir);
+  EXPECT_EQ(v.code, 0) << v.err;
+}
+
+// Tests that `formica plugins --plugin good.so` lists the plug-in's controller
+// with the library's path, and the built-in ones as built-in.
+TEST(PluginLoadingTest, PluginsListsWhereEachCameFrom) {
+  const fs::path dir = Scratch("plugin_loading");
+  const Outcome o = RunFormica("plugins --plugin " + Lib("good"), dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string path = Canonical(Lib("good"));
+  EXPECT_NE(o.out.find("  test.straight (" + path + "): "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("  formica.cpfa (built-in): "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("  grid (built-in): "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("  test: " + path + " (fnv1a "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("    turn [t], rad per search step"), std::string::npos) << o.out;
+}
+
+// Tests each bad plug-in: exit 2, a message naming the file and the reason, and
+// nothing run (no --out folder made).
+TEST(PluginLoadingTest, BadPluginsAreRefused) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("formica.random_walk"));
+  const fs::path text = Write(dir, "libtext.so", "this is not a shared library\n");
+  fs::create_directories(dir / "libdir.so");
+  struct Case {
+    std::string lib;
+    std::vector<std::string> want;
+  };
+  const std::vector<Case> cases = {
+      {(dir / "libmissing.so").string(), {"libmissing.so: plug-in not found: no such file"}},
+      {(dir / "libdir.so").string(), {"libdir.so: plug-in is not a regular file"}},
+      {text.string(), {"libtext.so: not a loadable shared library: ", "libtext.so"}},
+      {Lib("no_entry"), {Lib("no_entry") + ": no entry point formica_plugin_entry"}},
+      {Lib("api_next"), {Lib("api_next") + ": built against plug-in API version 2, this formica has version 1"}},
+      {Lib("duplicate_id"), {Lib("duplicate_id") + ": controller id 'formica.cpfa' is already registered (by built-in)"}},
+      {Lib("throws"), {Lib("throws") + ": its registration threw: the test plug-in refuses to register"}},
+      {Lib("empty_name"),
+       {Lib("empty_name") + ": controller 'test.straight': invalid parameter declarations: parameter 2: empty name"}},
+      {Lib("duplicate_param"),
+       {Lib("duplicate_param") + ": controller 'test.straight': invalid parameter declarations: parameter 2 'turn': "
+                                 "declared twice"}},
+      {Lib("nonfinite_range"),
+       {Lib("nonfinite_range") + ": controller 'test.straight': invalid parameter declarations: parameter 2 'reach': "
+                                 "initial range U(0, ",
+        "is not finite"}},
+  };
+  for (const Case& c : cases) {
+    const fs::path out = dir / "out";
+    ExpectRefused(Evaluate(dir, world, "--plugin " + c.lib + " --out " + out.string()), c.want);
+    EXPECT_FALSE(fs::exists(out)) << c.lib;
+  }
+  // Every command takes --plugin and loads it before anything else.
+  const fs::path params = Write(dir, "params.yaml", "turn: 0.3\n");
+  const std::string w = world.string(), p = params.string(), out = " --out " + (dir / "never").string();
+  for (const std::string& cmd :
+       std::vector<std::string>{"plugins", "validate " + w, "evolve --world " + w + out, "experiment " + w + out,
+                                "compare --worlds " + w + "," + w + " --params " + p + out,
+                                "calibrate --world " + w + " --params " + p + out,
+                                "render --world " + w + " --params " + p + out + "/x.png"}) {
+    ExpectRefused(RunFormica(cmd + " --plugin " + cases.front().lib, dir), cases.front().want);
+    EXPECT_FALSE(fs::exists(dir / "never")) << cmd;
+  }
+}
+
+// Tests that a file the process cannot read is refused as unreadable (as root
+// every file is readable: then it is skipped).
+TEST(PluginLoadingTest, UnreadablePluginIsRefused) {
+  if (geteuid() == 0) GTEST_SKIP() << "running as root: every file is readable";
+  const fs::path dir = Scratch("plugin_loading");
+  fs::copy_file(Lib("good"), dir / "libsecret.so");
+  chmod((dir / "libsecret.so").c_str(), 0);
+  ExpectRefused(RunFormica("plugins --plugin " + (dir / "libsecret.so").string(), dir),
+                {"libsecret.so: cannot read the plug-in: "});
+}
+
+// Tests that a world's plugins: entry that does not exist is refused at its
+// file:line, and that plugins: cannot be given with --set.
+TEST(PluginLoadingTest, WorldPluginEntriesAreChecked) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.straight", "plugins:\n  - libnothere.so\n"));
+  ExpectRefused(Evaluate(dir, world, ""),
+                {"world.yaml:2: plugins: plug-in " + (dir / "libnothere.so").string(), "no such file"});
+  ExpectRefused(RunFormica("validate " + world.string(), dir), {"world.yaml:2: plugins: "});
+  const fs::path plain = Write(dir, "plain.yaml", World("formica.random_walk"));
+  ExpectRefused(Evaluate(dir, plain, "--set plugins=[" + Lib("good") + "]"),
+                {"--set plugins=", "cannot be set with --set", "--plugin"});
+}
+
+// Tests that an exception escaping a plug-in controller fails the evaluation
+// with a message naming the controller and the library (exit 1: no failures allowed).
+TEST(PluginLoadingTest, ControllerExceptionNamesThePlugin) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.eval_throws"));
+  const Outcome o = Evaluate(dir, world, "--plugin " + Lib("eval_throws"));
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_NE(o.err.find("controller 'test.eval_throws' (plug-in " + Canonical(Lib("eval_throws")) +
+                       ") threw: the test controller's search step failed"),
+            std::string::npos)
+      << o.err;
+}
+
+// Tests that a crash inside a plug-in's code says that plug-ins were loaded, names
+// them, and still ends the process with the signal.
+TEST(PluginLoadingTest, CrashNamesThePlugins) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.crash"));
+  const fs::path params = Write(dir, "params.yaml", "turn: 0.3\n");
+  const pid_t pid = formica::testing::Spawn({FORMICA_BIN, "evaluate", "--world", world.string(), "--params",
+                                             params.string(), "--replicates", "1", "--threads", "1", "--plugin",
+                                             Lib("crash")},
+                                            dir);
+  EXPECT_EQ(formica::testing::ExitCode(pid), 128 + SIGSEGV);
+  const std::string err = Slurp(dir / "stderr.txt");
+  EXPECT_NE(err.find("formica: crashed (signal " + std::to_string(SIGSEGV) + "); plug-ins loaded: " +
+                     Canonical(Lib("crash")) + " \u2014 a crash inside a plug-in's code is the plug-in's\n"),
+            std::string::npos)
+      << err;
+}
+
+#ifdef FORMICA_MPIEXEC
+// Tests that under MPI a worker rank that cannot load a plug-in refuses the job
+// naming its rank and the plug-in's error (exit 2), rather than exit alone: the
+// relative --plugin path exists only in rank 0's folder (mpirun -wdir).
+TEST(PluginLoadingTest, MpiRankWithoutThePluginRefuses) {
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const fs::path dir = Scratch("plugin_loading");
+  fs::create_directories(dir / "rank0");
+  fs::create_directories(dir / "workers");
+  fs::copy_file(Lib("good"), dir / "rank0" / "libgood.so");
+  const fs::path world = Write(dir, "world.yaml", World("test.straight"));
+  const std::vector<std::string> evolve = {FORMICA_BIN, "evolve", "--world", world.string(), "--population", "4",
+                                           "--generations", "1", "--evaluations", "1", "--mpi", "--plugin",
+                                           "libgood.so", "--out", (dir / "run").string()};
+  std::vector<std::string> c = {FORMICA_MPIEXEC, "--oversubscribe", "-np", "1", "-wdir", (dir / "rank0").string()};
+  c.insert(c.end(), evolve.begin(), evolve.end());
+  c.insert(c.end(), {":", "-np", "1", "-wdir", (dir / "workers").string()});
+  c.insert(c.end(), evolve.begin(), evolve.end());
+  EXPECT_EQ(formica::testing::ExitCode(formica::testing::Spawn(c, dir)), 2);
+  const std::string err = Slurp(dir / "stderr.txt");
+  EXPECT_NE(err.find("world: rank 1: cannot load a plug-in: libgood.so: plug-in not found"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "run" / "generations.csv"));
+}
+#endif
+
+}  // namespace

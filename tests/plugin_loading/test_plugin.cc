@@ -1,0 +1,102 @@
+// Tiny plug-ins for the loading tests, one MODULE library per variant (the
+// compile definition FORMICA_TEST_PLUGIN_<VARIANT> picks it; tests/CMakeLists.txt):
+//   GOOD             registers the controller test.straight (one parameter)
+//   NO_ENTRY         a shared library without formica_plugin_entry
+//   API_NEXT         states API version kPluginApiVersion + 1
+//   DUPLICATE_ID     registers formica.cpfa again
+//   THROWS           its registration throws
+//   EMPTY_NAME, DUPLICATE_PARAM, NONFINITE_RANGE   invalid parameter declarations
+//   EVAL_THROWS      a controller that throws during an evaluation
+//   CRASH            a controller that crashes (SIGSEGV) during an evaluation
+#include <csignal>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+
+#include "core/plugin_api.h"
+
+namespace {
+using namespace formica;
+
+#if defined(FORMICA_TEST_PLUGIN_EVAL_THROWS)
+constexpr const char* kId = "test.eval_throws";
+#elif defined(FORMICA_TEST_PLUGIN_CRASH)
+constexpr const char* kId = "test.crash";
+#elif defined(FORMICA_TEST_PLUGIN_DUPLICATE_ID)
+constexpr const char* kId = "formica.cpfa";
+#else
+constexpr const char* kId = "test.straight";
+#endif
+
+// Walks out of the nest to the arena's edge and back, searching straight on
+// after a turn of `turn_rad` per step; never gives up.
+class StraightTeam final : public TeamController {
+ public:
+  StraightTeam(double turn, const TeamContext& c) : turn_(turn), arena_(c.arena) {}
+  Trip Begin(int, const Observation&) override { return Out(); }
+  bool GiveUpTravel(int, const Observation&) override { return false; }
+  void Arrived(int, const Observation&) override {}
+  SearchAction SearchStep(int, const Observation&) override {
+#if defined(FORMICA_TEST_PLUGIN_EVAL_THROWS)
+    throw std::runtime_error("the test controller's search step failed");
+#elif defined(FORMICA_TEST_PLUGIN_CRASH)
+    std::raise(SIGSEGV);
+#endif
+    SearchAction a;
+    a.turn = true;
+    a.turn_rad = turn_;
+    return a;
+  }
+  void PickedUp(int, const Observation&, int) override {}
+  Trip AtNest(int, const Observation&, const NestVisit&) override { return Out(); }
+
+ private:
+  Trip Out() const { return Trip{TripKind::kUninformed, arena_.CellToWorld(Cell{arena_.nest.x + 3, arena_.nest.y})}; }
+  double turn_;
+  ArenaGeometry arena_;
+};
+
+class Straight final : public ControllerPlugin {
+ public:
+  std::string id() const override { return kId; }
+  std::string description() const override { return "a test controller: out, then straight on with a turn per step"; }
+  const std::vector<ParameterSpec>& parameters() const override {
+    static const std::vector<ParameterSpec> specs = [] {
+      std::vector<ParameterSpec> s = {
+          {"turn", "t", "rad per search step", "turn before each search step", InitialDistribution::Uniform(0, 1)}};
+#if defined(FORMICA_TEST_PLUGIN_EMPTY_NAME)
+      s.push_back({"", "e", "", "no name", InitialDistribution::Uniform(0, 1)});
+#elif defined(FORMICA_TEST_PLUGIN_DUPLICATE_PARAM)
+      s.push_back(s.front());
+#elif defined(FORMICA_TEST_PLUGIN_NONFINITE_RANGE)
+      s.push_back({"reach", "r", "m", "unbounded",
+                   InitialDistribution::Uniform(0, std::numeric_limits<double>::infinity())});
+#endif
+      return s;
+    }();
+    return specs;
+  }
+  std::unique_ptr<TeamController> MakeTeam(const Genome& genome, const TeamContext& context) const override {
+    return std::make_unique<StraightTeam>(genome.values[0], context);
+  }
+};
+
+[[maybe_unused]] void Register(Registry& registry) {
+#if defined(FORMICA_TEST_PLUGIN_THROWS)
+  throw std::runtime_error("the test plug-in refuses to register");
+#endif
+  registry.Add(std::make_unique<Straight>());
+}
+
+}  // namespace
+
+#if defined(FORMICA_TEST_PLUGIN_API_NEXT)
+extern "C" __attribute__((visibility("default"))) const formica::PluginEntry* formica_plugin_entry() {
+  static const formica::PluginEntry entry{formica::kPluginApiVersion + 1, "api_next", &Register};
+  return &entry;
+}
+#elif defined(FORMICA_TEST_PLUGIN_NO_ENTRY)
+extern "C" __attribute__((visibility("default"))) int formica_test_not_an_entry() { return 1; }
+#else
+FORMICA_PLUGIN("test", Register)
+#endif
