@@ -34,7 +34,8 @@ EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
   } catch (const std::exception& e) {
     EvaluationResult r;
     r.ok = false;
-    r.failure = "controller '" + world.controller_id + "' (plug-in " + world.controller_origin + ") threw: " + e.what();
+    r.failure = "controller '" + world.controller_id + "' (plug-in " + world.controller_origin +
+                "): the evaluation threw: " + e.what();
     return r;
   }
 }

@@ -115,8 +115,10 @@ std::string LoadPlugin(const std::string& path, Registry& registry) {
   try {
     entry.register_plugin(staged);
   } catch (const ConfigError& e) {
-    // Registry refusals (invalid declarations, an id registered twice by this plug-in).
-    throw ConfigError(path, "", e.message());
+    // The registry's refusals (invalid declarations, an id registered twice by
+    // this plug-in) are located at the library; anything else is the plug-in's own.
+    if (e.location() == canonical) throw ConfigError(path, "", e.message());
+    throw ConfigError(path, "", std::string("its registration threw: ") + e.what());
   } catch (const std::exception& e) {
     throw ConfigError(path, "", std::string("its registration threw: ") + e.what());
   } catch (...) {

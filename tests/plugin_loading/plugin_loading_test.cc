@@ -176,7 +176,7 @@ TEST(PluginLoadingTest, ControllerExceptionNamesThePlugin) {
   const Outcome o = Evaluate(dir, world, "--plugin " + Lib("eval_throws"));
   EXPECT_EQ(o.code, 1) << o.err;
   EXPECT_NE(o.err.find("controller 'test.eval_throws' (plug-in " + Canonical(Lib("eval_throws")) +
-                       ") threw: the test controller's search step failed"),
+                       "): the evaluation threw: the test controller's search step failed"),
             std::string::npos)
       << o.err;
 }
