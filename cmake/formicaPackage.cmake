@@ -6,8 +6,8 @@
 # An outside project then writes
 #   find_package(formica CONFIG REQUIRED)      # CMAKE_PREFIX_PATH=P, or =<this build tree>
 #   formica_add_plugin(my_controller my_controller.cc)
-# The build tree holds a formicaConfig.cmake of its own (export(...)), so
-# -Dformica_DIR=<build> or CMAKE_PREFIX_PATH=<build> works without installing.
+# The build tree holds a package of its own (export(...)), so -Dformica_DIR=<build>
+# or CMAKE_PREFIX_PATH=<build> works without installing.
 include(CMakePackageConfigHelpers)
 
 set(FORMICA_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/formica)
@@ -32,18 +32,27 @@ endif()
 list(TRANSFORM FORMICA_PLUGIN_HEADERS PREPEND ${PROJECT_SOURCE_DIR}/src/core/)
 install(FILES ${FORMICA_PLUGIN_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/formica/core)
 
-# Exported targets (formica::core), installed and in the build tree.
+# Exported targets (formica::core), installed and in the build tree. The build tree
+# holds the package where an install would (<build>/lib/cmake/formica, found with
+# CMAKE_PREFIX_PATH=<build>) and a formicaConfig.cmake at its top that forwards there
+# (-Dformica_DIR=<build>).
+set(FORMICA_BUILD_PACKAGE_DIR ${PROJECT_BINARY_DIR}/${FORMICA_CMAKE_INSTALL_DIR})
 install(EXPORT formicaTargets NAMESPACE formica:: DESTINATION ${FORMICA_CMAKE_INSTALL_DIR})
-export(EXPORT formicaTargets NAMESPACE formica:: FILE ${PROJECT_BINARY_DIR}/formicaTargets.cmake)
+export(EXPORT formicaTargets NAMESPACE formica:: FILE ${FORMICA_BUILD_PACKAGE_DIR}/formicaTargets.cmake)
 
 # formicaConfig.cmake + version file + formicaPlugin.cmake, the same three files in
 # the build tree and the install tree.
 string(JOIN " " FORMICA_FP_FLAGS_TEXT ${FORMICA_FP_FLAGS})
-configure_package_config_file(cmake/formicaConfig.cmake.in ${PROJECT_BINARY_DIR}/formicaConfig.cmake
+configure_package_config_file(cmake/formicaConfig.cmake.in ${FORMICA_BUILD_PACKAGE_DIR}/formicaConfig.cmake
   INSTALL_DESTINATION ${FORMICA_CMAKE_INSTALL_DIR} NO_SET_AND_CHECK_MACRO NO_CHECK_REQUIRED_COMPONENTS_MACRO)
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/formicaConfigVersion.cmake
-  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
-configure_file(cmake/formicaPlugin.cmake.in ${PROJECT_BINARY_DIR}/formicaPlugin.cmake @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/formicaConfig.cmake ${PROJECT_BINARY_DIR}/formicaConfigVersion.cmake
-              ${PROJECT_BINARY_DIR}/formicaPlugin.cmake
+configure_file(cmake/formicaPlugin.cmake.in ${FORMICA_BUILD_PACKAGE_DIR}/formicaPlugin.cmake @ONLY)
+foreach(dir ${FORMICA_BUILD_PACKAGE_DIR} ${PROJECT_BINARY_DIR})
+  write_basic_package_version_file(${dir}/formicaConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+endforeach()
+file(WRITE ${PROJECT_BINARY_DIR}/formicaConfig.cmake
+     "# The build tree's formica package (-Dformica_DIR=<build>).\n"
+     "include(\"${FORMICA_BUILD_PACKAGE_DIR}/formicaConfig.cmake\")\n")
+install(FILES ${FORMICA_BUILD_PACKAGE_DIR}/formicaConfig.cmake ${FORMICA_BUILD_PACKAGE_DIR}/formicaConfigVersion.cmake
+              ${FORMICA_BUILD_PACKAGE_DIR}/formicaPlugin.cmake
         DESTINATION ${FORMICA_CMAKE_INSTALL_DIR})

@@ -65,6 +65,12 @@ build_and_check() {
 
 # Installed: the prefix alone (the installed formica finds its library through its RPATH).
 build_and_check installed "$prefix/bin/formica" -DCMAKE_PREFIX_PATH="$prefix"
-# Uninstalled: the build tree's own package.
+# Uninstalled: the build tree's own package, named by formica_DIR; CMAKE_PREFIX_PATH finds it too.
 build_and_check build-tree "$build/bin/formica" -Dformica_DIR="$build"
+step "build-tree: CMAKE_PREFIX_PATH=$build finds the build tree's package"
+cmake -S "$project" -B "$tmp/prefix-path-build" -DCMAKE_PREFIX_PATH="$build" "${launcher[@]}" >"$tmp/prefix-path.log" ||
+  { cat "$tmp/prefix-path.log" >&2; exit 1; }
+grep -qxE "formica_DIR:PATH=$build(/.*)?" "$tmp/prefix-path-build/CMakeCache.txt" ||
+  { echo "test_install_plugin: CMAKE_PREFIX_PATH=$build found another formica:" >&2
+    grep formica_DIR "$tmp/prefix-path-build/CMakeCache.txt" >&2; exit 1; }
 step "ok"

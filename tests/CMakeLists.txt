@@ -108,7 +108,7 @@ endif()
 # Plug-ins loaded at run time (issue 19): tiny plug-in libraries built with the
 # package's formica_add_plugin, one per variant of plugin_loading/test_plugin.cc,
 # into build/tests/plugin_loading/.
-include(${PROJECT_BINARY_DIR}/formicaPlugin.cmake)
+include(${FORMICA_BUILD_PACKAGE_DIR}/formicaPlugin.cmake)
 set(FORMICA_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/plugin_loading)
 set(FORMICA_TEST_PLUGINS)
 foreach(variant good no_entry api_next duplicate_id throws empty_name duplicate_param nonfinite_range eval_throws crash)
