@@ -49,6 +49,8 @@ struct WorldSpec {
   const ControllerPlugin* controller = nullptr;
   /// The controller's fixed settings (`robots.settings:`), validated, defaults filled in.
   Settings settings;
+  /// Where the controller came from: "built-in" or its plug-in library's path.
+  std::string controller_origin = "built-in";
   std::shared_ptr<const LayoutGenerator> layout;
   /// What the engine derived from this world at load (Engine::Prepare).
   std::shared_ptr<const EngineData> engine_data;
