@@ -140,3 +140,6 @@ add_test(NAME install_plugin_test
   COMMAND ${CMAKE_SOURCE_DIR}/scripts/test_install_plugin.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/tests/plugin_loading/outside formica_test_outside)
 set_tests_properties(install_plugin_test PROPERTIES LABELS integration TIMEOUT 300)
+
+# Installed formica + the out-of-tree examples/ddsa (issue 19): tests/install/.
+add_subdirectory(install)

@@ -329,7 +329,7 @@ std::vector<formica::SettingSpec> DdsaPlugin::settings() const {
       {"edge_clearance_m", "number", "m", "0",
        "extra distance from the arena's edge, beyond the world's search-step margin, inside which path cells "
        "are skipped",
-       0.0, 1e9},
+       0.0},
   };
 }
 
