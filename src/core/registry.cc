@@ -107,6 +107,12 @@ void Registry::Add(std::unique_ptr<ControllerPlugin> c) {
   if (!problem.empty()) {
     throw ConfigError(origin_, "", std::string("controller ") + Quoted(c->id()) + ": invalid parameter declarations: " + problem);
   }
+  const std::vector<std::string> setting_problems = SettingSpecProblems(c->settings());
+  if (!setting_problems.empty()) {
+    std::string all;
+    for (const std::string& p : setting_problems) all += (all.empty() ? "" : "; ") + p;
+    throw ConfigError(origin_, "", std::string("controller ") + Quoted(c->id()) + ": invalid setting declarations: " + all);
+  }
   AddUnique(controllers_, controller_origins_, std::move(c), origin_, "controller");
 }
 void Registry::Add(std::unique_ptr<LayoutPlugin> l) { AddUnique(layouts_, layout_origins_, std::move(l), origin_, "layout"); }

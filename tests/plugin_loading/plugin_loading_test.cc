@@ -125,6 +125,9 @@ TEST(PluginLoadingTest, BadPluginsAreRefused) {
        {Lib("nonfinite_range") + ": controller 'test.straight': invalid parameter declarations: parameter 2 'reach': "
                                  "initial range U(0, ",
         "is not finite"}},
+      {Lib("bad_setting"),
+       {Lib("bad_setting") + ": controller 'test.straight': invalid setting declarations: setting 1 ('reach'): "
+                             "the default '5' is not a valid number"}},
   };
   for (const Case& c : cases) {
     const fs::path out = dir / "out";

@@ -6,6 +6,7 @@
 //   DUPLICATE_ID     registers formica.cpfa again
 //   THROWS           its registration throws
 //   EMPTY_NAME, DUPLICATE_PARAM, NONFINITE_RANGE   invalid parameter declarations
+//   BAD_SETTING      an invalid setting declaration (a default outside its range)
 //   EVAL_THROWS      a controller that throws during an evaluation
 //   CRASH            a controller that crashes (SIGSEGV) during an evaluation
 #include <csignal>
@@ -76,6 +77,11 @@ class Straight final : public ControllerPlugin {
     }();
     return specs;
   }
+#if defined(FORMICA_TEST_PLUGIN_BAD_SETTING)
+  std::vector<SettingSpec> settings() const override {
+    return {SettingSpec{"reach", "number", "m", "5", "a default outside its own range", 0, 1}};
+  }
+#endif
   std::unique_ptr<TeamController> MakeTeam(const Genome& genome, const TeamContext& context) const override {
     return std::make_unique<StraightTeam>(genome.values[0], context);
   }
