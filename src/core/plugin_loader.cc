@@ -140,7 +140,11 @@ std::string ResolvePluginEntry(const std::string& entry, const std::string& worl
   return p.lexically_normal().string();
 }
 
-std::vector<PluginReference> PluginReferencesOfFile(const std::string& file) {
+namespace {
+
+// `follow_world`: an experiment file's `world:` is followed once (a world file
+// has no `world:` key; a chain of them is not followed further).
+std::vector<PluginReference> ReferencesOf(const std::string& file, bool follow_world) {
   std::optional<ConfigNode> root;
   try {
     root = ConfigNode::LoadFile(file);
@@ -154,14 +158,17 @@ std::vector<PluginReference> PluginReferencesOfFile(const std::string& file) {
     for (const ConfigNode& e : list->Elements()) refs.push_back({ResolvePluginEntry(e.AsString(), file), e.Location()});
   }
   // An experiment file: its world, relative to it.
-  if (auto world = root->Find("world"); world && world->IsScalar()) {
-    const std::string w = ResolvePluginEntry(world->AsString(), file);
-    if (w != fs::path(file).lexically_normal().string()) {
-      for (PluginReference& r : PluginReferencesOfFile(w)) refs.push_back(std::move(r));
+  if (auto world = root->Find("world"); follow_world && world && world->IsScalar()) {
+    for (PluginReference& r : ReferencesOf(ResolvePluginEntry(world->AsString(), file), false)) {
+      refs.push_back(std::move(r));
     }
   }
   return refs;
 }
+
+}  // namespace
+
+std::vector<PluginReference> PluginReferencesOfFile(const std::string& file) { return ReferencesOf(file, true); }
 
 void InstallPluginCrashReport(const Registry& registry) {
   if (registry.plugins().empty()) return;

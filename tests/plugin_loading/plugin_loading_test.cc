@@ -171,6 +171,17 @@ TEST(PluginLoadingTest, WorldPluginEntriesAreChecked) {
                 {"--set plugins=", "cannot be set with --set", "--plugin"});
 }
 
+// Tests that the look for `plugins:` follows an experiment file's world once: two
+// experiment files naming each other are refused as bad input, not followed for ever.
+TEST(PluginLoadingTest, ExperimentFilesNamingEachOtherAreRefused) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path a = Write(dir, "a.yaml", "name: a\nworld: b.yaml\nconditions:\n  - name: x\n");
+  Write(dir, "b.yaml", "name: b\nworld: a.yaml\nconditions:\n  - name: x\n");
+  const Outcome o = RunFormica("experiment " + a.string() + " --out " + (dir / "out").string(), dir);
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 // Tests that an exception escaping a plug-in controller fails the evaluation
 // with a message naming the controller and the library (exit 1: no failures allowed).
 TEST(PluginLoadingTest, ControllerExceptionNamesThePlugin) {
