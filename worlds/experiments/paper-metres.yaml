@@ -3,10 +3,9 @@
 # errors.positional_sigma_m 0.15 ... 1.00 (converted with the cell size, 10/90 m:
 # 0.45 m is 4.05 cells). The other readings: paper.yaml (the study code's, the
 # number as cells) and paper-8cm.yaml (the lab's later 8 cm cells); see
-# worlds/README.md. Which reading matches the published study is not settled
-# yet: the full runs of this file and of paper-8cm.yaml are still to be done
-# (a spot check, 3 + 3 GA replicates at 0.45 m, gave a swap gain of +1.6%
-# against the study's +2.0%).
+# worlds/README.md. From the full runs so far this reading matches the
+# published study best (docs/results.md: 5 of 12 claims reproduced, 4 partly,
+# against 3 and 6 for the cells reading); the 8 cm run is still to come.
 #   formica experiment worlds/experiments/paper-metres.yaml --out runs/paper-metres          # study size
 #   formica experiment worlds/experiments/paper-metres.yaml --quick --out runs/quick-metres  # minutes
 name: paper-metres
