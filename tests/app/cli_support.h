@@ -26,6 +26,14 @@ inline std::string Slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
+/// Writes `text` to dir/name (making its folders) and returns the path.
+inline std::filesystem::path Write(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  const std::filesystem::path p = dir / name;
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p;
+}
+
 /// A fresh folder build/test-out/<group>/<test name> for the current test.
 inline std::filesystem::path Scratch(const std::string& group) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -47,12 +47,8 @@ std::string LineStartingWith(const std::string& text, const std::string& prefix)
 }
 using formica::testing::RunFormica;
 using formica::testing::Slurp;
+using formica::testing::Write;
 
-fs::path Write(const fs::path& dir, const std::string& name, const std::string& text) {
-  const fs::path p = dir / name;
-  std::ofstream(p) << text;
-  return p;
-}
 
 const std::string kWorld = std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-grid.yaml";
 const std::string kParams = std::string(FORMICA_SOURCE_DIR) + "/worlds/params/example.yaml";

@@ -20,18 +20,13 @@ using formica::testing::Outcome;
 using formica::testing::RunFormica;
 using formica::testing::Scratch;
 using formica::testing::Slurp;
+using formica::testing::Write;
 
 std::string Lib(const std::string& variant) {
   return std::string(FORMICA_TEST_PLUGIN_DIR) + "/libformica_test_plugin_" + variant + ".so";
 }
 std::string Canonical(const std::string& p) { return fs::canonical(p).string(); }
 
-fs::path Write(const fs::path& dir, const std::string& name, const std::string& text) {
-  const fs::path p = dir / name;
-  fs::create_directories(p.parent_path());
-  std::ofstream(p) << text;
-  return p;
-}
 
 // A small grid world run by `controller`, `extra` lines first (e.g. plugins:).
 std::string World(const std::string& controller, const std::string& extra = "") {
