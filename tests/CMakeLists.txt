@@ -143,3 +143,14 @@ set_tests_properties(install_plugin_test PROPERTIES LABELS integration TIMEOUT 3
 
 # Installed formica + the out-of-tree examples/ddsa (issue 19): tests/install/.
 add_subdirectory(install)
+
+# The iAnt's motion and localisation (issue 15): dead reckoning by time, the motor
+# model, the compass, the nest fix (seconds each), and their world keys refused by
+# `formica validate`.
+formica_add_test(iant_motion_test
+  SOURCES physics/iant_motion_test.cc
+  LIBS ${FORMICA_TEST_LIBS} LABELS unit)
+
+formica_add_test(iant_motion_cli_test
+  SOURCES physics/iant_motion_cli_test.cc
+  LIBS GTest::gtest LABELS integration CLI)

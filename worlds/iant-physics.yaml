@@ -1,7 +1,8 @@
 # The physics world at the real iAnt's speed (16.3 cm/s, Hecker & Moses 2015) on trips
 # and when searching; otherwise as worlds/paper-physics.yaml. Robots here cover
-# less ground per second than in the grid, so the same genome collects less.
-# Same arena, nest cell, team, layout and length as the grid world, so the two
+# less ground per second than in the grid, so the same genome collects less. One hour,
+# as the lab's experiments and worlds/iant.yaml (today's sensors against the iAnt's).
+# Same arena, nest cell, team and layout as the grid world (not its length), so the two
 # share layouts (cell -> metres). Keys and units: `formica plugins`, worlds/README.md.
 name: iant-physics
 engine: physics
@@ -16,7 +17,7 @@ robots:
 layout:
   type: power_law
 evaluation:
-  duration_s: 1800
+  duration_s: 3600               # one hour, as worlds/iant.yaml (IANT.md), for `formica compare` against it
 errors:                          # injected errors (docs/model.md §3), on top of the emergent ones
   positional_sigma_cells: 0
   detection_miss_rate: 0

@@ -55,6 +55,9 @@ enum class StreamTag : std::uint64_t {
   kRange = 9,     ///< physics: range sensor noise
   kDetector = 10, ///< physics: detector miss draws
   kImage = 11,    ///< physics: camera image noise (one stream per robot and frame)
+  kMotor = 12,    ///< physics: the motor model's per-robot factors and per-turn slip
+  kCompassDeviation = 13,  ///< physics: each robot's compass deviation curve
+  kNestFix = 14,  ///< physics: the nest fix's bearing and range noise
 };
 
 /// Derives a seed for a stream of the given purpose and index (e.g. robot i).

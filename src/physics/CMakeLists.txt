@@ -5,7 +5,7 @@ add_library(formica_physics
   physics_engine.cc physics_world.cc metrics.cc executive.cc physics_sim.cc
   sensors/localiser.cc sensors/perfect_localiser.cc sensors/odometry_localiser.cc sensors/wheel_encoders.cc
   sensors/compass.cc sensors/range_sensor.cc sensors/footprint.cc sensors/footprint_detector.cc
-  sensors/camera_detector.cc sensors/tag_sensing.cc)
+  sensors/camera_detector.cc sensors/tag_sensing.cc sensors/nest_fix.cc motors.cc)
 target_link_libraries(formica_physics
   PUBLIC formica_core formica_bullet formica_render
   PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2)

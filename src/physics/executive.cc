@@ -7,6 +7,7 @@
 
 #include "physics/frames.h"
 #include "physics/metrics.h"
+#include "physics/motors.h"
 #include "physics/physics_world.h"
 #include "physics/sensors/detector.h"
 #include "physics/sensors/localiser.h"
@@ -18,8 +19,6 @@ namespace formica::physics {
 namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
-// Heading error below which a turn in place is done, rad.
-constexpr double kTurnDone = 0.05;
 // Heading error above which a travelling robot stops and turns in place, rad.
 constexpr double kTurnInPlace = 0.6;
 // Time an avoiding robot drives straight once its way is clear, s.
@@ -31,12 +30,13 @@ constexpr double kWallClearanceM = 0.05;
 }  // namespace
 
 Executive::Executive(const WorldSpec& world, const PhysicsSpec& spec, const RobotPlan& plan, PhysicsWorld& physics,
-                     Localiser& localiser, RangeSensor& range, TagSensing& sensing, TeamController& team,
+                     Motors& motors, Localiser& localiser, RangeSensor& range, TagSensing& sensing, TeamController& team,
                      PhysicsMetrics& metrics, const long& period, std::uint64_t behaviour_seed)
     : world_(world),
       spec_(spec),
       plan_(plan),
       physics_(physics),
+      motors_(motors),
       localiser_(localiser),
       range_(range),
       sensing_(sensing),
@@ -44,6 +44,10 @@ Executive::Executive(const WorldSpec& world, const PhysicsSpec& spec, const Robo
       metrics_(metrics),
       period_(period),
       cell_m_(world.arena.cell_m()),
+      step_m_(SearchStepM(world, spec)),
+      // Dead reckoning sums whole periods of the commanded speed: a step of 5 periods must
+      // not wait for a sixth over the last bit's rounding (encoders' sums are left as they were).
+      step_done_m_(spec.localisation == Localisation::kDeadReckoning ? step_m_ * (1 - 1e-9) : step_m_),
       nest_W_(world.arena.CellToWorld(world.arena.nest)),
       robots_(static_cast<std::size_t>(world.robots)) {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
@@ -60,6 +64,10 @@ double Executive::ArenaHalfInner() const {
 }
 
 double Executive::EdgeMarginM(const RobotPlan& plan) { return plan.radius_m + kWallClearanceM; }
+
+double Executive::SearchStepM(const WorldSpec& world, const PhysicsSpec& spec) {
+  return spec.search_step_m > 0 ? spec.search_step_m : world.arena.cell_m();
+}
 
 Observation Executive::Observe(int i) const {
   const ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
@@ -105,7 +113,7 @@ void Executive::Drive(int i, double v, double omega) {
   }
   // Keep the ratio (the path's curvature) when a wheel would pass its limit.
   const double scale = std::max({1.0, std::fabs(wl) / plan_.left_max_speed, std::fabs(wr) / plan_.right_max_speed});
-  physics_.SetWheelSpeeds(i, wl / scale, wr / scale);
+  motors_.Command(i, wl / scale, wr / scale, time_s());
 }
 
 void Executive::SteerTo(int i, Vec2 goal_W, double speed) {
@@ -182,15 +190,16 @@ void Executive::BeginSearchStep(int i) {
   const double lim = ArenaHalfInner();
   const Vec2 p_est = localiser_.estimate(i).p_W;
   for (int tries = 0; tries < 64; ++tries) {
-    const Vec2 dest = p_est + cell_m_ * Vec2(std::cos(r.search_heading), std::sin(r.search_heading));
+    const Vec2 dest = p_est + step_m_ * Vec2(std::cos(r.search_heading), std::sin(r.search_heading));
     if (std::fabs(dest.x()) <= lim && std::fabs(dest.y()) <= lim) break;
     r.search_heading = WrapAngle(motion_[static_cast<std::size_t>(i)].Uniform(0.0, kTwoPi));
     ++metrics_.redraws;
   }
   r.step_travelled = 0;
   ++metrics_.search_steps;
-  r.mode = std::fabs(WrapAngle(r.search_heading - localiser_.estimate(i).yaw)) > kTurnDone ? PhysicsMode::kSearchTurn
-                                                                                             : PhysicsMode::kSearchMove;
+  r.mode = std::fabs(WrapAngle(r.search_heading - localiser_.estimate(i).yaw)) > spec_.turn_tolerance_rad
+               ? PhysicsMode::kSearchTurn
+               : PhysicsMode::kSearchMove;
 }
 
 void Executive::Deliver(int i) {
@@ -293,7 +302,7 @@ void Executive::Control(int i) {
 
 void Executive::Search(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
-  if (r.mode == PhysicsMode::kSearchMove && (r.step_travelled >= cell_m_ || !r.step_moves)) {
+  if (r.mode == PhysicsMode::kSearchMove && (r.step_travelled >= step_done_m_ || !r.step_moves)) {
     BeginSearchStep(i);
     if (r.mode == PhysicsMode::kReturning) {
       Control(i);
@@ -321,7 +330,7 @@ void Executive::Search(int i) {
   }
   if (r.mode == PhysicsMode::kSearchTurn) {
     const double err = WrapAngle(r.search_heading - localiser_.estimate(i).yaw);
-    if (std::fabs(err) <= kTurnDone) {
+    if (std::fabs(err) <= spec_.turn_tolerance_rad) {
       r.mode = PhysicsMode::kSearchMove;
       if (!r.step_moves) {
         // A turn alone is done: the next step is due at the next control period.

@@ -20,6 +20,7 @@
 namespace formica::physics {
 
 class Localiser;
+class Motors;
 class PhysicsWorld;
 class RangeSensor;
 class TagSensing;
@@ -69,13 +70,14 @@ class Executive {
   /// `period` is the evaluation's control period count (read for the time and the
   /// detector's frames). Draws each robot's first search heading.
   Executive(const WorldSpec& world, const PhysicsSpec& spec, const RobotPlan& plan, PhysicsWorld& physics,
-            Localiser& localiser, RangeSensor& range, TagSensing& sensing, TeamController& team,
+            Motors& motors, Localiser& localiser, RangeSensor& range, TagSensing& sensing, TeamController& team,
             PhysicsMetrics& metrics, const long& period, std::uint64_t behaviour_seed);
 
   /// Robot i's decisions and wheel commands for this control period.
   void Control(int i);
-  /// Adds the wheel distance robot i's encoders measured (metres, signed) to its travel
-  /// and search-step distances.
+  /// Adds the distance robot i believes it drove (metres, signed: its encoders', or under
+  /// dead reckoning its commanded speed times the period) to its travel and search-step
+  /// distances.
   void AddTravelled(int i, double wheel_distance_m);
   /// Puts robot i under direct wheel commands (rad/s) for tests.
   void Script(int i, double left_rad_s, double right_rad_s);
@@ -86,6 +88,8 @@ class Executive {
   /// How close to the arena's edge a search step's destination may come, m: the
   /// robot's footprint radius plus a fixed clearance (TeamContext::search_edge_margin_m).
   static double EdgeMarginM(const RobotPlan& plan);
+  /// One search step's length, m (robot.search_step_m; the cell size by default).
+  static double SearchStepM(const WorldSpec& world, const PhysicsSpec& spec);
 
  private:
   double time_s() const;
@@ -106,6 +110,7 @@ class Executive {
   const PhysicsSpec& spec_;
   const RobotPlan& plan_;
   PhysicsWorld& physics_;
+  Motors& motors_;
   Localiser& localiser_;
   RangeSensor& range_;
   TagSensing& sensing_;
@@ -113,6 +118,8 @@ class Executive {
   PhysicsMetrics& metrics_;
   const long& period_;
   double cell_m_;
+  double step_m_;       // one search step's length
+  double step_done_m_;  // the distance at which a search step is done
   Vec2 nest_W_;
   std::vector<ExecutiveState> robots_;
   std::vector<Rng> motion_, noise_;

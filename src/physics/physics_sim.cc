@@ -6,10 +6,12 @@
 #include <cmath>
 
 #include "physics/frames.h"
+#include "physics/motors.h"
 #include "physics/sensors/camera_detector.h"
 #include "physics/sensors/compass.h"
 #include "physics/sensors/footprint.h"
 #include "physics/sensors/footprint_detector.h"
+#include "physics/sensors/nest_fix.h"
 #include "physics/sensors/range_sensor.h"
 #include "physics/sensors/wheel_encoders.h"
 
@@ -43,6 +45,7 @@ PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const Evalu
   }
   const std::vector<StartPose> starts = StartPoses(world.arena.CellToWorld(world.arena.nest), spec_.nest_radius_m, plan_.radius_m, n);
   physics_ = std::make_unique<PhysicsWorld>(world, spec_, plan_, points, starts, metrics_);
+  motors_ = std::make_unique<Motors>(spec_, plan_, *physics_, seed, n);
 
   // The sensors.
   view_ = std::make_unique<FootprintGeometry>(world, spec_, *physics_);
@@ -57,7 +60,8 @@ PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const Evalu
   sensing_ = std::make_unique<TagSensing>(world, *view_, *detector, seed, n, metrics_);
   encoders_ = std::make_unique<WheelEncoders>(spec_, plan_, *physics_, seed, n);
   compass_ = std::make_unique<Compass>(spec_, *physics_, seed, n);
-  localiser_ = MakeLocaliser(spec_, *physics_, *compass_, n);
+  nest_fix_ = std::make_unique<NestFix>(spec_, *physics_, seed, n);
+  localiser_ = MakeLocaliser(spec_, *physics_, *compass_, *nest_fix_, n);
   for (int i = 0; i < n; ++i) {
     const StartPose& s = starts[static_cast<std::size_t>(i)];
     localiser_->Reset(i, Vec2(s.x, s.y), s.yaw);
@@ -68,13 +72,13 @@ PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const Evalu
   TeamContext ctx;
   ctx.robots = world.robots;
   ctx.arena = world.arena;
-  ctx.search_step_period_s = world.arena.cell_m() / spec_.search_speed_m_s;
+  ctx.search_step_period_s = Executive::SearchStepM(world, spec_) / spec_.search_speed_m_s;
   ctx.seed = DeriveSeed(seed, StreamTag::kController);
   ctx.search_edge_margin_m = Executive::EdgeMarginM(plan_);
   ctx.settings = world.settings;
   team_ = world.controller->MakeTeam(genome, ctx);
-  executive_ = std::make_unique<Executive>(world, spec_, plan_, *physics_, *localiser_, *range_, *sensing_, *team_,
-                                           metrics_, period_, seed);
+  executive_ = std::make_unique<Executive>(world, spec_, plan_, *physics_, *motors_, *localiser_, *range_, *sensing_,
+                                           *team_, metrics_, period_, seed);
 }
 
 PhysicsSim::~PhysicsSim() = default;
@@ -101,6 +105,12 @@ std::vector<int> PhysicsSim::Detect(int i) {
   return out;
 }
 
+void PhysicsSim::SetEstimate(int i, Vec2 p_W, double yaw) { localiser_->Reset(i, p_W, yaw); }
+void PhysicsSim::FixAtNest(int i) { localiser_->AtNest(i); }
+double PhysicsSim::CompassReading(int i) { return compass_->Reading(i); }
+double PhysicsSim::CompassDeviation(int i, double yaw) const { return compass_->Deviation(i, yaw); }
+const MotorState& PhysicsSim::motor(int i) const { return motors_->state(i); }
+
 void PhysicsSim::Place(int i, double x, double y, double yaw) {
   physics_->Place(i, PlanarPose(x, y, plan_.spawn_height_m, yaw));
   localiser_->Reset(i, Vec2(x, y), yaw);
@@ -116,10 +126,15 @@ void PhysicsSim::PhysicsSteps() {
 }
 
 void PhysicsSim::Sense(int i) {
-  // The wheel encoders' distance moves the estimate and counts towards the executive's steps.
-  const double dist = encoders_->Read(i);
-  localiser_->Update(i, dist);
-  executive_->AddTravelled(i, dist);
+  // The distance the robot believes it drove moves the estimate and counts towards the
+  // executive's steps: the wheel encoders', or (dead reckoning: no encoders) the
+  // commanded forward speed times the period.
+  PeriodMotion motion;
+  motion.commanded_distance_m = motors_->CommandedDistance(i);
+  const bool timed = spec_.localisation == Localisation::kDeadReckoning;
+  if (!timed) motion.wheel_distance_m = encoders_->Read(i);
+  localiser_->Update(i, motion);
+  executive_->AddTravelled(i, timed ? motion.commanded_distance_m : motion.wheel_distance_m);
 }
 
 void PhysicsSim::Step() {

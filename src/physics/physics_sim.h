@@ -1,14 +1,15 @@
 #pragma once
 /// @file
 /// One evaluation in the physics world (docs/model.md §6), as the thin orchestrator of its
-/// rooms: the Bullet world (physics_world.h), the sensors (sensors/: localiser, wheel
-/// encoders, compass, range sensor, footprint geometry, the footprint and camera
-/// detectors behind one interface, tag passes), the executive that turns the
+/// rooms: the Bullet world (physics_world.h), the motors and their model (motors.h), the
+/// sensors (sensors/: localiser, wheel encoders, compass, nest fix, range sensor,
+/// footprint geometry, the footprint and camera detectors behind one interface, tag
+/// passes), the executive that turns the
 /// controller's intents into wheel commands (executive.h) and the metrics (metrics.h).
 /// Each control period runs in three phases: decisions and commands (the executive,
 /// which polls the detector as it searches and counts) -> physics steps (the world;
-/// then resting tags are frozen and its health checked) -> odometry sensing (encoders,
-/// compass, localiser; read-only on the world). Owns the evaluation's clock, its parts
+/// then resting tags are frozen and its health checked) -> sensing (the encoders or,
+/// dead reckoning, the commanded drive time; compass; localiser; read-only on the world). Owns the evaluation's clock, its parts
 /// and the order in which they are made and run.
 
 #include <array>
@@ -39,6 +40,9 @@ namespace formica::physics {
 class CameraDetector;
 class Compass;
 class FootprintGeometry;
+class Motors;
+class NestFix;
+struct MotorState;
 class RangeSensor;
 class WheelEncoders;
 
@@ -98,6 +102,15 @@ class PhysicsSim {
   std::array<double, 3> RangeReadings(int i);
   /// Puts robot i under direct wheel commands (rad/s) for tests.
   void Script(int i, double left_rad_s, double right_rad_s) { executive_->Script(i, left_rad_s, right_rad_s); }
+  /// Sets robot i's pose estimate (tests), leaving the robot where it is.
+  void SetEstimate(int i, Vec2 p_W, double yaw);
+  /// Robot i's nest fix now, wherever it is (tests).
+  void FixAtNest(int i);
+  /// Robot i's compass reading now (consumes its noise draw) and its deviation curve.
+  double CompassReading(int i);
+  double CompassDeviation(int i, double yaw) const;
+  /// Robot i's motor model and last command.
+  const MotorState& motor(int i) const;
   /// Moves robot i's root to a floor pose (tests; before the first step).
   void Place(int i, double x, double y, double yaw);
   /// Sends robot i to a point (estimated frame) as a trip of the given kind.
@@ -127,12 +140,14 @@ class PhysicsSim {
   PhysicsMetrics metrics_;
   // The rooms, in the order they are made (each refers to those before it).
   std::unique_ptr<PhysicsWorld> physics_;
+  std::unique_ptr<Motors> motors_;  // where the executive's wheel commands reach the world
   std::unique_ptr<FootprintGeometry> view_;
   std::unique_ptr<CameraDetector> camera_;  // the camera detector, if the world's detector is the camera
   std::unique_ptr<ResourceDetector> footprint_;     // else the footprint detector
   std::unique_ptr<TagSensing> sensing_;
   std::unique_ptr<WheelEncoders> encoders_;
   std::unique_ptr<Compass> compass_;
+  std::unique_ptr<NestFix> nest_fix_;
   std::unique_ptr<Localiser> localiser_;
   std::unique_ptr<RangeSensor> range_;
   std::unique_ptr<TeamController> team_;

@@ -50,6 +50,13 @@ const std::vector<NumberKey>& NumberKeys() {
       {"robot", "approach_timeout_s", "s", 0, kMaxDurationS, true, 1, &PhysicsSpec::approach_timeout_s, "time allowed to reach a seen tag"},
       {"robot", "beacon_range_m", "m", 0, kMaxArenaM, false, 1, &PhysicsSpec::beacon_range_m, "range of the nest beacon a returning robot homes on"},
       {"robot", "heading_gain", "1/s", 0, 100, true, 1, &PhysicsSpec::heading_gain, "turn rate per radian of heading error while driving"},
+      {"robot", "turn_tolerance_deg", "deg", 0.01, 180, false, kDeg, &PhysicsSpec::turn_tolerance_rad, "a turn in place ends when the heading estimate is within this of the wanted heading"},
+      {"robot", "search_step_m", "m", 0.005, 10, false, 1, &PhysicsSpec::search_step_m, "length of one search step (default: the cell size)"},
+      {"robot", "motor.speed_sd", "", 0, 0.5, false, 1, &PhysicsSpec::motor_speed_sd, "sd of each robot's true over commanded speed, drawn once (relative)"},
+      {"robot", "motor.imbalance_sd", "", 0, 0.5, false, 1, &PhysicsSpec::motor_imbalance_sd, "sd of each robot's right-left speed difference over their mean, drawn once: a straight drive curves"},
+      {"robot", "motor.sag_per_h", "1/h", 0, 0.9, false, 1, &PhysicsSpec::motor_sag_per_h, "battery sag: share of the speed lost per hour, linear in time"},
+      {"robot", "motor.turn_efficiency", "", 0.05, 1, false, 1, &PhysicsSpec::motor_turn_efficiency, "tread slip: share of the commanded turn (half the sides' difference) each side achieves"},
+      {"robot", "motor.turn_sd", "", 0, 0.5, false, 1, &PhysicsSpec::motor_turn_sd, "relative sd of each side's turn efficiency, drawn afresh for every turn in place"},
       {"sensing", "camera.hfov_deg", "deg", 1, 170, false, kDeg, &PhysicsSpec::camera_hfov_rad, "horizontal field of view of the down camera"},
       {"sensing", "camera.rate_hz", "Hz", 0.1, 1000, false, 1, &PhysicsSpec::camera_rate_hz, "camera frames per second (camera detector); must divide robot.control_rate_hz"},
       {"sensing", "camera.decimate", "", 1, 8, false, 1, &PhysicsSpec::camera_decimate, "the tag detector's quad decimation (1 finds smaller tags, 2 is faster)"},
@@ -59,6 +66,12 @@ const std::vector<NumberKey>& NumberKeys() {
       {"sensing", "encoder.slip_sigma", "", 0, 1, false, 1, &PhysicsSpec::encoder_slip_sigma, "relative sd of each wheel's measured distance per update"},
       {"sensing", "compass.sigma_deg", "deg", 0, 180, false, kDeg, &PhysicsSpec::compass_sigma_rad, "compass white noise per reading"},
       {"sensing", "compass.bias_sigma_deg", "deg", 0, 180, false, kDeg, &PhysicsSpec::compass_bias_sigma_rad, "sd of each robot's constant compass bias"},
+      {"sensing", "compass.deviation1_sd_deg", "deg", 0, 45, false, kDeg, &PhysicsSpec::compass_deviation1_sd_rad, "sd of each robot's one-cycle deviation amplitude a1 (a1 sin(h + phi1), phase uniform)"},
+      {"sensing", "compass.deviation2_sd_deg", "deg", 0, 45, false, kDeg, &PhysicsSpec::compass_deviation2_sd_rad, "sd of each robot's two-cycle deviation amplitude a2 (a2 sin(2h + phi2), phase uniform)"},
+      {"sensing", "compass.resolution_deg", "deg", 0, 10, false, kDeg, &PhysicsSpec::compass_resolution_rad, "the reading's resolution (0: exact)"},
+      {"sensing", "nest_fix.range_sigma_m", "m", 0, 1, false, 1, &PhysicsSpec::nest_fix_range_sigma_m, "light_range: sd of the ultrasonic range to the nest"},
+      {"sensing", "nest_fix.range_max_m", "m", 0, 10, true, 1, &PhysicsSpec::nest_fix_range_max_m, "light_range: the ultrasound's range; beyond it the estimate is kept"},
+      {"sensing", "nest_fix.bearing_sigma_deg", "deg", 0, 45, false, kDeg, &PhysicsSpec::nest_fix_bearing_sigma_rad, "light_range: sd of the nest light's bearing off the robot's axis"},
       {"sensing", "range.max_m", "m", 0, 10, true, 1, &PhysicsSpec::range_max_m, "range of the obstacle sensor's rays"},
       {"sensing", "range.sigma_m", "m", 0, 1, false, 1, &PhysicsSpec::range_sigma_m, "sd of each range reading"},
       {"sensing", "range.fov_deg", "deg", 0, 180, false, kDeg, &PhysicsSpec::range_fov_rad, "angle between the outer rays (3 rays)"},
@@ -93,6 +106,9 @@ std::vector<KeyDoc> PhysicsKeys() {
     const double* f = k.field ? &(tmp.*(k.field)) : TagField(tmp, k.key);
     docs.push_back({std::string(k.section) + "." + k.key, "number", k.unit, Fmt(*f / k.scale), k.description});
   }
+  for (KeyDoc& k : docs) {
+    if (k.name == "robot.search_step_m") k.fallback = "the cell size";
+  }
   docs.push_back({"physics.solver_iterations", "integer", "", "10", "sequential-impulse solver iterations"});
   docs.push_back({"robot.model", "string", "", "required", "the robot's URDF, relative to the world file"});
   docs.push_back({"robot.left_wheel_joint", "string", "", d.left_wheel_joint, "the left driven wheel's continuous joint"});
@@ -101,7 +117,8 @@ std::vector<KeyDoc> PhysicsKeys() {
   docs.push_back({"robot.carry_link", "string", "", d.carry_link, "where a carried tag is held"});
   docs.push_back({"sensing.detector", "string", "", "footprint", "footprint: a tag whose centre lies in the camera's ground footprint is seen; camera: the rendered image goes through the tag detector and only a decoded tag is seen"});
   docs.push_back({"sensing.camera.gating", "boolean", "", "true", "skip rendering and detection of frames in which no tag can be in view (results are identical)"});
-  docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest) or perfect"});
+  docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest), dead_reckoning (commanded speed x drive time along the compass, no encoders) or perfect"});
+  docs.push_back({"sensing.nest_fix.method", "string", "", "beacon", "how the estimate is reset at the nest: beacon (the true position) or light_range (the nest light's bearing by the compass and an ultrasonic range)"});
   docs.push_back({"sensing.camera.width", "integer", "px", "160", "down camera image width"});
   docs.push_back({"sensing.camera.height", "integer", "px", "120", "down camera image height"});
   docs.push_back({"render.floor", "string", "", "plain", "plain (one colour) or textured (much costlier to render and to detect on)"});
@@ -196,6 +213,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
             sub_allowed.push_back("height");
             sub_allowed.push_back("gating");
           }
+          if (i == 2 && key == "nest_fix") sub_allowed.push_back("method");
           sub.ExpectKeys(sub_allowed);
         });
       }
@@ -288,8 +306,24 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
           s.localisation = Localisation::kOdometry;
         } else if (v == "perfect") {
           s.localisation = Localisation::kPerfect;
+        } else if (v == "dead_reckoning") {
+          s.localisation = Localisation::kDeadReckoning;
         } else {
-          n->Fail("unknown localisation '" + v + "' (known: odometry, perfect)");
+          n->Fail("unknown localisation '" + v + "' (known: odometry, dead_reckoning, perfect)");
+        }
+      }
+    });
+    attempt([&] {
+      auto fix = sections[2]->Find("nest_fix");
+      if (!fix || !fix->IsMap()) return;
+      if (auto n = fix->Find("method")) {
+        const std::string v = n->AsString();
+        if (v == "beacon") {
+          s.nest_fix = NestFixMethod::kBeacon;
+        } else if (v == "light_range") {
+          s.nest_fix = NestFixMethod::kLightRange;
+        } else {
+          n->Fail("unknown nest fix method '" + v + "' (known: beacon, light_range)");
         }
       }
     });

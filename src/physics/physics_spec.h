@@ -28,7 +28,9 @@ inline constexpr double kMaxPhysicsSteps = 1e8;
 /// How a robot sees resources.
 enum class Detector { kFootprint, kCamera };
 /// Where a robot's pose estimate comes from.
-enum class Localisation { kOdometry, kPerfect };
+enum class Localisation { kOdometry, kPerfect, kDeadReckoning };
+/// How a robot at the nest resets its position estimate.
+enum class NestFixMethod { kBeacon, kLightRange };
 
 struct TagSpec {
   double size_m = 0.05;       ///< side of the square tag
@@ -66,6 +68,13 @@ struct PhysicsSpec {
   double approach_timeout_s = 8.0;
   double beacon_range_m = 1.0;   ///< within this of the nest a returning robot homes on the nest beacon
   double heading_gain = 3.0;     ///< rad/s of turn per rad of heading error while driving
+  double turn_tolerance_rad = 0.05;  ///< a turn in place is done within this of the wanted heading
+  double search_step_m = 0;      ///< one search step's length (0: the cell size)
+  double motor_speed_sd = 0;     ///< sd of each robot's true over commanded speed (motors.h)
+  double motor_imbalance_sd = 0; ///< sd of each robot's right-left imbalance
+  double motor_sag_per_h = 0;    ///< share of the speed lost per hour (battery sag)
+  double motor_turn_efficiency = 1;  ///< share of a commanded turn each tread achieves
+  double motor_turn_sd = 0;      ///< relative sd of each side's efficiency per turn in place
 
   // Sensing.
   Detector detector = Detector::kFootprint;
@@ -81,6 +90,13 @@ struct PhysicsSpec {
   double encoder_slip_sigma = 0.0;   ///< relative sd of each wheel's distance per update
   double compass_sigma_rad = 0.0;    ///< white noise per reading
   double compass_bias_sigma_rad = 0.0;  ///< sd of a per-robot constant bias
+  double compass_deviation1_sd_rad = 0.0;  ///< sd of the one-cycle deviation's amplitude
+  double compass_deviation2_sd_rad = 0.0;  ///< sd of the two-cycle deviation's amplitude
+  double compass_resolution_rad = 0.0;     ///< reading resolution (0: exact)
+  NestFixMethod nest_fix = NestFixMethod::kBeacon;
+  double nest_fix_range_sigma_m = 0.0;     ///< ultrasonic range noise (light_range)
+  double nest_fix_range_max_m = 3.0;       ///< ultrasonic range (light_range)
+  double nest_fix_bearing_sigma_rad = 0.0; ///< nest light bearing noise (light_range)
   double range_max_m = 0.4;
   double range_sigma_m = 0.0;
   double range_fov_rad = 60.0 * 3.14159265358979323846 / 180.0;  ///< spread of the 3 rays

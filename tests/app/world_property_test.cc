@@ -62,6 +62,16 @@ const std::map<std::string, std::set<std::string>>& Legal() {
       {"sensing.range.sigma_m", {"0", "1e-300"}},
       {"sensing.range.fov_deg", {"0", "1e-300"}},
       {"sensing.range.avoid_distance_m", {"1e-300"}},
+      {"robot.motor.speed_sd", {"0", "1e-300"}},
+      {"robot.motor.imbalance_sd", {"0", "1e-300"}},
+      {"robot.motor.sag_per_h", {"0", "1e-300"}},
+      {"robot.motor.turn_sd", {"0", "1e-300"}},
+      {"sensing.compass.deviation1_sd_deg", {"0", "1e-300"}},
+      {"sensing.compass.deviation2_sd_deg", {"0", "1e-300"}},
+      {"sensing.compass.resolution_deg", {"0", "1e-300"}},
+      {"sensing.nest_fix.range_sigma_m", {"0", "1e-300"}},
+      {"sensing.nest_fix.range_max_m", {"1e-300"}},
+      {"sensing.nest_fix.bearing_sigma_deg", {"0", "1e-300"}},
   };
   return legal;
 }

@@ -13,9 +13,10 @@ void Localiser::Reset(int i, Vec2 p_W, double yaw) {
 }
 
 std::unique_ptr<Localiser> MakeLocaliser(const PhysicsSpec& spec, const PhysicsWorld& world, Compass& compass,
-                                         int robots) {
+                                         NestFix& nest_fix, int robots) {
   if (spec.localisation == Localisation::kPerfect) return MakePerfectLocaliser(world, robots);
-  return MakeOdometryLocaliser(world, compass, robots);
+  if (spec.localisation == Localisation::kDeadReckoning) return MakeDeadReckoningLocaliser(compass, nest_fix, robots);
+  return MakeOdometryLocaliser(compass, nest_fix, robots);
 }
 
 }  // namespace formica::physics

@@ -1,23 +1,26 @@
-// The odometry localiser: wheel encoders' distance along the compass heading, fixed by
-// the nest's beacon (see localiser.h).
+// The odometry and dead-reckoning localisers: a distance per control period along the
+// compass heading (midpoint rule), fixed at the nest (see localiser.h). Odometry takes
+// the wheel encoders' distance; dead reckoning takes the commanded forward speed (the
+// speed the robot assumes it has) times the period, as the iAnt's timers did.
 #include <cmath>
 
 #include "physics/frames.h"
 #include "physics/physics_world.h"
 #include "physics/sensors/compass.h"
 #include "physics/sensors/localiser.h"
+#include "physics/sensors/nest_fix.h"
 
 namespace formica::physics {
 
 namespace {
 
-class OdometryLocaliser final : public Localiser {
+class DistanceLocaliser final : public Localiser {
  public:
-  OdometryLocaliser(const PhysicsWorld& world, Compass& compass, int robots)
-      : Localiser(robots), world_(world), compass_(compass) {}
+  DistanceLocaliser(Compass& compass, NestFix& nest_fix, int robots, bool timed)
+      : Localiser(robots), compass_(compass), nest_fix_(nest_fix), timed_(timed) {}
 
-  void Update(int i, double wheel_distance_m) override {
-    const double dist = wheel_distance_m;
+  void Update(int i, const PeriodMotion& motion) override {
+    const double dist = timed_ ? motion.commanded_distance_m : motion.wheel_distance_m;
     PoseEstimate& e = est(i);
     const double yaw = compass_.Reading(i);
     e.dyaw = WrapAngle(yaw - e.yaw);
@@ -26,21 +29,24 @@ class OdometryLocaliser final : public Localiser {
     e.yaw = yaw;
   }
 
-  // The nest's beacon fixes the position estimate.
-  void AtNest(int i) override {
-    const Eigen::Vector3d p = world_.RootPose(i).translation();
-    est(i).p_W = Vec2(p.x(), p.y());
-  }
+  // The nest fix resets the position estimate (sensing.nest_fix; by default the
+  // nest's beacon gives the true position).
+  void AtNest(int i) override { est(i).p_W = nest_fix_.Fix(i, est(i)); }
 
  private:
-  const PhysicsWorld& world_;
   Compass& compass_;
+  NestFix& nest_fix_;
+  bool timed_;
 };
 
 }  // namespace
 
-std::unique_ptr<Localiser> MakeOdometryLocaliser(const PhysicsWorld& world, Compass& compass, int robots) {
-  return std::make_unique<OdometryLocaliser>(world, compass, robots);
+std::unique_ptr<Localiser> MakeOdometryLocaliser(Compass& compass, NestFix& nest_fix, int robots) {
+  return std::make_unique<DistanceLocaliser>(compass, nest_fix, robots, false);
+}
+
+std::unique_ptr<Localiser> MakeDeadReckoningLocaliser(Compass& compass, NestFix& nest_fix, int robots) {
+  return std::make_unique<DistanceLocaliser>(compass, nest_fix, robots, true);
 }
 
 }  // namespace formica::physics

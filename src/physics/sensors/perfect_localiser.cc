@@ -13,8 +13,8 @@ class PerfectLocaliser final : public Localiser {
  public:
   PerfectLocaliser(const PhysicsWorld& world, int robots) : Localiser(robots), world_(world) {}
 
-  void Update(int i, double wheel_distance_m) override {
-    (void)wheel_distance_m;
+  void Update(int i, const PeriodMotion& motion) override {
+    (void)motion;
     PoseEstimate& e = est(i);
     const Eigen::Isometry3d X = world_.RootPose(i);
     const double yaw = Yaw(X);

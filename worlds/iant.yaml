@@ -1,0 +1,64 @@
+# The iAnt as it moved and sensed (issue 15; ../shared/IANT.md is the lab's record,
+# docs/iant-world.md the mechanisms and what they give). Nothing is injected: every
+# errors.* key is 0 and positional error emerges from dead reckoning by time, the motor
+# model, the compass's deviation and the nest fix. Each mechanism's key says where its
+# value comes from: "IANT.md" (the lab's code or papers), "choice" (not recorded: a
+# plausible value) or "fitted" (set to match a measured figure). The camera is not yet
+# the iAnt's (352 x 288, blur: a later part of issue 15): the footprint detector and
+# today's camera geometry stand in. Collection, the sweep and the drop point come later
+# (robot.collection, robot.sweep.*, robot.drop_radius_m); today's gripper collects.
+name: iant
+engine: physics
+arena:
+  cells: 90
+  size_m: 10.0                   # 10 x 10 m (IANT.md)
+nest:
+  cell: [45, 45]
+robots:
+  count: 6                       # IANT.md
+  controller: formica.cpfa
+layout:
+  type: power_law                # 256 tags, as the paper worlds (IANT.md: 256 tags, power law)
+evaluation:
+  duration_s: 3600               # one hour (IANT.md)
+errors:                          # nothing injected
+  positional_sigma_cells: 0
+  detection_miss_rate: 0
+physics:
+  time_step_s: 0.016666666666666666   # 60 Hz
+  solver_iterations: 10
+  nest_radius_m: 0.25
+  floor_friction: 1.0
+  tag: {size_m: 0.05, thickness_m: 0.005, mass_kg: 0.01}
+robot:
+  model: ../models/iant/iant.urdf
+  travel_speed_m_s: 0.163        # IANT.md: 16.3 cm/s at full duty, the speed the firmware assumes
+  search_speed_m_s: 0.163        # IANT.md
+  search_step_m: 0.0815          # IANT.md: 8.15 cm = 0.5 s of driving
+  turn_speed_rad_s: 2.0          # choice (IANT.md: the turn rate was not found)
+  turn_tolerance_deg: 1.0        # IANT.md: turns until the compass reads within 1 degree
+  gripper_reach_m: 0.05
+  control_rate_hz: 10
+  motor:
+    speed_sd: 0.05               # choice: 5% robot-to-robot spread of true speed (motors, treads)
+    imbalance_sd: 0.03           # choice: 3% left/right difference per robot
+    sag_per_h: 0.1               # choice: 10% of the speed lost over the hour's battery discharge
+    turn_efficiency: 0.8         # choice: treads scrub in a turn in place and achieve 80% of it
+    turn_sd: 0.1                 # choice: 10% per-side variation from one turn to the next
+sensing:
+  detector: footprint            # stand-in until the iAnt camera (not this part of issue 15)
+  localisation: dead_reckoning   # IANT.md: elapsed drive time x assumed speed along the compass, no encoders
+  camera: {width: 160, height: 120, hfov_deg: 62}   # today's geometry (footprint), not the iAnt's 352 x 288
+  footprint: {miss_rate: 0}
+  compass:
+    sigma_deg: 0.5               # choice: HMC6352 noise after its 4 internal readings (IANT.md: error not found)
+    bias_sigma_deg: 0            # a constant offset is in the deviation's calibration residual below
+    deviation1_sd_deg: 2.0       # choice: one-cycle residual of a one/two-rotation calibration (hard iron)
+    deviation2_sd_deg: 1.0       # choice: two-cycle residual (soft iron)
+    resolution_deg: 0.1          # IANT.md: HMC6352, 0.1 degree
+  nest_fix:
+    method: light_range          # IANT.md: nest light's bearing by the compass + ultrasonic range
+    range_sigma_m: 0.02          # choice: SRF05 echo timing and the light post's width
+    range_max_m: 3.0             # IANT.md: SRF05 used to 3 m (beyond: the estimate is kept)
+    bearing_sigma_deg: 2.0       # choice: centring the light in the 192 x 144 front camera
+  range: {max_m: 3.0, sigma_m: 0.01, fov_deg: 60, avoid_distance_m: 0.45}   # IANT.md: ultrasound, turns away within about 45 cm; sigma choice
