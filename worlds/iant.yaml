@@ -37,6 +37,8 @@ robot:
   search_step_m: 0.0815          # IANT.md: 8.15 cm = 0.5 s of driving
   turn_speed_rad_s: 2.0          # choice (IANT.md: the turn rate was not found)
   turn_tolerance_deg: 1.0        # IANT.md: turns until the compass reads within 1 degree
+  beacon_range_m: 15.0           # choice: the nest light is seen from anywhere in the arena, so a returning
+                                 # robot homes on its bearing (IANT.md: the front camera centres on it)
   gripper_reach_m: 0.05
   control_rate_hz: 10
   motor:
