@@ -65,6 +65,15 @@ formica_add_test(physics_test
   SOURCES physics/physics_test.cc
   LIBS ${FORMICA_TEST_LIBS} formica_ga LABELS unit)
 
+# Collection as the iAnt did it, the sweep, the drop point and the lab's error profiles (issue 15).
+formica_add_test(iant_collection_test
+  SOURCES physics/iant_collection_test.cc
+  LIBS ${FORMICA_TEST_LIBS} formica_app LABELS unit)
+
+formica_add_test(iant_collection_cli_test
+  SOURCES physics/iant_collection_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json LABELS integration CLI)
+
 # Rendering: label `render` (they skip with a message where no off-screen context can be made).
 formica_add_test(render_io_test
   SOURCES render/image_test.cc render/video_test.cc

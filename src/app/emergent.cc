@@ -6,6 +6,52 @@
 
 namespace formica::app {
 
+namespace {
+
+bool HasMetric(const EvaluationResult& r, const std::string& name) {
+  return std::any_of(r.metrics.begin(), r.metrics.end(), [&](const Metric& m) { return m.name == name; });
+}
+
+// Bin width of the profiles, m (physics/metrics.h kProfileBinM: bin k is [k, k + 1) m).
+constexpr double kBinM = 1.0;
+
+}  // namespace
+
+nlohmann::json PooledProfile(const std::vector<EvaluationResult>& results, const std::string& name) {
+  nlohmann::json bins = nlohmann::json::array();
+  const auto first = std::find_if(results.begin(), results.end(), [](const EvaluationResult& r) { return r.ok; });
+  if (first == results.end()) return bins;
+  for (int k = 0;; ++k) {
+    const std::string bin = name + "_bin" + std::to_string(k);
+    if (!HasMetric(*first, bin + "_n")) break;
+    double n = 0, sx = 0, sy = 0, qx = 0, qy = 0;
+    for (const EvaluationResult& r : results) {
+      if (!r.ok) continue;
+      n += r.metric(bin + "_n");
+      sx += r.metric(bin + "_sum_x_m");
+      sy += r.metric(bin + "_sum_y_m");
+      qx += r.metric(bin + "_sq_x_m2");
+      qy += r.metric(bin + "_sq_y_m2");
+    }
+    auto mean = [&](double s) { return n > 0 ? nlohmann::json(s / n) : nlohmann::json(nullptr); };
+    auto sd = [&](double s, double q) {
+      if (n < 2) return nlohmann::json(nullptr);
+      const double m = s / n;
+      return nlohmann::json(std::sqrt(std::max(0.0, (q - n * m * m) / (n - 1))));
+    };
+    nlohmann::json b;
+    b["from_m"] = kBinM * k;
+    b["to_m"] = kBinM * (k + 1);
+    b["n"] = n;
+    b["mean_x_m"] = mean(sx);
+    b["mean_y_m"] = mean(sy);
+    b["sd_x_m"] = sd(sx, qx);
+    b["sd_y_m"] = sd(sy, qy);
+    bins.push_back(b);
+  }
+  return bins;
+}
+
 bool IsPhysicsResult(const EvaluationResult& r) {
   return std::any_of(r.metrics.begin(), r.metrics.end(), [](const Metric& m) { return m.name == "pickup_error_mean_m"; });
 }
@@ -78,6 +124,19 @@ nlohmann::json EmergentErrors(const std::vector<EvaluationResult>& results) {
   }
   emergent["robot_collisions_per_evaluation"] = ok_n > 0 ? robot / ok_n : 0.0;
   emergent["fence_collisions_per_evaluation"] = ok_n > 0 ? fence / ok_n : 0.0;
+  // The lab's terms (docs/iant-world.md): error profiles and detection probabilities.
+  // Tag detection counts the passes of searches (those of neighbour counts are apart).
+  emergent["localisation_error"] = PooledProfile(results, "localisation_error");
+  emergent["travel_error"] = PooledProfile(results, "travel_error");
+  double count_passes = 0, count_detections = 0;
+  for (const EvaluationResult& r : results) {
+    if (!r.ok || !HasMetric(r, "count_tag_passes")) continue;
+    count_passes += r.metric("count_tag_passes");
+    count_detections += r.metric("count_tag_detections");
+  }
+  auto share = [](double seen, double of) { return of > 0 ? nlohmann::json(seen / of) : nlohmann::json(nullptr); };
+  emergent["tag_detection_probability"] = share(detections - count_detections, passes - count_passes);
+  emergent["neighbour_detection_probability"] = share(nb_counted, nb_true);
   emergent["failed_evaluations"] = reasons.size();
   emergent["failures"] = reasons;
   return emergent;

@@ -3,7 +3,10 @@
 /// The physics world's emergent errors pooled over evaluations (for `evaluate` and
 /// `compare`): positional error at pickup and at arrival (exact pooled mean and sd
 /// from each evaluation's mean, sd and count), detection, decoder and neighbour-count
-/// miss rates, collisions, camera frames, failures.
+/// miss rates, collisions, camera frames, failures; and the lab's terms (docs/iant-world.md):
+/// the localisation and travel error profiles in 1 m bins of distance from the nest
+/// (pooled exactly from each evaluation's per-bin counts, sums and sums of squares), the
+/// tag detection probability and the neighbour detection probability.
 
 #include <vector>
 
@@ -18,5 +21,11 @@ bool IsPhysicsResult(const EvaluationResult& r);
 
 /// The pooled emergent errors of `results` (successful ones; failures listed).
 nlohmann::json EmergentErrors(const std::vector<EvaluationResult>& results);
+
+/// One error profile (`name` is "localisation_error" or "travel_error") pooled over the
+/// successful `results`: a list of bins {from_m, to_m, n, mean_x_m, mean_y_m, sd_x_m,
+/// sd_y_m}, means null without events and sds null below two (empty if the results
+/// carry no profile).
+nlohmann::json PooledProfile(const std::vector<EvaluationResult>& results, const std::string& name);
 
 }  // namespace formica::app

@@ -51,6 +51,9 @@ Executive::Executive(const WorldSpec& world, const PhysicsSpec& spec, const Robo
     noise_.emplace_back(DeriveSeed(behaviour_seed, StreamTag::kSensorNoise, i));
     robots_[i].search_heading = WrapAngle(motion_[i].Uniform(0.0, kTwoPi));
   }
+  const int bins = ProfileBins(world.arena.size_m, nest_W_);
+  metrics_.localisation.bins.resize(static_cast<std::size_t>(bins));
+  metrics_.travel.bins.resize(static_cast<std::size_t>(bins));
 }
 
 double Executive::time_s() const { return static_cast<double>(period_) / spec_.control_rate_hz; }
@@ -196,10 +199,17 @@ void Executive::BeginSearchStep(int i) {
 void Executive::Deliver(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
   NestVisit visit;
-  visit.carrying = physics_.robot(i).carrying;
+  visit.carrying = physics_.robot(i).carrying || r.holding_read;
   if (visit.carrying) {
-    physics_.Release(i);
-    ++metrics_.collected;
+    if (r.holding_read) {
+      r.holding_read = false;  // read collection: counted at the read, the tag never moved
+    } else {
+      physics_.Release(i);
+      ++metrics_.collected;
+    }
+    // The lab's localisation profile: where the robot believes its find lies against where
+    // it lay, binned by the find's distance from the nest (before any injected error).
+    metrics_.localisation.Add((r.found_true - nest_W_).norm(), r.found_est - r.found_true);
     r.last_find_true = r.found_true;
     r.has_find = true;
     visit.neighbours = r.neighbours;
@@ -215,7 +225,9 @@ void Executive::Deliver(int i) {
     visit.found_W_est = Vec2(std::clamp(found.x(), -half, half), std::clamp(found.y(), -half, half));
   }
   localiser_.AtNest(i);
-  StartTrip(i, team_.AtNest(i, Observe(i), visit));
+  Observation o = Observe(i);
+  if (spec_.drop_radius_m > 0) o.at_nest = true;  // reporting at the drop point
+  StartTrip(i, team_.AtNest(i, o, visit));
 }
 
 void Executive::Control(int i) {
@@ -235,6 +247,9 @@ void Executive::Control(int i) {
           metrics_.arrival_err_sum += e;
           metrics_.arrival_err_sq += e * e;
           ++metrics_.arrivals;
+          // The lab's travel profile: true arrival point against the target driven to,
+          // binned by the target's distance from the nest.
+          metrics_.travel.Add((r.target_W - nest_W_).norm(), Vec2(p.x(), p.y()) - r.target_W);
         }
         if (r.trip == TripKind::kSiteFidelity && r.has_find) {
           // The whole error of a return to one's own find, as the grid's σ models it (at the
@@ -261,6 +276,10 @@ void Executive::Control(int i) {
       return;
     }
     case PhysicsMode::kReturning: {
+      if (spec_.drop_radius_m > 0) {
+        ReturnToDrop(i);
+        return;
+      }
       if (physics_.InNest(i)) {
         Deliver(i);
         Control(i);  // the new trip's first command
@@ -272,8 +291,7 @@ void Executive::Control(int i) {
       const Vec2 p(X.translation().x(), X.translation().y());
       if ((p - nest_W_).norm() <= spec_.beacon_range_m) {
         // The beacon gives the nest's bearing relative to the robot, read in the compass frame.
-        const double rot = est.yaw - Yaw(X);
-        goal = est.p_W + Eigen::Rotation2Dd(rot) * (nest_W_ - p);
+        goal = est.p_W + BeaconToNest(i, X);
       }
       Travel(i, goal, spec_.travel_speed_m_s);
       return;
@@ -301,7 +319,10 @@ void Executive::Search(int i) {
     }
   }
   const std::vector<Sighting> seen = sensing_.Sightings(i, period_);
-  if (!seen.empty()) {
+  if (!seen.empty() && spec_.collection == Collection::kRead) {
+    if (Read(i, seen)) return;
+    // Only tags read before ("old"): nothing happens, the search goes on.
+  } else if (!seen.empty()) {
     // Approach the seen tag nearest the gripper, at its position measured from the robot.
     const Vec2 carry_R(plan_.X_RCarry.translation().x(), plan_.X_RCarry.translation().y());
     Sighting best = seen[0];
@@ -356,12 +377,7 @@ void Executive::Approach(int i) {
     const int k = r.tag;
     r.tag = -1;
     physics_.Attach(i, k);
-    r.mode = PhysicsMode::kCounting;
-    r.counted_turn = 0;
-    r.counted.clear();
-    r.counted_true.clear();
-    sensing_.Forget(i);
-    Control(i);
+    BeginCount(i);
     return;
   }
   r.approach_s += 1.0 / spec_.control_rate_hz;
@@ -388,27 +404,145 @@ void Executive::Approach(int i) {
   Drive(i, v, std::clamp(spec_.heading_gain * err, -spec_.turn_speed_rad_s, spec_.turn_speed_rad_s));
 }
 
-void Executive::Count(int i) {
+bool Executive::Read(int i, const std::vector<Sighting>& seen) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  // The new tags among those reported (never read by anyone: the lab's server answers
+  // "new"); the one nearest the carry point is read, as a gripper would take it.
+  const Vec2 carry_R(plan_.X_RCarry.translation().x(), plan_.X_RCarry.translation().y());
+  const std::vector<PhysicsTag>& tags = physics_.tags();
+  const Sighting* best = nullptr;
+  double best_d = INFINITY;
+  for (const Sighting& k : seen) {
+    if (tags[static_cast<std::size_t>(k.tag)].read) continue;
+    const double dk = (k.p_R - carry_R).norm();
+    if (dk < best_d) best_d = dk, best = &k;
+  }
+  if (best == nullptr) return false;
+  // Counted once, ever, here at the read; the tag stays where it lies. The robot stops
+  // where it is (no approach) and counts its neighbours from there.
+  physics_.MarkRead(best->tag);
+  ++metrics_.collected;
+  const PoseEstimate& est = localiser_.estimate(i);
+  const Eigen::Vector3d p = physics_.RootPose(i).translation();
+  const double e = (Vec2(p.x(), p.y()) - est.p_W).norm();
+  metrics_.pickup_err_sum += e;
+  metrics_.pickup_err_sq += e * e;
+  ++metrics_.pickups;
+  r.found_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * best->p_R;
+  r.found_true = tags[static_cast<std::size_t>(best->tag)].p_W;
+  r.read_tag = best->tag;
+  r.holding_read = true;
+  BeginCount(i);
+  return true;
+}
+
+void Executive::BeginCount(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  r.mode = PhysicsMode::kCounting;
+  r.counted_turn = 0;
+  r.counted.clear();
+  r.counted_true.clear();
+  r.sweep_start_yaw = localiser_.estimate(i).yaw;
+  r.sweep_stops = 0;
+  r.sweep_stopped = false;
+  sensing_.Forget(i);
+  Control(i);
+}
+
+void Executive::Look(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  // The distinct tags the detector reports, and those truly in view (by geometry), the
+  // tag just read left out of both; the passes of a count are tallied apart from the search's.
+  const long passes = metrics_.tag_passes, detections = metrics_.tag_detections;
   for (const Sighting& s : sensing_.Sightings(i, period_)) {
+    if (s.tag == r.read_tag) continue;
     if (std::find(r.counted.begin(), r.counted.end(), s.tag) == r.counted.end()) r.counted.push_back(s.tag);
   }
   for (const InView& e : sensing_.in_view(i)) {
+    if (e.tag == r.read_tag) continue;
     if (std::find(r.counted_true.begin(), r.counted_true.end(), e.tag) == r.counted_true.end()) r.counted_true.push_back(e.tag);
   }
+  metrics_.count_tag_passes += metrics_.tag_passes - passes;
+  metrics_.count_tag_detections += metrics_.tag_detections - detections;
+}
+
+void Executive::Count(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  if (spec_.sweep_steps > 0) {
+    Sweep(i);
+    return;
+  }
+  Look(i);
   r.counted_turn += std::fabs(localiser_.estimate(i).dyaw);
   if (r.counted_turn >= kTwoPi) {
-    r.neighbours = static_cast<int>(r.counted.size());
-    ++metrics_.neighbour_counts;
-    metrics_.neighbours_true += static_cast<long>(r.counted_true.size());
-    metrics_.neighbours_counted += r.neighbours;
-    sensing_.Forget(i);
-    team_.PickedUp(i, Observe(i), r.neighbours);
-    r.mode = PhysicsMode::kReturning;
-    Control(i);
+    EndCount(i);
     return;
   }
   Drive(i, 0, spec_.turn_speed_rad_s);
+}
+
+void Executive::Sweep(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  if (r.sweep_stopped) {
+    // At a stop: the detector looks once its frame is due, then the next turn begins.
+    if (!sensing_.FrameDue(period_)) {
+      Drive(i, 0, 0);
+      return;
+    }
+    Look(i);
+    r.sweep_stopped = false;
+    if (++r.sweep_stops >= spec_.sweep_steps) {
+      EndCount(i);
+      return;
+    }
+  }
+  // Turn to the next stop's heading, counted from where the sweep began (by the compass
+  // estimate, so the stops' errors do not add up), slowing as it nears it.
+  const double goal = r.sweep_start_yaw + static_cast<double>(r.sweep_stops + 1) * spec_.sweep_step_rad;
+  const double err = WrapAngle(goal - localiser_.estimate(i).yaw);
+  if (std::fabs(err) <= kTurnDone) {
+    r.sweep_stopped = true;  // stop here; look in the next period, at rest
+    Drive(i, 0, 0);
+    return;
+  }
+  Drive(i, 0, std::copysign(std::min(spec_.turn_speed_rad_s, std::fabs(err) * spec_.control_rate_hz), err));
+}
+
+void Executive::EndCount(int i) {
+  ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  r.neighbours = static_cast<int>(r.counted.size());
+  ++metrics_.neighbour_counts;
+  metrics_.neighbours_true += static_cast<long>(r.counted_true.size());
+  metrics_.neighbours_counted += r.neighbours;
+  sensing_.Forget(i);
+  team_.PickedUp(i, Observe(i), r.neighbours);
+  r.mode = PhysicsMode::kReturning;
+  Control(i);
+}
+
+Vec2 Executive::BeaconToNest(int i, const Eigen::Isometry3d& X_WR) const {
+  // The beacon gives the nest's bearing relative to the robot, read in the compass frame.
+  const PoseEstimate& est = localiser_.estimate(i);
+  const double rot = est.yaw - Yaw(X_WR);
+  return Eigen::Rotation2Dd(rot) * (nest_W_ - Vec2(X_WR.translation().x(), X_WR.translation().y()));
+}
+
+void Executive::ReturnToDrop(int i) {
+  // The drop point: robot.drop_radius_m from the nest centre on the robot's line to it.
+  // The nest's centre relative to the robot comes from the beacon within its range, else
+  // from the estimate; the robot reports once it is within half a cell of the drop
+  // radius (at once if it is already inside it) and never enters the nest.
+  const PoseEstimate& est = localiser_.estimate(i);
+  const Eigen::Isometry3d X = physics_.RootPose(i);
+  const Vec2 p(X.translation().x(), X.translation().y());
+  const Vec2 to_nest = (p - nest_W_).norm() <= spec_.beacon_range_m ? BeaconToNest(i, X) : Vec2(nest_W_ - est.p_W);
+  const double d = to_nest.norm();
+  if (d <= spec_.drop_radius_m + 0.5 * cell_m_) {
+    Deliver(i);
+    Control(i);  // the new trip's first command
+    return;
+  }
+  Travel(i, est.p_W + (1 - spec_.drop_radius_m / d) * to_nest, spec_.travel_speed_m_s);
 }
 
 }  // namespace formica::physics

@@ -3,10 +3,12 @@
 /// The executive (docs/model.md §6): turns the CPFA's intents (trips, search steps, give-ups,
 /// pickups, nest visits) into wheel commands, once per control period, from the robot's
 /// pose estimate and sensors: travel with a heading controller, search steps, the
-/// approach to a seen tag and its pickup, the neighbour count's turn in place, the
-/// return home by the nest's beacon, and avoidance on the range readings. Owns each
-/// robot's mode and task state and the motion and injected-error streams; asks the
-/// team controller for decisions and records the emergent errors it measures.
+/// approach to a seen tag and its pickup (robot.collection: grip) or its reading where
+/// it lies (read), the neighbour count (a turn in place, or a sweep of stops), the
+/// return home by the nest's beacon (into the nest, or to the drop point), and
+/// avoidance on the range readings. Owns each robot's mode and task state and the
+/// motion and injected-error streams; asks the team controller for decisions and
+/// records the emergent errors it measures (and the lab's error profiles).
 
 #include <cstdint>
 #include <vector>
@@ -20,6 +22,7 @@
 namespace formica::physics {
 
 class Localiser;
+struct Sighting;
 class PhysicsWorld;
 class RangeSensor;
 class TagSensing;
@@ -31,7 +34,7 @@ enum class PhysicsMode : std::uint8_t {
   kSearchTurn,   ///< turning in place to the search heading
   kSearchMove,   ///< driving one search step
   kApproaching,  ///< driving to a seen tag
-  kCounting,     ///< turning once in place, counting tags around a pickup
+  kCounting,     ///< turning once in place (or sweeping), counting tags around a find
   kReturning,    ///< travelling to the nest
   kScripted,     ///< under a test's direct wheel commands
 };
@@ -60,6 +63,12 @@ struct ExecutiveState {
   std::vector<int> counted;       ///< tags the detector reported while turning
   std::vector<int> counted_true;  ///< tags that passed through the view while turning (by geometry)
   int neighbours = 0;
+  // Read collection (robot.collection: read) and the sweep (robot.sweep.steps > 0).
+  bool holding_read = false;   ///< a read find not yet reported: it returns "carrying" it
+  int read_tag = -1;           ///< the tag last read (left out of its own neighbour count)
+  double sweep_start_yaw = 0;  ///< estimated heading where the sweep began, rad
+  int sweep_stops = 0;         ///< stops reached in the current (or last) sweep
+  bool sweep_stopped = false;  ///< stopped at a stop, waiting for the detector's frame
   // Scripted wheel speeds (tests), rad/s.
   double script_left = 0, script_right = 0;
 };
@@ -100,7 +109,14 @@ class Executive {
   void Travel(int i, Vec2 goal_W, double speed);
   void Search(int i);
   void Approach(int i);
+  bool Read(int i, const std::vector<Sighting>& seen);
+  void BeginCount(int i);
+  void Look(int i);
   void Count(int i);
+  void Sweep(int i);
+  void EndCount(int i);
+  Vec2 BeaconToNest(int i, const Eigen::Isometry3d& X_WR) const;
+  void ReturnToDrop(int i);
 
   const WorldSpec& world_;
   const PhysicsSpec& spec_;

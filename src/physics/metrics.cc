@@ -55,4 +55,43 @@ Metrics PhysicsMetrics::List(double control_rate_hz, double simulated_s) const {
   };
 }
 
+int ProfileBins(double size_m, const Vec2& nest_W) {
+  const double half = 0.5 * size_m;
+  double far = 0;
+  for (double x : {-half, half}) {
+    for (double y : {-half, half}) far = std::max(far, (Vec2(x, y) - nest_W).norm());
+  }
+  return std::max(1, static_cast<int>(std::ceil(far / kProfileBinM)));
+}
+
+void ErrorProfile::Add(double distance_m, const Vec2& error) {
+  if (bins.empty()) return;
+  const double k = std::floor(std::max(0.0, distance_m) / kProfileBinM);
+  Bin& b = bins[static_cast<std::size_t>(std::min(k, static_cast<double>(bins.size() - 1)))];
+  ++b.n;
+  b.sum_x += error.x();
+  b.sum_y += error.y();
+  b.sq_x += error.x() * error.x();
+  b.sq_y += error.y() * error.y();
+}
+
+void ErrorProfile::Append(const std::string& name, Metrics& out) const {
+  for (std::size_t k = 0; k < bins.size(); ++k) {
+    const std::string bin = name + "_bin" + std::to_string(k);
+    const Bin& b = bins[k];
+    out.push_back({bin + "_n", static_cast<double>(b.n)});
+    out.push_back({bin + "_sum_x_m", b.sum_x});
+    out.push_back({bin + "_sum_y_m", b.sum_y});
+    out.push_back({bin + "_sq_x_m2", b.sq_x});
+    out.push_back({bin + "_sq_y_m2", b.sq_y});
+  }
+}
+
+void PhysicsMetrics::AppendProfiles(Metrics& out) const {
+  out.push_back({"count_tag_passes", static_cast<double>(count_tag_passes)});
+  out.push_back({"count_tag_detections", static_cast<double>(count_tag_detections)});
+  localisation.Append("localisation_error", out);
+  travel.Append("travel_error", out);
+}
+
 }  // namespace formica::physics

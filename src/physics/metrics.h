@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The tallies of one physics evaluation and the metric list they become (docs/model.md §6):
-/// what was collected, the emergent errors (pickup, arrival, site-fidelity return),
+/// what was collected, the emergent errors (pickup, arrival, site-fidelity return, and
+/// the lab's localisation and travel profiles),
 /// contacts, the detector's passes and the camera's frames, the neighbour counts, the
 /// executive's steps and the robot-seconds spent in each mode; and, apart from them, the
 /// CPU time of each phase (benchmarks only). The part that sees an
@@ -10,12 +11,34 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "core/plugin.h"
 
 namespace formica::physics {
 
 enum class PhysicsMode : std::uint8_t;
+
+/// Width of the lab's error-profile bins of distance from the nest centre, m.
+inline constexpr double kProfileBinM = 1.0;
+/// Bins that cover every point of an arena of side `size_m` from a nest at `nest_W`.
+int ProfileBins(double size_m, const Vec2& nest_W);
+
+/// An error (estimate minus truth, per axis) in bins of kProfileBinM of a distance from
+/// the nest centre, kept as counts, sums and sums of squares so evaluations pool exactly
+/// (the lab's localisation and travel profiles, docs/iant-world.md).
+struct ErrorProfile {
+  struct Bin {
+    long n = 0;
+    double sum_x = 0, sum_y = 0, sq_x = 0, sq_y = 0;
+  };
+  std::vector<Bin> bins;
+  /// Adds one error at `distance_m` from the nest (beyond the last bin: the last bin).
+  void Add(double distance_m, const Vec2& error);
+  /// Appends `<name>_bin<k>_n`, `_sum_x_m`, `_sum_y_m`, `_sq_x_m2`, `_sq_y_m2` per bin.
+  void Append(const std::string& name, Metrics& out) const;
+};
 
 /// CPU time spent in each phase of an evaluation (for benchmarks; never part of results).
 struct PhaseTimes {
@@ -39,11 +62,19 @@ struct PhysicsMetrics {
   long frames_rendered = 0, frames_gated = 0, tags_decoded = 0, decoded_unusable = 0;
   // Neighbour counts.
   long neighbour_counts = 0, neighbours_true = 0, neighbours_counted = 0;
+  // Appended after the controller's metrics (AppendProfiles): the passes and detections
+  // that fell in neighbour counts (part of tag_passes and tag_detections), and the lab's
+  // error profiles.
+  long count_tag_passes = 0, count_tag_detections = 0;
+  ErrorProfile localisation, travel;
 
   /// Counts a control period of a robot in mode `m`.
   void CountMode(PhysicsMode m) { ++mode_periods[static_cast<std::size_t>(m)]; }
   /// The metric list of an evaluation (fixed order), for `control_rate_hz` and `simulated_s`.
   Metrics List(double control_rate_hz, double simulated_s) const;
+  /// Appends the tallies kept apart from List: count passes and the error profiles (after
+  /// the controller's own metrics, so every earlier metric keeps its place).
+  void AppendProfiles(Metrics& out) const;
 };
 
 }  // namespace formica::physics

@@ -151,6 +151,7 @@ EvaluationResult PhysicsSim::Result() const {
   res.failure = failure_;
   res.metrics = metrics_.List(spec_.control_rate_hz, time_s());
   team_->AppendMetrics(res.metrics);
+  metrics_.AppendProfiles(res.metrics);  // after every earlier metric (issue 15)
   return res;
 }
 

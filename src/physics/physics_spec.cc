@@ -1,5 +1,6 @@
 #include "physics/physics_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -46,6 +47,8 @@ const std::vector<NumberKey>& NumberKeys() {
       {"robot", "search_speed_m_s", "m/s", 1e-3, 10, false, 1, &PhysicsSpec::search_speed_m_s, "speed of search steps"},
       {"robot", "turn_speed_rad_s", "rad/s", 1e-3, 50, false, 1, &PhysicsSpec::turn_speed_rad_s, "rate of turns in place"},
       {"robot", "gripper_reach_m", "m", 0, 1, true, 1, &PhysicsSpec::gripper_reach_m, "greatest distance from the carry point to a tag it can take"},
+      {"robot", "drop_radius_m", "m", 0, kMaxArenaM, false, 1, &PhysicsSpec::drop_radius_m, "a returning robot reports at the point this far from the nest centre on its line to the nest (0: on entering the nest); needs robot.collection: read"},
+      {"robot", "sweep.step_deg", "deg", 0, 90, true, kDeg, &PhysicsSpec::sweep_step_rad, "turn between two stops of the neighbour count's sweep (robot.sweep.steps > 0); each turn goes the same way (CCW)"},
       {"robot", "control_rate_hz", "Hz", 0.1, 1000, false, 1, &PhysicsSpec::control_rate_hz, "rate of the controller and the sensors"},
       {"robot", "approach_timeout_s", "s", 0, kMaxDurationS, true, 1, &PhysicsSpec::approach_timeout_s, "time allowed to reach a seen tag"},
       {"robot", "beacon_range_m", "m", 0, kMaxArenaM, false, 1, &PhysicsSpec::beacon_range_m, "range of the nest beacon a returning robot homes on"},
@@ -99,6 +102,8 @@ std::vector<KeyDoc> PhysicsKeys() {
   docs.push_back({"robot.right_wheel_joint", "string", "", d.right_wheel_joint, "the right driven wheel's continuous joint"});
   docs.push_back({"robot.camera_link", "string", "", d.camera_link, "the down camera's link (+x is the optical axis)"});
   docs.push_back({"robot.carry_link", "string", "", d.carry_link, "where a carried tag is held"});
+  docs.push_back({"robot.collection", "string", "", "grip", "grip: the gripper takes a found tag to the nest, where it counts; read: a tag the detector reports is read where it lies, counted at its first read by anyone, and stays on the floor"});
+  docs.push_back({"robot.sweep.steps", "integer", "", "0", "the neighbour count's sweep: this many turns of robot.sweep.step_deg, the detector looking at each stop (0: one continuous turn)"});
   docs.push_back({"sensing.detector", "string", "", "footprint", "footprint: a tag whose centre lies in the camera's ground footprint is seen; camera: the rendered image goes through the tag detector and only a decoded tag is seen"});
   docs.push_back({"sensing.camera.gating", "boolean", "", "true", "skip rendering and detection of frames in which no tag can be in view (results are identical)"});
   docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest) or perfect"});
@@ -140,6 +145,43 @@ void CheckRates(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& probl
                                  ") must divide " + control_text + " into whole periods"));
   }
 }
+// The robot's collection keys (robot.collection, robot.sweep.steps; robot.sweep.step_deg and
+// robot.drop_radius_m are read with the numbers), and that a drop point comes with reading.
+void ReadCollection(const ConfigNode& robot, PhysicsSpec& s, Diagnostics& problems) {
+  bool known = true;
+  problems.Try([&] {
+    if (auto n = robot.Find("collection")) {
+      known = false;
+      const std::string v = n->AsString();
+      if (v == "grip") {
+        s.collection = Collection::kGrip;
+      } else if (v == "read") {
+        s.collection = Collection::kRead;
+      } else {
+        n->Fail("unknown collection '" + v + "' (known: grip, read)");
+      }
+      known = true;
+    }
+  });
+  problems.Try([&] {
+    auto sweep = robot.Find("sweep");
+    if (!sweep) return;
+    sweep->RequireMap();
+    if (auto n = sweep->Find("steps")) {
+      const long long v = n->AsInt();
+      if (v < 0 || v > 3600) n->Fail("must be in [0, 3600] (got " + std::to_string(v) + ")");
+      s.sweep_steps = static_cast<int>(v);
+    }
+  });
+  problems.Try([&] {
+    auto n = robot.Find("drop_radius_m");
+    if (n && known && s.drop_radius_m > 0 && s.collection == Collection::kGrip) {
+      n->Fail("a drop point needs robot.collection: read (a gripped tag is let go in the nest; got " +
+              Fmt(s.drop_radius_m) + " m)");
+    }
+  });
+}
+
 }  // namespace
 
 PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
@@ -176,6 +218,8 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
         for (const char* k : {"model", "left_wheel_joint", "right_wheel_joint", "camera_link", "carry_link"}) {
           allowed.push_back(k);
         }
+        allowed.push_back("collection");
+        if (std::find(allowed.begin(), allowed.end(), "sweep") == allowed.end()) allowed.push_back("sweep");
       }
       if (i == 2) {
         allowed.push_back("detector");
@@ -191,6 +235,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
         if (!sub.IsMap()) continue;
         attempt([&] {
           std::vector<std::string> sub_allowed = keys_of(names[i], key);
+          if (i == 1 && key == "sweep") sub_allowed.push_back("steps");
           if (i == 2 && key == "camera") {
             sub_allowed.push_back("width");
             sub_allowed.push_back("height");
@@ -266,6 +311,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
                               std::pair{"carry_link", &s.carry_link}}) {
       attempt([&, key = key, field = field] { *field = sections[1]->GetString(key, *field); });
     }
+    ReadCollection(*sections[1], s, problems);
   }
 
   if (sections[2] && sections[2]->IsMap()) {

@@ -29,6 +29,8 @@ inline constexpr double kMaxPhysicsSteps = 1e8;
 enum class Detector { kFootprint, kCamera };
 /// Where a robot's pose estimate comes from.
 enum class Localisation { kOdometry, kPerfect };
+/// How a found tag is collected: taken by the gripper to the nest, or read where it lies.
+enum class Collection { kGrip, kRead };
 
 struct TagSpec {
   double size_m = 0.05;       ///< side of the square tag
@@ -66,6 +68,11 @@ struct PhysicsSpec {
   double approach_timeout_s = 8.0;
   double beacon_range_m = 1.0;   ///< within this of the nest a returning robot homes on the nest beacon
   double heading_gain = 3.0;     ///< rad/s of turn per rad of heading error while driving
+  // Collection, the neighbour count and the drop point (docs/iant-world.md).
+  Collection collection = Collection::kGrip;  ///< read: a read tag is counted once and stays on the floor
+  int sweep_steps = 0;              ///< 0: the neighbour count is one continuous turn; else turns of sweep_step_rad
+  double sweep_step_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  double drop_radius_m = 0;         ///< 0: a returning robot reports in the nest; else at this distance from its centre
 
   // Sensing.
   Detector detector = Detector::kFootprint;

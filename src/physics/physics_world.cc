@@ -337,6 +337,12 @@ void PhysicsWorld::Release(int i) {
   r.tag = -1;
 }
 
+void PhysicsWorld::MarkRead(int k) {
+  PhysicsTag& t = tags_[static_cast<std::size_t>(k)];
+  FORMICA_THROW_UNLESS(t.available && !t.read, k);
+  t.read = true;  // nothing else changes: the body stays static where it lies
+}
+
 std::string PhysicsWorld::Health(double time_s) const {
   const double half = 0.5 * world_.arena.size_m;
   for (int i = 0; i < robot_count(); ++i) {

@@ -4,7 +4,8 @@
 /// the dynamics world, the floor, the fence, the tags as bodies and the robots' bodies
 /// and hinges, and the gripper's hold on a carried tag. It steps the world, unwraps the
 /// wheels' joint angles each step, counts contact onsets (robot-robot, robot-fence),
-/// turns tags between static and dynamic, and checks that the state is sane. Sensors read
+/// turns tags between static and dynamic, marks tags read where they lie (read
+/// collection), and checks that the state is sane. Sensors read
 /// it and the executive commands its wheel motors; nothing else includes Bullet's
 /// dynamics headers.
 
@@ -41,6 +42,7 @@ struct PhysicsTag {
   bool carried = false;
   bool delivered = false;
   bool dynamic = false;   ///< a dynamic body (carried or not yet at rest); else static
+  bool read = false;      ///< read collection: counted at its first read; it stays where it lies
 };
 
 /// One robot's bodies, its wheels' joint angles and the tag its gripper holds.
@@ -97,6 +99,9 @@ class PhysicsWorld {
   /// The gripper of robot i takes tag k to its carry point / lets go of its tag.
   void Attach(int i, int k);
   void Release(int i);
+  /// Read collection: tag k has been read for the first time (counted); it stays on the
+  /// floor as it lies, seen by detectors as before, never moved nor attached.
+  void MarkRead(int k);
 
   /// The closest hit of a ray from `from` to `to` (W) on a robot or the fence, robot
   /// `self`'s own bodies ignored: true and the fraction of the way, or false.

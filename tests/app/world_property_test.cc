@@ -52,6 +52,9 @@ const std::map<std::string, std::set<std::string>>& Legal() {
       {"robot.approach_timeout_s", {"1e-300"}},
       {"robot.beacon_range_m", {"0", "1e-300"}},
       {"robot.heading_gain", {"1e-300"}},
+      {"robot.drop_radius_m", {"0"}},  // 0: off; any other needs robot.collection: read (paper-physics grips)
+      {"robot.sweep.steps", {"0"}},    // 0: one continuous turn
+      {"robot.sweep.step_deg", {"1e-300"}},
       {"sensing.camera.noise_sigma", {"0", "1e-300"}},
       {"sensing.footprint.miss_rate", {"0", "1e-300"}},
       {"sensing.encoder.ticks_per_rev", {"0", "1e-300"}},

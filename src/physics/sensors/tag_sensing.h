@@ -35,6 +35,8 @@ class TagSensing {
   /// The detector's answer for robot i in control period `period`: the tags it reports
   /// (empty when no frame is due). Consumes detector draws.
   std::vector<Sighting> Sightings(int i, long period);
+  /// Whether the detector takes a frame in control period `period`.
+  bool FrameDue(long period) const { return detector_.FrameDue(period); }
   /// The tags in robot i's view at its last frame, by geometry.
   const std::vector<InView>& in_view(int i) const { return in_view_[static_cast<std::size_t>(i)]; }
   /// Ends robot i's passes (it stops looking: a new task).
