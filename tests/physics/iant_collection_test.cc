@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <vector>
 
 #include <btBulletDynamicsCommon.h>
 
 #include "app/emergent.h"
+#include "core/params.h"
 #include "physics/frames.h"
 #include "physics/metrics.h"
 #include "physics/physics_sim.h"
@@ -171,6 +173,49 @@ TEST(Sweep, TheNeighbourCountTurns36StopsOf10Degrees) {
   EXPECT_EQ(r.metric("neighbours_true"), 3);
   EXPECT_EQ(r.metric("neighbours_counted"), 3);
   EXPECT_GT(r.metric("count_tag_passes"), 0);
+}
+
+// Tests that a gripped tag's neighbour count is the same sweep (grip and sweep combine).
+TEST(Sweep, AGrippedTagIsCountedWithTheSweepToo) {
+  ScriptedPhysics p(1, {"robot.sweep.steps=36", "robot.sweep.step_deg=10"});
+  int picked = 0;
+  p.script.picked_up = [&](int, const Observation&, int) { ++picked; };
+  const Vec2 tag(-2.0, 2.0);
+  const Vec2 at = BehindTag(tag);
+  auto sim = p.Sim({tag});
+  sim->Place(0, at.x(), at.y(), 0.0);
+  for (int k = 0; k < 600 && picked == 0; ++k) sim->Step();
+  ASSERT_EQ(picked, 1);
+  EXPECT_TRUE(sim->tags()[0].carried);
+  EXPECT_FALSE(sim->tags()[0].read);
+  EXPECT_EQ(sim->executive(0).sweep_stops, 36);
+}
+
+// Tests that a read world with a sweep and a drop point gives the same bits for the same
+// seeds (it adds no random stream) and differs for others.
+TEST(ReadCollection, TheSameSeedsGiveTheSameEvaluation) {
+  std::vector<ConfigOverride> o;
+  for (const char* s : {"robot.collection=read", "robot.sweep.steps=36", "robot.drop_radius_m=0.68",
+                        "evaluation.duration_s=60", "robots.count=3"}) {
+    o.push_back(ConfigOverride::Parse(s));
+  }
+  Registry registry = BuiltinRegistry();
+  const WorldSpec w = LoadWorldFile(kWorld, o, registry);
+  const Genome g = LoadGenomeFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/params/paper-evolved.yaml",
+                                  w.controller->parameters(), w.controller_id);
+  auto run = [&](std::uint64_t seed) {
+    PhysicsSim sim(w, g, EvaluationSeeds{seed, seed + 1});
+    sim.Run();
+    return sim.Result();
+  };
+  const EvaluationResult a = run(3), b = run(3), c = run(4);
+  ASSERT_TRUE(a.ok) << a.failure;
+  EXPECT_GT(a.collected, 0);
+  ASSERT_EQ(a.metrics.size(), b.metrics.size());
+  for (std::size_t k = 0; k < a.metrics.size(); ++k) {
+    EXPECT_EQ(std::memcmp(&a.metrics[k].value, &b.metrics[k].value, sizeof(double)), 0) << a.metrics[k].name;
+  }
+  EXPECT_NE(a.metric("search_steps"), c.metric("search_steps"));
 }
 
 // Tests that without robot.sweep the count is today's one continuous turn (no stops).
