@@ -66,8 +66,10 @@ int ProfileBins(double size_m, const Vec2& nest_W) {
 
 void ErrorProfile::Add(double distance_m, const Vec2& error) {
   if (bins.empty()) return;
-  const double k = std::floor(std::max(0.0, distance_m) / kProfileBinM);
-  Bin& b = bins[static_cast<std::size_t>(std::min(k, static_cast<double>(bins.size() - 1)))];
+  // Beyond the last bin (or not finite: a failing evaluation, whose metrics are not pooled): the last.
+  const double k = std::floor(distance_m / kProfileBinM);
+  const std::size_t last = bins.size() - 1;
+  Bin& b = bins[k >= 0 && k < static_cast<double>(last) ? static_cast<std::size_t>(k) : (k < 0 ? 0 : last)];
   ++b.n;
   b.sum_x += error.x();
   b.sum_y += error.y();

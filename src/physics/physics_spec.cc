@@ -218,8 +218,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
         for (const char* k : {"model", "left_wheel_joint", "right_wheel_joint", "camera_link", "carry_link"}) {
           allowed.push_back(k);
         }
-        allowed.push_back("collection");
-        if (std::find(allowed.begin(), allowed.end(), "sweep") == allowed.end()) allowed.push_back("sweep");
+        allowed.push_back("collection");  // (and `sweep`, from robot.sweep.step_deg)
       }
       if (i == 2) {
         allowed.push_back("detector");
