@@ -31,6 +31,8 @@ enum class Detector { kFootprint, kCamera };
 enum class Localisation { kOdometry, kPerfect, kDeadReckoning };
 /// How a robot at the nest resets its position estimate.
 enum class NestFixMethod { kBeacon, kLightRange };
+/// How a found tag is collected: taken by the gripper to the nest, or read where it lies.
+enum class Collection { kGrip, kRead };
 
 struct TagSpec {
   double size_m = 0.05;       ///< side of the square tag
@@ -75,6 +77,11 @@ struct PhysicsSpec {
   double motor_sag_per_h = 0;    ///< share of the speed lost per hour (battery sag)
   double motor_turn_efficiency = 1;  ///< share of a commanded turn each tread achieves
   double motor_turn_sd = 0;      ///< relative sd of each side's efficiency per turn in place
+  // Collection, the neighbour count and the drop point (docs/iant-world.md).
+  Collection collection = Collection::kGrip;  ///< read: a read tag is counted once and stays on the floor
+  int sweep_steps = 0;              ///< 0: the neighbour count is one continuous turn; else turns of sweep_step_rad
+  double sweep_step_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  double drop_radius_m = 0;         ///< 0: a returning robot reports in the nest; else at this distance from its centre
 
   // Sensing.
   Detector detector = Detector::kFootprint;
