@@ -74,6 +74,15 @@ formica_add_test(iant_collection_cli_test
   SOURCES physics/iant_collection_cli_test.cc
   LIBS nlohmann_json::nlohmann_json LABELS integration CLI)
 
+# The iAnt's camera (issue 15): blur, brightness field, resolution (renders at 352 x 288).
+formica_add_test(iant_camera_test
+  SOURCES physics/iant_camera_test.cc
+  LIBS formica_render formica_vision LABELS unit render)
+
+formica_add_test(iant_camera_cli_test
+  SOURCES physics/iant_camera_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json LABELS integration CLI)
+
 # Rendering: label `render` (they skip with a message where no off-screen context can be made).
 formica_add_test(render_io_test
   SOURCES render/image_test.cc render/video_test.cc

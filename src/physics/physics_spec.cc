@@ -57,6 +57,10 @@ const std::vector<NumberKey>& NumberKeys() {
       {"sensing", "camera.rate_hz", "Hz", 0.1, 1000, false, 1, &PhysicsSpec::camera_rate_hz, "camera frames per second (camera detector); must divide robot.control_rate_hz"},
       {"sensing", "camera.decimate", "", 1, 8, false, 1, &PhysicsSpec::camera_decimate, "the tag detector's quad decimation (1 finds smaller tags, 2 is faster)"},
       {"sensing", "camera.noise_sigma", "grey levels", 0, 255, false, 1, &PhysicsSpec::camera_noise_sigma, "sd of Gaussian noise added to each pixel of each frame"},
+      {"sensing", "camera.exposure_s", "s", 0, 0.5, false, 1, &PhysicsSpec::camera_exposure_s, "exposure time, ending at the frame's instant: the frame is blurred along the floor's image motion from the robot's true velocity (0: no blur)"},
+      {"sensing", "camera.shot_sigma", "grey levels", 0, 255, false, 1, &PhysicsSpec::camera_shot_sigma, "shot noise: sd at white (255), growing as the square root of the grey level, with camera.noise_sigma added in quadrature"},
+      {"sensing", "camera.light_amplitude", "", 0, 1, false, 1, &PhysicsSpec::camera_light_amplitude, "sd of the relative gain of a smooth seeded brightness field over the floor (light falloff, exposure and gain; 0: uniform)"},
+      {"sensing", "camera.light_scale_m", "m", 0.01, 1000, false, 1, &PhysicsSpec::camera_light_scale_m, "length scale of the brightness field"},
       {"sensing", "footprint.miss_rate", "probability", 0, 1, false, 1, &PhysicsSpec::footprint_miss_rate, "chance to miss a tag each time it enters the footprint, in [0, 1)"},
       {"sensing", "encoder.ticks_per_rev", "", 0, 1e9, false, 1, &PhysicsSpec::encoder_ticks_per_rev, "encoder resolution (0: exact)"},
       {"sensing", "encoder.slip_sigma", "", 0, 1, false, 1, &PhysicsSpec::encoder_slip_sigma, "relative sd of each wheel's measured distance per update"},
@@ -109,6 +113,7 @@ std::vector<KeyDoc> PhysicsKeys() {
   docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest) or perfect"});
   docs.push_back({"sensing.camera.width", "integer", "px", "160", "down camera image width"});
   docs.push_back({"sensing.camera.height", "integer", "px", "120", "down camera image height"});
+  docs.push_back({"sensing.camera.light_seed", "integer", "", "1", "seed of the brightness field (one field per world)"});
   docs.push_back({"render.floor", "string", "", "plain", "plain (one colour) or textured (much costlier to render and to detect on)"});
   docs.push_back({"render.floor_texture", "string", "", "built-in", "PNG tiled over a textured floor, relative to the world file (default: a generated concrete-like texture)"});
   return docs;
@@ -239,6 +244,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
             sub_allowed.push_back("width");
             sub_allowed.push_back("height");
             sub_allowed.push_back("gating");
+            sub_allowed.push_back("light_seed");
           }
           sub.ExpectKeys(sub_allowed);
         });
@@ -343,6 +349,13 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
       if (!cam || !cam->IsMap()) return;
       attempt([&] {
         if (auto n = cam->Find("gating")) s.camera_gating = n->AsBool();
+      });
+      attempt([&] {
+        if (auto n = cam->Find("light_seed")) {
+          const long long v = n->AsInt();
+          if (v < 0) n->Fail("must be >= 0 (got " + std::to_string(v) + ")");
+          s.camera_light_seed = v;
+        }
       });
       for (auto [key, field] : {std::pair{"width", &s.camera_width}, std::pair{"height", &s.camera_height}}) {
         attempt([&, key = key, field = field] {

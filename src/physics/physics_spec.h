@@ -83,6 +83,12 @@ struct PhysicsSpec {
   double camera_decimate = 2.0;      ///< the tag detector's quad decimation
   double camera_noise_sigma = 0.0;   ///< Gaussian image noise, grey levels (0..255)
   bool camera_gating = true;         ///< skip frames in which no tag can be in view (changes no result)
+  // The camera's exposure (docs/iant-world.md, "The camera"); each 0 = off (today's image).
+  double camera_exposure_s = 0.0;        ///< exposure time: motion blur along the floor's image motion
+  double camera_shot_sigma = 0.0;        ///< shot noise, grey levels at white (sd grows as sqrt(grey / 255))
+  double camera_light_amplitude = 0.0;   ///< sd of the relative gain of the brightness field over the floor
+  double camera_light_scale_m = 2.0;     ///< the brightness field's length scale
+  long long camera_light_seed = 1;       ///< the brightness field's seed (one field per world)
   double footprint_miss_rate = 0.0;  ///< chance to miss a tag each time it enters the footprint
   double encoder_ticks_per_rev = 0;  ///< 0: exact angles; else angles are quantised
   double encoder_slip_sigma = 0.0;   ///< relative sd of each wheel's distance per update

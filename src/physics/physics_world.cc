@@ -143,6 +143,13 @@ Eigen::Isometry3d PhysicsWorld::RootPose(int i) const {
 }
 Eigen::Isometry3d PhysicsWorld::CarryPose(int i) const { return RootPose(i) * plan_.X_RCarry; }
 Eigen::Isometry3d PhysicsWorld::CameraPose(int i) const { return RootPose(i) * plan_.X_RCamera; }
+void PhysicsWorld::ChassisTwist(int i, Eigen::Vector3d& w_W, Eigen::Vector3d& v_W) const {
+  const btRigidBody* chassis = robots_[static_cast<std::size_t>(i)].bodies.bodies[0];
+  const btVector3 w = chassis->getAngularVelocity(), v = chassis->getLinearVelocity();
+  const btVector3 c = chassis->getCenterOfMassPosition();
+  w_W = Eigen::Vector3d(w.x(), w.y(), w.z());
+  v_W = Eigen::Vector3d(v.x(), v.y(), v.z()) - w_W.cross(Eigen::Vector3d(c.x(), c.y(), c.z()));
+}
 
 render::SceneState PhysicsWorld::Snapshot() const {
   render::SceneState state;

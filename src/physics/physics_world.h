@@ -86,6 +86,9 @@ class PhysicsWorld {
   /// Ground truth of the carry point and the camera of robot i in W.
   Eigen::Isometry3d CarryPose(int i) const;
   Eigen::Isometry3d CameraPose(int i) const;
+  /// Ground truth of robot i's chassis velocity in W: its angular velocity (rad/s) and
+  /// the velocity (m/s) of the body point now at W's origin (a point p moves at v + w x p).
+  void ChassisTwist(int i, Eigen::Vector3d& w_W, Eigen::Vector3d& v_W) const;
   /// True if robot i's carry point lies in the nest.
   bool InNest(int i) const;
   /// Every robot body's pose and every tag's, for the renderer.

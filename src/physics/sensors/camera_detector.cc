@@ -12,6 +12,7 @@
 #include "physics/physics_world.h"
 #include "physics/render_scene.h"
 #include "physics/sensors/footprint.h"
+#include "render/exposure.h"
 #include "render/renderer.h"
 #include "vision/tag_detector.h"
 
@@ -34,6 +35,10 @@ CameraDetector::CameraDetector(const PhysicsSpec& spec, const RobotPlan& plan, c
   vision::DetectorOptions options;
   options.decimate = spec_.camera_decimate;
   tag_detector_ = std::make_unique<vision::TagDetector>(options);
+  if (spec_.camera_light_amplitude > 0) {
+    light_ = std::make_unique<render::BrightnessField>(spec_.camera_light_amplitude, spec_.camera_light_scale_m,
+                                                       static_cast<std::uint64_t>(spec_.camera_light_seed));
+  }
 }
 
 CameraDetector::~CameraDetector() = default;
@@ -67,6 +72,22 @@ bool CameraDetector::WholeInView(int i, int k) const {
   return true;
 }
 
+void CameraDetector::Expose(int i, long period, const render::CameraView& cam) {
+  // The chassis' true twist moves the camera during the exposure (blur per pixel along
+  // the path of the floor point it sees, the tags' top plane).
+  render::Twist twist;
+  if (spec_.camera_exposure_s > 0) world_.ChassisTwist(i, twist.w, twist.v);
+  render::ExposureOptions o;
+  o.exposure_s = spec_.camera_exposure_s;
+  o.plane_z = spec_.tag.thickness_m;
+  o.noise_sigma = spec_.camera_noise_sigma;
+  o.shot_sigma = spec_.camera_shot_sigma;
+  o.light = light_.get();
+  // Noise from one stream per robot and frame, so skipping a frame (gating) moves no other draw.
+  Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period)));
+  render::ExposeFrame(*renderer_, world_.Snapshot(), cam, twist, o, noise, frame_, grey_);
+}
+
 int CameraDetector::MatchTag(int id, Vec2 p_W) const {
   // The tag whose image the detector decoded: of those printed with `id`, the one
   // lying nearest the decoded position (ids repeat only beyond 587 tags).
@@ -93,9 +114,14 @@ void CameraDetector::TakeFrame(int i, long period) {
   const auto t0 = timing ? Clock::now() : Clock::time_point{};
   const render::CameraView cam = DownCameraView(spec_, world_, i);
   const Eigen::Isometry3d& X_WC = cam.X_WC;
-  renderer_->Render(world_.Snapshot(), cam, frame_, 1);
+  const bool exposed = spec_.camera_exposure_s > 0 || light_ || spec_.camera_shot_sigma > 0;
+  if (exposed) {
+    Expose(i, period, cam);
+  } else {
+    renderer_->Render(world_.Snapshot(), cam, frame_, 1);
+  }
   ++metrics_.frames_rendered;
-  if (spec_.camera_noise_sigma > 0) {
+  if (!exposed && spec_.camera_noise_sigma > 0) {
     // One stream per robot and frame, so skipping a frame (gating) moves no other draw.
     Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period)));
     for (std::uint8_t& px : frame_.pixels) {

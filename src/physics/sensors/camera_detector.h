@@ -1,8 +1,10 @@
 #pragma once
 /// @file
 /// The camera detector (docs/model.md §6, `sensing.detector: camera`): at `sensing.camera.rate_hz`
-/// the robot's down camera is rendered (with optional image noise from a stream per
-/// robot and frame) and goes through the tag36h11 detector; a decoded tag is found where
+/// the robot's down camera is rendered, goes through the exposure pass (optional motion
+/// blur from the robot's true velocity over `sensing.camera.exposure_s`, a brightness
+/// field over the floor, image and shot noise from a stream per robot and frame;
+/// docs/iant-world.md, "The camera") and through the tag36h11 detector; a decoded tag is found where
 /// the detection places it through the robot's own camera mount. Frames in which no tag
 /// can be in view are skipped (gating; changes no result). Owns this evaluation's
 /// renderer, tag detector and last image, and counts frames and decodes.
@@ -19,6 +21,7 @@
 
 namespace formica::render {
 class Renderer;
+class BrightnessField;
 }
 namespace formica::vision {
 class TagDetector;
@@ -42,7 +45,7 @@ class CameraDetector final : public ResourceDetector {
                  PhysicsMetrics& metrics);
   ~CameraDetector() override;
 
-  /// The last image taken (empty before the first frame).
+  /// The last image taken (empty before the first frame), after the exposure pass.
   const render::Image& last_frame() const { return frame_; }
   /// Adds render and decode times to `times` (nullptr: not timed).
   void set_timing(PhaseTimes* times) { times_ = times; }
@@ -58,6 +61,8 @@ class CameraDetector final : public ResourceDetector {
 
  private:
   int MatchTag(int id, Vec2 p_W) const;
+  /// The exposure pass on the rendered frame_ (blur, brightness field, noise; camera.h keys).
+  void Expose(int i, long period, const render::CameraView& cam);
 
   const PhysicsSpec& spec_;
   const RobotPlan& plan_;
@@ -66,6 +71,8 @@ class CameraDetector final : public ResourceDetector {
   PhysicsMetrics& metrics_;
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<vision::TagDetector> tag_detector_;
+  std::unique_ptr<render::BrightnessField> light_;  // null: uniform
+  std::vector<float> grey_;                         // the exposure pass's working image
   render::Image frame_;
   int camera_every_ = 1;          // control periods per camera frame
   std::uint64_t image_seed_ = 0;  // image noise: one stream per robot and frame

@@ -1,0 +1,191 @@
+// The camera's exposure as an image pass: motion blur by filtering, the brightness
+// field (see exposure.h).
+#include "render/exposure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/random.h"
+#include "render/renderer.h"
+
+namespace formica::render {
+
+namespace {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d S;
+  S << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return S;
+}
+
+Eigen::Matrix3d KMatrix(const Intrinsics& K) {
+  Eigen::Matrix3d M;
+  M << K.fx(), 0, K.cx(), 0, K.fx(), K.cy(), 0, 0, 1;
+  return M;
+}
+
+Eigen::Vector2d Apply(const Eigen::Matrix3d& H, const Eigen::Vector2d& p) {
+  const Eigen::Vector3d q = H * Eigen::Vector3d(p.x(), p.y(), 1.0);
+  return Eigen::Vector2d(q.x() / q.z(), q.y() / q.z());
+}
+
+CameraView At(const CameraView& cam, const Twist& t, double tau) {
+  CameraView c = cam;
+  c.X_WC = Advance(cam.X_WC, t, tau);
+  return c;
+}
+
+}  // namespace
+
+Eigen::Isometry3d Advance(const Eigen::Isometry3d& X, const Twist& t, double tau) {
+  // exp of the twist (phi = w tau, rho = v tau): R = exp([phi]), translation J rho.
+  const Eigen::Vector3d phi = t.w * tau, rho = t.v * tau;
+  const double th = phi.norm();
+  const Eigen::Matrix3d S = Skew(phi);
+  double a = 0.5, b = 1.0 / 6.0;  // (1 - cos th) / th^2, (th - sin th) / th^3 near 0
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  if (th > 1e-6) {
+    a = (1 - std::cos(th)) / (th * th);
+    b = (th - std::sin(th)) / (th * th * th);
+    R = Eigen::AngleAxisd(th, phi / th).toRotationMatrix();
+  } else {
+    R += S + 0.5 * S * S;
+  }
+  const Eigen::Matrix3d J = Eigen::Matrix3d::Identity() + a * S + b * S * S;
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = R * X.linear();
+  out.translation() = R * X.translation() + J * rho;
+  return out;
+}
+
+std::vector<double> ExposureTimes(double exposure_s, int n) {
+  std::vector<double> t(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) t[static_cast<std::size_t>(k)] = -exposure_s * (k + 0.5) / n;
+  return t;
+}
+
+Eigen::Matrix3d PlaneHomography(const CameraView& cam_0, const CameraView& cam_k, double plane_z) {
+  // A pixel x_k of cam_k sees X = o_k + s D (D = R_k K^-1 x_k, s = (z - o_k.z) / D.z);
+  // cam_0 sees it at K R_0^T (X - o_0), which is linear in x_k up to the scale 1 / s.
+  const Eigen::Matrix3d R0 = cam_0.X_WC.linear() * R_CO(), Rk = cam_k.X_WC.linear() * R_CO();
+  const Eigen::Vector3d o0 = cam_0.X_WC.translation(), ok = cam_k.X_WC.translation();
+  const Eigen::Matrix3d M = Rk + (ok - o0) * (Eigen::Vector3d::UnitZ().transpose() * Rk) / (plane_z - ok.z());
+  return KMatrix(cam_0.K) * R0.transpose() * M * KMatrix(cam_k.K).inverse();
+}
+
+CameraView WithMargin(const CameraView& cam, int margin) {
+  CameraView c = cam;
+  const double f = cam.K.fx();
+  c.K.width = cam.K.width + 2 * margin;
+  c.K.height = cam.K.height + 2 * margin;
+  c.K.hfov_rad = 2 * std::atan(0.5 * c.K.width / f);
+  return c;
+}
+
+BlurPlan PlanBlur(const CameraView& cam, const Twist& t, double exposure_s, double plane_z, int max_samples,
+                  int max_margin) {
+  BlurPlan plan;
+  const double w = cam.K.width, h = cam.K.height;
+  const Eigen::Vector2d corners[4] = {{0, 0}, {w, 0}, {0, h}, {w, h}};
+  // The image motion: each corner's shift at the exposure's middle and start (a turn's
+  // path is an arc; its chord to the start is within a few per cent of its length).
+  for (double f : {0.5, 1.0}) {
+    const Eigen::Matrix3d H = PlaneHomography(cam, At(cam, t, -f * exposure_s), plane_z);
+    for (const Eigen::Vector2d& c : corners) {
+      const Eigen::Vector2d d = Apply(H, c) - c;
+      if (std::isfinite(d.norm())) plan.max_shift_px = std::max(plan.max_shift_px, d.norm() / f);
+    }
+  }
+  const int n = std::clamp(static_cast<int>(std::ceil(plan.max_shift_px)) + 1, 2, max_samples);
+  plan.margin = std::min(static_cast<int>(std::ceil(plan.max_shift_px)) + 2, max_margin);
+  const CameraView framed = WithMargin(cam, plan.margin);
+  for (double tau : ExposureTimes(exposure_s, n)) plan.H.push_back(PlaneHomography(framed, At(cam, t, tau), plane_z));
+  return plan;
+}
+
+void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int height, std::vector<float>& out) {
+  out.assign(static_cast<std::size_t>(width) * height, 0.0f);
+  const int fw = frame.width, fh = frame.height;
+  const std::uint8_t* px = frame.pixels.data();
+  const int ch = frame.channels;
+  const auto at = [&](int x, int y) { return static_cast<float>(px[(static_cast<std::size_t>(y) * fw + x) * ch]); };
+  for (const Eigen::Matrix3d& H : plan.H) {
+    for (int j = 0; j < height; ++j) {
+      // q = H (i + 0.5, j + 0.5, 1), stepped along the row.
+      Eigen::Vector3d q = H * Eigen::Vector3d(0.5, j + 0.5, 1.0);
+      const Eigen::Vector3d dq = H.col(0);
+      float* row = out.data() + static_cast<std::size_t>(j) * width;
+      for (int i = 0; i < width; ++i, q += dq) {
+        // Bilinear at the rendered frame's continuous coordinates (pixel centres at +0.5),
+        // the edge repeated beyond the margin.
+        const double x = std::clamp(q.x() / q.z() - 0.5, 0.0, fw - 1.0);
+        const double y = std::clamp(q.y() / q.z() - 0.5, 0.0, fh - 1.0);
+        const int x0 = std::min(static_cast<int>(x), fw - 2), y0 = std::min(static_cast<int>(y), fh - 2);
+        const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+        const float top = at(x0, y0) + ax * (at(x0 + 1, y0) - at(x0, y0));
+        const float bottom = at(x0, y0 + 1) + ax * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+        row[i] += top + ay * (bottom - top);
+      }
+    }
+  }
+  const float inv = 1.0f / static_cast<float>(plan.H.size());
+  for (float& v : out) v *= inv;
+}
+
+BrightnessField::BrightnessField(double amplitude, double scale_m, std::uint64_t seed) : amplitude_(amplitude) {
+  Rng rng(seed);
+  for (int k = 0; k < 32; ++k) {
+    const double kx = rng.Normal() / scale_m, ky = rng.Normal() / scale_m;
+    modes_.emplace_back(kx, ky, rng.Uniform(0, 2 * std::numbers::pi));
+  }
+}
+
+double BrightnessField::Gain(double x_m, double y_m) const {
+  double f = 0;
+  for (const Eigen::Vector3d& m : modes_) f += std::cos(m.x() * x_m + m.y() * y_m + m.z());
+  f *= std::sqrt(2.0 / static_cast<double>(modes_.size()));
+  return std::max(0.0, 1.0 + amplitude_ * f);
+}
+
+void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey) {
+  const int w = cam.K.width, h = cam.K.height;
+  double g[4];  // at the corners (0,0), (w,0), (0,h), (w,h)
+  const Eigen::Vector2d corners[4] = {{0, 0}, {double(w), 0}, {0, double(h)}, {double(w), double(h)}};
+  for (int c = 0; c < 4; ++c) {
+    const auto p = PixelToFloor(cam, corners[c]);
+    g[c] = p ? field.Gain(p->x(), p->y()) : 1.0;
+  }
+  for (int j = 0; j < h; ++j) {
+    const double t = (j + 0.5) / h;
+    const double left = g[0] + t * (g[2] - g[0]), right = g[1] + t * (g[3] - g[1]);
+    for (int i = 0; i < w; ++i) {
+      const double s = (i + 0.5) / w;
+      grey[static_cast<std::size_t>(j) * w + i] *= static_cast<float>(left + s * (right - left));
+    }
+  }
+}
+
+void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
+                 const ExposureOptions& o, Rng& noise, Image& out, std::vector<float>& work) {
+  const int w = cam.K.width, h = cam.K.height;
+  if (o.exposure_s > 0) {
+    const BlurPlan plan = PlanBlur(cam, t, o.exposure_s, o.plane_z);
+    renderer.Render(state, WithMargin(cam, plan.margin), out, 1);
+    BlurAlongMotion(out, plan, w, h, work);
+  } else {
+    renderer.Render(state, cam, out, 1);
+    work.assign(out.pixels.begin(), out.pixels.end());
+  }
+  if (o.light) ApplyGain(*o.light, cam, work);
+  const double read2 = o.noise_sigma * o.noise_sigma, shot2 = o.shot_sigma * o.shot_sigma / 255.0;
+  const bool noisy = read2 > 0 || shot2 > 0;
+  if (out.width != w || out.height != h || out.channels != 1) out = Image(w, h, 1);
+  for (std::size_t p = 0; p < work.size(); ++p) {
+    double v = work[p];
+    if (noisy) v += noise.Normal() * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0));
+    out.pixels[p] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+  }
+}
+
+}  // namespace formica::render

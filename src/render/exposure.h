@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// The camera's exposure as an image pass (docs/iant-world.md, "The camera"): motion
+/// blur made by filtering a rendered frame along the image motion of the floor during
+/// the exposure, and a smooth, seeded brightness (gain) field over the floor. Pure
+/// image and geometry code: it knows nothing of Bullet (the caller hands it the
+/// camera's twist).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "render/camera.h"
+#include "render/image.h"
+
+namespace formica {
+class Rng;
+}
+
+namespace formica::render {
+
+/// A rigid body's velocity in W: angular velocity `w` (rad/s) and `v`, the velocity
+/// (m/s) of the body point that is at W's origin now (so a point p moves at v + w x p).
+struct Twist {
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+};
+
+/// The pose `X` after moving for `tau` seconds (negative: before) with constant twist
+/// `t` (the exact screw motion, exp(tau xi) X).
+Eigen::Isometry3d Advance(const Eigen::Isometry3d& X, const Twist& t, double tau);
+
+/// The times (s, relative to the frame's instant, all in [-exposure, 0]) of n equal
+/// sub-intervals' middles of an exposure that ends at the frame's instant.
+std::vector<double> ExposureTimes(double exposure_s, int n);
+
+/// The homography (pixel coordinates, u right, v down, centres at +0.5) taking a pixel
+/// of `cam_k` to the pixel of `cam_0` that sees the same point of the plane z = plane_z.
+Eigen::Matrix3d PlaneHomography(const CameraView& cam_0, const CameraView& cam_k, double plane_z);
+
+/// `cam` with `margin` pixels more on each side and the same focal length and centre.
+CameraView WithMargin(const CameraView& cam, int margin);
+
+/// How the exposure is sampled for one frame: the homographies from each sample's
+/// image into the frame's (rendered with `margin`), and the margin the frame needs.
+struct BlurPlan {
+  int margin = 0;                   ///< pixels the rendered frame needs on each side
+  std::vector<Eigen::Matrix3d> H;   ///< per sample: output pixel -> rendered (margin) pixel
+  double max_shift_px = 0;          ///< greatest image motion of a corner over the exposure
+};
+
+/// The plan for a camera `cam` moving with twist `t` during an exposure of `exposure_s`
+/// that ends at the frame's instant, the floor points at height `plane_z`: samples
+/// about a pixel apart along the fastest corner's path (at least 2, at most max_samples),
+/// margin enough for the image motion (at most max_margin; beyond it the edge pixels
+/// are repeated).
+BlurPlan PlanBlur(const CameraView& cam, const Twist& t, double exposure_s, double plane_z, int max_samples = 64,
+                  int max_margin = 160);
+
+/// Motion blur by filtering: out(p) = the mean over the plan's samples of `frame` (grey,
+/// rendered with the plan's margin) at H_k p, bilinear; `out` is the camera's size
+/// (frame's size less the margins), in grey levels (not rounded).
+void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int height, std::vector<float>& out);
+
+/// A smooth brightness field over the floor: gain(p) = max(0, 1 + amplitude f(p)),
+/// f a sum of 32 random cosines with wave vectors ~ N(0, 1/scale^2) per axis (unit
+/// variance; the covariance of a squared-exponential field with length `scale_m`),
+/// drawn from `seed`.
+class BrightnessField {
+ public:
+  BrightnessField(double amplitude, double scale_m, std::uint64_t seed);
+  double Gain(double x_m, double y_m) const;
+
+ private:
+  double amplitude_;
+  std::vector<Eigen::Vector3d> modes_;  // (kx, ky, phase)
+};
+
+/// Multiplies `grey` (width x height) by the field's gain at the floor point each pixel
+/// sees, bilinear between the gains at the image's four corners' floor points (the
+/// field's length scale is far above the camera's footprint).
+void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey);
+
+class Renderer;
+struct SceneState;
+
+/// The exposure pass's settings (sensing.camera.* keys; each 0 / null = off).
+struct ExposureOptions {
+  double exposure_s = 0;    ///< motion blur over this exposure (ending at the frame's instant)
+  double plane_z = 0;       ///< the height of the floor points the blur follows (the tags' tops)
+  double noise_sigma = 0;   ///< read noise, grey levels
+  double shot_sigma = 0;    ///< shot noise at white, grey levels (sd grows as sqrt(grey / 255))
+  const BrightnessField* light = nullptr;
+};
+
+/// One exposed grey frame of `state` from `cam` moving with twist `t`: rendered (with the
+/// blur's margin), blurred along the motion, multiplied by the brightness field, noise
+/// added (a normal draw from `noise` per pixel when any noise is on), rounded to 0..255
+/// into `out`. `work` is scratch space kept between frames.
+void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
+                 const ExposureOptions& options, Rng& noise, Image& out, std::vector<float>& work);
+
+}  // namespace formica::render

@@ -1,0 +1,275 @@
+// The iAnt's camera (issue 15, "Tags as the robot saw them"): motion blur made by
+// filtering the rendered frame matches blur made by averaging rendered sub-frames; a
+// moving robot decodes a tag less often as its blur grows and never one it cannot
+// resolve (too small in pixels, or smeared over more than its own width); the
+// brightness field follows its seed. Renders at the iAnt's 352 x 288.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/random.h"
+#include "render/camera.h"
+#include "render/exposure.h"
+#include "render/mesh.h"
+#include "render/renderer.h"
+#include "tests/render/offscreen.h"
+#include "vision/tag_detector.h"
+
+namespace formica::render {
+namespace {
+
+constexpr double kTag = 0.05, kThick = 0.005;
+constexpr double kBlack = kTag * 8 / 10;  // the black square of a tag36h11 image
+constexpr int kW = 352, kH = 288;
+
+Eigen::Isometry3d FloorPose(double x, double y, double yaw) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(x, y, 0.5 * kThick);
+  return X;
+}
+
+SceneDesc Scene() {
+  SceneDesc s;
+  s.arena_size_m = 6;
+  s.nest = {2.0, 2.0};
+  s.tag_size_m = kTag;
+  s.tag_thickness_m = kThick;
+  // A robot's visual (no robot is placed in these tests' states).
+  s.meshes.push_back(MakeBox({0.24, 0.18, 0.06}));
+  BodyVisual body;
+  body.parts.push_back({0, Eigen::Isometry3d::Identity(), Eigen::Vector4f(0.15f, 0.35f, 0.75f, 1), -1});
+  s.robot.push_back(body);
+  return s;
+}
+
+// A down camera `height` above (x, y), image up along `heading`.
+CameraView Down(double x, double y, double heading, double height = 0.20) {
+  CameraView cam;
+  cam.K = Intrinsics{kW, kH, 62.0 * M_PI / 180.0, 0.01, 50};
+  cam.X_WC = LookAt({x, y, height}, {x, y, 0}, {std::cos(heading), std::sin(heading), 0});
+  return cam;
+}
+
+// A robot heading +x whose camera is `ahead` m in front of its axle: driving at v m/s
+// and turning at w rad/s about the axle, which is at (x - ahead, y).
+Twist Drive(double x, double y, double ahead, double v, double w) {
+  Twist t;
+  t.w = Eigen::Vector3d(0, 0, w);
+  const Eigen::Vector3d axle(x - ahead, y, 0);
+  t.v = Eigen::Vector3d(v, 0, 0) - t.w.cross(axle);
+  return t;
+}
+
+// The mean absolute difference over the pixels where either image differs from the
+// bare floor by more than 2 grey levels (the tag and its smear; the floor elsewhere is
+// uniform and would only dilute the mean).
+double MeanAbs(const std::vector<float>& a, const std::vector<float>& b, float floor) {
+  double s = 0;
+  long n = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (std::fabs(a[k] - floor) <= 2 && std::fabs(b[k] - floor) <= 2) continue;
+    s += std::fabs(a[k] - b[k]);
+    ++n;
+  }
+  return n == 0 ? 0 : s / static_cast<double>(n);
+}
+
+std::vector<float> Floats(const Image& im) { return std::vector<float>(im.pixels.begin(), im.pixels.end()); }
+
+// Whether the tag's black square lies wholly in the camera's image.
+bool WholeInView(const CameraView& cam, const Eigen::Isometry3d& X_WT) {
+  const double h = 0.5 * kBlack;
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(h, h, 0.5 * kThick), Eigen::Vector3d(-h, h, 0.5 * kThick),
+                                   Eigen::Vector3d(-h, -h, 0.5 * kThick), Eigen::Vector3d(h, -h, 0.5 * kThick)}) {
+    const auto uv = ProjectToPixel(cam, X_WT * c);
+    if (!uv || uv->x() < 0 || uv->y() < 0 || uv->x() >= cam.K.width || uv->y() >= cam.K.height) return false;
+  }
+  return true;
+}
+
+// Tests that the filtered blur (one frame rendered with a margin, each pixel averaged
+// along its floor point's path) matches the mean of 64 frames rendered at the
+// exposure's sub-instants, for a straight drive, a turn in place and both: the mean
+// absolute grey difference over the tag and its smear is under 4 grey levels, and at
+// most a fifteenth of the sharp frame's (about 80: the blur is there and is large).
+// Why 4: the filter resamples one point-sampled frame bilinearly, which softens each
+// tag edge across the motion by up to a pixel where every sub-frame keeps it sharp (up
+// to half the edge's contrast in those edge pixels, about 2.5-3 on the region's
+// mean as measured; twice the samples change it by < 0.05), and it rounds to whole
+// grey levels; a blur of the wrong direction, length or centre differs by tens.
+TEST(CameraBlur, FilteringMatchesAveragedSubFrames) {
+  REQUIRE_OFFSCREEN();
+  const SceneDesc scene = Scene();
+  Renderer renderer(scene);
+  SceneState state;
+  state.tags.push_back({FloorPose(0, 0, 0.3), 42});
+  struct Case {
+    const char* what;
+    Twist t;
+    double exposure_s;
+  };
+  const std::vector<Case> cases = {
+      {"straight drive 0.163 m/s, 1/15 s", Drive(0, 0, 0.24, 0.163, 0), 1.0 / 15},
+      {"turn in place 2 rad/s, 1/30 s", Drive(0, 0, 0.24, 0, 2.0), 1.0 / 30},
+      {"drive and turn, 1/20 s", Drive(0, 0, 0.24, 0.163, -0.8), 1.0 / 20},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    const CameraView cam = Down(0, 0, 0);
+    std::vector<float> reference(static_cast<std::size_t>(kW) * kH, 0.0f);
+    const int n = 64;
+    for (double tau : ExposureTimes(c.exposure_s, n)) {
+      CameraView sub = cam;
+      sub.X_WC = Advance(cam.X_WC, c.t, tau);
+      const Image im = renderer.Render(state, sub, 1);
+      for (std::size_t k = 0; k < reference.size(); ++k) reference[k] += static_cast<float>(im.pixels[k]) / n;
+    }
+    ExposureOptions o;
+    o.exposure_s = c.exposure_s;
+    o.plane_z = kThick;
+    Rng unused(1);
+    Image filtered;
+    std::vector<float> work;
+    ExposeFrame(renderer, state, cam, c.t, o, unused, filtered, work);
+    ASSERT_EQ(filtered.width, kW);
+    ASSERT_EQ(filtered.height, kH);
+    const Image sharp = renderer.Render(state, cam, 1);
+    const float floor = sharp.pixels[0];  // a corner of the image sees bare floor
+    const double d_filter = MeanAbs(Floats(filtered), reference, floor);
+    const double d_sharp = MeanAbs(Floats(sharp), reference, floor);
+    std::printf("%s: filter %.3f, sharp %.3f grey levels\n", c.what, d_filter, d_sharp);
+    EXPECT_LT(d_filter, 4.0);
+    EXPECT_GT(d_sharp, 15 * d_filter);
+  }
+}
+
+// Decodes the tag in each frame of a straight drive across it (the camera's path 0.16
+// m long, 21 frames, two lateral offsets) at `v` m/s and `w` rad/s with this exposure:
+// the share of frames with the black square wholly in view in which it was decoded.
+double DecodeFraction(Renderer& renderer, vision::TagDetector& detector, double exposure_s, double v, double w,
+                      double height = 0.20) {
+  const Eigen::Isometry3d X_WT = FloorPose(0, 0, 0.3);
+  SceneState state;
+  state.tags.push_back({X_WT, 42});
+  int whole = 0, decoded = 0;
+  Image frame;
+  std::vector<float> work;
+  for (double y : {0.0, 0.03}) {
+    for (int k = 0; k <= 20; ++k) {
+      const double x = -0.08 + 0.008 * k;
+      const CameraView cam = Down(x, y, 0, height);
+      if (!WholeInView(cam, X_WT)) continue;
+      ++whole;
+      ExposureOptions o;
+      o.exposure_s = exposure_s;
+      o.plane_z = kThick;
+      Rng unused(1);
+      ExposeFrame(renderer, state, cam, Drive(x, y, 0.24, v, w), o, unused, frame, work);
+      const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};
+      for (const vision::Detection& d : detector.Detect(frame.pixels.data(), kW, kH, kW, K, kBlack)) {
+        if (d.id == 42) ++decoded;
+      }
+    }
+  }
+  return whole == 0 ? -1 : static_cast<double>(decoded) / whole;
+}
+
+// Tests that a robot driving across a fixed tag at the iAnt's 16.3 cm/s decodes it in a
+// share of frames that does not grow as the exposure grows (0 to 0.3 s: blur 0 to
+// about 71 px against the black square's 59 px) and is zero at the longest exposures.
+TEST(CameraBlur, AMovingRobotDecodesLessAsBlurGrows) {
+  REQUIRE_OFFSCREEN();
+  const SceneDesc scene = Scene();
+  Renderer renderer(scene);
+  vision::DetectorOptions options;
+  options.decimate = 2;  // as the worlds detect (sensing.camera.decimate)
+  vision::TagDetector detector(options);
+  double last = 1.0;
+  std::string seen;
+  for (double e : {0.0, 1.0 / 60, 1.0 / 30, 0.05, 1.0 / 15, 0.1, 0.3}) {
+    const double f = DecodeFraction(renderer, detector, e, 0.163, 0);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %.4f s: %.3f", e, f);
+    seen += buf;
+    ASSERT_GE(f, 0) << "the tag was never whole in view";
+    EXPECT_LE(f, last) << seen;
+    last = f;
+    if (e == 0.0) {
+      EXPECT_GT(f, 0.9) << seen;
+    }
+  }
+  EXPECT_EQ(last, 0.0) << seen;
+  RecordProperty("decode_fractions", seen);
+  std::printf("decode fractions:%s\n", seen.c_str());
+}
+
+// Tests that a tag the camera cannot resolve is never decoded: its black square under
+// 8 px (one pixel per cell of its 8 cells) from 1.6 to 3 m up, or smeared over more
+// than its own width by a drive or a turn during the exposure.
+TEST(CameraBlur, NeverDecodesATagItCannotResolve) {
+  REQUIRE_OFFSCREEN();
+  const SceneDesc scene = Scene();
+  Renderer renderer(scene);
+  vision::DetectorOptions options;
+  options.decimate = 2;  // as the worlds detect (sensing.camera.decimate)
+  vision::TagDetector detector(options);
+  // The same drive decodes it when sharp and near.
+  EXPECT_GT(DecodeFraction(renderer, detector, 0.0, 0.163, 0), 0.9);
+  const double fx = Down(0, 0, 0).K.fx();
+  for (double height : {1.6, 3.0}) {
+    SCOPED_TRACE(height);
+    ASSERT_LT(fx * kBlack / height, 8.0);
+    EXPECT_EQ(DecodeFraction(renderer, detector, 0.0, 0.163, 0, height), 0.0);
+  }
+  // Smeared over 1 to 2 black squares' widths (59 px at 0.20 m) in the exposure.
+  for (double widths : {1.0, 2.0}) {
+    const double e_drive = widths * kBlack / 0.163;           // the floor moves this far in the exposure
+    const double e_turn = widths * kBlack / (2.0 * 0.24);     // the camera's speed turning at 2 rad/s
+    SCOPED_TRACE(widths);
+    EXPECT_EQ(DecodeFraction(renderer, detector, e_drive, 0.163, 0), 0.0);
+    EXPECT_EQ(DecodeFraction(renderer, detector, e_turn, 0, 2.0), 0.0);
+  }
+}
+
+// Tests that the brightness field is the same for the same seed and another for
+// another, has mean 1 and sd its amplitude over a large floor, is smooth at its length
+// scale, and that ApplyGain multiplies a uniform image by the gain under the camera.
+TEST(CameraLight, TheBrightnessFieldFollowsItsSeed) {
+  const BrightnessField a(0.2, 2.0, 7), b(0.2, 2.0, 7), c(0.2, 2.0, 8);
+  int differ = 0;
+  double sum = 0, sq = 0;
+  int n = 0;
+  for (int i = 0; i < 60; ++i) {
+    for (int j = 0; j < 60; ++j) {
+      const double x = 1.3 * i, y = 1.7 * j;  // far wider than the length scale
+      EXPECT_EQ(a.Gain(x, y), b.Gain(x, y));
+      if (std::fabs(a.Gain(x, y) - c.Gain(x, y)) > 1e-3) ++differ;
+      sum += a.Gain(x, y);
+      sq += a.Gain(x, y) * a.Gain(x, y);
+      ++n;
+      // Smooth: 1 cm apart the gain moves by under 5 x amplitude x 1 cm / length scale (its
+      // slope's sd is amplitude / length scale).
+      EXPECT_LT(std::fabs(a.Gain(x, y) - a.Gain(x + 0.01, y)), 0.005);
+    }
+  }
+  EXPECT_GT(differ, n * 9 / 10);
+  const double mean = sum / n, sd = std::sqrt(sq / n - mean * mean);
+  // 32 cosines: the sample's mean and sd over 3,600 points scatter by a few per cent.
+  EXPECT_NEAR(mean, 1.0, 0.05);
+  EXPECT_NEAR(sd, 0.2, 0.05);
+  const CameraView cam = Down(3.1, -2.4, 0.7);
+  std::vector<float> grey(static_cast<std::size_t>(kW) * kH, 100.0f);
+  ApplyGain(a, cam, grey);
+  const double g = a.Gain(3.1, -2.4);
+  EXPECT_NEAR(grey[static_cast<std::size_t>(kH / 2) * kW + kW / 2], 100 * g, 100 * 0.01);
+  const BrightnessField off(0.0, 2.0, 7);
+  EXPECT_EQ(off.Gain(1.0, 2.0), 1.0);
+}
+
+}  // namespace
+}  // namespace formica::render
