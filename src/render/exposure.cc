@@ -104,19 +104,57 @@ BlurPlan PlanBlur(const CameraView& cam, const Twist& t, double exposure_s, doub
   return plan;
 }
 
-void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int height, std::vector<float>& out) {
+PixelBox TagPixels(const SceneState& state, const CameraView& cam, const Twist& t, double exposure_s,
+                   double tag_size_m) {
+  const int w = cam.K.width, h = cam.K.height;
+  const CameraView start = At(cam, t, -exposure_s);
+  const Eigen::Vector3d c0 = cam.X_WC.translation(), c1 = start.X_WC.translation();
+  // The floor the view can cover (the camera's height times the half-diagonal's slope, twice over).
+  const double reach = 2 * std::max(c0.z(), c1.z()) * std::hypot(w, h) / cam.K.fx() + tag_size_m;
+  // A rotating view sweeps arcs, not chords: grow by the arcs' bulge as well as 2 px.
+  const double bulge = 0.25 * (t.w.norm() * exposure_s) * std::hypot(w, h) + 2;
+  PixelBox box{w, h, 0, 0};
+  for (const TagPose& tag : state.tags) {
+    const Eigen::Vector3d p = tag.X_WT.translation();
+    if (std::hypot(p.x() - c0.x(), p.y() - c0.y()) > reach + (c1 - c0).norm()) continue;
+    const double s = 0.5 * tag_size_m;
+    double lo_x = 1e9, lo_y = 1e9, hi_x = -1e9, hi_y = -1e9;
+    for (const CameraView* c : {&cam, &start}) {
+      // A cube round the tag (a tilted or falling tag too).
+      for (double z : {-1.0, 1.0}) {
+        for (const Eigen::Vector2d& xy : {Eigen::Vector2d(s, s), Eigen::Vector2d(-s, s), Eigen::Vector2d(-s, -s), Eigen::Vector2d(s, -s)}) {
+          const auto uv = ProjectToPixel(*c, tag.X_WT * Eigen::Vector3d(xy.x(), xy.y(), z * s));
+          if (!uv) return PixelBox{0, 0, w, h};  // at or behind the camera: blur everything
+          lo_x = std::min(lo_x, uv->x()), lo_y = std::min(lo_y, uv->y());
+          hi_x = std::max(hi_x, uv->x()), hi_y = std::max(hi_y, uv->y());
+        }
+      }
+    }
+    const int x0 = std::clamp(static_cast<int>(std::floor(lo_x - bulge)), 0, w);
+    const int y0 = std::clamp(static_cast<int>(std::floor(lo_y - bulge)), 0, h);
+    const int x1 = std::clamp(static_cast<int>(std::ceil(hi_x + bulge)), 0, w);
+    const int y1 = std::clamp(static_cast<int>(std::ceil(hi_y + bulge)), 0, h);
+    if (x1 <= x0 || y1 <= y0) continue;  // this tag never reaches the image
+    box = PixelBox{std::min(box.x0, x0), std::min(box.y0, y0), std::max(box.x1, x1), std::max(box.y1, y1)};
+  }
+  if (box.x1 <= box.x0 || box.y1 <= box.y0) return PixelBox{};  // no tag: nothing to blur
+  return box;
+}
+
+void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int height, const PixelBox& box,
+                     std::vector<float>& out) {
   out.assign(static_cast<std::size_t>(width) * height, 0.0f);
   const int fw = frame.width, fh = frame.height;
   const std::uint8_t* px = frame.pixels.data();
   const int ch = frame.channels;
   const auto at = [&](int x, int y) { return static_cast<float>(px[(static_cast<std::size_t>(y) * fw + x) * ch]); };
   for (const Eigen::Matrix3d& H : plan.H) {
-    for (int j = 0; j < height; ++j) {
+    for (int j = box.y0; j < box.y1; ++j) {
       // q = H (i + 0.5, j + 0.5, 1), stepped along the row.
-      Eigen::Vector3d q = H * Eigen::Vector3d(0.5, j + 0.5, 1.0);
       const Eigen::Vector3d dq = H.col(0);
+      Eigen::Vector3d q = H * Eigen::Vector3d(box.x0 + 0.5, j + 0.5, 1.0);
       float* row = out.data() + static_cast<std::size_t>(j) * width;
-      for (int i = 0; i < width; ++i, q += dq) {
+      for (int i = box.x0; i < box.x1; ++i, q += dq) {
         // Bilinear at the rendered frame's continuous coordinates (pixel centres at +0.5),
         // the edge repeated beyond the margin.
         const double x = std::clamp(q.x() / q.z() - 0.5, 0.0, fw - 1.0);
@@ -130,7 +168,13 @@ void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int he
     }
   }
   const float inv = 1.0f / static_cast<float>(plan.H.size());
-  for (float& v : out) v *= inv;
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      float& v = out[static_cast<std::size_t>(j) * width + i];
+      const bool inside = i >= box.x0 && i < box.x1 && j >= box.y0 && j < box.y1;
+      v = inside ? v * inv : at(i + plan.margin, j + plan.margin);  // outside: the frame's own pixel
+    }
+  }
 }
 
 BrightnessField::BrightnessField(double amplitude, double scale_m, std::uint64_t seed) : amplitude_(amplitude) {
@@ -172,7 +216,7 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
   if (o.exposure_s > 0) {
     const BlurPlan plan = PlanBlur(cam, t, o.exposure_s, o.plane_z);
     renderer.Render(state, WithMargin(cam, plan.margin), out, 1);
-    BlurAlongMotion(out, plan, w, h, work);
+    BlurAlongMotion(out, plan, w, h, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), work);
   } else {
     renderer.Render(state, cam, out, 1);
     work.assign(out.pixels.begin(), out.pixels.end());

@@ -13,6 +13,7 @@
 
 #include "render/camera.h"
 #include "render/image.h"
+#include "render/scene.h"
 
 namespace formica {
 class Rng;
@@ -58,10 +59,23 @@ struct BlurPlan {
 BlurPlan PlanBlur(const CameraView& cam, const Twist& t, double exposure_s, double plane_z, int max_samples = 64,
                   int max_margin = 160);
 
+/// Pixels [x0, x1) x [y0, y1) of an image.
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
 /// Motion blur by filtering: out(p) = the mean over the plan's samples of `frame` (grey,
-/// rendered with the plan's margin) at H_k p, bilinear; `out` is the camera's size
-/// (frame's size less the margins), in grey levels (not rounded).
-void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int height, std::vector<float>& out);
+/// rendered with the plan's margin) at H_k p, bilinear, for p in `box`; elsewhere the
+/// frame's own pixel. `out` is the camera's size (frame's size less the margins), in
+/// grey levels (not rounded).
+void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int height, const PixelBox& box,
+                     std::vector<float>& out);
+
+/// The pixels of `cam`'s image that any tag of `state` (boxes of side `tag_size_m`) covers
+/// at some instant of the plan's exposure, grown by 2 px and clipped to the image: the
+/// only pixels whose blur a decoder can use (elsewhere is floor, nest, fence or robot).
+PixelBox TagPixels(const SceneState& state, const CameraView& cam, const Twist& t, double exposure_s,
+                   double tag_size_m);
 
 /// A smooth brightness field over the floor: gain(p) = max(0, 1 + amplitude f(p)),
 /// f a sum of 32 random cosines with wave vectors ~ N(0, 1/scale^2) per axis (unit
@@ -83,19 +97,19 @@ class BrightnessField {
 void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey);
 
 class Renderer;
-struct SceneState;
 
 /// The exposure pass's settings (sensing.camera.* keys; each 0 / null = off).
 struct ExposureOptions {
   double exposure_s = 0;    ///< motion blur over this exposure (ending at the frame's instant)
   double plane_z = 0;       ///< the height of the floor points the blur follows (the tags' tops)
+  double tag_size_m = 0.05; ///< side of a tag (where the blur is computed)
   double noise_sigma = 0;   ///< read noise, grey levels
   double shot_sigma = 0;    ///< shot noise at white, grey levels (sd grows as sqrt(grey / 255))
   const BrightnessField* light = nullptr;
 };
 
 /// One exposed grey frame of `state` from `cam` moving with twist `t`: rendered (with the
-/// blur's margin), blurred along the motion, multiplied by the brightness field, noise
+/// blur's margin), blurred along the motion where tags lie (TagPixels), multiplied by the brightness field, noise
 /// added (a normal draw from `noise` per pixel when any noise is on), rounded to 0..255
 /// into `out`. `work` is scratch space kept between frames.
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,

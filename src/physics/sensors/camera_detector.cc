@@ -80,6 +80,7 @@ void CameraDetector::Expose(int i, long period, const render::CameraView& cam) {
   render::ExposureOptions o;
   o.exposure_s = spec_.camera_exposure_s;
   o.plane_z = spec_.tag.thickness_m;
+  o.tag_size_m = spec_.tag.size_m;
   o.noise_sigma = spec_.camera_noise_sigma;
   o.shot_sigma = spec_.camera_shot_sigma;
   o.light = light_.get();
