@@ -77,7 +77,7 @@ formica_add_test(iant_collection_cli_test
 # The iAnt's camera (issue 15): blur, brightness field, resolution (renders at 352 x 288).
 formica_add_test(iant_camera_test
   SOURCES physics/iant_camera_test.cc
-  LIBS formica_render formica_vision LABELS unit render)
+  LIBS ${FORMICA_TEST_LIBS} formica_render formica_vision LABELS unit render)
 
 formica_add_test(iant_camera_cli_test
   SOURCES physics/iant_camera_cli_test.cc

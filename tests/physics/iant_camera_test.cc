@@ -11,7 +11,11 @@
 
 #include <gtest/gtest.h>
 
+#include "app/builtins.h"
+#include "core/params.h"
 #include "core/random.h"
+#include "core/world_spec.h"
+#include "physics/physics_sim.h"
 #include "render/camera.h"
 #include "render/exposure.h"
 #include "render/mesh.h"
@@ -269,6 +273,43 @@ TEST(CameraLight, TheBrightnessFieldFollowsItsSeed) {
   EXPECT_NEAR(grey[static_cast<std::size_t>(kH / 2) * kW + kW / 2], 100 * g, 100 * 0.01);
   const BrightnessField off(0.0, 2.0, 7);
   EXPECT_EQ(off.Gain(1.0, 2.0), 1.0);
+}
+
+// One evaluation of paper-physics-camera at 352 x 288 for 30 s with `sets`.
+EvaluationResult Evaluate(const std::vector<std::string>& sets) {
+  const std::string src = FORMICA_SOURCE_DIR;
+  const Registry registry = BuiltinRegistry();
+  std::vector<ConfigOverride> overrides;
+  for (const char* s : {"evaluation.duration_s=30", "sensing.camera.width=352", "sensing.camera.height=288"}) {
+    overrides.push_back(ConfigOverride::Parse(s));
+  }
+  for (const std::string& s : sets) overrides.push_back(ConfigOverride::Parse(s));
+  const WorldSpec world = LoadWorldFile(src + "/worlds/paper-physics-camera.yaml", overrides, registry);
+  const Genome genome = LoadGenomeFile(src + "/worlds/params/paper-evolved.yaml", world.controller->parameters(),
+                                       world.controller_id);
+  physics::PhysicsSim sim(world, genome, SeedsForReplicate(5, 0));
+  sim.Run();
+  return sim.Result();
+}
+
+// Tests that an evaluation with every exposure mechanism on (blur, brightness field,
+// shot and read noise) repeats bit for bit, and that the mechanisms change the images
+// the decoder sees (the run's metrics differ from the sharp camera's).
+TEST(CameraExposure, AnExposedEvaluationRepeatsBitForBit) {
+  REQUIRE_OFFSCREEN();
+  const std::vector<std::string> on = {"sensing.camera.exposure_s=0.033", "sensing.camera.light_amplitude=0.3",
+                                       "sensing.camera.light_scale_m=2", "sensing.camera.light_seed=4",
+                                       "sensing.camera.shot_sigma=8", "sensing.camera.noise_sigma=3"};
+  const EvaluationResult a = Evaluate(on), b = Evaluate(on), sharp = Evaluate({});
+  ASSERT_TRUE(a.ok) << a.failure;
+  ASSERT_EQ(a.metrics.size(), b.metrics.size());
+  for (std::size_t k = 0; k < a.metrics.size(); ++k) EXPECT_EQ(a.metrics[k].value, b.metrics[k].value) << a.metrics[k].name;
+  EXPECT_EQ(a.collected, b.collected);
+  EXPECT_GT(a.metric("camera_frames"), 0);
+  // The images differ, so the measured tag positions do (and with them what follows).
+  bool differ = false;
+  for (std::size_t k = 0; k < a.metrics.size(); ++k) differ = differ || a.metrics[k].value != sharp.metrics[k].value;
+  EXPECT_TRUE(differ);
 }
 
 }  // namespace
