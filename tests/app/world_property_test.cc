@@ -56,6 +56,10 @@ const std::map<std::string, std::set<std::string>>& Legal() {
       {"robot.sweep.steps", {"0"}},    // 0: one continuous turn
       {"robot.sweep.step_deg", {"1e-300"}},
       {"sensing.camera.noise_sigma", {"0", "1e-300"}},
+      {"sensing.camera.exposure_s", {"0", "1e-300"}},
+      {"sensing.camera.shot_sigma", {"0", "1e-300"}},
+      {"sensing.camera.light_amplitude", {"0", "1e-300"}},
+      {"sensing.camera.light_seed", {"0"}},
       {"sensing.footprint.miss_rate", {"0", "1e-300"}},
       {"sensing.encoder.ticks_per_rev", {"0", "1e-300"}},
       {"sensing.encoder.slip_sigma", {"0", "1e-300"}},
