@@ -3,10 +3,12 @@
 # errors.* key is 0 and positional error emerges from dead reckoning by time, the motor
 # model, the compass's deviation and the nest fix. Each mechanism's key says where its
 # value comes from: "IANT.md" (the lab's code or papers), "choice" (not recorded: a
-# plausible value) or "fitted" (set to match a measured figure). The camera is not yet
-# the iAnt's (352 x 288, blur: a later part of issue 15): the footprint detector and
-# today's camera geometry stand in. Collection, the sweep and the drop point come later
-# (robot.collection, robot.sweep.*, robot.drop_radius_m); today's gripper collects.
+# plausible value) or "fitted" (set to match a measured figure). The camera is the
+# iAnt's back camera at 352 x 288 on a moving robot (motion blur over the exposure, a
+# brightness field over the floor, shot and read noise); only what the tag detector
+# decodes is found. Collection is the iAnt's: a tag is read where it lies
+# and counted once, the neighbours are counted in a sweep, and the robot reports at its
+# drop point.
 name: iant
 engine: physics
 arena:
@@ -29,7 +31,7 @@ physics:
   solver_iterations: 10
   nest_radius_m: 0.25
   floor_friction: 1.0
-  tag: {size_m: 0.05, thickness_m: 0.005, mass_kg: 0.01}
+  tag: {size_m: 0.05, thickness_m: 0.005, mass_kg: 0.01}   # choice: tag size not recorded (black square 4 cm)
 robot:
   model: ../models/iant/iant.urdf
   travel_speed_m_s: 0.163        # IANT.md: 16.3 cm/s at full duty, the speed the firmware assumes
@@ -39,8 +41,11 @@ robot:
   turn_tolerance_deg: 1.0        # IANT.md: turns until the compass reads within 1 degree
   beacon_range_m: 15.0           # choice: the nest light is seen from anywhere in the arena, so a returning
                                  # robot homes on its bearing (IANT.md: the front camera centres on it)
-  gripper_reach_m: 0.05
+  gripper_reach_m: 0.05            # unused with read collection (no gripper)
   control_rate_hz: 10
+  collection: read               # IANT.md: no gripper; the server counts a tag at its first read
+  sweep: {steps: 36, step_deg: 10}   # IANT.md: the neighbour count as 36 turns of 10 degrees
+  drop_radius_m: 0.68            # IANT.md: the drop point, 68 cm from the nest centre
   motor:
     speed_sd: 0.05               # choice: 5% robot-to-robot spread of true speed (motors, treads)
     imbalance_sd: 0.03           # choice: 3% left/right difference per robot
@@ -48,10 +53,21 @@ robot:
     turn_efficiency: 0.8         # choice: treads scrub in a turn in place and achieve 80% of it
     turn_sd: 0.1                 # choice: 10% per-side variation from one turn to the next
 sensing:
-  detector: footprint            # stand-in until the iAnt camera (not this part of issue 15)
+  detector: camera               # IANT.md: tags read from the back camera's image
   localisation: dead_reckoning   # IANT.md: elapsed drive time x assumed speed along the compass, no encoders
-  camera: {width: 160, height: 120, hfov_deg: 62}   # today's geometry (footprint), not the iAnt's 352 x 288
-  footprint: {miss_rate: 0}
+  camera:
+    width: 352                   # IANT.md: the back camera read tags at 352 x 288
+    height: 288
+    hfov_deg: 62                 # choice (not recorded); the URDF mounts it 0.20 m up, 0.24 m ahead, looking down
+    rate_hz: 10                  # choice (frame rate not recorded)
+    decimate: 2
+    exposure_s: 0.02             # choice: 1/50 s, motion blur along the image motion
+    noise_sigma: 2               # choice: read noise, grey levels
+    shot_sigma: 6                # choice: shot noise at white, grey levels
+    light_amplitude: 0.2         # choice: 20% brightness variation across the floor (overhead lights)
+    light_scale_m: 2             # choice: its length scale
+    light_seed: 1
+    gating: true                 # skips frames with no tag in view (changes no result)
   compass:
     sigma_deg: 0.5               # choice: HMC6352 noise after its 4 internal readings (IANT.md: error not found)
     bias_sigma_deg: 0            # a constant offset is in the deviation's calibration residual below
