@@ -4,8 +4,9 @@
 # 1.875 ... 12.5; "45 cm" is 5.625 cells). The arena stays the study's 90 cells
 # of 10/90 m; only σ is read this way. The other readings: paper.yaml (the study
 # code's, the number as cells) and paper-metres.yaml (σ in metres); see
-# worlds/README.md. This file's full run is still to be done; of the two
-# readings run in full, metres matches the study best (docs/results.md).
+# worlds/README.md. From the three full runs this reading matches the published
+# study best by count (docs/results.md: 6 of 12 claims reproduced, 3 partly, 3 not;
+# metres 5, 4, 3; cells 3, 6, 2), tied in substance with metres.
 #   formica experiment worlds/experiments/paper-8cm.yaml --out runs/paper-8cm          # study size
 #   formica experiment worlds/experiments/paper-8cm.yaml --quick --out runs/quick-8cm  # minutes
 name: paper-8cm

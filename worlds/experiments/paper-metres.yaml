@@ -3,9 +3,9 @@
 # errors.positional_sigma_m 0.15 ... 1.00 (converted with the cell size, 10/90 m:
 # 0.45 m is 4.05 cells). The other readings: paper.yaml (the study code's, the
 # number as cells) and paper-8cm.yaml (the lab's later 8 cm cells); see
-# worlds/README.md. From the full runs so far this reading matches the
-# published study best (docs/results.md: 5 of 12 claims reproduced, 4 partly,
-# against 3 and 6 for the cells reading); the 8 cm run is still to come.
+# worlds/README.md. From the three full runs this reading and the 8 cm one match
+# the published study best (docs/results.md: 5 of 12 claims reproduced, 4 partly,
+# 3 not; 8 cm 6, 3, 3; cells 3, 6, 2): tied in substance, 8 cm one claim ahead.
 #   formica experiment worlds/experiments/paper-metres.yaml --out runs/paper-metres          # study size
 #   formica experiment worlds/experiments/paper-metres.yaml --quick --out runs/quick-metres  # minutes
 name: paper-metres

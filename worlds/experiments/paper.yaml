@@ -7,9 +7,9 @@
 # used directly as cells (errors.positional_sigma_cells 15 ... 100). The other
 # readings: paper-metres.yaml (sigma in metres, 0.45 for "45 cm") and
 # paper-8cm.yaml (the lab's later 8 cm cells, 5.625 cells for "45 cm"); see
-# worlds/README.md. This reading's full run is in docs/results.md; the metres
-# reading matches the published study better (3 of 12 claims reproduced here,
-# 5 there; the 8 cm run is still to come).
+# worlds/README.md. This reading's full run is in docs/results.md; the physical
+# readings match the published study better (3 of 12 claims reproduced here,
+# 5 in metres, 6 in 8 cm cells).
 name: paper
 world: ../paper-grid.yaml
 seed: 1
