@@ -26,6 +26,14 @@ inline std::string Slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
+/// `text` (a line or a whole world file of worlds/) with its first relative robot model
+/// path ("../models/...") made absolute, so a copy of the world may live in a scratch folder.
+inline std::string WithAbsoluteModel(std::string text) {
+  const auto at = text.find("../models/");
+  if (at != std::string::npos) text.replace(at, 3, std::string(FORMICA_SOURCE_DIR) + "/");
+  return text;
+}
+
 /// Writes `text` to dir/name (making its folders) and returns the path.
 inline std::filesystem::path Write(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
   const std::filesystem::path p = dir / name;

@@ -310,7 +310,7 @@ TEST(InputCli, RatesThatDoNotDivideAreBlamedOnTheRate) {
   const fs::path dir = Scratch();
   std::string text = Slurp(kPhysics);
   text = text.substr(0, text.find("\nsensing:")) + "\n";  // sensing is the file's last section
-  text.replace(text.find("../models/iant/iant.urdf"), 24, kSrc + "/models/iant/iant.urdf");
+  text = formica::testing::WithAbsoluteModel(text);
   auto with_rate = [&](const std::string& rate, const std::string& extra) {
     std::string t = text;
     t.replace(t.find("control_rate_hz: 10"), 19, "control_rate_hz: " + rate);

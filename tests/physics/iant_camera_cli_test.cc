@@ -26,8 +26,7 @@ TEST(CameraCli, ValidateRefusesBadCameraKeysAtTheirLine) {
   std::istringstream in(Slurp(kSrc + "/worlds/paper-physics-camera.yaml"));
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) {
-    const auto at = l.find("../models/");
-    if (at != std::string::npos) l = l.substr(0, at) + kSrc + "/models/" + l.substr(at + 10);
+    l = formica::testing::WithAbsoluteModel(l);
     if (l.find("  camera: {") == 0) continue;  // the world's own camera line: the cases give theirs
     lines.push_back(l);
   }

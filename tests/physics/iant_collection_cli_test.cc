@@ -83,8 +83,7 @@ TEST(CollectionCli, ValidateRefusesBadCollectionKeysAtTheirLine) {
   std::istringstream in(Slurp(kSrc + "/worlds/paper-physics.yaml"));
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) {
-    const auto at = l.find("../models/");
-    if (at != std::string::npos) l = l.substr(0, at) + kSrc + "/models/" + l.substr(at + 10);
+    l = formica::testing::WithAbsoluteModel(l);
     lines.push_back(l);
   }
   std::size_t robot = 0;

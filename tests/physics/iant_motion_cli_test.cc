@@ -32,9 +32,7 @@ std::pair<std::string, int> WithValue(const std::string& key, const std::string&
       line = line.substr(0, start) + key + ": " + value;
       at = n;
     }
-    const auto model = line.find("../models/");
-    if (model != std::string::npos) line.replace(model, 3, kSrc + "/");
-    out += line + "\n";
+    out += formica::testing::WithAbsoluteModel(line) + "\n";
   }
   return {out, at};
 }
