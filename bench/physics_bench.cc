@@ -1,13 +1,15 @@
 // CPU time of one physics-world evaluation and its split (physics, control,
-// sensing), for the paper world (6 robots, 256 tags, 10 x 10 m, 1800 s) and a
-// scaled one (60 robots, 2,560 tags, 30 x 30 m), with the cost per robot-second.
+// sensing; the camera's render and decode), for the paper world (6 robots, 256 tags,
+// 10 x 10 m, 1800 s) or another (--world, e.g. worlds/iant.yaml) and a scaled one
+// (60 robots, 2,560 tags, 30 x 30 m), with the cost per robot-second.
 //
-//   build/bin/physics_bench [--duration S] [--seed N] [--no-scale] [--set key=value ...]
+//   build/bin/physics_bench [--world FILE] [--duration S] [--seed N] [--no-scale] [--set key=value ...]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -60,26 +62,27 @@ int main(int argc, char** argv) {
   double duration = 1800;
   std::uint64_t seed = 1;
   bool scale = true;
+  std::string world = std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml";
   std::vector<formica::ConfigOverride> sets;
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--duration") && k + 1 < argc) duration = std::atof(argv[++k]);
     else if (!std::strcmp(argv[k], "--seed") && k + 1 < argc) seed = std::strtoull(argv[++k], nullptr, 10);
     else if (!std::strcmp(argv[k], "--no-scale")) scale = false;
+    else if (!std::strcmp(argv[k], "--world") && k + 1 < argc) world = argv[++k];
     else if (!std::strcmp(argv[k], "--set") && k + 1 < argc) sets.push_back(formica::ConfigOverride::Parse(argv[++k]));
     else {
-      std::fprintf(stderr, "usage: %s [--duration S] [--seed N] [--no-scale] [--set key=value ...]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--world FILE] [--duration S] [--seed N] [--no-scale] [--set key=value ...]\n", argv[0]);
       return 2;
     }
   }
   try {
     const formica::Registry reg = formica::BuiltinRegistry();
-    const std::string world = std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml";
     const std::string d = "evaluation.duration_s=" + std::to_string(duration);
     sets.push_back(formica::ConfigOverride::Parse(d));
     formica::WorldSpec w = formica::LoadWorldFile(world, sets, reg);
     const formica::Genome g = formica::LoadGenomeFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/params/paper-evolved.yaml",
                                                       w.controller->parameters(), w.controller_id);
-    RunOne("paper-physics", w, g, seed);
+    RunOne(std::filesystem::path(world).stem().string().c_str(), w, g, seed);
     if (scale) {
       std::vector<formica::ConfigOverride> o;
       for (const char* s : {"arena.size_m=30", "arena.cells=270", "nest.cell=[135, 135]", "robots.count=60",
