@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -67,6 +68,47 @@ inline Outcome RunFormica(const std::string& args, const std::filesystem::path& 
   o.out = Slurp(out);
   o.err = Slurp(err);
   return o;
+}
+
+/// A world file of worlds/ as lines, its robot model made absolute, for tests that put
+/// keys right under one of its sections (lines starting with `skip` are left out).
+struct WorldLines {
+  std::vector<std::string> lines;
+  std::size_t section = 0;  ///< index of the section's header line
+
+  /// The file with `keys` inserted after the section's header line.
+  std::string With(const std::string& keys) const {
+    std::string text;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      text += lines[k] + "\n";
+      if (k == section) text += keys;
+    }
+    return text;
+  }
+  /// The file's line number (1-based) of the k-th inserted line (k = 1: the first).
+  int LineOf(int k) const { return static_cast<int>(section) + 1 + k; }
+};
+
+inline WorldLines ReadWorldLines(const std::string& world, const std::string& header, const std::string& skip = "") {
+  WorldLines w;
+  std::istringstream in(Slurp(std::string(FORMICA_SOURCE_DIR) + "/worlds/" + world));
+  for (std::string l; std::getline(in, l);) {
+    if (!skip.empty() && l.rfind(skip, 0) == 0) continue;
+    w.lines.push_back(WithAbsoluteModel(l));
+  }
+  while (w.section < w.lines.size() && w.lines[w.section] != header) ++w.section;
+  EXPECT_LT(w.section, w.lines.size()) << "no '" << header << "' in worlds/" << world;
+  return w;
+}
+
+/// Expects `formica validate file` (run in `dir`) to exit 2 naming file:line and each of `words`.
+inline void ExpectValidateRefuses(const std::filesystem::path& dir, const std::string& file, int line,
+                                  std::initializer_list<std::string> words) {
+  const Outcome o = RunFormica("validate " + file, dir);
+  EXPECT_EQ(o.code, 2) << o.out << o.err;
+  const std::string at = file + ":" + std::to_string(line) + ":";
+  EXPECT_NE(o.err.find(at), std::string::npos) << "expected " << at << " in: " << o.err;
+  for (const std::string& w : words) EXPECT_NE(o.err.find(w), std::string::npos) << o.err;
 }
 
 /// Starts `command` (argv[0] a path; no shell) with stdout and stderr into

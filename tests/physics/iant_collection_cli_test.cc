@@ -79,19 +79,11 @@ TEST(CollectionCli, EvaluateReportsTheLabsErrorProfiles) {
 // Tests that validate refuses a world with a bad value of each new key at its file:line, exit 2.
 TEST(CollectionCli, ValidateRefusesBadCollectionKeysAtTheirLine) {
   const fs::path dir = formica::testing::Scratch("collection");
-  // paper-physics with the model's path made absolute and the keys under `robot:`.
-  std::istringstream in(Slurp(kSrc + "/worlds/paper-physics.yaml"));
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) {
-    l = formica::testing::WithAbsoluteModel(l);
-    lines.push_back(l);
-  }
-  std::size_t robot = 0;
-  while (robot < lines.size() && lines[robot] != "robot:") ++robot;
-  ASSERT_LT(robot, lines.size());
+  // paper-physics, keys under `robot:`.
+  const formica::testing::WorldLines w = formica::testing::ReadWorldLines("paper-physics.yaml", "robot:");
   struct Case {
     std::string keys;   // inserted after `robot:`
-    int line;           // the bad line, counted from `robot:`
+    int line;           // the bad line among them (1: the first)
     std::string words;  // in the message
   };
   const std::vector<Case> cases = {
@@ -105,25 +97,12 @@ TEST(CollectionCli, ValidateRefusesBadCollectionKeysAtTheirLine) {
   };
   int n = 0;
   for (const Case& c : cases) {
-    std::string text;
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      text += lines[k] + "\n";
-      if (k == robot) text += c.keys;
-    }
-    const fs::path world = Write(dir, "bad-" + std::to_string(n++) + ".yaml", text);
-    const Outcome o = RunFormica("validate " + world.string(), dir);
     SCOPED_TRACE(c.keys);
-    EXPECT_EQ(o.code, 2) << o.out << o.err;
-    const std::string at = world.string() + ":" + std::to_string(robot + 1 + static_cast<std::size_t>(c.line)) + ":";
-    EXPECT_NE(o.err.find(at), std::string::npos) << "expected " << at << " in: " << o.err;
-    EXPECT_NE(o.err.find(c.words), std::string::npos) << o.err;
+    const fs::path world = Write(dir, "bad-" + std::to_string(n++) + ".yaml", w.With(c.keys));
+    formica::testing::ExpectValidateRefuses(dir, world.string(), w.LineOf(c.line), {c.words});
   }
   // The good values validate.
-  std::string good;
-  for (std::size_t k = 0; k < lines.size(); ++k) {
-    good += lines[k] + "\n";
-    if (k == robot) good += "  collection: read\n  sweep: {steps: 36, step_deg: 10}\n  drop_radius_m: 0.68\n";
-  }
+  const std::string good = w.With("  collection: read\n  sweep: {steps: 36, step_deg: 10}\n  drop_radius_m: 0.68\n");
   const Outcome ok = RunFormica("validate " + Write(dir, "good.yaml", good).string(), dir);
   EXPECT_EQ(ok.code, 0) << ok.err;
 }

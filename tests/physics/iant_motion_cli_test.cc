@@ -71,12 +71,8 @@ TEST(IantMotionCli, BadValuesOfEachNewKeyAreRefusedAtTheirLine) {
     const auto [text, line] = WithValue(c.key, c.value);
     ASSERT_GT(line, 0) << c.key << " not in worlds/iant.yaml";
     const std::string file = Write(dir, "bad-" + c.key + ".yaml", text).string();
-    const Outcome o = RunFormica("validate " + file, dir);
-    EXPECT_EQ(o.code, 2) << c.key << "\n" << o.err;
-    const std::string where = file + ":" + std::to_string(line) + ":";
-    EXPECT_NE(o.err.find(where), std::string::npos) << "no '" << where << "' in:\n" << o.err;
-    EXPECT_NE(o.err.find(c.field), std::string::npos) << o.err;
-    EXPECT_NE(o.err.find(c.words), std::string::npos) << o.err;
+    SCOPED_TRACE(c.key);
+    formica::testing::ExpectValidateRefuses(dir, file, line, {c.field, c.words});
   }
 }
 
