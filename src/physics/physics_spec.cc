@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <numbers>
+#include <utility>
 
 #include "core/diagnostics.h"
 #include "core/world_spec.h"
@@ -167,6 +169,22 @@ void CheckRates(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& probl
                                  ") must divide " + control_text + " into whole periods"));
   }
 }
+// Reads a key whose value names one of `choices` into `out`; any other value fails with
+// "unknown WHAT 'v' (known: ...)", listing the names in the order given.
+template <typename T>
+void ReadChoice(const ConfigNode& n, const char* what, std::initializer_list<std::pair<const char*, T>> choices, T& out) {
+  const std::string v = n.AsString();
+  std::string known;
+  for (const auto& [name, value] : choices) {
+    if (v == name) {
+      out = value;
+      return;
+    }
+    known += (known.empty() ? "" : ", ") + std::string(name);
+  }
+  n.Fail("unknown " + std::string(what) + " '" + v + "' (known: " + known + ")");
+}
+
 // The robot's collection keys (robot.collection, robot.sweep.steps; robot.sweep.step_deg and
 // robot.drop_radius_m are read with the numbers), and that a drop point comes with reading.
 void ReadCollection(const ConfigNode& robot, PhysicsSpec& s, Diagnostics& problems) {
@@ -174,14 +192,8 @@ void ReadCollection(const ConfigNode& robot, PhysicsSpec& s, Diagnostics& proble
   problems.Try([&] {
     if (auto n = robot.Find("collection")) {
       known = false;
-      const std::string v = n->AsString();
-      if (v == "grip") {
-        s.collection = Collection::kGrip;
-      } else if (v == "read") {
-        s.collection = Collection::kRead;
-      } else {
-        n->Fail("unknown collection '" + v + "' (known: grip, read)");
-      }
+      ReadChoice(*n, "collection", {std::pair{"grip", Collection::kGrip}, std::pair{"read", Collection::kRead}},
+                 s.collection);
       known = true;
     }
   });
@@ -340,42 +352,26 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   if (sections[2] && sections[2]->IsMap()) {
     attempt([&] {
       if (auto n = sections[2]->Find("detector")) {
-        const std::string v = n->AsString();
-        if (v == "footprint") {
-          s.detector = Detector::kFootprint;
-        } else if (v == "camera") {
-          s.detector = Detector::kCamera;
-        } else {
-          n->Fail("unknown detector '" + v + "' (known: footprint, camera)");
-        }
+        ReadChoice(*n, "detector", {std::pair{"footprint", Detector::kFootprint}, std::pair{"camera", Detector::kCamera}},
+                   s.detector);
       }
     });
     attempt([&] {
       if (auto n = sections[2]->Find("localisation")) {
-        const std::string v = n->AsString();
-        if (v == "odometry") {
-          s.localisation = Localisation::kOdometry;
-        } else if (v == "perfect") {
-          s.localisation = Localisation::kPerfect;
-        } else if (v == "dead_reckoning") {
-          s.localisation = Localisation::kDeadReckoning;
-        } else {
-          n->Fail("unknown localisation '" + v + "' (known: odometry, dead_reckoning, perfect)");
-        }
+        ReadChoice(*n, "localisation",
+                   {std::pair{"odometry", Localisation::kOdometry},
+                    std::pair{"dead_reckoning", Localisation::kDeadReckoning},
+                    std::pair{"perfect", Localisation::kPerfect}},
+                   s.localisation);
       }
     });
     attempt([&] {
       auto fix = sections[2]->Find("nest_fix");
       if (!fix || !fix->IsMap()) return;
       if (auto n = fix->Find("method")) {
-        const std::string v = n->AsString();
-        if (v == "beacon") {
-          s.nest_fix = NestFixMethod::kBeacon;
-        } else if (v == "light_range") {
-          s.nest_fix = NestFixMethod::kLightRange;
-        } else {
-          n->Fail("unknown nest fix method '" + v + "' (known: beacon, light_range)");
-        }
+        ReadChoice(*n, "nest fix method",
+                   {std::pair{"beacon", NestFixMethod::kBeacon}, std::pair{"light_range", NestFixMethod::kLightRange}},
+                   s.nest_fix);
       }
     });
     attempt([&] {
@@ -406,10 +402,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   if (sections[3] && sections[3]->IsMap()) {
     attempt([&] {
       if (auto n = sections[3]->Find("floor")) {
-        const std::string v = n->AsString();
-        if (v == "plain") s.textured_floor = false;
-        else if (v == "textured") s.textured_floor = true;
-        else n->Fail("unknown floor '" + v + "' (known: plain, textured)");
+        ReadChoice(*n, "floor", {std::pair{"plain", false}, std::pair{"textured", true}}, s.textured_floor);
       }
     });
     attempt([&] {
