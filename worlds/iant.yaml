@@ -46,6 +46,8 @@ robot:
   collection: read               # IANT.md: no gripper; the server counts a tag at its first read
   sweep: {steps: 36, step_deg: 10}   # IANT.md: the neighbour count as 36 turns of 10 degrees
   drop_radius_m: 0.68            # IANT.md: the drop point, 68 cm from the nest centre
+  search_after_avoid: adopt      # choice: once an avoidance turn clears the way, search on along the new heading
+  obstacles_past_goal: ignore    # choice: an echo farther than the goal (or the step's end) is not in the way
   motor:
     speed_sd: 0.05               # choice: 5% robot-to-robot spread of true speed (motors, treads)
     imbalance_sd: 0.03           # choice: 3% left/right difference per robot

@@ -131,11 +131,13 @@ void Executive::SteerTo(int i, Vec2 goal_W, double speed) {
   Drive(i, v, std::clamp(spec_.heading_gain * err, -spec_.turn_speed_rad_s, spec_.turn_speed_rad_s));
 }
 
-bool Executive::Avoid(int i) {
+bool Executive::Avoid(int i, double goal_m) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
   const std::array<double, 3> reading = range_.Readings(i);
   const double nearest = std::min({reading[0], reading[1], reading[2]});
   if (nearest >= spec_.avoid_distance_m) return false;
+  // An obstacle beyond the goal is not in the way (robot.obstacles_past_goal: ignore).
+  if (spec_.ignore_obstacles_past_goal && nearest > goal_m) return false;
   ++metrics_.avoid_periods;
   // Turn in place away from the nearer side (right on a tie), then hold the new heading.
   const double dir = reading[0] < reading[2] ? -1.0 : (reading[2] < reading[0] ? 1.0 : -1.0);
@@ -146,7 +148,7 @@ bool Executive::Avoid(int i) {
 
 void Executive::Travel(int i, Vec2 goal_W, double speed) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
-  if (Avoid(i)) return;
+  if (Avoid(i, (goal_W - localiser_.estimate(i).p_W).norm())) return;
   if (r.avoid_hold_s > 0) {
     r.avoid_hold_s -= 1.0 / spec_.control_rate_hz;
     Drive(i, speed, 0);
@@ -199,6 +201,7 @@ void Executive::BeginSearchStep(int i) {
     ++metrics_.redraws;
   }
   r.step_travelled = 0;
+  r.search_avoided = false;
   ++metrics_.search_steps;
   r.mode = std::fabs(WrapAngle(r.search_heading - localiser_.estimate(i).yaw)) > spec_.turn_tolerance_rad
                ? PhysicsMode::kSearchTurn
@@ -363,7 +366,15 @@ void Executive::Search(int i) {
       return;
     }
   }
-  if (Avoid(i)) return;
+  if (Avoid(i, step_m_ - r.step_travelled)) {
+    r.search_avoided = true;
+    return;
+  }
+  if (r.search_avoided) {
+    r.search_avoided = false;
+    // The turn cleared the way: search on along the heading it left (adopt), or steer back.
+    if (spec_.search_after_avoid == SearchAfterAvoid::kAdopt) r.search_heading = localiser_.estimate(i).yaw;
+  }
   const double err = WrapAngle(r.search_heading - localiser_.estimate(i).yaw);
   Drive(i, spec_.search_speed_m_s, std::clamp(spec_.heading_gain * err, -spec_.turn_speed_rad_s, spec_.turn_speed_rad_s));
 }

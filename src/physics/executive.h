@@ -46,6 +46,7 @@ struct ExecutiveState {
   TripKind trip = TripKind::kUninformed;
   Vec2 target_W{0, 0};       ///< travel target, estimated frame
   double avoid_hold_s = 0;   ///< time left driving straight after an avoidance turn
+  bool search_avoided = false;  ///< the last search period was an avoidance turn
   bool began = false;        ///< the first trip has been asked for
   double travelled = 0;      ///< metres since the last travel step decision
   double step_travelled = 0; ///< metres of the current search step
@@ -106,7 +107,10 @@ class Executive {
   Observation Observe(int i) const;
   void Drive(int i, double v, double omega);
   void SteerTo(int i, Vec2 goal_W, double speed);
-  bool Avoid(int i);
+  /// Turns robot i away from an obstacle nearer than the avoidance distance (and, with
+  /// robot.obstacles_past_goal: ignore, no farther than `goal_m`, the estimated distance
+  /// to what it drives to); false when the way is clear.
+  bool Avoid(int i, double goal_m);
   void StartTrip(int i, const Trip& trip);
   void BeginSearchStep(int i);
   void Deliver(int i);

@@ -68,6 +68,7 @@ class PhysicsSim {
   long periods() const { return periods_; }
   bool failed() const { return !failure_.empty(); }
   int collected() const { return metrics_.collected; }
+  const PhysicsMetrics& metrics() const { return metrics_; }
   const PhaseTimes& times() const { return times_; }
   /// Called after every physics step with the simulated time, for read-only watchers
   /// (the video renderer takes frames at its own rate); it must not change the world.

@@ -125,6 +125,8 @@ std::vector<KeyDoc> PhysicsKeys() {
   docs.push_back({"robot.camera_link", "string", "", d.camera_link, "the down camera's link (+x is the optical axis)"});
   docs.push_back({"robot.carry_link", "string", "", d.carry_link, "where a carried tag is held"});
   docs.push_back({"robot.collection", "string", "", "grip", "grip: the gripper takes a found tag to the nest, where it counts; read: a tag the detector reports is read where it lies, counted at its first read by anyone, and stays on the floor"});
+  docs.push_back({"robot.search_after_avoid", "string", "", "resume", "resume: once an avoidance turn has cleared the way, a searching robot steers back to its search heading; adopt: it searches on along the heading the turn left it with"});
+  docs.push_back({"robot.obstacles_past_goal", "string", "", "avoid", "avoid: any obstacle nearer than sensing.range.avoid_distance_m is turned from; ignore: not one farther than the travel goal or the search step's end (by the estimate)"});
   docs.push_back({"robot.sweep.steps", "integer", "", "0", "the neighbour count's sweep: this many turns of robot.sweep.step_deg, the detector looking at each stop (0: one continuous turn)"});
   docs.push_back({"sensing.detector", "string", "", "footprint", "footprint: a tag whose centre lies in the camera's ground footprint is seen; camera: the rendered image goes through the tag detector and only a decoded tag is seen"});
   docs.push_back({"sensing.camera.gating", "boolean", "", "true", "skip rendering and detection of frames in which no tag can be in view (results are identical)"});
@@ -186,7 +188,8 @@ void ReadChoice(const ConfigNode& n, const char* what, std::initializer_list<std
 }
 
 // The robot's collection keys (robot.collection, robot.sweep.steps; robot.sweep.step_deg and
-// robot.drop_radius_m are read with the numbers), and that a drop point comes with reading.
+// robot.drop_radius_m are read with the numbers), that a drop point comes with reading, and
+// the avoidance's two choices (robot.search_after_avoid, robot.obstacles_past_goal).
 void ReadCollection(const ConfigNode& robot, PhysicsSpec& s, Diagnostics& problems) {
   bool known = true;
   problems.Try([&] {
@@ -195,6 +198,19 @@ void ReadCollection(const ConfigNode& robot, PhysicsSpec& s, Diagnostics& proble
       ReadChoice(*n, "collection", {std::pair{"grip", Collection::kGrip}, std::pair{"read", Collection::kRead}},
                  s.collection);
       known = true;
+    }
+  });
+  problems.Try([&] {
+    if (auto n = robot.Find("search_after_avoid")) {
+      ReadChoice(*n, "search_after_avoid",
+                 {std::pair{"resume", SearchAfterAvoid::kResume}, std::pair{"adopt", SearchAfterAvoid::kAdopt}},
+                 s.search_after_avoid);
+    }
+  });
+  problems.Try([&] {
+    if (auto n = robot.Find("obstacles_past_goal")) {
+      ReadChoice(*n, "obstacles_past_goal", {std::pair{"avoid", false}, std::pair{"ignore", true}},
+                 s.ignore_obstacles_past_goal);
     }
   });
   problems.Try([&] {
@@ -253,6 +269,8 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
           allowed.push_back(k);
         }
         allowed.push_back("collection");  // (and `sweep`, from robot.sweep.step_deg)
+        allowed.push_back("search_after_avoid");
+        allowed.push_back("obstacles_past_goal");
       }
       if (i == 2) {
         allowed.push_back("detector");

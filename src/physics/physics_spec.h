@@ -33,6 +33,8 @@ enum class Localisation { kOdometry, kPerfect, kDeadReckoning };
 enum class NestFixMethod { kBeacon, kLightRange };
 /// How a found tag is collected: taken by the gripper to the nest, or read where it lies.
 enum class Collection { kGrip, kRead };
+/// What a searching robot does once an avoidance turn has cleared its way.
+enum class SearchAfterAvoid { kResume, kAdopt };
 
 struct TagSpec {
   double size_m = 0.05;       ///< side of the square tag
@@ -82,6 +84,9 @@ struct PhysicsSpec {
   int sweep_steps = 0;              ///< 0: the neighbour count is one continuous turn; else turns of sweep_step_rad
   double sweep_step_rad = 10.0 * 3.14159265358979323846 / 180.0;
   double drop_radius_m = 0;         ///< 0: a returning robot reports in the nest; else at this distance from its centre
+  // Obstacle avoidance's behaviour (docs/iant-world.md, "Avoidance"); the defaults are today's.
+  SearchAfterAvoid search_after_avoid = SearchAfterAvoid::kResume;  ///< adopt: the search goes on along the heading the turn left
+  bool ignore_obstacles_past_goal = false;  ///< an obstacle farther than the goal (or the step's end) is not avoided
 
   // Sensing.
   Detector detector = Detector::kFootprint;

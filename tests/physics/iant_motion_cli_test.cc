@@ -66,6 +66,8 @@ TEST(IantMotionCli, BadValuesOfEachNewKeyAreRefusedAtTheirLine) {
       {"range_sigma_m", "-0.02", "sensing.nest_fix.range_sigma_m", "must be >="},
       {"range_max_m", "0", "sensing.nest_fix.range_max_m", "must be >"},
       {"bearing_sigma_deg", "50", "sensing.nest_fix.bearing_sigma_deg", "<= 45"},
+      {"search_after_avoid", "turn", "robot.search_after_avoid", "unknown search_after_avoid 'turn' (known: resume, adopt)"},
+      {"obstacles_past_goal", "true", "robot.obstacles_past_goal", "unknown obstacles_past_goal 'true' (known: avoid, ignore)"},
   };
   for (const Case& c : cases) {
     const auto [text, line] = WithValue(c.key, c.value);

@@ -2,10 +2,11 @@
 // localisation"): dead reckoning by time, the motor model (speed factor, imbalance,
 // battery sag, tread slip in turns), the compass's deviation, resolution and the turn
 // tolerance, the nest fix by the light's bearing and the ultrasonic range, the search
-// step's length, and each new noise source's seed. Worlds: worlds/iant.yaml with a
+// step's length, each new noise source's seed, and the avoidance's two choices. Worlds: worlds/iant.yaml with a
 // scripted controller, one or a few robots, seconds of simulated time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -385,6 +386,74 @@ TEST(IantMotion, EachNewNoiseSourceFollowsItsSeed) {
     EXPECT_FALSE(a == b) << set << ": another seed must change it";
     EXPECT_FALSE(a == RunProbe({"robot.motor.turn_efficiency=0.8"}, 1)) << set << ": the source must have an effect";
   }
+}
+
+// Tests robot.obstacles_past_goal: a target 0.2 m inside the fence lies within the
+// avoidance distance (0.45 m) of it. Turning from every obstacle (avoid, the default),
+// the robot never gets there in 40 s; ignoring one farther than the goal, it arrives
+// in the time the 1.8 m take at 16.3 cm/s (11 s) and a little more.
+TEST(IantAvoidance, ATargetNearTheFenceIsReachedOnlyIfObstaclesPastTheGoalAreIgnored) {
+  for (const bool ignore : {false, true}) {
+    ScriptedIant p(1, {std::string("robot.obstacles_past_goal=") + (ignore ? "ignore" : "avoid")});
+    double arrived_s = -1;
+    p.script.arrived = [&](int, const Observation& o) {
+      if (arrived_s < 0) arrived_s = o.time_s;
+    };
+    p.script.search_step = [&](int, const Observation&) { return SearchAction{false, false, 0, false}; };
+    auto sim = p.Sim();
+    sim->Place(0, 3.0, 0.3, 0.0);
+    sim->SendTo(0, Vec2(4.8, 0.3));
+    for (int k = 0; k < 400 && arrived_s < 0; ++k) sim->Step();
+    if (ignore) {
+      EXPECT_GT(arrived_s, 0) << "the robot must reach the target";
+      EXPECT_LT(arrived_s, 15.0);
+      EXPECT_NEAR(Xy(sim->RootPose(0)).x(), 4.8, 0.06);
+    } else {
+      EXPECT_LT(arrived_s, 0) << "turning from the fence, the robot must not reach a target inside its avoidance distance";
+      EXPECT_GT(sim->metrics().avoid_periods, 20);
+    }
+  }
+}
+
+// Tests robot.search_after_avoid: robot 0 searches straight towards robot 1, parked
+// 1.2 m ahead. Resuming (the default), every step after the avoidance turns is still
+// along +x, so it keeps coming back to avoid; adopting, the search goes on along the
+// heading the turn left (at least 30 degrees off +x: the range's side rays at +-30
+// degrees must clear 0.45 m), and it avoids for far fewer periods.
+TEST(IantAvoidance, ASearchAdoptsTheHeadingAnAvoidanceTurnLeftOnlyWhenAskedTo) {
+  long avoided[2] = {0, 0};
+  for (const bool adopt : {false, true}) {
+    ScriptedIant p(2, {std::string("robot.search_after_avoid=") + (adopt ? "adopt" : "resume")});
+    std::vector<double> headings;
+    bool first = true;
+    p.script.search_step = [&](int i, const Observation& o) {
+      if (i != 0) return SearchAction{false, false, 0, false};
+      if (first) {  // face +x, then step straight on
+        first = false;
+        return SearchAction{false, true, -o.heading_est_rad, true};
+      }
+      headings.push_back(o.heading_est_rad);
+      return SearchAction{false, false, 0, true};
+    };
+    auto sim = p.Sim();
+    sim->Place(0, -1.0, 1.0, 0.0);
+    sim->Place(1, 0.2, 1.0, 0.0);
+    sim->Script(1, 0.0, 0.0);
+    sim->SendTo(0, Vec2(-1.0, 1.0));
+    for (int k = 0; k < 300; ++k) sim->Step();
+    ASSERT_GT(headings.size(), 10u);
+    double off_max = 0;
+    for (double h : headings) off_max = std::max(off_max, std::fabs(WrapAngle(h)));
+    if (adopt) {
+      EXPECT_GT(off_max, 30 * kDeg) << "the search must go on along the heading the avoidance left";
+    } else {
+      EXPECT_LT(off_max, 1e-9) << "resuming, the search heading must stay +x";
+    }
+    avoided[adopt ? 1 : 0] = sim->metrics().avoid_periods;
+  }
+  EXPECT_GT(avoided[0], 0);
+  EXPECT_GT(avoided[1], 0);
+  EXPECT_LT(avoided[1] * 3, avoided[0]);
 }
 
 }  // namespace
