@@ -63,7 +63,8 @@ sensing:
     hfov_deg: 62                 # choice (not recorded); the URDF mounts it 0.20 m up, 0.24 m ahead, looking down
     rate_hz: 10                  # choice (frame rate not recorded)
     decimate: 2
-    exposure_s: 0.02             # choice: 1/50 s, motion blur along the image motion
+    exposure_s: 0.005            # fitted with defocus_px to the lab's detection probabilities (docs/iant-world.md)
+    defocus_px: 4.45             # fitted: a fixed-focus phone camera 0.2 m above the floor (Gaussian spread, px)
     noise_sigma: 2               # choice: read noise, grey levels
     shot_sigma: 6                # choice: shot noise at white, grey levels
     light_amplitude: 0.2         # choice: 20% brightness variation across the floor (overhead lights)

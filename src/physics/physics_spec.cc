@@ -67,6 +67,7 @@ const std::vector<NumberKey>& NumberKeys() {
       {"sensing", "camera.decimate", "", 1, 8, false, 1, &PhysicsSpec::camera_decimate, "the tag detector's quad decimation (1 finds smaller tags, 2 is faster)"},
       {"sensing", "camera.noise_sigma", "grey levels", 0, 255, false, 1, &PhysicsSpec::camera_noise_sigma, "sd of Gaussian noise added to each pixel of each frame"},
       {"sensing", "camera.exposure_s", "s", 0, 0.5, false, 1, &PhysicsSpec::camera_exposure_s, "exposure time, ending at the frame's instant: the frame is blurred along the floor's image motion from the robot's true velocity (0: no blur)"},
+      {"sensing", "camera.defocus_px", "px", 0, 20, false, 1, &PhysicsSpec::camera_defocus_px, "defocus: the lens's Gaussian point spread (its sd) where tags lie in the image (0: sharp)"},
       {"sensing", "camera.shot_sigma", "grey levels", 0, 255, false, 1, &PhysicsSpec::camera_shot_sigma, "shot noise: sd at white (255), growing as the square root of the grey level, with camera.noise_sigma added in quadrature"},
       {"sensing", "camera.light_amplitude", "", 0, 1, false, 1, &PhysicsSpec::camera_light_amplitude, "sd of the relative gain of a smooth seeded brightness field over the floor (light falloff, exposure and gain; 0: uniform)"},
       {"sensing", "camera.light_scale_m", "m", 0.01, 1000, false, 1, &PhysicsSpec::camera_light_scale_m, "length scale of the brightness field"},

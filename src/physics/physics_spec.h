@@ -100,6 +100,7 @@ struct PhysicsSpec {
   // The camera's exposure (docs/iant-world.md, "The camera"); each 0 = off (today's image).
   double camera_exposure_s = 0.0;        ///< exposure time: motion blur along the floor's image motion
   double camera_shot_sigma = 0.0;        ///< shot noise, grey levels at white (sd grows as sqrt(grey / 255))
+  double camera_defocus_px = 0.0;        ///< sd of the lens's Gaussian point spread, px (defocus)
   double camera_light_amplitude = 0.0;   ///< sd of the relative gain of the brightness field over the floor
   double camera_light_scale_m = 2.0;     ///< the brightness field's length scale
   long long camera_light_seed = 1;       ///< the brightness field's seed (one field per world)

@@ -177,6 +177,41 @@ void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int he
   }
 }
 
+void Defocus(std::vector<float>& grey, int width, int height, double sigma_px, const PixelBox& box,
+             std::vector<float>& scratch) {
+  if (sigma_px <= 0 || box.x1 <= box.x0 || box.y1 <= box.y0) return;
+  const int r = static_cast<int>(std::ceil(3 * sigma_px));
+  std::vector<float> k(static_cast<std::size_t>(2 * r + 1));
+  float sum = 0;
+  for (int d = -r; d <= r; ++d) sum += k[static_cast<std::size_t>(d + r)] = static_cast<float>(std::exp(-0.5 * d * d / (sigma_px * sigma_px)));
+  for (float& v : k) v /= sum;
+  // Rows first, over the box grown by the kernel's reach in y (the columns' pass reads them).
+  const int y0 = std::max(0, box.y0 - r), y1 = std::min(height, box.y1 + r);
+  const int bw = box.x1 - box.x0;
+  scratch.assign(static_cast<std::size_t>(bw) * (y1 - y0), 0.0f);
+  for (int j = y0; j < y1; ++j) {
+    const float* row = grey.data() + static_cast<std::size_t>(j) * width;
+    float* o = scratch.data() + static_cast<std::size_t>(j - y0) * bw;
+    for (int i = box.x0; i < box.x1; ++i) {
+      float v = 0;
+      for (int d = -r; d <= r; ++d) v += k[static_cast<std::size_t>(d + r)] * row[std::clamp(i + d, 0, width - 1)];
+      o[i - box.x0] = v;
+    }
+  }
+  // Columns, from the row pass (rows outside it, beyond the image, repeat the edge).
+  for (int j = box.y0; j < box.y1; ++j) {
+    float* row = grey.data() + static_cast<std::size_t>(j) * width;
+    for (int i = box.x0; i < box.x1; ++i) {
+      float v = 0;
+      for (int d = -r; d <= r; ++d) {
+        const int jj = std::clamp(j + d, y0, y1 - 1);
+        v += k[static_cast<std::size_t>(d + r)] * scratch[static_cast<std::size_t>(jj - y0) * bw + (i - box.x0)];
+      }
+      row[i] = v;
+    }
+  }
+}
+
 BrightnessField::BrightnessField(double amplitude, double scale_m, std::uint64_t seed) : amplitude_(amplitude) {
   Rng rng(seed);
   for (int k = 0; k < 32; ++k) {
@@ -220,6 +255,10 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
   } else {
     renderer.Render(state, cam, out, 1);
     work.assign(out.pixels.begin(), out.pixels.end());
+  }
+  if (o.defocus_px > 0) {
+    std::vector<float> scratch;
+    Defocus(work, w, h, o.defocus_px, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), scratch);
   }
   if (o.light) ApplyGain(*o.light, cam, work);
   const double read2 = o.noise_sigma * o.noise_sigma, shot2 = o.shot_sigma * o.shot_sigma / 255.0;

@@ -96,6 +96,12 @@ class BrightnessField {
 /// field's length scale is far above the camera's footprint).
 void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey);
 
+/// Defocus by filtering: a separable Gaussian point spread of sd `sigma_px` applied to
+/// `grey` (width x height) at the pixels of `box` (neighbours read from the whole image,
+/// its edge repeated); elsewhere unchanged. `scratch` is working space.
+void Defocus(std::vector<float>& grey, int width, int height, double sigma_px, const PixelBox& box,
+             std::vector<float>& scratch);
+
 class Renderer;
 
 /// The exposure pass's settings (sensing.camera.* keys; each 0 / null = off).
@@ -105,11 +111,12 @@ struct ExposureOptions {
   double tag_size_m = 0.05; ///< side of a tag (where the blur is computed)
   double noise_sigma = 0;   ///< read noise, grey levels
   double shot_sigma = 0;    ///< shot noise at white, grey levels (sd grows as sqrt(grey / 255))
+  double defocus_px = 0;    ///< sd of the lens's Gaussian point spread on the floor's image (defocus), px
   const BrightnessField* light = nullptr;
 };
 
 /// One exposed grey frame of `state` from `cam` moving with twist `t`: rendered (with the
-/// blur's margin), blurred along the motion where tags lie (TagPixels), multiplied by the brightness field, noise
+/// blur's margin), blurred along the motion where tags lie (TagPixels), defocused there, multiplied by the brightness field, noise
 /// added (a normal draw from `noise` per pixel when any noise is on), rounded to 0..255
 /// into `out`. `work` is scratch space kept between frames.
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,

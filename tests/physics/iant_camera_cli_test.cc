@@ -34,6 +34,8 @@ TEST(CameraCli, ValidateRefusesBadCameraKeysAtTheirLine) {
       {"  camera:\n    exposure_s: 0.6\n", 2, "<= 0.5"},
       {"  camera:\n    exposure_s: fast\n", 2, "exposure_s"},
       {"  camera:\n    shot_sigma: -1\n", 2, "must be >= 0"},
+      {"  camera:\n    defocus_px: -0.5\n", 2, "must be >= 0"},
+      {"  camera:\n    defocus_px: 25\n", 2, "<= 20"},
       {"  camera:\n    light_amplitude: 1.5\n", 2, "<= 1"},
       {"  camera:\n    light_scale_m: 0\n", 2, "must be >= 0.01"},
       {"  camera:\n    light_seed: -4\n", 2, "must be >= 0"},

@@ -1,8 +1,9 @@
 // The iAnt's camera (issue 15, "Tags as the robot saw them"): motion blur made by
 // filtering the rendered frame matches blur made by averaging rendered sub-frames; a
 // moving robot decodes a tag less often as its blur grows and never one it cannot
-// resolve (too small in pixels, or smeared over more than its own width); the
-// brightness field follows its seed. Renders at the iAnt's 352 x 288.
+// resolve (too small in pixels, or smeared over more than its own width); defocus
+// spreads a point as its Gaussian and lowers decoding as it grows; the brightness
+// field follows its seed. Renders at the iAnt's 352 x 288.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -156,7 +157,7 @@ TEST(CameraBlur, FilteringMatchesAveragedSubFrames) {
 // m long, 21 frames, two lateral offsets) at `v` m/s and `w` rad/s with this exposure:
 // the share of frames with the black square wholly in view in which it was decoded.
 double DecodeFraction(Renderer& renderer, vision::TagDetector& detector, double exposure_s, double v, double w,
-                      double height = 0.20) {
+                      double height = 0.20, double defocus_px = 0) {
   const Eigen::Isometry3d X_WT = FloorPose(0, 0, 0.3);
   SceneState state;
   state.tags.push_back({X_WT, 42});
@@ -172,6 +173,7 @@ double DecodeFraction(Renderer& renderer, vision::TagDetector& detector, double 
       ExposureOptions o;
       o.exposure_s = exposure_s;
       o.plane_z = kThick;
+      o.defocus_px = defocus_px;
       Rng unused(1);
       ExposeFrame(renderer, state, cam, Drive(x, y, 0.24, v, w), o, unused, frame, work);
       const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};
@@ -238,6 +240,62 @@ TEST(CameraBlur, NeverDecodesATagItCannotResolve) {
     EXPECT_EQ(DecodeFraction(renderer, detector, e_drive, 0.163, 0), 0.0);
     EXPECT_EQ(DecodeFraction(renderer, detector, e_turn, 0, 2.0), 0.0);
   }
+}
+
+// Tests Defocus against its model: one bright pixel spreads into a Gaussian whose sd
+// per axis is the point spread's (within 2%: the kernel is cut at 3 sd and sampled at
+// whole pixels), its sum is kept (within 0.3%, the cut tails), and pixels outside the
+// box are left as they were.
+TEST(CameraDefocus, APointSpreadsIntoAGaussianOfItsSd) {
+  const int w = 64, h = 48;
+  for (double sigma : {1.0, 2.5, 4.0}) {
+    SCOPED_TRACE(sigma);
+    std::vector<float> grey(static_cast<std::size_t>(w) * h, 0.0f), scratch;
+    grey[static_cast<std::size_t>(24) * w + 30] = 1000.0f;
+    grey[static_cast<std::size_t>(2) * w + 2] = 7.0f;  // outside the box
+    Defocus(grey, w, h, sigma, PixelBox{10, 6, 50, 42}, scratch);
+    EXPECT_EQ(grey[static_cast<std::size_t>(2) * w + 2], 7.0f);
+    double sum = 0, sx = 0, sy = 0, sxx = 0, syy = 0;
+    for (int j = 6; j < 42; ++j) {
+      for (int i = 10; i < 50; ++i) {
+        const double v = grey[static_cast<std::size_t>(j) * w + i];
+        sum += v, sx += v * i, sy += v * j, sxx += v * i * i, syy += v * j * j;
+      }
+    }
+    EXPECT_NEAR(sum, 1000.0, 3.0);
+    EXPECT_NEAR(sx / sum, 30.0, 1e-3);
+    EXPECT_NEAR(sy / sum, 24.0, 1e-3);
+    EXPECT_NEAR(std::sqrt(sxx / sum - (sx / sum) * (sx / sum)), sigma, 0.02 * sigma);
+    EXPECT_NEAR(std::sqrt(syy / sum - (sy / sum) * (sy / sum)), sigma, 0.02 * sigma);
+  }
+}
+
+// Tests that a camera at rest decodes a tag in a share of frames that does not grow as
+// its defocus grows (0 to 8 px against the black square's 7.4 px cells) and is zero at
+// the largest.
+TEST(CameraDefocus, ACameraAtRestDecodesLessAsItsDefocusGrows) {
+  REQUIRE_OFFSCREEN();
+  const SceneDesc scene = Scene();
+  Renderer renderer(scene);
+  vision::DetectorOptions options;
+  options.decimate = 2;  // as the worlds detect (sensing.camera.decimate)
+  vision::TagDetector detector(options);
+  double last = 1.0;
+  std::string seen;
+  for (double sigma : {0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0}) {
+    const double f = DecodeFraction(renderer, detector, 0.0, 0.0, 0.0, 0.20, sigma);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %.1f px: %.3f", sigma, f);
+    seen += buf;
+    ASSERT_GE(f, 0) << "the tag was never whole in view";
+    EXPECT_LE(f, last) << seen;
+    last = f;
+    if (sigma == 0.0) {
+      EXPECT_GT(f, 0.9) << seen;
+    }
+  }
+  EXPECT_EQ(last, 0.0) << seen;
+  std::printf("decode fractions:%s\n", seen.c_str());
 }
 
 // Tests that the brightness field is the same for the same seed and another for

@@ -83,6 +83,7 @@ void CameraDetector::Expose(int i, long period, const render::CameraView& cam) {
   o.tag_size_m = spec_.tag.size_m;
   o.noise_sigma = spec_.camera_noise_sigma;
   o.shot_sigma = spec_.camera_shot_sigma;
+  o.defocus_px = spec_.camera_defocus_px;
   o.light = light_.get();
   // Noise from one stream per robot and frame, so skipping a frame (gating) moves no other draw.
   Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period)));
@@ -115,7 +116,8 @@ void CameraDetector::TakeFrame(int i, long period) {
   const auto t0 = timing ? Clock::now() : Clock::time_point{};
   const render::CameraView cam = DownCameraView(spec_, world_, i);
   const Eigen::Isometry3d& X_WC = cam.X_WC;
-  const bool exposed = spec_.camera_exposure_s > 0 || light_ || spec_.camera_shot_sigma > 0;
+  const bool exposed =
+      spec_.camera_exposure_s > 0 || light_ || spec_.camera_shot_sigma > 0 || spec_.camera_defocus_px > 0;
   if (exposed) {
     Expose(i, period, cam);
   } else {
