@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -185,33 +186,53 @@ double DecodeFraction(Renderer& renderer, vision::TagDetector& detector, double 
   return whole == 0 ? -1 : static_cast<double>(decoded) / whole;
 }
 
+// The scene, its renderer and the tag detector as the worlds detect (decimation 2).
+vision::DetectorOptions WorldDetection() {
+  vision::DetectorOptions options;
+  options.decimate = 2;  // sensing.camera.decimate
+  return options;
+}
+struct Rig {
+  SceneDesc scene = Scene();
+  Renderer renderer{scene};
+  vision::TagDetector detector{WorldDetection()};
+};
+
+// Expects the decoded share `fraction(x)` over the increasing `xs` (the first 0: a sharp
+// image) to start above 0.9, never grow and end at 0; returns and prints what it saw,
+// each x and share through `format`.
+std::string ExpectDecodingFallsToZero(const std::vector<double>& xs, const char* format,
+                                      const std::function<double(double)>& fraction) {
+  double last = 1.0;
+  std::string seen;
+  for (double x : xs) {
+    const double f = fraction(x);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, x, f);
+    seen += buf;
+    EXPECT_GE(f, 0) << "the tag was never whole in view";
+    EXPECT_LE(f, last) << seen;
+    last = f;
+    if (x == xs.front()) {
+      EXPECT_GT(f, 0.9) << seen;
+    }
+  }
+  EXPECT_EQ(last, 0.0) << seen;
+  std::printf("decode fractions:%s\n", seen.c_str());
+  return seen;
+}
+
 // Tests that a robot driving across a fixed tag at the iAnt's 16.3 cm/s decodes it in a
 // share of frames that does not grow as the exposure grows (0 to 0.3 s: blur 0 to
 // about 71 px against the black square's 59 px) and is zero at the longest exposures.
 TEST(CameraBlur, AMovingRobotDecodesLessAsBlurGrows) {
   REQUIRE_OFFSCREEN();
-  const SceneDesc scene = Scene();
-  Renderer renderer(scene);
-  vision::DetectorOptions options;
-  options.decimate = 2;  // as the worlds detect (sensing.camera.decimate)
-  vision::TagDetector detector(options);
-  double last = 1.0;
-  std::string seen;
-  for (double e : {0.0, 1.0 / 60, 1.0 / 30, 0.05, 1.0 / 15, 0.1, 0.3}) {
-    const double f = DecodeFraction(renderer, detector, e, 0.163, 0);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " %.4f s: %.3f", e, f);
-    seen += buf;
-    ASSERT_GE(f, 0) << "the tag was never whole in view";
-    EXPECT_LE(f, last) << seen;
-    last = f;
-    if (e == 0.0) {
-      EXPECT_GT(f, 0.9) << seen;
-    }
-  }
-  EXPECT_EQ(last, 0.0) << seen;
+  Rig rig;
+  Renderer& renderer = rig.renderer;
+  vision::TagDetector& detector = rig.detector;
+  const std::string seen = ExpectDecodingFallsToZero({0.0, 1.0 / 60, 1.0 / 30, 0.05, 1.0 / 15, 0.1, 0.3}, " %.4f s: %.3f",
+                                                     [&](double e) { return DecodeFraction(renderer, detector, e, 0.163, 0); });
   RecordProperty("decode_fractions", seen);
-  std::printf("decode fractions:%s\n", seen.c_str());
 }
 
 // Tests that a tag the camera cannot resolve is never decoded: its black square under
@@ -219,11 +240,9 @@ TEST(CameraBlur, AMovingRobotDecodesLessAsBlurGrows) {
 // than its own width by a drive or a turn during the exposure.
 TEST(CameraBlur, NeverDecodesATagItCannotResolve) {
   REQUIRE_OFFSCREEN();
-  const SceneDesc scene = Scene();
-  Renderer renderer(scene);
-  vision::DetectorOptions options;
-  options.decimate = 2;  // as the worlds detect (sensing.camera.decimate)
-  vision::TagDetector detector(options);
+  Rig rig;
+  Renderer& renderer = rig.renderer;
+  vision::TagDetector& detector = rig.detector;
   // The same drive decodes it when sharp and near.
   EXPECT_GT(DecodeFraction(renderer, detector, 0.0, 0.163, 0), 0.9);
   const double fx = Down(0, 0, 0).K.fx();
@@ -275,27 +294,11 @@ TEST(CameraDefocus, APointSpreadsIntoAGaussianOfItsSd) {
 // the largest.
 TEST(CameraDefocus, ACameraAtRestDecodesLessAsItsDefocusGrows) {
   REQUIRE_OFFSCREEN();
-  const SceneDesc scene = Scene();
-  Renderer renderer(scene);
-  vision::DetectorOptions options;
-  options.decimate = 2;  // as the worlds detect (sensing.camera.decimate)
-  vision::TagDetector detector(options);
-  double last = 1.0;
-  std::string seen;
-  for (double sigma : {0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0}) {
-    const double f = DecodeFraction(renderer, detector, 0.0, 0.0, 0.0, 0.20, sigma);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " %.1f px: %.3f", sigma, f);
-    seen += buf;
-    ASSERT_GE(f, 0) << "the tag was never whole in view";
-    EXPECT_LE(f, last) << seen;
-    last = f;
-    if (sigma == 0.0) {
-      EXPECT_GT(f, 0.9) << seen;
-    }
-  }
-  EXPECT_EQ(last, 0.0) << seen;
-  std::printf("decode fractions:%s\n", seen.c_str());
+  Rig rig;
+  Renderer& renderer = rig.renderer;
+  vision::TagDetector& detector = rig.detector;
+  ExpectDecodingFallsToZero({0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0}, " %.1f px: %.3f",
+                            [&](double sigma) { return DecodeFraction(renderer, detector, 0.0, 0.0, 0.0, 0.20, sigma); });
 }
 
 // Tests that the brightness field is the same for the same seed and another for
