@@ -49,7 +49,7 @@ robot:
   search_after_avoid: adopt      # choice: once an avoidance turn clears the way, search on along the new heading
   obstacles_past_goal: ignore    # choice: an echo farther than the goal (or the step's end) is not in the way
   motor:
-    speed_sd: 0.05               # choice: 5% robot-to-robot spread of true speed (motors, treads)
+    speed_sd: 0.16               # fitted (to the lab's localisation slope): robot-to-robot spread of true over assumed speed
     imbalance_sd: 0.03           # choice: 3% left/right difference per robot
     sag_per_h: 0.1               # choice: 10% of the speed lost over the hour's battery discharge
     turn_efficiency: 0.8         # choice: treads scrub in a turn in place and achieve 80% of it
@@ -63,8 +63,8 @@ sensing:
     hfov_deg: 62                 # choice (not recorded); the URDF mounts it 0.20 m up, 0.24 m ahead, looking down
     rate_hz: 10                  # choice (frame rate not recorded)
     decimate: 2
-    exposure_s: 0.005            # fitted with defocus_px to the lab's detection probabilities (docs/iant-world.md)
-    defocus_px: 4.45             # fitted: a fixed-focus phone camera 0.2 m above the floor (Gaussian spread, px)
+    exposure_s: 0.002            # fitted with defocus_px to the lab's detection probabilities (docs/iant-world.md)
+    defocus_px: 4.53             # fitted: a fixed-focus phone camera 0.2 m above the floor (Gaussian spread, px)
     noise_sigma: 2               # choice: read noise, grey levels
     shot_sigma: 6                # choice: shot noise at white, grey levels
     light_amplitude: 0.2         # choice: 20% brightness variation across the floor (overhead lights)
@@ -74,8 +74,8 @@ sensing:
   compass:
     sigma_deg: 0.5               # choice: HMC6352 noise after its 4 internal readings (IANT.md: error not found)
     bias_sigma_deg: 0            # a constant offset is in the deviation's calibration residual below
-    deviation1_sd_deg: 2.0       # choice: one-cycle residual of a one/two-rotation calibration (hard iron)
-    deviation2_sd_deg: 1.0       # choice: two-cycle residual (soft iron)
+    deviation1_sd_deg: 5.0       # fitted with speed_sd: one-cycle residual of a one/two-rotation calibration (hard iron)
+    deviation2_sd_deg: 2.5       # fitted with speed_sd: two-cycle residual (soft iron)
     resolution_deg: 0.1          # IANT.md: HMC6352, 0.1 degree
   nest_fix:
     method: light_range          # IANT.md: nest light's bearing by the compass + ultrasonic range
