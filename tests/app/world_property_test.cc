@@ -58,6 +58,7 @@ const std::map<std::string, std::set<std::string>>& Legal() {
       {"sensing.camera.noise_sigma", {"0", "1e-300"}},
       {"sensing.camera.exposure_s", {"0", "1e-300"}},
       {"sensing.camera.shot_sigma", {"0", "1e-300"}},
+      {"sensing.camera.defocus_px", {"0", "1e-300"}},
       {"sensing.camera.light_amplitude", {"0", "1e-300"}},
       {"sensing.camera.light_seed", {"0"}},
       {"sensing.footprint.miss_rate", {"0", "1e-300"}},
