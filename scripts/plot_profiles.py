@@ -2,7 +2,10 @@
 """The lab's error profiles of a physics world against the lab's lines (docs/iant-world.md).
 
 Usage: plot_profiles.py EVALUATE.json OUT.png [TITLE]
-EVALUATE.json is the output of `formica evaluate --format json` on a physics world. Two
+       plot_profiles.py COMPARE/emergent.json#PARAMS/WORLD OUT.png [TITLE]
+EVALUATE.json is the output of `formica evaluate --format json` on a physics world; or
+`formica compare`'s emergent.json with the parameter set's and the world's labels (as
+in its tables) after '#'. Two
 panels (localisation error, travel error): the measured sd per axis in each 1 m bin of
 distance from the nest, at the bin's middle, with a 95% interval for an sd from n
 normal errors (chi-square quantiles by the Wilson-Hilferty approximation), bins with
@@ -64,7 +67,16 @@ def panel(ax, bins, name, title):
 
 
 def main(path, out, title=""):
-    e = json.load(open(path))["emergent"]
+    path, _, pick = path.partition("#")
+    data = json.load(open(path))
+    if pick:
+        params, _, world = pick.partition("/")
+        if params not in data or world not in data[params]:
+            sys.exit(f"{path}: no '{params}/{world}' (has: " +
+                     ", ".join(f"{p}/{w}" for p in data for w in data[p]) + ")")
+        e = data[params][world]
+    else:
+        e = data["emergent"]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     panel(axes[0], e["localisation_error"], "localisation_error", "localisation error (find: estimated - true)")
     panel(axes[1], e["travel_error"], "travel_error", "travel error (arrival: true - target)")
