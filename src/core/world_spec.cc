@@ -45,9 +45,44 @@ std::vector<KeyDoc> WorldKeys() {
       {"errors.positional_sigma_m", "number", "m", "0",
        "positional error sigma in metres (converted with the cell size); not with _cells"},
       {"errors.detection_miss_rate", "number", "probability", "0",
-       "chance to miss a resource, per search step and per neighbour, in [0, 1)"},
+       "chance to miss a resource, per search step and per neighbour (unless errors.neighbour_miss_rate), in [0, 1)"},
+      {"errors.neighbour_miss_rate", "number", "probability", "errors.detection_miss_rate",
+       "chance to miss each neighbour in a count, in [0, 1) (grid)"},
+      {"errors.localisation.slope", "[x, y]", "m/m", "[0, 0]",
+       "measured model: where a find is recorded, sd per axis max(slope d + intercept_m, 0), d its distance from the nest (grid; not with a sigma)"},
+      {"errors.localisation.intercept_m", "[x, y]", "m", "[0, 0]", "the localisation model's intercepts"},
+      {"errors.travel.slope", "[x, y]", "m/m", "[0, 0]",
+       "measured model: where a trip to a remembered place ends, sd per axis as errors.localisation, d the target's distance (grid; not with a sigma)"},
+      {"errors.travel.intercept_m", "[x, y]", "m", "[0, 0]", "the travel model's intercepts"},
   };
 }
+
+namespace {
+
+// Reads `[x, y]` of finite numbers into out[0], out[1]; `non_negative`: each >= 0.
+void ReadPair(const ConfigNode& n, bool non_negative, const char* why_negative, double out[2]) {
+  if (!n.IsSequence() || n.Elements().size() != 2) n.Fail("must be a list of two numbers [x, y]");
+  const std::vector<ConfigNode> e = n.Elements();
+  for (int a = 0; a < 2; ++a) {
+    const double v = e[static_cast<std::size_t>(a)].AsDouble();
+    if (non_negative && v < 0) e[static_cast<std::size_t>(a)].Fail(std::string("must be >= 0 (got ") + FormatDouble(v) + "): " + why_negative);
+    if (std::fabs(v) > 1e3) e[static_cast<std::size_t>(a)].Fail("must be within [-1000, 1000] (got " + FormatDouble(v) + ")");
+    out[a] = v;
+  }
+}
+
+// Reads errors.localisation or errors.travel: {slope: [x, y], intercept_m: [x, y]}.
+void ReadDistanceError(const ConfigNode& m, DistanceError& out, Diagnostics& problems) {
+  m.RequireMap();
+  m.ExpectKeys({"slope", "intercept_m"});
+  problems.Try([&] {
+    ReadPair(m.Child("slope"), true, "an error that shrinks with distance from the nest is not a model of drift", out.slope);
+  });
+  problems.Try([&] { ReadPair(m.Child("intercept_m"), false, "", out.intercept_m); });
+  out.on = true;
+}
+
+}  // namespace
 
 WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   WorldSpec w;
@@ -225,7 +260,8 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   problems.Try([&] {
     auto er = root.Find("errors");
     if (!er) return;
-    er->ExpectKeys({"positional_sigma_cells", "positional_sigma_m", "detection_miss_rate"});
+    er->ExpectKeys({"positional_sigma_cells", "positional_sigma_m", "detection_miss_rate", "neighbour_miss_rate",
+                    "localisation", "travel"});
     // Both readings written: an override of one replaces the file's other (as for the
     // evaluation length); both in the file (or both overridden) is an error.
     bool use_cells = true, use_metres = true;
@@ -267,6 +303,33 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
         const double v = d->AsDouble();
         if (v < 0 || v >= 1) d->Fail("must be in [0, 1) (got " + FormatDouble(v) + ")");
         w.errors.detection_miss_rate = v;
+      }
+    });
+    problems.Try([&] {
+      if (auto d = er->Find("neighbour_miss_rate")) {
+        const double v = d->AsDouble();
+        if (v < 0 || v >= 1) d->Fail("must be in [0, 1) (got " + FormatDouble(v) + ")");
+        w.errors.neighbour_miss_rate = v;
+        w.errors.neighbour_miss_given = true;
+      }
+    });
+    for (const char* model : {"localisation", "travel"}) {
+      problems.Try([&] {
+        if (auto m = er->Find(model)) {
+          ReadDistanceError(*m, std::string(model) == "localisation" ? w.errors.localisation : w.errors.travel,
+                            problems);
+        }
+      });
+    }
+    // The measured model replaces the σ: both at once would perturb twice.
+    problems.Try([&] {
+      if (!w.errors.localisation.on && !w.errors.travel.on) return;
+      if (w.errors.positional_sigma_cells <= 0) return;
+      for (const char* key : {"positional_sigma_cells", "positional_sigma_m"}) {
+        if (auto s = er->Find(key)) {
+          s->Fail("a positional sigma above 0 cannot be combined with errors.localisation or errors.travel (the "
+                  "measured model replaces it); set it to 0 or remove the models");
+        }
       }
     });
   });

@@ -2,6 +2,7 @@
 /// @file
 /// The world description: loaded and validated once, never changed afterwards.
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -18,12 +19,32 @@ class EngineData;
 class Registry;
 
 /// Injected error models (docs/model.md §3). Both σ readings are kept explicit.
+/// A distance-dependent Gaussian error (the lab's measured model, IANT.md): per axis
+/// a = 0 (x), 1 (y), sd = max(slope[a] * d + intercept_m[a], 0) m at a distance d m
+/// from the nest centre.
+struct DistanceError {
+  bool on = false;
+  double slope[2] = {0, 0};        ///< m of sd per m of distance, >= 0
+  double intercept_m[2] = {0, 0};  ///< m (negative: no error below the root)
+  double Sd(int axis, double distance_m) const {
+    return std::max(slope[axis] * distance_m + intercept_m[axis], 0.0);
+  }
+};
+
 struct ErrorSpec {
   /// How the positional σ was given in the file.
   enum class SigmaReading { kCells, kMetres };
   SigmaReading sigma_reading = SigmaReading::kCells;
   double positional_sigma_cells = 0.0;  ///< Gaussian σ per axis, in cells (derived if given in m)
   double detection_miss_rate = 0.0;     ///< d_e in [0, 1)
+  /// The lab's measured model (grid only; not with a σ above 0): where a find is
+  /// recorded (`errors.localisation`) and where a trip to a remembered place ends
+  /// (`errors.travel`), each by the distance of the find or the target from the nest.
+  DistanceError localisation, travel;
+  bool neighbour_miss_given = false;  ///< errors.neighbour_miss_rate given
+  double neighbour_miss_rate = 0.0;   ///< in [0, 1)
+  /// The chance to miss each neighbour in a count: its own key, else d_e (the study's).
+  double NeighbourMissRate() const { return neighbour_miss_given ? neighbour_miss_rate : detection_miss_rate; }
 };
 
 /// An immutable world description. The plug-in pointers refer into the Registry

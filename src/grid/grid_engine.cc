@@ -30,6 +30,7 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
       half_m_(0.5 * world.arena.size_m),
       sigma_cells_(world.errors.positional_sigma_cells),
       miss_rate_(world.errors.detection_miss_rate),
+      neighbour_miss_rate_(world.errors.NeighbourMissRate()),
       ticks_(TicksOf(world)),
       res_(static_cast<std::size_t>(arena_.cells) * static_cast<std::size_t>(arena_.cells), 0) {
   for (const Cell& c : layout.resources) res_[Index(c)] = 1;
@@ -100,12 +101,29 @@ Cell GridSim::Perturb(Cell c, double sigma, const ArenaGeometry& arena, Rng& rng
   return Cell{x, y};
 }
 
+Cell GridSim::PerturbByDistance(Cell c, const DistanceError& e, const ArenaGeometry& arena, Rng& rng) {
+  const double d = (arena.CellToWorld(c) - arena.CellToWorld(arena.nest)).norm();
+  const double sx = e.Sd(0, d) / arena.cell_m(), sy = e.Sd(1, d) / arena.cell_m();
+  if (sx <= 0 && sy <= 0) return c;
+  const double hi = arena.cells - 1;
+  auto one = [&](int v, double sigma) {
+    const double x = std::clamp(v + sigma * rng.Normal(), 0.0, hi);  // a draw per axis, even at sd 0
+    return static_cast<int>(RoundHalfAway(x));
+  };
+  const int x = one(c.x, sx);
+  const int y = one(c.y, sy);
+  return Cell{x, y};
+}
+
 void GridSim::SetTrip(int i, const Trip& trip) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   r.trip = trip.kind;
   r.target = arena_.WorldToCell(trip.target_W);
   // Positional error on the way out: pheromone and site-fidelity targets only.
-  if (trip.kind != TripKind::kUninformed) r.target = Perturb(r.target, sigma_cells_, arena_, noise_rng(i));
+  if (trip.kind != TripKind::kUninformed) {
+    r.target = world_.errors.travel.on ? PerturbByDistance(r.target, world_.errors.travel, arena_, noise_rng(i))
+                                       : Perturb(r.target, sigma_cells_, arena_, noise_rng(i));
+  }
 }
 
 void KennethWeights(int ax, int ay, double cum[5]) {
@@ -225,7 +243,7 @@ int GridSim::CountNeighbours(Cell centre, int robot) {
       if (sx == 0 && sy == 0) continue;  // the centre's resource was just taken
       const Cell n{centre.x + sx, centre.y + sy};
       if (!arena_.InGrid(n)) continue;
-      const bool detected = rng.Uniform() >= miss_rate_;
+      const bool detected = rng.Uniform() >= neighbour_miss_rate_;
       if (detected && res_[Index(n)]) ++c;
     }
   }
@@ -303,7 +321,10 @@ void GridSim::AtNest(int i) {
   if (r.carrying) {
     ++collected_;
     visit.neighbours = r.neighbours;
-    visit.found_W_est = arena_.CellToWorld(Perturb(r.found, sigma_cells_, arena_, noise_rng(i)));
+    const Cell recorded = world_.errors.localisation.on
+                              ? PerturbByDistance(r.found, world_.errors.localisation, arena_, noise_rng(i))
+                              : Perturb(r.found, sigma_cells_, arena_, noise_rng(i));
+    visit.found_W_est = arena_.CellToWorld(recorded);
     r.carrying = false;
   }
   SetTrip(i, team_->AtNest(i, Observe(r), visit));

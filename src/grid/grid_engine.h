@@ -75,8 +75,12 @@ class GridSim {
                           const EngineData* data = nullptr);
   /// A cell with positional error σ (cells) applied per axis: round(clip(x + N(0, σ))).
   static Cell Perturb(Cell c, double sigma_cells, const ArenaGeometry& arena, Rng& rng);
+  /// Perturbs `c` by the measured model `e` (errors.localisation or errors.travel) at
+  /// the distance of c's centre from the nest's: Perturb with each axis' own sd, in cells.
+  static Cell PerturbByDistance(Cell c, const DistanceError& e, const ArenaGeometry& arena, Rng& rng);
   /// Number of neighbours of `centre` (3x3 block, centre excluded) that hold a
-  /// resource and are detected, each in-grid cell drawing its own U(0,1) >= d_e.
+  /// resource and are detected, each in-grid cell drawing its own U(0,1) >= the
+  /// neighbour miss rate (errors.neighbour_miss_rate, else d_e).
   int CountNeighbours(Cell centre, int robot);
   /// The robot's own random streams (motion; sensor noise).
   Rng& motion_rng(int robot) { return motion_[static_cast<std::size_t>(robot)]; }
@@ -124,6 +128,7 @@ class GridSim {
   double cell_m_, half_m_;  // cell length and half the arena side, metres
   double sigma_cells_;
   double miss_rate_;
+  double neighbour_miss_rate_;  ///< errors.neighbour_miss_rate, else d_e
   long tick_ = 0;
   long ticks_;
   int collected_ = 0;

@@ -240,6 +240,18 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   Diagnostics problems;
   auto attempt = [&](const std::function<void()>& f) { problems.Try(f); };
 
+  // The grid's measured error model has no meaning here: a physics world's errors emerge.
+  if (auto er = root.Find("errors"); er && er->IsMap()) {
+    for (const char* key : {"localisation", "travel", "neighbour_miss_rate"}) {
+      attempt([&] {
+        if (auto n = er->Find(key)) {
+          n->Fail(std::string("errors.") + key + " is the grid's measured error model; the physics engine's "
+                  "errors emerge from its sensors (docs/iant-world.md)");
+        }
+      });
+    }
+  }
+
   // The sections and their sub-mappings accept only the keys listed.
   auto keys_of = [](const std::string& section, const std::string& sub) {
     std::vector<std::string> out;

@@ -1,5 +1,6 @@
 // Bad input as a hostile user gives it (issue 14): every problem is refused with
 // exit code 2 and names where it is (file:line, the --set override or the option).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -214,6 +215,43 @@ TEST(InputCli, AnOverrideOfOneSigmaReadingReplacesTheOther) {
   const fs::path exp = Write(dir / "e.yaml", "world: " + kGrid + "\nconditions:\n  - name: metres\n    set: {errors.positional_sigma_m: 0.45}\n");
   const Outcome v = RunFormica("validate " + exp.string(), dir);
   EXPECT_EQ(v.code, 0) << v.err;
+}
+
+// Tests that validate refuses the grid's measured error model where it is bad, with
+// exit 2 at the file:line of the bad value (issue 17): a negative slope, a list of the
+// wrong length, a sigma above 0 beside a model, and any of its keys in a physics world.
+TEST(InputCli, TheMeasuredErrorModelIsRefusedWhereBadAtItsLine) {
+  const fs::path dir = Scratch();
+  const std::string grid = Slurp(kGrid);  // its errors section is last
+  const int after = static_cast<int>(std::count(grid.begin(), grid.end(), '\n'));
+  struct Case {
+    std::string name, text;
+    int line;
+    std::string words;
+  };
+  const std::vector<Case> cases = {
+      {"slope", grid + "  localisation:\n    slope: [-0.1, 0.1]\n    intercept_m: [0, 0]\n", after + 2,
+       "errors.localisation.slope[0]: must be >= 0"},
+      {"length", grid + "  travel:\n    slope: [0.1, 0.1]\n    intercept_m: [0.05]\n", after + 3,
+       "errors.travel.intercept_m: must be a list of two numbers"},
+      {"sigma", "engine: grid\nerrors:\n  positional_sigma_cells: 2\n  travel: {slope: [0.1, 0.1], intercept_m: [0, 0]}\n", 3,
+       "cannot be combined"},
+      {"miss", grid + "  neighbour_miss_rate: 1.2\n", after + 1, "errors.neighbour_miss_rate: must be in [0, 1)"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string file = Write(dir / (c.name + ".yaml"), c.text).string();
+    formica::testing::ExpectValidateRefuses(dir, file, c.line, {c.words});
+  }
+  // The measured model is the grid's: the physics engine refuses it at its key.
+  std::string physics = Slurp(kPhysics);
+  const std::string at = "  detection_miss_rate: 0\n";
+  const std::size_t pos = physics.find(at);
+  ASSERT_NE(pos, std::string::npos);
+  physics.insert(pos + at.size(), "  neighbour_miss_rate: 0.5\n");
+  const int line = static_cast<int>(std::count(physics.begin(), physics.begin() + static_cast<long>(pos + at.size()), '\n')) + 1;
+  const std::string file = Write(dir / "physics.yaml", formica::testing::WithAbsoluteModel(physics)).string();
+  formica::testing::ExpectValidateRefuses(dir, file, line, {"errors.neighbour_miss_rate", "grid's measured error model"});
 }
 
 // Tests that validate says which kind it took each file as and why, and refuses

@@ -37,6 +37,8 @@ const std::map<std::string, std::set<std::string>>& Legal() {
       {"errors.positional_sigma_cells", {"0", "1e-300"}},
       {"errors.positional_sigma_m", {"0", "1e-300"}},
       {"errors.detection_miss_rate", {"0", "1e-300"}},
+      {"errors.neighbour_miss_rate", {"0", "1e-300"}},
+      {"physics:errors.neighbour_miss_rate", {}},  // the grid's measured model: refused by the physics engine
       {"layout.singles", {"0"}},
       {"layout.piles.count", {"0"}},  // a group of no piles
       {"physics.joint_erp", {"1e-300"}},
