@@ -257,6 +257,9 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
     work.assign(out.pixels.begin(), out.pixels.end());
   }
   if (o.defocus_px > 0) {
+    // Over the tags' box only: a black square's spread is cut at the box's edge, which
+    // lies beyond its white margin (0.5 cm, 7 px at 0.2 m) and 2 px, past 2 sd of a
+    // 4.5 px spread (under 3% of the contrast is lost there).
     std::vector<float> scratch;
     Defocus(work, w, h, o.defocus_px, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), scratch);
   }
