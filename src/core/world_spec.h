@@ -18,7 +18,6 @@ class Engine;
 class EngineData;
 class Registry;
 
-/// Injected error models (docs/model.md §3). Both σ readings are kept explicit.
 /// A distance-dependent Gaussian error (the lab's measured model, IANT.md): per axis
 /// a = 0 (x), 1 (y), sd = max(slope[a] * d + intercept_m[a], 0) m at a distance d m
 /// from the nest centre.
@@ -31,6 +30,7 @@ struct DistanceError {
   }
 };
 
+/// Injected error models (docs/model.md §3). Both σ readings are kept explicit.
 struct ErrorSpec {
   /// How the positional σ was given in the file.
   enum class SigmaReading { kCells, kMetres };
