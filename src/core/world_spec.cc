@@ -313,12 +313,9 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
         w.errors.neighbour_miss_given = true;
       }
     });
-    for (const char* model : {"localisation", "travel"}) {
+    for (const auto& [model, out] : {std::pair{"localisation", &w.errors.localisation}, std::pair{"travel", &w.errors.travel}}) {
       problems.Try([&] {
-        if (auto m = er->Find(model)) {
-          ReadDistanceError(*m, std::string(model) == "localisation" ? w.errors.localisation : w.errors.travel,
-                            problems);
-        }
+        if (auto m = er->Find(model)) ReadDistanceError(*m, *out, problems);
       });
     }
     // The measured model replaces the σ: both at once would perturb twice.

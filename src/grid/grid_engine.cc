@@ -89,30 +89,28 @@ void GridSim::SetHeading(GridRobot& r, double theta) {
 }
 
 
-Cell GridSim::Perturb(Cell c, double sigma, const ArenaGeometry& arena, Rng& rng) {
-  if (sigma <= 0) return c;
+namespace {
+// round(clip(c + sd * N(0, 1), 0, cells - 1)) per axis, x then y, a draw for each axis.
+Cell PerturbAxes(Cell c, double sd_x, double sd_y, const ArenaGeometry& arena, Rng& rng) {
   const double hi = arena.cells - 1;
-  auto one = [&](int v) {
-    const double x = std::clamp(v + rng.Normal(0.0, sigma), 0.0, hi);
+  auto one = [&](int v, double sd) {
+    const double x = std::clamp(v + rng.Normal(0.0, sd), 0.0, hi);
     return static_cast<int>(RoundHalfAway(x));
   };
-  const int x = one(c.x);
-  const int y = one(c.y);
+  const int x = one(c.x, sd_x);
+  const int y = one(c.y, sd_y);
   return Cell{x, y};
+}
+}  // namespace
+
+Cell GridSim::Perturb(Cell c, double sigma, const ArenaGeometry& arena, Rng& rng) {
+  return sigma <= 0 ? c : PerturbAxes(c, sigma, sigma, arena, rng);
 }
 
 Cell GridSim::PerturbByDistance(Cell c, const DistanceError& e, const ArenaGeometry& arena, Rng& rng) {
   const double d = (arena.CellToWorld(c) - arena.CellToWorld(arena.nest)).norm();
   const double sx = e.Sd(0, d) / arena.cell_m(), sy = e.Sd(1, d) / arena.cell_m();
-  if (sx <= 0 && sy <= 0) return c;
-  const double hi = arena.cells - 1;
-  auto one = [&](int v, double sigma) {
-    const double x = std::clamp(v + sigma * rng.Normal(), 0.0, hi);  // a draw per axis, even at sd 0
-    return static_cast<int>(RoundHalfAway(x));
-  };
-  const int x = one(c.x, sx);
-  const int y = one(c.y, sy);
-  return Cell{x, y};
+  return sx <= 0 && sy <= 0 ? c : PerturbAxes(c, sx, sy, arena, rng);
 }
 
 void GridSim::SetTrip(int i, const Trip& trip) {
