@@ -12,7 +12,7 @@ formica_add_test(io_test
   LIBS formica_core LABELS unit)
 
 formica_add_test(grid_test
-  SOURCES grid/grid_engine_test.cc grid/determinism_test.cc grid/measured_error_test.cc
+  SOURCES grid/grid_engine_test.cc grid/determinism_test.cc grid/measured_error_test.cc grid/grid_timing_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
 
 formica_add_test(plugins_test

@@ -139,7 +139,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
                     << s.behaviour << "," << (results[i].ok ? 1 : 0) << "," << results[i].collected << ","
                     << CsvCell(results[i].failure) << "\n";
       }
-      if (IsPhysicsResult(results.front())) emergent[w] = EmergentErrors(results);
+      if (HasEmergent(results.front())) emergent[w] = EmergentErrors(results);
       // One pass over the completed evaluations: search steps, and robot-seconds per mode
       // (a mode an engine does not have is absent from its metrics and counts 0).
       double ok = 0, sum = 0;

@@ -101,7 +101,8 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   // Summary.
   const Summary s = Summarize(collected);
   const bool physics = IsPhysicsResult(results.front());
-  const nlohmann::json emergent = physics ? EmergentErrors(results) : nlohmann::json();
+  const bool lab_terms = HasEmergent(results.front());
+  const nlohmann::json emergent = lab_terms ? EmergentErrors(results) : nlohmann::json();
   if (o.format == "json") {
     nlohmann::json j;
     j["n"] = s.n;
@@ -124,7 +125,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
       metrics[results.front().metrics[k].name] = sum / static_cast<double>(collected.size());
     }
     j["metrics_mean"] = metrics;
-    if (physics) j["emergent"] = emergent;
+    if (lab_terms) j["emergent"] = emergent;
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "world " << o.world << " (" << world.engine_id << ", " << world.robots

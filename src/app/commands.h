@@ -143,6 +143,8 @@ struct CalibrateOptions {
   double max_failed = 0;  ///< --max-failed
   std::string detection = "per-step";  ///< how d_e is found: per-step (fitted finds per step) | per-pass
   int grid_replicates = 200;           ///< grid evaluations per trial of the per-step fit
+  std::string model = "sigma";         ///< sigma (a constant σ and d_e) | distance (the lab's lines)
+  std::string emergent;                ///< --emergent FILE[#PARAMS/WORLD]: a measurement made before
 };
 
 void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o);

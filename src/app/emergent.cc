@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "core/error_profile.h"
+
 namespace formica::app {
 
 namespace {
@@ -12,8 +14,39 @@ bool HasMetric(const EvaluationResult& r, const std::string& name) {
   return std::any_of(r.metrics.begin(), r.metrics.end(), [&](const Metric& m) { return m.name == name; });
 }
 
-// Bin width of the profiles, m (physics/metrics.h kProfileBinM: bin k is [k, k + 1) m).
-constexpr double kBinM = 1.0;
+constexpr double kBinM = kProfileBinM;  // bin k is [k, k + 1) m
+
+// The failures of `results` as a list of reasons.
+nlohmann::json Failures(const std::vector<EvaluationResult>& results) {
+  nlohmann::json reasons = nlohmann::json::array();
+  for (const EvaluationResult& r : results) {
+    if (!r.ok) reasons.push_back(r.failure);
+  }
+  return reasons;
+}
+
+// A grid world's emergent errors: only the lab's terms, from its injected errors.
+nlohmann::json GridEmergent(const std::vector<EvaluationResult>& results) {
+  nlohmann::json e;
+  double pickups = 0, misses = 0, nb_true = 0, nb_counted = 0;
+  for (const EvaluationResult& r : results) {
+    if (!r.ok) continue;
+    pickups += r.metric("pickups");
+    misses += r.metric("detection_misses");
+    nb_true += r.metric("neighbours_true");
+    nb_counted += r.metric("neighbours_counted");
+  }
+  auto share = [](double seen, double of) { return of > 0 ? nlohmann::json(seen / of) : nlohmann::json(nullptr); };
+  e["localisation_error"] = PooledProfile(results, "localisation_error");
+  e["travel_error"] = PooledProfile(results, "travel_error");
+  // A look at a resource (the search's look-ahead check) finds it with this share.
+  e["tag_detection_probability"] = share(pickups, pickups + misses);
+  e["neighbour_detection_probability"] = share(nb_counted, nb_true);
+  const nlohmann::json reasons = Failures(results);
+  e["failed_evaluations"] = reasons.size();
+  e["failures"] = reasons;
+  return e;
+}
 
 }  // namespace
 
@@ -24,7 +57,8 @@ nlohmann::json PooledProfile(const std::vector<EvaluationResult>& results, const
   for (int k = 0;; ++k) {
     const std::string bin = name + "_bin" + std::to_string(k);
     if (!HasMetric(*first, bin + "_n")) break;
-    double n = 0, sx = 0, sy = 0, qx = 0, qy = 0;
+    double n = 0, sx = 0, sy = 0, qx = 0, qy = 0, sd_sum = 0;
+    const bool has_d = HasMetric(*first, bin + "_sum_d_m");
     for (const EvaluationResult& r : results) {
       if (!r.ok) continue;
       n += r.metric(bin + "_n");
@@ -32,6 +66,7 @@ nlohmann::json PooledProfile(const std::vector<EvaluationResult>& results, const
       sy += r.metric(bin + "_sum_y_m");
       qx += r.metric(bin + "_sq_x_m2");
       qy += r.metric(bin + "_sq_y_m2");
+      if (has_d) sd_sum += r.metric(bin + "_sum_d_m");
     }
     auto mean = [&](double s) { return n > 0 ? nlohmann::json(s / n) : nlohmann::json(nullptr); };
     auto sd = [&](double s, double q) {
@@ -43,6 +78,7 @@ nlohmann::json PooledProfile(const std::vector<EvaluationResult>& results, const
     b["from_m"] = kBinM * k;
     b["to_m"] = kBinM * (k + 1);
     b["n"] = n;
+    b["mean_d_m"] = has_d ? mean(sd_sum) : nlohmann::json(nullptr);  // the events' mean distance
     b["mean_x_m"] = mean(sx);
     b["mean_y_m"] = mean(sy);
     b["sd_x_m"] = sd(sx, qx);
@@ -56,7 +92,11 @@ bool IsPhysicsResult(const EvaluationResult& r) {
   return std::any_of(r.metrics.begin(), r.metrics.end(), [](const Metric& m) { return m.name == "pickup_error_mean_m"; });
 }
 
+bool HasEmergent(const EvaluationResult& r) { return IsPhysicsResult(r) || HasMetric(r, "localisation_error_bin0_n"); }
+
 nlohmann::json EmergentErrors(const std::vector<EvaluationResult>& results) {
+  const auto first = std::find_if(results.begin(), results.end(), [](const EvaluationResult& r) { return r.ok; });
+  if (first != results.end() && !IsPhysicsResult(*first)) return GridEmergent(results);
   nlohmann::json emergent;
   // Each evaluation reports the mean and sd of its own n events, so the pooled figures are exact.
   auto pooled = [&](const std::string& key, const std::string& count) {

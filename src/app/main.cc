@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
     if (*render) files = {ren.world};
     if (*experiment) files = {exp.file};
     if (*compare) files = cmp.worlds;
-    if (*calibrate) files = {cal.world, cal.grid};
+    if (*calibrate) files = cal.world.empty() ? std::vector<std::string>{cal.grid} : std::vector<std::string>{cal.world, cal.grid};
     if (*validate) files = validate_paths;
     const auto load_plugins = [&] {
       app::LoadCommandPlugins(plugin_paths, files, registry);

@@ -47,4 +47,35 @@ DetectionFit FitDetectionMissRate(const std::function<WorldSpec(double)>& grid_a
                                   double target, int replicates, std::uint64_t seed, ga::BatchEvaluator& evaluator,
                                   double tolerance = 1e-4);
 
+/// One bin of a measured error profile (app/emergent.h PooledProfile): events at distances
+/// [from_m, to_m) from the nest, their number and mean distance, and the error's sd per
+/// axis (NaN where not measured).
+struct ProfileBin {
+  double from_m = 0, to_m = 0, n = 0, mean_d_m = 0;
+  double sd_m[2] = {0, 0};
+};
+
+/// The lab's line (sd = slope · d + intercept per axis, ../shared/IANT.md) fitted to a
+/// measured profile, for a grid of cell `cell_m` whose nest lies `fence_m` from the
+/// nearest side of its arena.
+struct DistanceFit {
+  DistanceError model;         ///< slope >= 0 per axis (a line that falls is fitted flat)
+  int bins_used[2] = {0, 0};   ///< per axis
+  double events_used[2] = {0, 0};
+  std::string bins_text[2];    ///< which bins, e.g. "1-2, 2-3, 3-4 m"
+};
+
+/// Fits the lab's line per axis by weighted least squares of each bin's sd on its events'
+/// mean distance, the weights n / sd² (an sd measured from n events has variance about
+/// sd² / 2n). Each bin's variance is first corrected for the grid's rounding to cells
+/// (Sheppard: − cell² / 12) and for the spread of distances within the bin (− slope² ·
+/// width² / 12, with the slope of the previous of five rounds). A bin takes part if it
+/// holds at least `min_events`, its sd less the rounding is at least one cell (below it
+/// the grid rounds the error away, and the hinge max(·, 0) bends the bin's sd off the
+/// line), and its far edge plus twice its sd lies within `fence_m` (beyond, the fence
+/// cuts the errors short). Throws std::runtime_error naming the profile if fewer than two
+/// bins take part on an axis.
+DistanceFit FitDistanceError(const std::vector<ProfileBin>& bins, double cell_m, double fence_m,
+                             const std::string& name, double min_events = 30);
+
 }  // namespace formica::experiments

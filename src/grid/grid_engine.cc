@@ -4,17 +4,33 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
+
+#include "core/diagnostics.h"
 
 namespace formica::grid {
 
 namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
-// A searching robot acts once every this many ticks.
-constexpr long kSearchStepTicks = 4;
+
+// The grid's prepared data: its clock, and the Kenneth running sums for every offset
+// of the lattice (empty above kMaxTableCells).
+struct GridData final : EngineData {
+  GridTiming timing;
+  int cells = 0;                          // of the table; 0 without one
+  std::vector<std::array<double, 5>> cum;  // index ax * cells + ay
+};
+constexpr int kMaxTableCells = 256;  // 2.6 MB; larger lattices compute each move
 }  // namespace
 
-long TicksOf(const WorldSpec& world) { return std::lround(SecondsToTicks(world.duration_s)); }
+const GridTiming& TimingOf(const WorldSpec& world) {
+  static const GridTiming kStudy;
+  const auto* data = dynamic_cast<const GridData*>(world.engine_data.get());
+  return data ? data->timing : kStudy;
+}
+
+long TicksOf(const WorldSpec& world) { return std::lround(world.duration_s / TimingOf(world).tick_s); }
 
 GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds)
     : GridSim(world, genome, seeds, [&] {
@@ -25,6 +41,7 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
 GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
                  const Layout& layout)
     : world_(world),
+      timing_(TimingOf(world)),
       arena_(world.arena),
       cell_m_(world.arena.cell_m()),
       half_m_(0.5 * world.arena.size_m),
@@ -47,11 +64,17 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
   TeamContext ctx;
   ctx.robots = world.robots;
   ctx.arena = arena_;
-  ctx.search_step_period_s = TicksToSeconds(kSearchStepTicks);
+  ctx.search_step_period_s = static_cast<double>(timing_.search_step_ticks) * timing_.tick_s;
   ctx.seed = DeriveSeed(seeds.behaviour, StreamTag::kController);
   ctx.search_edge_margin_m = 0.0;  // a step's destination cell must lie on the lattice
   ctx.settings = world.settings;
   team_ = world.controller->MakeTeam(genome, ctx);
+  nest_W_ = arena_.CellToWorld(arena_.nest);
+  const int bins = ProfileBins(arena_.size_m, nest_W_);
+  ErrorProfile empty;
+  empty.bins.resize(static_cast<std::size_t>(bins));
+  localisation_.assign(n, empty);
+  travel_.assign(n, empty);
 
   // Tick 0: everyone at the nest with a uniform heading, on the first trip.
   for (std::size_t i = 0; i < n; ++i) {
@@ -117,6 +140,7 @@ void GridSim::SetTrip(int i, const Trip& trip) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   r.trip = trip.kind;
   r.target = arena_.WorldToCell(trip.target_W);
+  r.intended = r.target;
   // Positional error on the way out: pheromone and site-fidelity targets only.
   if (trip.kind != TripKind::kUninformed) {
     r.target = world_.errors.travel.on ? PerturbByDistance(r.target, world_.errors.travel, arena_, noise_rng(i))
@@ -136,15 +160,6 @@ void KennethWeights(int ax, int ay, double cum[5]) {
     cum[j] = total;
   }
 }
-
-namespace {
-// The grid's prepared data: Kenneth running sums for every offset of the lattice.
-struct GridData final : EngineData {
-  int cells = 0;
-  std::vector<std::array<double, 5>> cum;  // index ax * cells + ay
-};
-constexpr int kMaxTableCells = 256;  // 2.6 MB; larger lattices compute each move
-}  // namespace
 
 namespace {
 // The border case of a Kenneth move (rare): the in-grid neighbours that are
@@ -242,9 +257,12 @@ int GridSim::CountNeighbours(Cell centre, int robot) {
       const Cell n{centre.x + sx, centre.y + sy};
       if (!arena_.InGrid(n)) continue;
       const bool detected = rng.Uniform() >= neighbour_miss_rate_;
-      if (detected && res_[Index(n)]) ++c;
+      const int present = res_[Index(n)];
+      neighbours_true_ += present;
+      if (detected && present) ++c;
     }
   }
+  neighbours_counted_ += c;
   return c;
 }
 
@@ -257,10 +275,18 @@ void GridSim::Depart(int i) {
   }
   KennethMove(r.pos, r.target, arena_, motion_rng(i), world_.engine_data.get());
   ++travel_steps_;
-  if (r.pos == r.target) {
-    r.mode = Mode::kSearching;
-    team_->Arrived(i, Observe(r));
+  if (r.pos == r.target) Arrive(i, Observe(r));
+}
+
+void GridSim::Arrive(int i, const Observation& o) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  r.mode = Mode::kSearching;
+  if (r.trip != TripKind::kUninformed) {
+    // The lab's travel profile: where the trip ended against its target, by the target's distance.
+    const Vec2 aim = arena_.CellToWorld(r.intended);
+    travel_[static_cast<std::size_t>(i)].Add((aim - nest_W_).norm(), arena_.CellToWorld(r.target) - aim);
   }
+  team_->Arrived(i, o);
 }
 
 void GridSim::Search(int i) {
@@ -295,7 +321,9 @@ void GridSim::Search(int i) {
       r.carrying = true;
       r.found = look;
       r.neighbours = CountNeighbours(look, i);
-      r.mode = Mode::kReturning;
+      // Home from the next tick on, or after counting for grid.count_ticks ticks.
+      r.mode = timing_.count_ticks > 0 ? Mode::kCounting : Mode::kReturning;
+      r.count_end = tick_ + 1 + timing_.count_ticks;
       team_->PickedUp(i, Observe(r), r.neighbours);
     } else {
       ++misses_;
@@ -323,6 +351,9 @@ void GridSim::AtNest(int i) {
                               ? PerturbByDistance(r.found, world_.errors.localisation, arena_, noise_rng(i))
                               : Perturb(r.found, sigma_cells_, arena_, noise_rng(i));
     visit.found_W_est = arena_.CellToWorld(recorded);
+    // The lab's localisation profile: the recorded find against the find, by its distance.
+    const Vec2 found_W = arena_.CellToWorld(r.found);
+    localisation_[static_cast<std::size_t>(i)].Add((found_W - nest_W_).norm(), visit.found_W_est - found_W);
     r.carrying = false;
   }
   SetTrip(i, team_->AtNest(i, Observe(r), visit));
@@ -342,8 +373,7 @@ long GridSim::TravelAhead(int i) {
     KennethMove(r.pos, r.target, arena_, motion, data);
     ++travel_steps_;
     if (r.pos == r.target) {
-      r.mode = Mode::kSearching;
-      team_->Arrived(i, ObserveAt(r, s));
+      Arrive(i, ObserveAt(r, s));
       return s;
     }
     if (s + 1 >= ticks_) return s;
@@ -365,14 +395,18 @@ long GridSim::ReturnAhead(int i) {
 void GridSim::Step() {
   const int n = static_cast<int>(robots_.size());
   for (int i = 0; i < n; ++i) {
-    ++mode_ticks_[static_cast<std::size_t>(robots_[static_cast<std::size_t>(i)].mode)];
-    switch (robots_[static_cast<std::size_t>(i)].mode) {
+    GridRobot& r = robots_[static_cast<std::size_t>(i)];
+    // A count that ends now: this tick's move is the return's first.
+    if (r.mode == Mode::kCounting && tick_ >= r.count_end) r.mode = Mode::kReturning;
+    ++mode_ticks_[static_cast<std::size_t>(r.mode)];
+    switch (r.mode) {
       case Mode::kDeparting: Depart(i); break;
       case Mode::kSearching:
-        // A searching robot acts only once every kSearchStepTicks ticks.
-        if (tick_ - robots_[static_cast<std::size_t>(i)].last_moved >= kSearchStepTicks) Search(i);
+        // A searching robot acts only once every grid.search_step_ticks ticks.
+        if (tick_ - r.last_moved >= timing_.search_step_ticks) Search(i);
         break;
       case Mode::kReturning: Return(i); break;
+      case Mode::kCounting: break;
     }
   }
   ++tick_;
@@ -412,6 +446,12 @@ void GridSim::Run() {
     const int i = static_cast<int>(k);
     tick_ = tick;
     GridRobot& r = robots_[k];
+    if (r.mode == Mode::kCounting) {
+      // Woken at the count's end (count_end): the return begins with this tick's move.
+      mode_ticks_[static_cast<std::size_t>(Mode::kCounting)] += tick - since[k];
+      since[k] = tick;
+      r.mode = Mode::kReturning;
+    }
     const Mode before = r.mode;
     long last = tick;  // the last tick this action ran
     long wake = tick + 1;
@@ -421,8 +461,9 @@ void GridSim::Run() {
         wake = last + 1;
         break;
       case Mode::kSearching:
-        if (tick - r.last_moved >= kSearchStepTicks) Search(i);
-        if (r.mode == Mode::kSearching) wake = std::max(tick + 1, r.last_moved + kSearchStepTicks);
+        if (tick - r.last_moved >= timing_.search_step_ticks) Search(i);
+        if (r.mode == Mode::kSearching) wake = std::max(tick + 1, r.last_moved + timing_.search_step_ticks);
+        if (r.mode == Mode::kCounting) wake = r.count_end;
         break;
       case Mode::kReturning:
         if (!nest_due[k]) last = ReturnAhead(i);
@@ -437,6 +478,7 @@ void GridSim::Run() {
           last = tick;
         }
         break;
+      case Mode::kCounting: break;  // not reached: switched to kReturning at its wake above
     }
     if (r.mode != before) {
       mode_ticks_[static_cast<std::size_t>(before)] += last + 1 - since[k];
@@ -461,39 +503,105 @@ EvaluationResult GridSim::Result() const {
       {"return_steps", static_cast<double>(return_steps_)},
       {"heading_redraws", static_cast<double>(redraws_)},
       // Robot-seconds spent in each mode (a searching robot's waits between steps included).
-      {"robot_s_travelling", TicksToSeconds(static_cast<double>(mode_ticks_[static_cast<std::size_t>(Mode::kDeparting)]))},
-      {"robot_s_searching", TicksToSeconds(static_cast<double>(mode_ticks_[static_cast<std::size_t>(Mode::kSearching)]))},
-      {"robot_s_returning", TicksToSeconds(static_cast<double>(mode_ticks_[static_cast<std::size_t>(Mode::kReturning)]))},
+      {"robot_s_travelling", ModeSeconds(Mode::kDeparting)},
+      {"robot_s_searching", ModeSeconds(Mode::kSearching)},
+      {"robot_s_returning", ModeSeconds(Mode::kReturning)},
   };
   team_->AppendMetrics(res.metrics);
+  // After the controller's, so that every earlier metric keeps its place: the counting
+  // time (grid.count_ticks) and the lab's terms (app/emergent.h pools them).
+  res.metrics.push_back({"robot_s_counting", ModeSeconds(Mode::kCounting)});
+  res.metrics.push_back({"neighbours_true", static_cast<double>(neighbours_true_)});
+  res.metrics.push_back({"neighbours_counted", static_cast<double>(neighbours_counted_)});
+  for (const auto& [name, per_robot] : {std::pair{"localisation_error", &localisation_}, std::pair{"travel_error", &travel_}}) {
+    ErrorProfile all;
+    all.bins.resize(static_cast<std::size_t>(ProfileBins(arena_.size_m, nest_W_)));
+    for (const ErrorProfile& p : *per_robot) all.Merge(p);
+    all.Append(name, res.metrics);
+  }
   return res;
 }
 
 std::string GridEngine::description() const {
   return "the 2013 study's cellular model: one-cell nest, Kenneth travel moves, a search step "
-         "every 4 ticks, look-ahead detection, injected positional and detection error";
+         "every 4 ticks, look-ahead detection, injected positional and detection error (the clock "
+         "set by the grid section)";
 }
 
-std::vector<ConfigError> GridEngine::Validate(const WorldSpec& world) const {
-  std::vector<ConfigError> problems;
-  const double ticks = SecondsToTicks(world.duration_s);
-  if (std::fabs(ticks - std::round(ticks)) > 1e-6) {
-    problems.emplace_back(world.duration_location, world.duration_key,
-                          "the grid runs whole ticks of 1800/6750 s; " + FormatDouble(world.duration_s) +
-                              " s is " + FormatDouble(ticks) + " ticks");
-  } else if (std::round(ticks) < 1) {
-    problems.emplace_back(world.duration_location, world.duration_key,
-                          "the grid runs at least one tick of 1800/6750 s; " + FormatDouble(world.duration_s) +
-                              " s is " + FormatDouble(ticks) + " ticks");
-  }
-  return problems;
+std::vector<ConfigError> GridEngine::Validate(const WorldSpec& /*world*/) const {
+  return {};  // the evaluation's length is checked against the clock in Prepare (it reads grid:)
 }
 
-std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world,
-                                                     const ConfigNode& /*root*/) const {
-  const int n = world.arena.cells;
-  if (n > kMaxTableCells) return nullptr;
+std::vector<KeyDoc> GridEngine::keys() const {
+  const GridTiming d;
+  return {
+      {"grid.tick_s", "number", "s", FormatDouble(d.tick_s),
+       "length of a tick: one travel or return move of one cell (or a diagonal); the evaluation must be whole "
+       "ticks; the genome's per-tick pheromone decay stays per tick of 1800/6750 s, as in the physics world"},
+      {"grid.search_step_ticks", "integer", "ticks", std::to_string(d.search_step_ticks),
+       "ticks from one search step (one cell) to the next; turns come every third step"},
+      {"grid.count_ticks", "integer", "ticks", std::to_string(d.count_ticks),
+       "ticks a robot spends where it found a resource before its return's first move (the iAnt's neighbour "
+       "sweep); the count itself is made at the find"},
+  };
+}
+
+std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world, const ConfigNode& root) const {
   auto data = std::make_shared<GridData>();
+  GridTiming& t = data->timing;
+  Diagnostics problems;
+  std::optional<ConfigNode> tick_key;
+  problems.Try([&] {
+    auto g = root.Find("grid");
+    if (!g) return;
+    g->RequireMap();
+    g->ExpectKeys({"tick_s", "search_step_ticks", "count_ticks"});
+    problems.Try([&] {
+      if (auto v = g->Find("tick_s")) {
+        tick_key = v;
+        const double x = v->AsDouble();
+        if (!(x >= 1e-3 && x <= 3600)) v->Fail("must be in [0.001, 3600] s (got " + FormatDouble(x) + ")");
+        t.tick_s = x;
+      }
+    });
+    auto integer = [&](const char* key, long lo, long hi, long& out) {
+      problems.Try([&] {
+        if (auto v = g->Find(key)) {
+          const long long x = v->AsInt();
+          if (x < lo || x > hi) {
+            v->Fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
+                    std::to_string(x) + ")");
+          }
+          out = static_cast<long>(x);
+        }
+      });
+    };
+    integer("search_step_ticks", 1, 1000000, t.search_step_ticks);
+    integer("count_ticks", 0, 1000000, t.count_ticks);
+  });
+  problems.ThrowIfAny();
+  // The evaluation in whole ticks of the clock. evaluation.ticks counts the study's ticks,
+  // which a clock of its own would not run.
+  const std::string clock = tick_key ? "grid.tick_s = " + FormatDouble(t.tick_s) + " s" : std::string("1800/6750 s");
+  if (tick_key && world.duration_key == "evaluation.ticks" && t.tick_s != kTickSeconds) {
+    problems.Add(world.duration_location, world.duration_key,
+                 "evaluation.ticks counts the study's ticks of 1800/6750 s, not those of " + clock +
+                     " (" + tick_key->Location() + "): give evaluation.duration_s");
+  } else {
+    const double ticks = world.duration_s / t.tick_s;
+    if (std::fabs(ticks - std::round(ticks)) > 1e-6) {
+      problems.Add(world.duration_location, world.duration_key,
+                   "the grid runs whole ticks of " + clock + "; " + FormatDouble(world.duration_s) + " s is " +
+                       FormatDouble(ticks) + " ticks");
+    } else if (std::round(ticks) < 1) {
+      problems.Add(world.duration_location, world.duration_key,
+                   "the grid runs at least one tick of " + clock + "; " + FormatDouble(world.duration_s) + " s is " +
+                       FormatDouble(ticks) + " ticks");
+    }
+  }
+  problems.ThrowIfAny();
+  const int n = world.arena.cells;
+  if (n > kMaxTableCells) return data;
   data->cells = n;
   data->cum.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
   for (int ax = 0; ax < n; ++ax) {

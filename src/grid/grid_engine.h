@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/engine.h"
+#include "core/error_profile.h"
 
 namespace formica::grid {
 
@@ -17,8 +18,22 @@ inline long RoundHalfAway(double x) {
   return i + static_cast<long>(f >= 0.5) - static_cast<long>(f <= -0.5);  // branch-free
 }
 
-/// What a grid robot is doing.
-enum class Mode : std::uint8_t { kDeparting, kSearching, kReturning };
+/// What a grid robot is doing (kCounting: after a find, before its return, for
+/// grid.count_ticks ticks).
+enum class Mode : std::uint8_t { kDeparting, kSearching, kReturning, kCounting };
+
+/// The grid's clock (the world's `grid:` section, docs/model.md §2): the length of a
+/// tick (one travel move), the ticks between two search steps, and the ticks a robot
+/// spends where it found a resource before its return begins (the iAnt's neighbour
+/// sweep). The defaults are the study's.
+struct GridTiming {
+  double tick_s = kTickSeconds;  ///< grid.tick_s
+  long search_step_ticks = 4;    ///< grid.search_step_ticks
+  long count_ticks = 0;          ///< grid.count_ticks
+};
+/// The timing of a world read with its `grid:` section (the defaults for a world
+/// made in code without one).
+const GridTiming& TimingOf(const WorldSpec& world);
 
 /// The state of one grid robot (exposed for tests).
 struct GridRobot {
@@ -36,7 +51,9 @@ struct GridRobot {
   double cos_theta = 1;  ///< cos(theta); valid only when exact_step
   double sin_theta = 0;  ///< sin(theta); valid only when exact_step
   long last_moved = 0;  ///< tick of the last search move (never reset)
+  long count_end = 0;   ///< kCounting: the tick of the return's first move
   Cell found;           ///< cell of the carried resource
+  Cell intended;        ///< an informed trip's target before its travel error (for the travel profile)
   int neighbours = 0;   ///< detected neighbours of the carried resource
   TripKind trip = TripKind::kUninformed;
 };
@@ -104,7 +121,7 @@ class GridSim {
   Observation Observe(const GridRobot& r) const { return ObserveAt(r, tick_); }
   Observation ObserveAt(const GridRobot& r, long tick) const {
     Observation o;
-    o.time_s = TicksToSeconds(static_cast<double>(tick));
+    o.time_s = static_cast<double>(tick) * timing_.tick_s;
     o.p_WR_est = Vec2((r.pos.x + 0.5) * cell_m_ - half_m_, (r.pos.y + 0.5) * cell_m_ - half_m_);
     o.at_nest = r.pos == arena_.nest;
     o.heading_est_rad = r.theta;
@@ -112,10 +129,16 @@ class GridSim {
   }
   void SetTrip(int i, const Trip& trip);
   void Depart(int i);
+  // An arrival at the trip's target: the search begins (the travel profile records an
+  // informed trip's end).
+  void Arrive(int i, const Observation& o);
   void Search(int i);
   void Return(int i);
   // The nest logic of a return that reached the nest: deliver, record, next trip.
   void AtNest(int i);
+  double ModeSeconds(Mode m) const {
+    return static_cast<double>(mode_ticks_[static_cast<std::size_t>(m)]) * timing_.tick_s;
+  }
   // Run's fast paths: robot i's travel (its Depart calls) from tick_ on until it
   // searches or the evaluation ends, and its return's moves until it reaches the
   // nest (the nest logic left to the caller) or the evaluation ends; each returns
@@ -124,6 +147,7 @@ class GridSim {
   long ReturnAhead(int i);
 
   const WorldSpec& world_;
+  const GridTiming timing_;  // a copy: read in the hot loops
   ArenaGeometry arena_;
   double cell_m_, half_m_;  // cell length and half the arena side, metres
   double sigma_cells_;
@@ -139,7 +163,14 @@ class GridSim {
   // Counters reported as metrics.
   long travel_steps_ = 0, search_steps_ = 0, return_steps_ = 0, pickups_ = 0, misses_ = 0,
        redraws_ = 0;
-  std::array<long, 3> mode_ticks_{};  // robot-ticks begun in each Mode (where the robots' time goes)
+  std::array<long, 4> mode_ticks_{};  // robot-ticks begun in each Mode (where the robots' time goes)
+  // The lab's terms (app/emergent.h): neighbours present and counted at each find, and
+  // the localisation (recorded find minus find) and travel (an informed trip's end
+  // minus its target before the error) profiles by distance from the nest, per robot
+  // (each in its own events' order, which Run keeps; merged in robot order).
+  long neighbours_true_ = 0, neighbours_counted_ = 0;
+  std::vector<ErrorProfile> localisation_, travel_;
+  Vec2 nest_W_;
 };
 
 /// The grid engine, id "grid".
@@ -148,7 +179,10 @@ class GridEngine final : public Engine {
   std::string id() const override { return "grid"; }
   std::string description() const override;
   std::vector<ConfigError> Validate(const WorldSpec& world) const override;
-  /// Builds the Kenneth move tables (lattices up to 256 cells a side).
+  std::vector<std::string> WorldSections() const override { return {"grid"}; }
+  std::vector<KeyDoc> keys() const override;
+  /// Reads the `grid:` section (the clock; the evaluation must be whole ticks of it) and
+  /// builds the Kenneth move tables (lattices up to 256 cells a side).
   std::shared_ptr<const EngineData> Prepare(const WorldSpec& world,
                                             const ConfigNode& root) const override;
   EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
@@ -162,7 +196,7 @@ class GridEngine final : public Engine {
 /// integers) and then weighs |a| - |a - s|; the others weigh 0.
 void KennethWeights(int ax, int ay, double cum[5]);
 
-/// Number of ticks of a world's evaluation (its duration in ticks).
+/// Number of ticks of a world's evaluation (its duration in ticks of grid.tick_s).
 long TicksOf(const WorldSpec& world);
 
 }  // namespace formica::grid

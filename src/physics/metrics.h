@@ -14,31 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "core/error_profile.h"
 #include "core/plugin.h"
 
 namespace formica::physics {
 
 enum class PhysicsMode : std::uint8_t;
-
-/// Width of the lab's error-profile bins of distance from the nest centre, m.
-inline constexpr double kProfileBinM = 1.0;
-/// Bins that cover every point of an arena of side `size_m` from a nest at `nest_W`.
-int ProfileBins(double size_m, const Vec2& nest_W);
-
-/// An error (estimate minus truth, per axis) in bins of kProfileBinM of a distance from
-/// the nest centre, kept as counts, sums and sums of squares so evaluations pool exactly
-/// (the lab's localisation and travel profiles, docs/iant-world.md).
-struct ErrorProfile {
-  struct Bin {
-    long n = 0;
-    double sum_x = 0, sum_y = 0, sq_x = 0, sq_y = 0;
-  };
-  std::vector<Bin> bins;
-  /// Adds one error at `distance_m` from the nest (beyond the last bin: the last bin).
-  void Add(double distance_m, const Vec2& error);
-  /// Appends `<name>_bin<k>_n`, `_sum_x_m`, `_sum_y_m`, `_sq_x_m2`, `_sq_y_m2` per bin.
-  void Append(const std::string& name, Metrics& out) const;
-};
 
 /// CPU time spent in each phase of an evaluation (for benchmarks; never part of results).
 struct PhaseTimes {

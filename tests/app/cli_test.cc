@@ -325,7 +325,11 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
   EXPECT_NE(paired.find("paper-evolved,paper-physics,paper-grid,3,"), std::string::npos) << paired;
   const nlohmann::json e = nlohmann::json::parse(Slurp(out / "emergent.json"));
   EXPECT_TRUE(e["paper-evolved"]["paper-physics"].contains("pickup_error"));
-  EXPECT_TRUE(e["paper-evolved"]["paper-grid"].is_null());
+  // A grid world reports only the lab's terms of its injected errors (none here).
+  const nlohmann::json& g_e = e["paper-evolved"]["paper-grid"];
+  EXPECT_FALSE(g_e.contains("pickup_error")) << g_e;
+  EXPECT_TRUE(g_e["localisation_error"].is_array()) << g_e;
+  EXPECT_EQ(g_e["tag_detection_probability"], 1.0) << g_e;
   // The grid's results are those `evaluate` gives for the same seeds.
   const Outcome g = RunFormica("evaluate --world " + src + "/worlds/paper-grid.yaml --params " + src +
                                    "/worlds/params/paper-evolved.yaml --replicates 3 --set evaluation.duration_s=60 --format json",
@@ -471,6 +475,89 @@ TEST(CliTest, PerStepCalibrationMakesTheGridFindAsManyPerStepAsThePhysicsRobots)
   const double target = FindsPerStep(dir / "physics" / "evaluations.csv");
   ASSERT_GT(target, 0);
   EXPECT_NEAR(FindsPerStep(dir / "grid" / "evaluations.csv"), target, 0.02 * target);
+}
+
+// A 20 x 20 m iAnt grid (250 cells of 8 cm, the iAnt's clock) with `errors`: big enough
+// that the fence cuts short none of the errors of the bins the fit uses out to 7 m.
+std::string BigIantGrid(const std::string& errors) {
+  return "engine: grid\narena: {cells: 250, size_m: 20.0}\nnest: {cell: [125, 125]}\n"
+         "robots: {count: 6, controller: formica.cpfa}\nlayout: {type: power_law}\nevaluation: {duration_s: 3600}\n"
+         "grid: {tick_s: 0.49079754601226994, search_step_ticks: 1, count_ticks: 29}\nerrors:\n" + errors;
+}
+
+TEST(CliTest, DistanceCalibrationGivesBackAKnownModel) {
+  // The measured world is a grid with the lab's lines and detection probabilities
+  // injected; calibrating the same grid without errors from it must give them back.
+  // Tolerances: over 200 evaluations (5,000-6,000 finds, 16,000-21,000 informed trips
+  // in the bins used) three seeds gave slopes within 3% and intercepts within 0.015 m of
+  // the truth; the tests allow twice that (the travel x slope, 0.045, within 0.006), and
+  // 0.02 on the miss rates (their standard errors are under 0.005).
+  const fs::path dir = Scratch();
+  const std::string src = FORMICA_SOURCE_DIR;
+  const fs::path known = Write(dir, "known.yaml", BigIantGrid(
+      "  localisation: {slope: [0.164, 0.166], intercept_m: [-0.153, -0.161]}\n"
+      "  travel: {slope: [0.045, 0.173], intercept_m: [0.0932, -0.139]}\n"
+      "  detection_miss_rate: 0.45\n  neighbour_miss_rate: 0.57\n"));
+  const fs::path clean = Write(dir, "clean.yaml", BigIantGrid("  detection_miss_rate: 0\n"));
+  const fs::path out = dir / "calibrated.yaml";
+  const Outcome o = RunFormica("calibrate --model distance --world " + known.string() + " --params " + src +
+                                   "/worlds/params/paper-evolved.yaml --grid " + clean.string() +
+                                   " --replicates 200 --threads 2 --out " + out.string(),
+                               dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const formica::Registry registry = formica::BuiltinRegistry();
+  const formica::WorldSpec w = formica::LoadWorldFile(out.string(), {}, registry);
+  const formica::ErrorSpec& e = w.errors;
+  ASSERT_TRUE(e.localisation.on && e.travel.on);
+  EXPECT_EQ(e.positional_sigma_cells, 0.0);
+  EXPECT_NEAR(e.localisation.slope[0], 0.164, 0.06 * 0.164);
+  EXPECT_NEAR(e.localisation.slope[1], 0.166, 0.06 * 0.166);
+  EXPECT_NEAR(e.localisation.intercept_m[0], -0.153, 0.03);
+  EXPECT_NEAR(e.localisation.intercept_m[1], -0.161, 0.03);
+  EXPECT_NEAR(e.travel.slope[0], 0.045, 0.006);
+  EXPECT_NEAR(e.travel.slope[1], 0.173, 0.06 * 0.173);
+  EXPECT_NEAR(e.travel.intercept_m[0], 0.0932, 0.03);
+  EXPECT_NEAR(e.travel.intercept_m[1], -0.139, 0.03);
+  EXPECT_NEAR(e.detection_miss_rate, 0.45, 0.02);
+  ASSERT_TRUE(e.neighbour_miss_given);
+  EXPECT_NEAR(e.neighbour_miss_rate, 0.57, 0.02);
+  EXPECT_NE(Slurp(out).find("# localisation x: sd = "), std::string::npos) << Slurp(out);
+  EXPECT_EQ(w.arena.cells, 250);  // the rest is the --grid world's
+
+  // The same from a measurement made before: compare's emergent.json, by PARAMS/WORLD.
+  const Outcome c = RunFormica("compare --params " + src + "/worlds/params/paper-evolved.yaml --worlds " + clean.string() + "," +
+                                   known.string() + " --replicates 200 --threads 2 --no-figures --out " + (dir / "cmp").string(),
+                               dir);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const fs::path again = dir / "again.yaml";
+  const Outcome r = RunFormica("calibrate --model distance --emergent " + (dir / "cmp" / "emergent.json").string() +
+                                   "#paper-evolved/known --grid " + clean.string() + " --out " + again.string(),
+                               dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const formica::WorldSpec a = formica::LoadWorldFile(again.string(), {}, registry);
+  EXPECT_NEAR(a.errors.localisation.slope[0], e.localisation.slope[0], 1e-5);  // compare's seeds are calibrate's
+  EXPECT_NEAR(a.errors.travel.intercept_m[1], e.travel.intercept_m[1], 1e-5);
+
+  // Refused with exit 2, writing nothing: a measurement not in the file (naming those that
+  // are), --emergent beside --world, --detection (the sigma model's), nothing to measure.
+  const std::string grid = " --grid " + clean.string() + " --out " + (dir / "x.yaml").string();
+  const Outcome missing = RunFormica("calibrate --model distance --emergent " + (dir / "cmp" / "emergent.json").string() +
+                                         "#paper-evolved/nothing" + grid, dir);
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("known: paper-evolved/clean, paper-evolved/known"), std::string::npos) << missing.err;
+  EXPECT_EQ(RunFormica("calibrate --model distance --emergent " + (dir / "cmp" / "emergent.json").string() +
+                           "#paper-evolved/known --world " + known.string() + grid, dir).code, 2);
+  EXPECT_EQ(RunFormica("calibrate --model distance --detection per-pass --world " + known.string() + " --params " + src +
+                           "/worlds/params/paper-evolved.yaml" + grid, dir).code, 2);
+  const Outcome none = RunFormica("calibrate --model distance" + grid, dir);
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find("--world"), std::string::npos) << none.err;
+  // A world without errors has nothing to fit.
+  const Outcome flat = RunFormica("calibrate --model distance --world " + clean.string() + " --params " + src +
+                                      "/worlds/params/paper-evolved.yaml --replicates 20" + grid, dir);
+  EXPECT_EQ(flat.code, 2);
+  EXPECT_NE(flat.err.find("localisation_error"), std::string::npos) << flat.err;
+  EXPECT_FALSE(fs::exists(dir / "x.yaml"));
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ const std::map<std::string, std::set<std::string>>& Legal() {
       {"errors.detection_miss_rate", {"0", "1e-300"}},
       {"errors.neighbour_miss_rate", {"0", "1e-300"}},
       {"physics:errors.neighbour_miss_rate", {}},  // the grid's measured model: refused by the physics engine
+      {"grid.count_ticks", {"0"}},  // 0: the return begins at once after a find (the study's)
       {"layout.singles", {"0"}},
       {"layout.piles.count", {"0"}},  // a group of no piles
       {"physics.joint_erp", {"1e-300"}},

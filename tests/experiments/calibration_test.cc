@@ -80,3 +80,74 @@ TEST(Calibration, TargetsBeyondWhatTheGridCanGiveStopAtTheBounds) {
 
 }  // namespace
 }  // namespace formica::experiments
+
+namespace formica::experiments {
+namespace {
+
+// Bins of a profile whose sd per axis is the line a d + b (and c d + e), as a grid of
+// cell `cell` would measure it from events spread evenly over each 1 m bin (the rounding
+// to cells added, cell² / 12, and the spread of distances, slope² / 12), each with n
+// events at mean distance k + 0.5.
+std::vector<ProfileBin> LineBins(double a, double b, double c, double e, double cell, int bins, double n) {
+  std::vector<ProfileBin> out;
+  for (int k = 0; k < bins; ++k) {
+    ProfileBin p;
+    p.from_m = k, p.to_m = k + 1, p.n = n, p.mean_d_m = k + 0.5;
+    const double d = p.mean_d_m;
+    const double spread_x = a * d + b > 0 ? a * a / 12 : 0, spread_y = c * d + e > 0 ? c * c / 12 : 0;
+    p.sd_m[0] = std::sqrt(std::pow(std::max(a * d + b, 0.0), 2) + spread_x + cell * cell / 12);
+    p.sd_m[1] = std::sqrt(std::pow(std::max(c * d + e, 0.0), 2) + spread_y + cell * cell / 12);
+    out.push_back(p);
+  }
+  return out;
+}
+
+// Tests that the lab's line is fitted back from bins that lie on it (rounding to cells
+// and the spread within bins included): each axis' slope and intercept within 1e-6 (the
+// five rounds of the spread's correction converge to about 1e-8), the bins below a cell
+// (those short of the root, whose sd the grid rounds away) left out.
+TEST(Calibration, TheDistanceFitGivesBackTheLineTheBinsLieOn) {
+  const std::vector<ProfileBin> bins = LineBins(0.164, -0.153, 0.045, 0.0932, 0.08, 7, 500);
+  const DistanceFit f = FitDistanceError(bins, 0.08, 100, "localisation_error");
+  EXPECT_TRUE(f.model.on);
+  EXPECT_NEAR(f.model.slope[0], 0.164, 1e-6);
+  EXPECT_NEAR(f.model.intercept_m[0], -0.153, 1e-6);
+  EXPECT_NEAR(f.model.slope[1], 0.045, 1e-6);
+  EXPECT_NEAR(f.model.intercept_m[1], 0.0932, 1e-6);
+  EXPECT_EQ(f.bins_used[0], 6);  // 0-1 m: sd 0 on the line (its root is 0.93 m)
+  EXPECT_EQ(f.bins_used[1], 7);
+  EXPECT_EQ(f.bins_text[0], "1-2, 2-3, 3-4, 4-5, 5-6, 6-7 m");
+  EXPECT_EQ(f.events_used[1], 3500);
+}
+
+// Tests what the fit leaves out and refuses: bins with fewer than 30 events and bins
+// within two sd of the fence do not move it (whatever they hold); a falling line is fitted
+// flat at the bins' weighted mean; fewer than two usable bins are refused, naming the profile.
+TEST(Calibration, TheDistanceFitLeavesOutBinsItCannotTrust) {
+  std::vector<ProfileBin> bins = LineBins(0.1, 0.05, 0.1, 0.05, 0.08, 5, 200);
+  ProfileBin few = bins[1];
+  few.n = 29, few.sd_m[0] = few.sd_m[1] = 3.0;  // too few events
+  bins.push_back(few);
+  ProfileBin far = bins[4];
+  far.from_m = 9, far.to_m = 10, far.mean_d_m = 9.5, far.sd_m[0] = far.sd_m[1] = 0.2;  // 10 + 0.4 > fence 10
+  bins.push_back(far);
+  const DistanceFit f = FitDistanceError(bins, 0.08, 10, "travel_error");
+  EXPECT_NEAR(f.model.slope[0], 0.1, 1e-6);
+  EXPECT_NEAR(f.model.intercept_m[0], 0.05, 1e-6);
+  EXPECT_EQ(f.bins_used[0], 5);
+
+  const DistanceFit flat = FitDistanceError(LineBins(-0.02, 0.5, -0.02, 0.5, 0.08, 4, 100), 0.08, 100, "x");
+  EXPECT_EQ(flat.model.slope[0], 0.0);
+  EXPECT_GT(flat.model.intercept_m[0], 0.42);
+  EXPECT_LT(flat.model.intercept_m[0], 0.49);
+
+  try {
+    FitDistanceError(LineBins(0.1, 0.05, 0.1, 0.05, 0.08, 1, 200), 0.08, 100, "travel_error");
+    FAIL() << "one bin fitted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("travel_error: 1 bin(s)"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace formica::experiments

@@ -44,7 +44,10 @@ TEST(DeterminismTest, MatchesRecordedHash) {
   const WorldSpec w = testing::DefaultGridWorld({"errors.positional_sigma_cells=2", "errors.detection_miss_rate=0.2"});
   // 2026-12-14: the robot_s_* metrics (time per mode) joined the hashed metrics; with
   // them left out the batch still hashes to the previous 0x2a0a9315c1a10e15 (checked).
-  EXPECT_EQ(BatchHash(2, w, kGenome), 0x3f881237bee4ee1full) << std::hex << BatchHash(2, w, kGenome);
+  // 2026-12-17: robot_s_counting, neighbours_true/_counted and the lab's error profiles
+  // (*_error_bin*) joined them; with those left out it still hashes to the previous
+  // 0x3f881237bee4ee1f (checked).
+  EXPECT_EQ(BatchHash(2, w, kGenome), 0xaf67c51a154295aaull) << std::hex << BatchHash(2, w, kGenome);
 }
 
 // Tests that layouts depend only on the layout seed: two teams with different
