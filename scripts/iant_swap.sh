@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# The study's plan with the iAnt world standing in for the robots (issue 17; docs/reality-gap.md
+# "The swap in the iAnt world"):
+#   1. evolve with the study's GA in the three grid stand-ins (worlds/experiments/iant-swap.yaml:
+#      (a) error-free, (b) the lab's measured errors, (c) calibrated from worlds/iant.yaml), with
+#      the grid's own swap (its prediction);
+#   2. (d) evolve in worlds/iant.yaml itself, if D_POP > 0 (a GA of D_POP x D_GEN x D_EVALS);
+#   3. the swap in worlds/iant.yaml: each condition's genome (and (d)'s) on SWAP_LAYOUTS paired
+#      layouts (the same seeds for every genome; SWAP_SET overrides its keys);
+#   4. the rank test: every replicate's final mean and final best genome, with the shipped
+#      parameter files, in each grid (GRID_LAYOUTS layouts) and in the iAnt world (RANK_LAYOUTS
+#      layouts; RANK_SET overrides its keys, e.g. "sensing.detector=footprint");
+#   5. the tables (scripts/iant_swap_report.py).
+# Every step skips what its output already holds, so a killed run goes on where it stopped.
+#   scripts/iant_swap.sh [OUT]     (default runs/iant-swap; FORMICA_BIN names another binary)
+# The study's size for (d) and the swap, on a cluster (a 100 x 100 x 8 GA is 80,000 hour-long
+# evaluations of about 250 s CPU each: 5,600 CPU-hours):
+#   mpirun -np 512 formica evolve --world worlds/iant.yaml --population 100 --generations 100 \
+#     --evaluations 8 --seed 1 --mpi --out runs/iant-ga
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-runs/iant-swap}
+bin=${FORMICA_BIN:-build/bin/formica}
+threads=${THREADS:-0}
+swap_layouts=${SWAP_LAYOUTS:-100}
+grid_layouts=${GRID_LAYOUTS:-100}
+rank_layouts=${RANK_LAYOUTS:-10}
+rank_set=${RANK_SET:-}
+swap_set=${SWAP_SET:-}
+d_pop=${D_POP:-0}
+d_gen=${D_GEN:-0}
+d_evals=${D_EVALS:-1}
+mkdir -p "$out"
+log="$out/wall.txt"
+stamp() { echo "$(date -u +%FT%TZ) $*" | tee -a "$log"; }
+
+# 1. The GAs in the grid stand-ins and the grid's swap.
+if [ ! -f "$out/grid/tables/swap_all.csv" ]; then
+  stamp "grid GAs: start"
+  $bin experiment worlds/experiments/iant-swap.yaml --threads "$threads" --out "$out/grid" --resume
+  stamp "grid GAs: done"
+fi
+
+# 2. (d): the GA in the iAnt world.
+genomes=(a:"$out/grid/genomes/no-error.yaml" b:"$out/grid/genomes/measured.yaml" c:"$out/grid/genomes/calibrated.yaml")
+if [ "$d_pop" -gt 0 ]; then
+  if [ ! -f "$out/iant-ga/mean.yaml" ]; then
+    stamp "(d) GA in worlds/iant.yaml: population $d_pop, generations $d_gen, evaluations $d_evals: start"
+    $bin evolve --world worlds/iant.yaml --population "$d_pop" --generations "$d_gen" --evaluations "$d_evals" \
+      --seed 1 --threads "$threads" --out "$out/iant-ga"
+    stamp "(d) GA: done"
+  fi
+  genomes+=(d:"$out/iant-ga/mean.yaml")
+fi
+
+# 3. The swap in worlds/iant.yaml: paired layouts (seed 7 for every genome).
+mkdir -p "$out/iant"
+swap_args=()
+for s in $swap_set; do swap_args+=(--set "$s"); done
+for g in "${genomes[@]}"; do
+  name=${g%%:*}
+  file=${g#*:}
+  if [ ! -f "$out/iant/$name/evaluations.csv" ]; then
+    stamp "swap in worlds/iant.yaml ${swap_set:+($swap_set) }: genome $name ($file), $swap_layouts layouts: start"
+    $bin evaluate --world worlds/iant.yaml --params "$file" --replicates "$swap_layouts" --seed 7 \
+      --threads "$threads" --format json "${swap_args[@]}" --out "$out/iant/$name" > "$out/iant/$name.json.tmp"
+    mv "$out/iant/$name.json.tmp" "$out/iant/$name.json"
+    stamp "swap: genome $name done"
+  fi
+done
+
+# 4. The rank test: the genomes, each in every grid and in the iAnt world.
+mkdir -p "$out/rank"
+list="$out/rank/genomes.txt"
+: > "$list.tmp"
+for f in "$out"/grid/runs/*/rep*/mean.yaml "$out"/grid/runs/*/rep*/best.yaml worlds/params/paper-evolved.yaml \
+  worlds/params/example.yaml; do
+  echo "$f" >> "$list.tmp"
+done
+mv "$list.tmp" "$list"
+rank_args=()
+for s in $rank_set; do rank_args+=(--set "$s"); done
+i=0
+while read -r f; do
+  i=$((i + 1))
+  for w in iant-grid iant-grid-measured iant-grid-calibrated; do
+    o="$out/rank/$i.$w.json"
+    [ -f "$o" ] || { $bin evaluate --world "worlds/$w.yaml" --params "$f" --replicates "$grid_layouts" --seed 11 \
+      --threads "$threads" --format json > "$o.tmp" && mv "$o.tmp" "$o"; }
+  done
+  o="$out/rank/$i.iant.json"
+  if [ ! -f "$o" ]; then
+    stamp "rank: genome $i ($f) in worlds/iant.yaml ${rank_set:+($rank_set) }on $rank_layouts layouts"
+    $bin evaluate --world worlds/iant.yaml --params "$f" --replicates "$rank_layouts" --seed 11 \
+      --threads "$threads" --format json "${rank_args[@]}" > "$o.tmp" && mv "$o.tmp" "$o"
+  fi
+done < "$list"
+stamp "rank: done"
+
+# 5. The tables.
+python3 scripts/iant_swap_report.py "$out" | tee "$out/report.md"

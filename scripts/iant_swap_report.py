@@ -1,0 +1,251 @@
+#!/usr/bin/env python3
+"""The tables of scripts/iant_swap.sh: the swap in the iAnt world and the rank test.
+
+Usage: iant_swap_report.py OUT   (the folder iant_swap.sh wrote)
+
+Prints markdown:
+- the grid's own swap (the prediction): from OUT/grid/tables/swap.csv and swap_all.csv;
+- the swap in worlds/iant.yaml: per genome the mean collected per hour with its 95%
+  t-interval, and against (a) the percentage difference, the two-sample t-test (pooled
+  variance, as the study reported its swap) and the paired t-test by layout;
+- the rank test: Spearman's rho of each grid's scores with the iAnt world's over the
+  genomes, with a 95% interval by Fisher's z with the standard error 1.06 / sqrt(n - 3)
+  (Fieller, Hartley and Pearson 1957).
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+def betacf(a, b, x):
+    """The continued fraction of the regularized incomplete beta (Numerical Recipes' betacf)."""
+    tiny = 1e-300
+    qab, qap, qam = a + b, a + 1, a - 1
+    c, d = 1.0, 1 - qab * x / qap
+    d = 1 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 300):
+        m2 = 2 * m
+        aa = m * (b - m) * x / ((qam + m2) * (a + m2))
+        d = 1 + aa * d
+        d = 1 / (d if abs(d) > tiny else tiny)
+        c = 1 + aa / c if abs(1 + aa / c) > tiny else tiny
+        h *= d * c
+        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))
+        d = 1 + aa * d
+        d = 1 / (d if abs(d) > tiny else tiny)
+        c = 1 + aa / c if abs(1 + aa / c) > tiny else tiny
+        delta = d * c
+        h *= delta
+        if abs(delta - 1) < 1e-15:
+            break
+    return h
+
+
+def betainc(a, b, x):
+    """I_x(a, b), the regularized incomplete beta function."""
+    if x <= 0 or x >= 1:
+        return 0.0 if x <= 0 else 1.0
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x))
+    if x < (a + 1) / (a + b + 2):
+        return front * betacf(a, b, x) / a
+    return 1 - front * betacf(b, a, 1 - x) / b
+
+
+def t_two_sided_p(t, dof):
+    """Two-sided p of Student's t with dof degrees of freedom."""
+    if not math.isfinite(t):
+        return 0.0
+    return betainc(dof / 2, 0.5, dof / (dof + t * t))
+
+
+def t_quantile_975(dof):
+    """The 0.975 quantile of Student's t, by bisection on t_two_sided_p."""
+    lo, hi = 0.0, 100.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if t_two_sided_p(mid, dof) > 0.05 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def ttest_ind(x, y):
+    """Two-sample t with pooled variance: (t, dof, p)."""
+    nx, ny = len(x), len(y)
+    mx, my = sum(x) / nx, sum(y) / ny
+    ss = sum((v - mx) ** 2 for v in x) + sum((v - my) ** 2 for v in y)
+    dof = nx + ny - 2
+    se = math.sqrt(ss / dof * (1 / nx + 1 / ny))
+    t = (mx - my) / se if se > 0 else (0.0 if mx == my else math.copysign(math.inf, mx - my))
+    return t, dof, t_two_sided_p(t, dof)
+
+
+def ttest_rel(x, y):
+    """Paired t: (t, dof, p)."""
+    d = [a - b for a, b in zip(x, y)]
+    n = len(d)
+    m = sum(d) / n
+    sd = math.sqrt(sum((v - m) ** 2 for v in d) / (n - 1))
+    t = m / (sd / math.sqrt(n)) if sd > 0 else (0.0 if m == 0 else math.copysign(math.inf, m))
+    return t, n - 1, t_two_sided_p(t, n - 1)
+
+
+def ranks(xs):
+    """Ranks 1..n, ties given their mean rank."""
+    order = sorted(range(len(xs)), key=lambda i: xs[i])
+    r = [0.0] * len(xs)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and xs[order[j + 1]] == xs[order[i]]:
+            j += 1
+        for k in range(i, j + 1):
+            r[order[k]] = (i + j) / 2 + 1
+        i = j + 1
+    return r
+
+
+def spearman(x, y):
+    """Spearman's rho (Pearson's r of the ranks) and its two-sided p by the t approximation."""
+    rx, ry = ranks(x), ranks(y)
+    n = len(x)
+    mx, my = sum(rx) / n, sum(ry) / n
+    sxy = sum((a - mx) * (b - my) for a, b in zip(rx, ry))
+    sxx = sum((a - mx) ** 2 for a in rx)
+    syy = sum((b - my) ** 2 for b in ry)
+    rho = sxy / math.sqrt(sxx * syy) if sxx > 0 and syy > 0 else float("nan")
+    t = rho * math.sqrt((n - 2) / max(1e-300, 1 - rho * rho))
+    return rho, t_two_sided_p(t, n - 2)
+
+
+NAMES = {"a": "(a) error-free grid", "b": "(b) grid, the lab's measured errors",
+         "c": "(c) grid calibrated from iant.yaml", "d": "(d) evolved in iant.yaml"}
+
+
+def collected(path):
+    """Collected per evaluation by replicate index (completed evaluations only)."""
+    out = {}
+    with open(path) as f:
+        for row in csv.DictReader(f):
+            if row.get("ok", "1") == "1":
+                out[int(row["replicate"])] = float(row["collected"])
+    return out
+
+
+def mean_ci(xs):
+    n = len(xs)
+    m = sum(xs) / n
+    if n < 2:
+        return m, float("nan"), float("nan")
+    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1))
+    return m, sd, t_quantile_975(n - 1) * sd / math.sqrt(n)
+
+
+def swap_in_iant(out):
+    folder = os.path.join(out, "iant")
+    runs = {k: collected(os.path.join(folder, k, "evaluations.csv"))
+            for k in "abcd" if os.path.exists(os.path.join(folder, k, "evaluations.csv"))}
+    if "a" not in runs:
+        return "No swap in worlds/iant.yaml yet (OUT/iant/a/evaluations.csv is missing).\n"
+    lines = ["| genome | n | collected per hour (mean ± 95% CI) | sd | vs (a) | two-sample t (dof), p | paired t (dof), p |",
+             "|---|---|---|---|---|---|---|"]
+    base = runs["a"]
+    for k, r in runs.items():
+        xs = [r[i] for i in sorted(r)]
+        m, sd, ci = mean_ci(xs)
+        if k == "a":
+            lines.append(f"| {NAMES[k]} | {len(xs)} | {m:.1f} ± {ci:.1f} | {sd:.1f} | — | — | — |")
+            continue
+        b = [base[i] for i in sorted(base)]
+        mb = sum(b) / len(b)
+        t2, dof2, p2 = ttest_ind(xs, b)
+        both = sorted(set(r) & set(base))
+        tp, dofp, pp = ttest_rel([r[i] for i in both], [base[i] for i in both])
+        lines.append(f"| {NAMES[k]} | {len(xs)} | {m:.1f} ± {ci:.1f} | {sd:.1f} | {100 * (m - mb) / mb:+.1f}% | "
+                     f"{t2:.2f} ({dof2}), {p2:.3g} | {tp:.2f} ({dofp}), {pp:.3g} |")
+    return "\n".join(lines) + "\n"
+
+
+def grid_swap(out):
+    lines = []
+    path = os.path.join(out, "grid", "tables", "swap.csv")
+    if os.path.exists(path):
+        lines += ["The study's swap in each grid (its best replicate's genome against (a)'s, in that grid, "
+                  "on the experiment's swap layouts):", "",
+                  "| grid | (a)'s genome | own genome | difference | t (dof), p | paired t, p |", "|---|---|---|---|---|---|"]
+        with open(path) as f:
+            for r in csv.DictReader(f):
+                lines.append(f"| {r['world']} | {float(r['mean_baseline_genome']):.1f} | {float(r['mean_evolved_genome']):.1f} | "
+                             f"{float(r['pct_difference']):+.1f}% | {float(r['t']):.2f} ({r['dof']}), {float(r['p']):.3g} | "
+                             f"{float(r['paired_t']):.2f}, {float(r['paired_p']):.3g} |")
+        lines.append("")
+    path = os.path.join(out, "grid", "tables", "swap_all.csv")
+    if os.path.exists(path):
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        if rows:
+            lines += ["Over all replicates (every replicate's final mean genome against every one of (a)'s, "
+                      "`tables/swap_all.csv`):", "",
+                      "| grid | replicates | layouts | (a)'s genomes | own genomes | difference (95% CI) | Welch t (dof), p | pairs won |",
+                      "|---|---|---|---|---|---|---|---|"]
+            for r in rows:
+                f = {k: float(r[k]) for k in ("mean_baseline_genomes", "mean_evolved_genomes", "pct_difference",
+                                               "pct_ci95_low", "pct_ci95_high", "welch_t", "welch_dof", "welch_p")}
+                lines.append(f"| {r['world']} | {r['replicates']} | {r['layouts']} | {f['mean_baseline_genomes']:.1f} | "
+                             f"{f['mean_evolved_genomes']:.1f} | {f['pct_difference']:+.1f}% [{f['pct_ci95_low']:+.1f}, "
+                             f"{f['pct_ci95_high']:+.1f}] | {f['welch_t']:.2f} ({f['welch_dof']:.1f}), {f['welch_p']:.3g} | "
+                             f"{r['pairs_evolved_better']} of {r['pairs']} |")
+            lines.append("")
+    return "\n".join(lines) + "\n"
+
+
+def rank_test(out):
+    folder = os.path.join(out, "rank")
+    listing = os.path.join(folder, "genomes.txt")
+    if not os.path.exists(listing):
+        return "No rank test yet.\n"
+    with open(listing) as f:
+        genomes = [line.strip() for line in f if line.strip()]
+    scores = {w: [] for w in ("iant-grid", "iant-grid-measured", "iant-grid-calibrated", "iant")}
+    used = []
+    for i, g in enumerate(genomes, 1):
+        row = {}
+        for w in scores:
+            p = os.path.join(folder, f"{i}.{w}.json")
+            if os.path.exists(p):
+                with open(p) as f:
+                    row[w] = json.load(f)["mean"]
+        if len(row) == len(scores):
+            used.append(g)
+            for w in scores:
+                scores[w].append(row[w])
+    n = len(used)
+    lines = [f"Rank test over {n} genomes (each grid's mean score against the iAnt world's):", "",
+             "| grid | Spearman rho | 95% CI | p |", "|---|---|---|---|"]
+    for w in ("iant-grid", "iant-grid-measured", "iant-grid-calibrated"):
+        if n < 4:
+            break
+        rho, p = spearman(scores[w], scores["iant"])
+        z, se = math.atanh(max(min(rho, 0.999999), -0.999999)), 1.06 / math.sqrt(n - 3)
+        lo, hi = math.tanh(z - 1.96 * se), math.tanh(z + 1.96 * se)
+        lines.append(f"| {w} | {rho:.3f} | [{lo:.3f}, {hi:.3f}] | {p:.3g} |")
+    lines += ["", "| genome | iant-grid | measured | calibrated | iAnt world |", "|---|---|---|---|---|"]
+    for k, g in enumerate(used):
+        lines.append(f"| {g} | " + " | ".join(f"{scores[w][k]:.1f}" for w in scores) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    out = sys.argv[1]
+    print("## The grid's prediction\n")
+    print(grid_swap(out))
+    print("## The swap in worlds/iant.yaml\n")
+    print(swap_in_iant(out))
+    print("## Which stand-in ranks genomes like the iAnt world\n")
+    print(rank_test(out))
+
+
+if __name__ == "__main__":
+    main()
