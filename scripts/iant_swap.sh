@@ -97,5 +97,7 @@ while read -r f; do
 done < "$list"
 stamp "rank: done"
 
-# 5. The tables.
-python3 scripts/iant_swap_report.py "$out" | tee "$out/report.md"
+# 5. The tables and figures (Debian's python3, with python3-matplotlib, where it exists).
+python=python3
+[ -x /usr/bin/python3 ] && python=/usr/bin/python3
+$python scripts/iant_swap_report.py "$out" --figures | tee "$out/report.md"

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The tables of scripts/iant_swap.sh: the swap in the iAnt world and the rank test.
 
-Usage: iant_swap_report.py OUT   (the folder iant_swap.sh wrote)
+Usage: iant_swap_report.py OUT [--figures]   (the folder iant_swap.sh wrote)
 
 Prints markdown:
 - the grid's own swap (the prediction): from OUT/grid/tables/swap.csv and swap_all.csv;
@@ -11,6 +11,8 @@ Prints markdown:
 - the rank test: Spearman's rho of each grid's scores with the iAnt world's over the
   genomes, with a 95% interval by Fisher's z with the standard error 1.06 / sqrt(n - 3)
   (Fieller, Hartley and Pearson 1957).
+With --figures (matplotlib): OUT/swap.png (each genome's mean in the iAnt world with its
+95% interval) and OUT/rank.png (each grid's score of every genome against the iAnt world's).
 """
 import csv
 import json
@@ -235,10 +237,54 @@ def rank_test(out):
     return "\n".join(lines) + "\n"
 
 
+def figures(out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    folder = os.path.join(out, "iant")
+    runs = {k: collected(os.path.join(folder, k, "evaluations.csv"))
+            for k in "abcd" if os.path.exists(os.path.join(folder, k, "evaluations.csv"))}
+    if runs:
+        fig, ax = plt.subplots(figsize=(6, 3.2))
+        for x, (k, r) in enumerate(runs.items()):
+            m, _, ci = mean_ci(list(r.values()))
+            ax.errorbar([x], [m], yerr=[ci], fmt="o", capsize=4)
+        ax.set_xticks(range(len(runs)), [NAMES[k].split(" ", 1)[1] for k in runs], fontsize=7)
+        ax.set_ylabel("collected per hour in iant.yaml")
+        ax.set_title("Genomes evolved in each stand-in, in the iAnt world (95% CI)", fontsize=9)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "swap.png"), dpi=110)
+        plt.close(fig)
+    folder = os.path.join(out, "rank")
+    listing = os.path.join(folder, "genomes.txt")
+    if os.path.exists(listing):
+        with open(listing) as f:
+            n = len([line for line in f if line.strip()])
+        fig, ax = plt.subplots(figsize=(5, 4))
+        for w, mark in (("iant-grid", "o"), ("iant-grid-measured", "s"), ("iant-grid-calibrated", "^")):
+            xs, ys = [], []
+            for i in range(1, n + 1):
+                a, b = os.path.join(folder, f"{i}.{w}.json"), os.path.join(folder, f"{i}.iant.json")
+                if os.path.exists(a) and os.path.exists(b):
+                    with open(a) as fa, open(b) as fb:
+                        xs.append(json.load(fa)["mean"])
+                        ys.append(json.load(fb)["mean"])
+            ax.scatter(xs, ys, marker=mark, label=w, alpha=0.7)
+        ax.set_xlabel("score in the grid stand-in")
+        ax.set_ylabel("score in the iAnt world")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "rank.png"), dpi=110)
+        plt.close(fig)
+
+
 def main():
-    if len(sys.argv) != 2:
+    args = [a for a in sys.argv[1:] if a != "--figures"]
+    if len(args) != 1:
         sys.exit(__doc__)
-    out = sys.argv[1]
+    out = args[0]
+    if "--figures" in sys.argv:
+        figures(out)
     print("## The grid's prediction\n")
     print(grid_swap(out))
     print("## The swap in worlds/iant.yaml\n")
