@@ -5,8 +5,8 @@ Usage: iant_swap_report.py OUT [--figures]   (the folder iant_swap.sh wrote)
 
 Prints markdown:
 - the grid's own swap (the prediction): from OUT/grid/tables/swap.csv and swap_all.csv;
-- the swap in worlds/iant.yaml: per genome the mean collected per hour with its 95%
-  t-interval, and against (a) the percentage difference, the two-sample t-test (pooled
+- the swap in worlds/iant.yaml, on the layouts every genome ran: per genome the mean
+  collected per hour with its 95% t-interval, and against (a) the percentage difference, the two-sample t-test (pooled
   variance, as the study reported its swap) and the paired t-test by layout;
 - the rank test: Spearman's rho of each grid's scores with the iAnt world's over the
   genomes, with a 95% interval by Fisher's z with the standard error 1.06 / sqrt(n - 3)
@@ -149,6 +149,9 @@ def swap_in_iant(out):
             for k in "abcd" if os.path.exists(os.path.join(folder, k, "evaluations.csv"))}
     if "a" not in runs:
         return "No swap in worlds/iant.yaml yet (OUT/iant/a/evaluations.csv is missing).\n"
+    # Every genome on the layouts all of them ran (the same seeds: paired).
+    common = sorted(set.intersection(*(set(r) for r in runs.values())))
+    runs = {k: {i: r[i] for i in common} for k, r in runs.items()}
     lines = ["| genome | n | collected per hour (mean ± 95% CI) | sd | vs (a) | two-sample t (dof), p | paired t (dof), p |",
              "|---|---|---|---|---|---|---|"]
     base = runs["a"]

@@ -196,10 +196,11 @@ int RunCalibrateDistance(const CalibrateOptions& o, const Registry& registry, co
   experiments::DistanceFit fits[2];
   const char* names[2] = {"localisation_error", "travel_error"};
   for (int k = 0; k < 2; ++k) {
+    const std::vector<experiments::ProfileBin> bins = Bins(e, names[k], where);
     try {
-      fits[k] = experiments::FitDistanceError(Bins(e, names[k], where), grid.arena.cell_m(), fence_m, names[k]);
+      fits[k] = experiments::FitDistanceError(bins, grid.arena.cell_m(), fence_m, names[k]);
     } catch (const std::runtime_error& x) {
-      throw ConfigError(where, names[k], x.what());
+      throw ConfigError(where, "", x.what());  // the message names the profile
     }
   }
   auto probability = [&](const char* key) {
