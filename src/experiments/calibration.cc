@@ -1,7 +1,6 @@
 #include "experiments/calibration.h"
 
 #include <cmath>
-#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
