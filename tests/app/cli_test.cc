@@ -485,6 +485,37 @@ std::string BigIantGrid(const std::string& errors) {
          "grid: {tick_s: 0.49079754601226994, search_step_ticks: 1, count_ticks: 29}\nerrors:\n" + errors;
 }
 
+// Tests that every file shipped under worlds/ passes `formica validate`, so that a shipped
+// file cannot rot unseen: the worlds and experiments together, and each parameter set on
+// its own (beside a world, validate checks it against that world's controller, and the
+// random walk's set is for another controller than the worlds').
+TEST(CliTest, EveryShippedWorldExperimentAndParameterFileValidates) {
+  const fs::path dir = Scratch();
+  const fs::path worlds = fs::path(FORMICA_SOURCE_DIR) / "worlds";
+  std::string command = "validate";
+  int n = 0;
+  for (const fs::path& sub : {worlds, worlds / "experiments"}) {
+    for (const auto& e : fs::directory_iterator(sub)) {
+      if (e.path().extension() != ".yaml") continue;
+      command.push_back(' ');
+      command.append(e.path().string());
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 13);  // 9 worlds and 4 experiments today
+  const Outcome o = RunFormica(command, dir);
+  EXPECT_EQ(o.code, 0) << o.out << o.err;
+  EXPECT_NE(o.out.find("iant-swap.yaml: ok"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("iant-grid-calibrated.yaml: ok"), std::string::npos) << o.out;
+  for (const auto& e : fs::directory_iterator(worlds / "params")) {
+    if (e.path().extension() != ".yaml") continue;
+    std::string one = "validate ";
+    one.append(e.path().string());
+    const Outcome p = RunFormica(one, dir);
+    EXPECT_EQ(p.code, 0) << e.path() << p.out << p.err;
+  }
+}
+
 TEST(CliTest, DistanceCalibrationGivesBackAKnownModel) {
   // The measured world is a grid with the lab's lines and detection probabilities
   // injected; calibrating the same grid without errors from it must give them back.
