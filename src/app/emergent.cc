@@ -120,12 +120,9 @@ nlohmann::json EmergentErrors(const std::vector<EvaluationResult>& results) {
   pooled("arrival", "arrivals_informed");
   double ok_n = 0, robot = 0, fence = 0, passes = 0, detections = 0, whole = 0, whole_detected = 0, nb_true = 0,
          nb_counted = 0, frames = 0, gated = 0;
-  nlohmann::json reasons = nlohmann::json::array();
+  const nlohmann::json reasons = Failures(results);
   for (const EvaluationResult& r : results) {
-    if (!r.ok) {
-      reasons.push_back(r.failure);
-      continue;
-    }
+    if (!r.ok) continue;
     ++ok_n;
     robot += r.metric("robot_collisions");
     fence += r.metric("fence_collisions");

@@ -4,9 +4,6 @@
 #include <array>
 #include <cmath>
 #include <numbers>
-#include <optional>
-
-#include "core/diagnostics.h"
 
 namespace formica::grid {
 
@@ -532,74 +529,11 @@ std::vector<ConfigError> GridEngine::Validate(const WorldSpec& /*world*/) const 
   return {};  // the evaluation's length is checked against the clock in Prepare (it reads grid:)
 }
 
-std::vector<KeyDoc> GridEngine::keys() const {
-  const GridTiming d;
-  return {
-      {"grid.tick_s", "number", "s", FormatDouble(d.tick_s),
-       "length of a tick: one travel or return move of one cell (or a diagonal); the evaluation must be whole "
-       "ticks; the genome's per-tick pheromone decay stays per tick of 1800/6750 s, as in the physics world"},
-      {"grid.search_step_ticks", "integer", "ticks", std::to_string(d.search_step_ticks),
-       "ticks from one search step (one cell) to the next; turns come every third step"},
-      {"grid.count_ticks", "integer", "ticks", std::to_string(d.count_ticks),
-       "ticks a robot spends where it found a resource before its return's first move (the iAnt's neighbour "
-       "sweep); the count itself is made at the find"},
-  };
-}
+std::vector<KeyDoc> GridEngine::keys() const { return GridTimingKeys(); }
 
 std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world, const ConfigNode& root) const {
   auto data = std::make_shared<GridData>();
-  GridTiming& t = data->timing;
-  Diagnostics problems;
-  std::optional<ConfigNode> tick_key;
-  problems.Try([&] {
-    auto g = root.Find("grid");
-    if (!g) return;
-    g->RequireMap();
-    g->ExpectKeys({"tick_s", "search_step_ticks", "count_ticks"});
-    problems.Try([&] {
-      if (auto v = g->Find("tick_s")) {
-        tick_key = v;
-        const double x = v->AsDouble();
-        if (!(x >= 1e-3 && x <= 3600)) v->Fail("must be in [0.001, 3600] s (got " + FormatDouble(x) + ")");
-        t.tick_s = x;
-      }
-    });
-    auto integer = [&](const char* key, long lo, long hi, long& out) {
-      problems.Try([&] {
-        if (auto v = g->Find(key)) {
-          const long long x = v->AsInt();
-          if (x < lo || x > hi) {
-            v->Fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
-                    std::to_string(x) + ")");
-          }
-          out = static_cast<long>(x);
-        }
-      });
-    };
-    integer("search_step_ticks", 1, 1000000, t.search_step_ticks);
-    integer("count_ticks", 0, 1000000, t.count_ticks);
-  });
-  problems.ThrowIfAny();
-  // The evaluation in whole ticks of the clock. evaluation.ticks counts the study's ticks,
-  // which a clock of its own would not run.
-  const std::string clock = tick_key ? "grid.tick_s = " + FormatDouble(t.tick_s) + " s" : std::string("1800/6750 s");
-  if (tick_key && world.duration_key == "evaluation.ticks" && t.tick_s != kTickSeconds) {
-    problems.Add(world.duration_location, world.duration_key,
-                 "evaluation.ticks counts the study's ticks of 1800/6750 s, not those of " + clock +
-                     " (" + tick_key->Location() + "): give evaluation.duration_s");
-  } else {
-    const double ticks = world.duration_s / t.tick_s;
-    if (std::fabs(ticks - std::round(ticks)) > 1e-6) {
-      problems.Add(world.duration_location, world.duration_key,
-                   "the grid runs whole ticks of " + clock + "; " + FormatDouble(world.duration_s) + " s is " +
-                       FormatDouble(ticks) + " ticks");
-    } else if (std::round(ticks) < 1) {
-      problems.Add(world.duration_location, world.duration_key,
-                   "the grid runs at least one tick of " + clock + "; " + FormatDouble(world.duration_s) + " s is " +
-                       FormatDouble(ticks) + " ticks");
-    }
-  }
-  problems.ThrowIfAny();
+  data->timing = ReadGridTiming(world, root);
   const int n = world.arena.cells;
   if (n > kMaxTableCells) return data;
   data->cells = n;

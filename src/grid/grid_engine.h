@@ -7,6 +7,7 @@
 
 #include "core/engine.h"
 #include "core/error_profile.h"
+#include "grid/grid_timing.h"
 
 namespace formica::grid {
 
@@ -22,15 +23,6 @@ inline long RoundHalfAway(double x) {
 /// grid.count_ticks ticks).
 enum class Mode : std::uint8_t { kDeparting, kSearching, kReturning, kCounting };
 
-/// The grid's clock (the world's `grid:` section, docs/model.md §2): the length of a
-/// tick (one travel move), the ticks between two search steps, and the ticks a robot
-/// spends where it found a resource before its return begins (the iAnt's neighbour
-/// sweep). The defaults are the study's.
-struct GridTiming {
-  double tick_s = kTickSeconds;  ///< grid.tick_s
-  long search_step_ticks = 4;    ///< grid.search_step_ticks
-  long count_ticks = 0;          ///< grid.count_ticks
-};
 /// The timing of a world read with its `grid:` section (the defaults for a world
 /// made in code without one).
 const GridTiming& TimingOf(const WorldSpec& world);
