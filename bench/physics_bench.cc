@@ -40,8 +40,9 @@ void RunOne(const char* label, const formica::WorldSpec& w, const formica::Genom
   std::printf("%s: %d robots, %zu tags, %.0f s simulated\n", label, w.robots, sim.tags().size(), sim.time_s());
   std::printf("  CPU per evaluation: %.3f s (build %.3f s + run %.3f s), %.0fx faster than real time\n",
               t2 - t0, t1 - t0, run, sim.time_s() / (t2 - t0));
-  std::printf("  split (wall, in the run): physics %.3f s, control %.3f s, sensing %.3f s\n", ph.physics_s,
-              ph.control_s, ph.sensing_s);
+  std::printf("  split (wall, in the run): physics %.3f s (collision %.3f, solver %.3f, the rest %.3f), control %.3f s, sensing %.3f s\n",
+              ph.physics_s, ph.collision_s, ph.solver_s, ph.physics_s - ph.collision_s - ph.solver_s, ph.control_s,
+              ph.sensing_s);
   if (ph.render_s + ph.detect_s > 0) {
     std::printf("  camera (part of control): render %.3f s, detect %.3f s; %.0f frames rendered, %.0f gated, %.0f tags decoded\n",
                 ph.render_s, ph.detect_s, r.metric("camera_frames"), r.metric("camera_frames_gated"), r.metric("tags_decoded"));

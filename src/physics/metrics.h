@@ -25,6 +25,7 @@ enum class PhysicsMode : std::uint8_t;
 struct PhaseTimes {
   double physics_s = 0, sensing_s = 0, control_s = 0;
   double render_s = 0, detect_s = 0;  ///< camera detector: parts of control_s (the executive polls it)
+  double collision_s = 0, solver_s = 0;  ///< Bullet's collision detection and constraint solver: parts of physics_s
 };
 
 struct PhysicsMetrics {

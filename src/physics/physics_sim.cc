@@ -86,6 +86,7 @@ PhysicsSim::~PhysicsSim() = default;
 void PhysicsSim::set_timing(bool on) {
   timing_ = on;
   if (camera_) camera_->set_timing(on ? &times_ : nullptr);
+  physics_->set_times(on ? &times_ : nullptr);
 }
 
 render::CameraView PhysicsSim::CameraView(int i) const { return DownCameraView(spec_, *physics_, i); }

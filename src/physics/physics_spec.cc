@@ -120,6 +120,7 @@ std::vector<KeyDoc> PhysicsKeys() {
     if (k.name == "robot.search_step_m") k.fallback = "the cell size";
   }
   docs.push_back({"physics.solver_iterations", "integer", "", "10", "sequential-impulse solver iterations"});
+  docs.push_back({"physics.robot_floor", "string", "", "box", "what the robots' wheels and casters meet: box (the floor's box, the reference) or plane (a plane at the box's top, a cheaper contact; tags keep the box)"});
   docs.push_back({"robot.model", "string", "", "required", "the robot's URDF, relative to the world file"});
   docs.push_back({"robot.left_wheel_joint", "string", "", d.left_wheel_joint, "the left driven wheel's continuous joint"});
   docs.push_back({"robot.right_wheel_joint", "string", "", d.right_wheel_joint, "the right driven wheel's continuous joint"});
@@ -276,7 +277,10 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
     attempt([&] {
       sections[i]->RequireMap();
       std::vector<std::string> allowed = keys_of(names[i], "");
-      if (i == 0) allowed.push_back("solver_iterations");
+      if (i == 0) {
+        allowed.push_back("solver_iterations");
+        allowed.push_back("robot_floor");
+      }
       if (i == 1) {
         for (const char* k : {"model", "left_wheel_joint", "right_wheel_joint", "camera_link", "carry_link"}) {
           allowed.push_back(k);
@@ -348,6 +352,12 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
         const long long v = n->AsInt();
         if (v < 1 || v > 1000) n->Fail("must be in [1, 1000] (got " + std::to_string(v) + ")");
         s.solver_iterations = static_cast<int>(v);
+      }
+    });
+    attempt([&] {
+      if (auto n = sections[0]->Find("robot_floor")) {
+        ReadChoice(*n, "robot_floor", {std::pair{"box", RobotFloor::kBox}, std::pair{"plane", RobotFloor::kPlane}},
+                   s.robot_floor);
       }
     });
     attempt([&] {

@@ -35,6 +35,9 @@ enum class NestFixMethod { kBeacon, kLightRange };
 enum class Collection { kGrip, kRead };
 /// What a searching robot does once an avoidance turn has cleared its way.
 enum class SearchAfterAvoid { kResume, kAdopt };
+/// What the robots' wheels and casters meet: the floor's box (the reference), or a plane
+/// at the box's top (a cheaper contact; tags keep the box).
+enum class RobotFloor { kBox, kPlane };
 
 struct TagSpec {
   double size_m = 0.05;       ///< side of the square tag
@@ -48,6 +51,7 @@ struct PhysicsSpec {
   // Simulation.
   double time_step_s = 1.0 / 60.0;
   int solver_iterations = 10;
+  RobotFloor robot_floor = RobotFloor::kBox;
   double joint_erp = 0.8;    ///< error reduction of joints per step
   double contact_erp = 0.2;  ///< error reduction of contacts per step
   double gravity_m_s2 = 9.81;

@@ -3,6 +3,7 @@
 #include "physics/physics_world.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -27,6 +28,29 @@ constexpr int kTagIndex = -3;
 constexpr double kJointSign = -1.0;
 
 double Wrap(double a) { return std::remainder(a, kTwoPi); }
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The dynamics world, adding the time of its collision detection and its constraint
+// solver to a PhaseTimes where one is set (physics_bench's split).
+class TimedWorld final : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  PhaseTimes* times = nullptr;
+  void performDiscreteCollisionDetection() override {
+    const Clock::time_point t0 = times ? Clock::now() : Clock::time_point();
+    btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
+    if (times) times->collision_s += Since(t0);
+  }
+
+ protected:
+  void solveConstraints(btContactSolverInfo& info) override {
+    const Clock::time_point t0 = times ? Clock::now() : Clock::time_point();
+    btDiscreteDynamicsWorld::solveConstraints(info);
+    if (times) times->solver_s += Since(t0);
+  }
+};
 
 // Closest hit of a range ray that ignores the robot's own bodies.
 struct RayHit : btCollisionWorld::ClosestRayResultCallback {
@@ -53,7 +77,7 @@ PhysicsWorld::PhysicsWorld(const WorldSpec& world, const PhysicsSpec& spec, cons
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
-  dynamics_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get());
+  dynamics_ = std::make_unique<TimedWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get());
   dynamics_->setGravity(btVector3(0, 0, -spec_.gravity_m_s2));
   dynamics_->getSolverInfo().m_numIterations = spec_.solver_iterations;
   // Sleeping tags keep their bounds: only moving bodies need theirs updated.
@@ -76,11 +100,18 @@ PhysicsWorld::PhysicsWorld(const WorldSpec& world, const PhysicsSpec& spec, cons
     info.m_friction = friction;
     auto* b = new btRigidBody(info);
     b->setUserIndex(index);
-    dynamics_->addRigidBody(b, group, group == kGroupFence ? -1 : (-1 & ~kGroupSensor));
+    const int mask = group == kGroupFence ? -1 : group == kGroupRobotFloor ? kGroupRobot : (-1 & ~kGroupSensor);
+    dynamics_->addRigidBody(b, group, mask);
   };
-  // The floor: a thick box (a plane let thin falling tags through it).
+  // The floor: a thick box (a plane let thin falling tags through it). Where the robots
+  // meet a plane instead (physics.robot_floor: its contacts skip the general convex test
+  // of a cylinder against a box), the box meets tags only.
   floor_shape_ = std::make_unique<btBoxShape>(btVector3(half + 1, half + 1, 0.5));
   add_static(floor_shape_.get(), btVector3(0, 0, -0.5), kGroupFloor, kFloorIndex, spec_.floor_friction);
+  if (spec_.robot_floor == RobotFloor::kPlane) {
+    plane_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+    add_static(plane_shape_.get(), btVector3(0, 0, 0), kGroupRobotFloor, kFloorIndex, spec_.floor_friction);
+  }
   const double t = 0.05, h = 0.5 * spec_.fence_height_m;
   fence_x_shape_ = std::make_unique<btBoxShape>(btVector3(half + 2 * t, t, h));
   fence_y_shape_ = std::make_unique<btBoxShape>(btVector3(t, half + 2 * t, h));
@@ -136,6 +167,8 @@ PhysicsWorld::~PhysicsWorld() {
   }
   dynamics_.reset();
 }
+
+void PhysicsWorld::set_times(PhaseTimes* times) { static_cast<TimedWorld*>(dynamics_.get())->times = times; }
 
 Eigen::Isometry3d PhysicsWorld::RootPose(int i) const {
   const btRigidBody* chassis = robots_[static_cast<std::size_t>(i)].bodies.bodies[0];

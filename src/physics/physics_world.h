@@ -33,6 +33,7 @@ class btCollisionShape;
 namespace formica::physics {
 
 struct PhysicsMetrics;
+struct PhaseTimes;
 
 /// One tag: its body and state.
 struct PhysicsTag {
@@ -67,6 +68,9 @@ class PhysicsWorld {
 
   /// One physics step: Bullet's step, the wheels' joint angles, contact onsets.
   void Step();
+  /// Adds the time spent in Bullet's collision detection and its constraint solver
+  /// to `times` from now on (nullptr: stops).
+  void set_times(PhaseTimes* times);
   /// Physics steps taken.
   long steps() const { return step_; }
   /// Turns tags that have come to rest static again.
@@ -126,7 +130,7 @@ class PhysicsWorld {
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics_;
   ShapeStore shapes_;
-  std::unique_ptr<btCollisionShape> tag_shape_, floor_shape_, fence_x_shape_, fence_y_shape_;
+  std::unique_ptr<btCollisionShape> tag_shape_, floor_shape_, plane_shape_, fence_x_shape_, fence_y_shape_;
 
   std::vector<WorldRobot> robots_;
   std::vector<PhysicsTag> tags_;

@@ -294,6 +294,11 @@ Eigen::Matrix3d ZOnto(const Eigen::Vector3d& a) {
 }
 }  // namespace
 
+int RobotCollisionMask(const PhysicsSpec& spec) {
+  const int floor = spec.robot_floor == RobotFloor::kPlane ? kGroupRobotFloor : kGroupFloor;
+  return floor | kGroupFence | kGroupRobot | kGroupSensor;
+}
+
 RobotBodies BuildRobot(const RobotPlan& plan, const PhysicsSpec& spec, const Eigen::Isometry3d& X_WR,
                        int user_index, btDiscreteDynamicsWorld& world, ShapeStore& store) {
   RobotBodies out;
@@ -315,7 +320,7 @@ RobotBodies BuildRobot(const RobotPlan& plan, const PhysicsSpec& spec, const Eig
     auto* body = new btRigidBody(info);
     body->setActivationState(DISABLE_DEACTIVATION);
     body->setUserIndex(user_index);
-    world.addRigidBody(body, kGroupRobot, kGroupFloor | kGroupFence | kGroupRobot | kGroupSensor);
+    world.addRigidBody(body, kGroupRobot, RobotCollisionMask(spec));
     out.bodies.push_back(body);
   }
   for (std::size_t i = 1; i < plan.bodies.size(); ++i) {

@@ -84,8 +84,15 @@ inline constexpr int kMaxPhysicsRobots = 1000;
 /// the keys (located in `root`) for every problem.
 void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpec& spec, const RobotPlan& plan);
 
-/// Collision filter groups.
-enum CollisionGroup : int { kGroupFloor = 1, kGroupFence = 2, kGroupRobot = 4, kGroupTag = 8, kGroupSensor = 16 };
+/// Collision filter groups. kGroupRobotFloor is the plane the robots meet where
+/// physics.robot_floor is `plane` (the floor's box then meets tags only).
+enum CollisionGroup : int {
+  kGroupFloor = 1, kGroupFence = 2, kGroupRobot = 4, kGroupTag = 8, kGroupSensor = 16, kGroupRobotFloor = 32
+};
+
+/// What a robot's bodies collide with: the floor's box or the robots' plane, the fence,
+/// other robots and the range sensors' rays.
+int RobotCollisionMask(const PhysicsSpec& spec);
 
 /// One robot's Bullet objects, owned by the evaluation's world.
 struct RobotBodies {

@@ -64,8 +64,24 @@ struct ScriptedPhysics {
 
 Vec2 Xy(const Eigen::Isometry3d& X) { return Vec2(X.translation().x(), X.translation().y()); }
 
-TEST(PhysicsDrive, EqualWheelSpeedsDriveStraightAndOdometryAgrees) {
-  ScriptedPhysics p(1);
+// The robots' floor contacts the behaviour tests run with (issue 16): the reference's
+// floor box, and the plane (physics.robot_floor), each at the world's 60 Hz.
+struct BodyConfig {
+  std::string name;
+  std::vector<std::string> sets;
+};
+const std::vector<BodyConfig> kBodyConfigs = {
+    {"box", {"physics.robot_floor=box"}},
+    {"plane", {"physics.robot_floor=plane"}},
+};
+class Bodies : public ::testing::TestWithParam<BodyConfig> {
+ protected:
+  std::vector<std::string> NoiseOff() const { return Concat(kNoiseOff, GetParam().sets); }
+};
+std::string BodyConfigName(const ::testing::TestParamInfo<BodyConfig>& info) { return info.param.name; }
+
+TEST_P(Bodies, PhysicsDrive_EqualWheelSpeedsDriveStraightAndOdometryAgrees) {
+  ScriptedPhysics p(1, NoiseOff());
   auto sim = p.Sim();
   sim->Place(0, -3.0, -1.0, 0.3);
   sim->Script(0, 5.0, 5.0);  // 5 rad/s * 0.04 m = 0.2 m/s
@@ -88,8 +104,8 @@ TEST(PhysicsDrive, EqualWheelSpeedsDriveStraightAndOdometryAgrees) {
   EXPECT_LT((sim->estimate(0).p_W - Xy(X)).norm(), 0.01 * moved.norm());
 }
 
-TEST(PhysicsDrive, UnequalWheelSpeedsTurnTowardTheSlowerWheel) {
-  ScriptedPhysics p(1);
+TEST_P(Bodies, PhysicsDrive_UnequalWheelSpeedsTurnTowardTheSlowerWheel) {
+  ScriptedPhysics p(1, NoiseOff());
   auto sim = p.Sim();
   sim->Place(0, 0.0, -2.0, 0.0);
   sim->Script(0, 2.0, 5.0);  // right wheel faster: turns left (counter-clockwise)
@@ -97,8 +113,8 @@ TEST(PhysicsDrive, UnequalWheelSpeedsTurnTowardTheSlowerWheel) {
   EXPECT_GT(Yaw(sim->RootPose(0)), 0.2);
 }
 
-TEST(PhysicsDrive, ARobotToldToReachAPointGetsThere) {
-  ScriptedPhysics p(1);
+TEST_P(Bodies, PhysicsDrive_ARobotToldToReachAPointGetsThere) {
+  ScriptedPhysics p(1, NoiseOff());
   bool arrived = false;
   p.script.arrived = [&](int, const Observation&) { arrived = true; };
   p.script.search_step = [](int, const Observation&) { return SearchAction{true, false, 0}; };
@@ -120,8 +136,8 @@ TEST(PhysicsDrive, ARobotToldToReachAPointGetsThere) {
 // Tests a turn alone (move = false) in the physics world: the robot turns in place by
 // the controller's angle, its observed heading follows the turns, no search step is
 // counted, and the team is told the edge margin (the robot's radius plus 0.05 m).
-TEST(PhysicsSearch, ATurnAloneTurnsInPlaceAndTheHeadingIsObserved) {
-  ScriptedPhysics p(1);
+TEST_P(Bodies, PhysicsSearch_ATurnAloneTurnsInPlaceAndTheHeadingIsObserved) {
+  ScriptedPhysics p(1, NoiseOff());
   std::vector<double> headings, yaws;
   double margin = -1;
   p.script.made = [&](const TeamContext& c) { margin = c.search_edge_margin_m; };
@@ -215,8 +231,8 @@ TEST(PhysicsFootprint, TheMeasuredDetectionMissRateRecoversTheFootprintsMissRate
   EXPECT_NEAR(1 - seen / passes, 0.3, 0.08);
 }
 
-TEST(PhysicsCarry, ACarriedTagMovesWithTheRobotAndLiesInTheNestAfterRelease) {
-  ScriptedPhysics p(1);
+TEST_P(Bodies, PhysicsCarry_ACarriedTagMovesWithTheRobotAndLiesInTheNestAfterRelease) {
+  ScriptedPhysics p(1, NoiseOff());
   auto sim = p.Sim({Vec2(-1.85, 0.0)});
   sim->Place(0, -2.0, 0.0, 0.0);  // carry point 0.15 ahead: over the tag
   sim->Attach(0, 0);
@@ -241,8 +257,8 @@ TEST(PhysicsCarry, ACarriedTagMovesWithTheRobotAndLiesInTheNestAfterRelease) {
   EXPECT_NEAR(rest.z(), 0.0025, 0.001);  // lying flat on the floor
 }
 
-TEST(PhysicsEvaluation, AShortEvaluationCollectsResources) {
-  const WorldSpec w = LoadPhysicsWorld({"evaluation.duration_s=300"});
+TEST_P(Bodies, PhysicsEvaluation_AShortEvaluationCollectsResources) {
+  const WorldSpec w = LoadPhysicsWorld(Concat({"evaluation.duration_s=300"}, GetParam().sets));
   PhysicsSim sim(w, ExampleGenome(w), EvaluationSeeds{11, 12});
   sim.Run();
   const EvaluationResult r = sim.Result();
@@ -291,8 +307,8 @@ void ExpectIdentical(const std::vector<EvaluationResult>& a, const std::vector<E
   }
 }
 
-TEST(PhysicsEvaluation, TheSameSeedGivesAnIdenticalEvaluationTwiceAndOnAnyThreadCount) {
-  const WorldSpec w = LoadPhysicsWorld({"evaluation.duration_s=60"});
+TEST_P(Bodies, PhysicsEvaluation_TheSameSeedGivesAnIdenticalEvaluationTwiceAndOnAnyThreadCount) {
+  const WorldSpec w = LoadPhysicsWorld(Concat({"evaluation.duration_s=60"}, GetParam().sets));
   const auto one = RunBatch(w, 1);
   ExpectIdentical(one, RunBatch(w, 1));
   ExpectIdentical(one, RunBatch(w, 2));
@@ -362,6 +378,41 @@ TEST(PhysicsNoise, EveryNoiseSourceChangesWithTheSeedAndOnlyThen) {
   }
 }
 
+// Tests that a robot stands level on its wheels and caster, at rest, driving and turning
+// in place (each phase's first second left out: the motors spin up): its root stays
+// within 5 mm of the height at which its wheels touch the floor and it tilts less than
+// 3 degrees. The hinged chassis hangs on its axles and its wheels sink into the floor
+// (seen on the floor's box at 60 Hz: at most 4.2 mm and 2.0 degrees, turning; the same
+// on the plane); at a 30 Hz step it sagged 7-16 mm and tilted 5-8 degrees, which this
+// test is there to catch.
+TEST_P(Bodies, PhysicsStand_TheChassisStaysLevelAtItsHeightAtRestDrivingAndTurning) {
+  ScriptedPhysics p(1, NoiseOff());
+  auto sim = p.Sim();
+  sim->Place(0, 0.0, -2.0, 0.0);
+  const double spawn = sim->RootPose(0).translation().z();
+  auto phase = [&](double left, double right, const char* what) {
+    sim->Script(0, left, right);
+    double low = 1e9, high = -1e9, tilt = 0;
+    for (int k = 0; k < 40; ++k) {
+      sim->Step();
+      if (k < 10) continue;
+      const Eigen::Isometry3d X = sim->RootPose(0);
+      low = std::min(low, X.translation().z());
+      high = std::max(high, X.translation().z());
+      tilt = std::max(tilt, std::acos(std::min(1.0, X.linear()(2, 2))));
+    }
+    EXPECT_GT(low, spawn - 0.005) << what;
+    EXPECT_LT(high, spawn + 0.005) << what;
+    EXPECT_LT(tilt, 3.0 * std::numbers::pi / 180) << what;
+  };
+  phase(0, 0, "at rest");
+  phase(5, 5, "driving at search speed");
+  phase(-5, 5, "turning in place");
+  phase(0, 0, "at rest again");
+}
+
+INSTANTIATE_TEST_SUITE_P(Physics, Bodies, ::testing::ValuesIn(kBodyConfigs), BodyConfigName);
+
 TEST(PhysicsFailure, ARobotLeavingTheArenaFailsTheEvaluationWithAReason) {
   ScriptedPhysics p(1);
   auto sim = p.Sim();
@@ -398,6 +449,7 @@ TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
   ExpectWorldError({"robot.camera_link=eye"}, "robot.camera_link", "no link 'eye'");
   ExpectWorldError({"sensing.footprint.miss_rate=1"}, "sensing.footprint.miss_rate", "< 1");
   ExpectWorldError({"physics.gravity=1"}, "physics", "gravity");
+  ExpectWorldError({"physics.robot_floor=ice"}, "physics.robot_floor", "unknown robot_floor 'ice' (known: box, plane)");
 }
 
 }  // namespace
