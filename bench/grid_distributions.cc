@@ -1,11 +1,11 @@
 // The grid's outcome distributions and its whole-process speed (issue 16).
 //
-//   build/bin/grid_distributions [evaluations]      (default 10000)
+//   build/bin/grid_distributions [--seed S] [evaluations]      (default seed 2013, 10000)
 //     For each of the five reference conditions (no error; positional sigma 2 and
 //     5.625 cells; detection miss rate 0.4 and 0.8), the evolved genome
 //     (worlds/params/paper-evolved.yaml) on worlds/paper-grid.yaml: the mean
 //     resources collected over `evaluations` evaluations (replicates 0.. of seed
-//     2013) with its standard error, and the mean pickups. Run it on two builds
+//     S) with its standard error, and the mean pickups. Run it on two builds
 //     to compare a change of the random generator: each mean should lie within
 //     one combined standard error, sqrt(se_a^2 + se_b^2), of the other's.
 //
@@ -55,6 +55,12 @@ double CpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::uint64_t seed = 2013;
+  if (argc > 2 && std::strcmp(argv[1], "--seed") == 0) {
+    seed = std::strtoull(argv[2], nullptr, 10);
+    argv += 2;
+    argc -= 2;
+  }
   const bool time_only = argc > 1 && std::strcmp(argv[1], "--time") == 0;
   const int arg = time_only ? 2 : 1;
   const long n = argc > arg ? std::atol(argv[arg]) : (time_only ? 2000 : 10000);
@@ -78,7 +84,7 @@ int main(int argc, char** argv) {
     const Genome genome = Evolved(world);
     double sum = 0, sum2 = 0, pickups = 0;
     for (long i = 0; i < n; ++i) {
-      const EvaluationResult r = Evaluate(world, genome, SeedsForReplicate(2013, static_cast<std::uint64_t>(i)));
+      const EvaluationResult r = Evaluate(world, genome, SeedsForReplicate(seed, static_cast<std::uint64_t>(i)));
       sum += r.collected;
       sum2 += static_cast<double>(r.collected) * r.collected;
       pickups += r.metric("pickups");
