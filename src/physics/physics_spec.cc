@@ -120,6 +120,7 @@ std::vector<KeyDoc> PhysicsKeys() {
     if (k.name == "robot.search_step_m") k.fallback = "the cell size";
   }
   docs.push_back({"physics.solver_iterations", "integer", "", "10", "sequential-impulse solver iterations"});
+  docs.push_back({"physics.wheels", "string", "", "hinged", "hinged: each driven wheel a rigid body on a motorised hinge (the reference); surface: the wheels are part of the chassis' rigid body and each wheel's floor contact drives it at the wheel's surface speed, slipping beyond its friction"});
   docs.push_back({"physics.robot_floor", "string", "", "box", "what the robots' wheels and casters meet: box (the floor's box, the reference) or plane (a plane at the box's top, a cheaper contact; tags keep the box)"});
   docs.push_back({"robot.model", "string", "", "required", "the robot's URDF, relative to the world file"});
   docs.push_back({"robot.left_wheel_joint", "string", "", d.left_wheel_joint, "the left driven wheel's continuous joint"});
@@ -280,6 +281,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
       if (i == 0) {
         allowed.push_back("solver_iterations");
         allowed.push_back("robot_floor");
+        allowed.push_back("wheels");
       }
       if (i == 1) {
         for (const char* k : {"model", "left_wheel_joint", "right_wheel_joint", "camera_link", "carry_link"}) {
@@ -352,6 +354,12 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
         const long long v = n->AsInt();
         if (v < 1 || v > 1000) n->Fail("must be in [1, 1000] (got " + std::to_string(v) + ")");
         s.solver_iterations = static_cast<int>(v);
+      }
+    });
+    attempt([&] {
+      if (auto n = sections[0]->Find("wheels")) {
+        ReadChoice(*n, "wheels", {std::pair{"hinged", WheelModel::kHinged}, std::pair{"surface", WheelModel::kSurface}},
+                   s.wheels);
       }
     });
     attempt([&] {

@@ -38,6 +38,11 @@ enum class SearchAfterAvoid { kResume, kAdopt };
 /// What the robots' wheels and casters meet: the floor's box (the reference), or a plane
 /// at the box's top (a cheaper contact; tags keep the box).
 enum class RobotFloor { kBox, kPlane };
+/// How the driven wheels are simulated: each a rigid body on a motorised hinge (the
+/// reference), or part of the chassis' one rigid body, each wheel's floor contact
+/// driving the chassis at the wheel's surface speed and slipping beyond its friction
+/// (physics.wheels: surface; docs/physics-world.md "Speed").
+enum class WheelModel { kHinged, kSurface };
 
 struct TagSpec {
   double size_m = 0.05;       ///< side of the square tag
@@ -52,6 +57,7 @@ struct PhysicsSpec {
   double time_step_s = 1.0 / 60.0;
   int solver_iterations = 10;
   RobotFloor robot_floor = RobotFloor::kBox;
+  WheelModel wheels = WheelModel::kHinged;
   double joint_erp = 0.8;    ///< error reduction of joints per step
   double contact_erp = 0.2;  ///< error reduction of contacts per step
   double gravity_m_s2 = 9.81;

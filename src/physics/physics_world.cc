@@ -34,10 +34,13 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 // The dynamics world, adding the time of its collision detection and its constraint
 // solver to a PhaseTimes where one is set (physics_bench's split).
+}  // namespace
+
 class TimedWorld final : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
   PhaseTimes* times = nullptr;
+  PhysicsWorld* surface_wheels = nullptr;  // set: its wheel contacts are driven before each solve
   void performDiscreteCollisionDetection() override {
     const Clock::time_point t0 = times ? Clock::now() : Clock::time_point();
     btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
@@ -47,10 +50,13 @@ class TimedWorld final : public btDiscreteDynamicsWorld {
  protected:
   void solveConstraints(btContactSolverInfo& info) override {
     const Clock::time_point t0 = times ? Clock::now() : Clock::time_point();
+    if (surface_wheels) surface_wheels->DriveSurfaceWheels();
     btDiscreteDynamicsWorld::solveConstraints(info);
     if (times) times->solver_s += Since(t0);
   }
 };
+
+namespace {
 
 // Closest hit of a range ray that ignores the robot's own bodies.
 struct RayHit : btCollisionWorld::ClosestRayResultCallback {
@@ -86,6 +92,11 @@ PhysicsWorld::PhysicsWorld(const WorldSpec& world, const PhysicsSpec& spec, cons
   // jitter turns the robot (measured: 0.14 rad of yaw drift in 6 s of straight driving
   // with equal wheel speeds, against 0.01 rad with two).
   dynamics_->getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  if (spec_.wheels == WheelModel::kSurface) {
+    // Friction directions set per contact (the wheels'), the others' worked out each step.
+    dynamics_->getSolverInfo().m_solverMode |= SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+    static_cast<TimedWorld*>(dynamics_.get())->surface_wheels = this;
+  }
   // Joint error correction: the chassis (1.9 kg) hangs on 0.1 kg wheels through
   // hinges, and Bullet's default 0.2 lets it sag 5 mm below its axles (measured);
   // 0.8 keeps it within 2 mm.
@@ -222,13 +233,18 @@ void PhysicsWorld::Place(int i, const Eigen::Isometry3d& X_WR) {
   }
   for (int w = 0; w < 2; ++w) {
     btHingeConstraint* hinge = w == 0 ? r.bodies.left : r.bodies.right;
-    r.raw_angle[w] = kJointSign * hinge->getHingeAngle();
+    r.raw_angle[w] = hinge ? kJointSign * hinge->getHingeAngle() : 0;
     r.wheel_angle[w] = 0;
   }
 }
 
 void PhysicsWorld::SetWheelSpeeds(int i, double left_rad_s, double right_rad_s) {
   WorldRobot& r = robots_[static_cast<std::size_t>(i)];
+  if (spec_.wheels == WheelModel::kSurface) {
+    r.wheel_speed[0] = left_rad_s;
+    r.wheel_speed[1] = right_rad_s;
+    return;
+  }
   const double dt = spec_.time_step_s;
   r.bodies.left->enableAngularMotor(true, kJointSign * left_rad_s, plan_.left_max_torque * dt);
   r.bodies.right->enableAngularMotor(true, kJointSign * right_rad_s, plan_.right_max_torque * dt);
@@ -249,6 +265,10 @@ void PhysicsWorld::Step() {
   // Wheel angles, unwrapped every step (a wheel turns far less than pi per step).
   for (WorldRobot& r : robots_) {
     for (int w = 0; w < 2; ++w) {
+      if (spec_.wheels == WheelModel::kSurface) {  // the motor's own turning
+        r.wheel_angle[w] += r.wheel_speed[w] * dt;
+        continue;
+      }
       const double a = kJointSign * (w == 0 ? r.bodies.left : r.bodies.right)->getHingeAngle();
       r.wheel_angle[w] += Wrap(a - r.raw_angle[w]);
       r.raw_angle[w] = a;
@@ -274,6 +294,47 @@ void PhysicsWorld::Step() {
       (slot < static_cast<std::size_t>(n * n) ? metrics_.robot_collisions : metrics_.fence_collisions)++;
     }
     last_touch_[slot] = step_;
+  }
+}
+
+void PhysicsWorld::DriveSurfaceWheels() {
+  const double mu = spec_.wheel_friction * spec_.floor_friction;
+  const int m = dispatcher_->getNumManifolds();
+  for (int k = 0; k < m; ++k) {
+    btPersistentManifold* pm = dispatcher_->getManifoldByIndexInternal(k);
+    const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
+    const bool robot_a = a >= 0 && b == kFloorIndex, robot_b = b >= 0 && a == kFloorIndex;
+    for (int c = 0; c < pm->getNumContacts(); ++c) {
+      btManifoldPoint& cp = pm->getContactPoint(c);
+      cp.m_contactPointFlags &= ~BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+      if (!robot_a && !robot_b) continue;
+      const WorldRobot& r = robots_[static_cast<std::size_t>(robot_a ? a : b)];
+      const int part = robot_a ? cp.m_index0 : cp.m_index1;
+      const int w = part == plan_.left_wheel_shape ? 0 : part == plan_.right_wheel_shape ? 1 : -1;
+      if (w < 0) continue;
+      // The chassis' point over the contact moves at the wheel's surface speed along
+      // the wheel's heading (axis x up), and not along its axis, unless it slips.
+      const btRigidBody* chassis = r.bodies.bodies[0];
+      const btTransform& X_WB = chassis->getCenterOfMassTransform();
+      const btVector3 up = robot_a ? cp.m_normalWorldOnB : -cp.m_normalWorldOnB;
+      const btVector3 axis = X_WB.getBasis() * ToBt(w == 0 ? plan_.left_axis_B : plan_.right_axis_B);
+      btVector3 ahead = axis.cross(up);
+      if (ahead.length2() < 1e-12) continue;  // a wheel on its side: plain friction
+      ahead.normalize();
+      const btVector3 side = ahead.cross(cp.m_normalWorldOnB).normalized();
+      cp.m_lateralFrictionDir1 = ahead;
+      cp.m_lateralFrictionDir2 = side;
+      // The target: the chassis' point over the contact moves at the rim's rolling
+      // speed along the heading and not at all along the axis (a rigid wheel that does
+      // not slip: its point on the floor stands still, and the chassis' point there moves
+      // by the wheel's turning about its hub, r x speed, at every point of the tread; the
+      // tread's points disagree while the chassis yaws, and friction settles it: scrub).
+      // Relative velocity A - B along each direction: + for the robot as A.
+      cp.m_contactMotion1 = (robot_a ? 1 : -1) * r.wheel_speed[w] * plan_.wheel_radius_m;
+      cp.m_contactMotion2 = 0;
+      cp.m_combinedFriction = mu;
+      cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+    }
   }
 }
 

@@ -54,6 +54,7 @@ struct WorldRobot {
   bool carrying = false;
   int tag = -1;                    ///< the tag carried (-1: none)
   btTypedConstraint* carry = nullptr;
+  double wheel_speed[2] = {0, 0};  ///< surface wheels: the motors' speeds, rad/s (URDF sign)
 };
 
 class PhysicsWorld {
@@ -116,6 +117,10 @@ class PhysicsWorld {
 
  private:
   void SetTagDynamic(int k, bool dynamic);
+  // Surface wheels: sets each wheel contact's friction directions, its target slip-free
+  // motion (the wheel's surface speed) and the wheels' friction, before the solver runs.
+  void DriveSurfaceWheels();
+  friend class TimedWorld;
 
   const WorldSpec& world_;
   const PhysicsSpec& spec_;

@@ -88,10 +88,16 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     const auto it = link_of.find(name);
     return it == link_of.end() ? nullptr : it->second;
   };
+  // Surface wheels are part of their parent's body: their joints are built as fixed.
+  const bool surface = spec.wheels == WheelModel::kSurface;
+  auto as_fixed = [&](const Joint* j) {
+    return j->type == Joint::Type::kFixed ||
+           (surface && (j->name == spec.left_wheel_joint || j->name == spec.right_wheel_joint));
+  };
   for (const std::string& link : order) {
     const auto pj = parent_joint.find(link);
     const Joint* j = pj == parent_joint.end() ? nullptr : pj->second;
-    if (j == nullptr || j->type != Joint::Type::kFixed) {
+    if (j == nullptr || !as_fixed(j)) {
       if (j != nullptr && j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute) {
         problems.Add(At(model, j->line), "joint[" + j->name + "]",
                               "the physics world builds fixed, continuous and revolute joints only");
@@ -167,6 +173,16 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
                                 "box, cylinder or sphere (meshes are for visuals)");
           continue;
         }
+        if (surface && &b == &plan.bodies[0]) {
+          for (auto [joint_name, shape] : {std::pair{&spec.left_wheel_joint, &plan.left_wheel_shape},
+                                           std::pair{&spec.right_wheel_joint, &plan.right_wheel_shape}}) {
+            const Joint* wj = model.FindJoint(*joint_name);
+            if (wj != nullptr && wj->child == name && *shape < 0 &&
+                (s.kind == Shape::Kind::kCylinder || s.kind == Shape::Kind::kSphere)) {
+              *shape = static_cast<int>(b.collisions.size());
+            }
+          }
+        }
         b.collisions.push_back({s, X_BG * X_GL * s.X_LS});
       }
     }
@@ -186,6 +202,13 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
                             "a driven wheel needs <limit effort> > 0 and <limit velocity> > 0");
     }
     index = body_of.count(j->child) ? body_of[j->child] : -1;
+    if (surface && index >= 0) {
+      const BodyPlan& b0 = plan.bodies[static_cast<std::size_t>(index)];
+      const Eigen::Isometry3d X_BR = (b0.X_RG * b0.X_GB).inverse();
+      const Eigen::Vector3d axis_R = X_R.at(j->child).linear() * j->axis;
+      const bool left = key == std::string("left_wheel_joint");
+      (left ? plan.left_axis_B : plan.right_axis_B) = (X_BR.linear() * axis_R).normalized();
+    }
     max_speed = j->velocity;
     max_torque = j->effort;
     const Link* l = model.FindLink(j->child);
@@ -314,7 +337,8 @@ RobotBodies BuildRobot(const RobotPlan& plan, const PhysicsSpec& spec, const Eig
     const btVector3 inertia = ToBt(b.inertia_diag);
     btRigidBody::btRigidBodyConstructionInfo info(b.mass, nullptr, shape, inertia);
     info.m_startWorldTransform = ToBt(X_WR * b.X_RG * b.X_GB);
-    const bool is_wheel = static_cast<int>(i) == plan.left_wheel || static_cast<int>(i) == plan.right_wheel;
+    const bool is_wheel = spec.wheels == WheelModel::kHinged &&
+                          (static_cast<int>(i) == plan.left_wheel || static_cast<int>(i) == plan.right_wheel);
     info.m_friction = is_wheel ? spec.wheel_friction : spec.body_friction;
     info.m_restitution = 0;
     auto* body = new btRigidBody(info);

@@ -44,7 +44,11 @@ struct BodyPlan {
 /// The prepared robot: bodies, the drive and what the controller's conversions need.
 struct RobotPlan {
   std::vector<BodyPlan> bodies;  ///< bodies[0] is the root (chassis)
-  int left_wheel = -1, right_wheel = -1;  ///< body indices of the driven wheels
+  int left_wheel = -1, right_wheel = -1;  ///< body indices of the driven wheels (hinged wheels)
+  /// Surface wheels (physics.wheels: surface): the wheels' collision shapes in the root
+  /// body's list and their joint axes in its body frame.
+  int left_wheel_shape = -1, right_wheel_shape = -1;
+  Eigen::Vector3d left_axis_B{0, 1, 0}, right_axis_B{0, 1, 0};
   double wheel_radius_m = 0;   ///< from the wheels' collision shapes
   double track_m = 0;          ///< distance between the wheel joints
   double left_max_speed = 0, right_max_speed = 0;    ///< rad/s (URDF <limit velocity>)

@@ -64,15 +64,17 @@ struct ScriptedPhysics {
 
 Vec2 Xy(const Eigen::Isometry3d& X) { return Vec2(X.translation().x(), X.translation().y()); }
 
-// The robots' floor contacts the behaviour tests run with (issue 16): the reference's
-// floor box, and the plane (physics.robot_floor), each at the world's 60 Hz.
+// The robot models the behaviour tests run in (issue 16): the reference (hinged wheels
+// on the floor's box at 60 Hz), the plane floor (physics.robot_floor) and the fast
+// configuration (surface wheels on the plane at 30 Hz; physics.wheels).
 struct BodyConfig {
   std::string name;
   std::vector<std::string> sets;
 };
 const std::vector<BodyConfig> kBodyConfigs = {
-    {"box", {"physics.robot_floor=box"}},
-    {"plane", {"physics.robot_floor=plane"}},
+    {"reference", {"physics.wheels=hinged", "physics.robot_floor=box", "physics.time_step_s=0.016666666666666666"}},
+    {"plane", {"physics.wheels=hinged", "physics.robot_floor=plane", "physics.time_step_s=0.016666666666666666"}},
+    {"surface30", {"physics.wheels=surface", "physics.robot_floor=plane", "physics.time_step_s=0.03333333333333333"}},
 };
 class Bodies : public ::testing::TestWithParam<BodyConfig> {
  protected:
@@ -131,6 +133,25 @@ TEST_P(Bodies, PhysicsDrive_ARobotToldToReachAPointGetsThere) {
   // Arrival is declared within half a cell of the goal by the estimate; with noise
   // off the estimate is within 1% of the 4.3 m driven, plus one control period of motion.
   EXPECT_LT((at - goal).norm(), 0.5 * 10.0 / 90 + 0.05 + 0.05);
+}
+
+// Tests that a wheel slips where the floor cannot take its push: a robot driven into
+// the fence for 3 s stops there (its front, 0.1 m ahead of its root, reaches the fence
+// after 0.15 m) while its wheels turn on, so the odometry runs ahead of the truth
+// (seen: the encoders count 0.35 m of the commanded 0.6 with hinged wheels, whose motors
+// stall against the floor's friction, 0.6 m with surface wheels); it stays upright.
+TEST_P(Bodies, PhysicsDrive_WheelsDrivenIntoTheFenceSlipAndTheOdometryRunsAhead) {
+  ScriptedPhysics p(1, NoiseOff());
+  auto sim = p.Sim();
+  sim->Place(0, 4.75, 0.0, 0.0);  // facing the fence at x = 5 m
+  sim->Script(0, 5.0, 5.0);       // 0.2 m/s
+  for (int k = 0; k < 30; ++k) sim->Step();
+  ASSERT_TRUE(sim->Result().ok) << sim->Result().failure;
+  const double moved = sim->RootPose(0).translation().x() - 4.75;
+  const double counted = sim->estimate(0).p_W.x() - 4.75;
+  EXPECT_LT(moved, 0.2);    // held by the fence
+  EXPECT_GT(counted - moved, 0.15);  // the wheels turned on, slipping
+  EXPECT_GT(sim->RootPose(0).linear()(2, 2), 0.95);  // not reared up or flipped
 }
 
 // Tests a turn alone (move = false) in the physics world: the robot turns in place by
@@ -450,6 +471,7 @@ TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
   ExpectWorldError({"sensing.footprint.miss_rate=1"}, "sensing.footprint.miss_rate", "< 1");
   ExpectWorldError({"physics.gravity=1"}, "physics", "gravity");
   ExpectWorldError({"physics.robot_floor=ice"}, "physics.robot_floor", "unknown robot_floor 'ice' (known: box, plane)");
+  ExpectWorldError({"physics.wheels=tracks"}, "physics.wheels", "unknown wheels 'tracks' (known: hinged, surface)");
 }
 
 }  // namespace
