@@ -32,10 +32,11 @@ double Wrap(double a) { return std::remainder(a, kTwoPi); }
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// The dynamics world, adding the time of its collision detection and its constraint
-// solver to a PhaseTimes where one is set (physics_bench's split).
 }  // namespace
 
+// The dynamics world, adding the time of its collision detection and its constraint
+// solver to a PhaseTimes where one is set (physics_bench's split), and driving the
+// surface wheels' contacts before each solve (physics.wheels: surface).
 class TimedWorld final : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;

@@ -232,6 +232,11 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
       *X = X_R.at(name);
     }
   }
+  if (surface && (plan.bodies.size() != 1 || plan.left_wheel_shape < 0 || plan.right_wheel_shape < 0)) {
+    problems.Add(model.file, "physics.wheels",
+                 "surface wheels need a robot whose only moving joints are its two driven wheels, fixed to its root "
+                 "link's body (this one has " + std::to_string(plan.bodies.size()) + " moving bodies without them)");
+  }
   problems.ThrowIfAny();
 
   const Eigen::Vector3d pl = X_R.at(model.FindJoint(spec.left_wheel_joint)->child).translation();

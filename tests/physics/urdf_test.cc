@@ -346,6 +346,36 @@ ConfigError WorldProblem(const fs::path& urdf) {
   return ConfigError("", "", "");
 }
 
+// Tests that surface wheels (physics.wheels: surface) are refused for a robot with a
+// moving joint besides its driven wheels: its one rigid body cannot carry it, and its
+// wheels would not be driven (issue 16).
+TEST(UrdfTest, SurfaceWheelsAreRefusedForARobotWithAnotherMovingJoint) {
+  const fs::path dir = kOut / "caster-turns";
+  const fs::path urdf = IantCopy(dir, "meshes/chassis.obj");
+  std::ifstream in(urdf);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string from = "<joint name=\"caster_joint\" type=\"fixed\">";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "<joint name=\"caster_joint\" type=\"continuous\">");
+  WriteFile(urdf, text);
+  // Hinged wheels build it (the caster a hinged body of its own) ...
+  EXPECT_NO_THROW(LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",
+                                {ConfigOverride::Parse("robot.model=" + urdf.string())}, formica::testing::TestRegistry()));
+  // ... surface wheels do not.
+  try {
+    LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",
+                  {ConfigOverride::Parse("robot.model=" + urdf.string()), ConfigOverride::Parse("physics.wheels=surface")},
+                  formica::testing::TestRegistry());
+    ADD_FAILURE() << "the world loaded";
+  } catch (const ConfigError& e) {
+    const ConfigError& p = e.problems().front();
+    EXPECT_EQ(p.field(), "physics.wheels") << e.what();
+    EXPECT_NE(p.message().find("only moving joints are its two driven wheels"), std::string::npos) << e.what();
+  }
+}
+
 // Tests that a run resolves package:// meshes as validate does: a world whose robot
 // names its mesh by package loads, and a package mesh that is not there is refused
 // at load with the URDF's line (issue 14, defect 15).
