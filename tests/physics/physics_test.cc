@@ -65,8 +65,9 @@ struct ScriptedPhysics {
 Vec2 Xy(const Eigen::Isometry3d& X) { return Vec2(X.translation().x(), X.translation().y()); }
 
 // The robot models the behaviour tests run in (issue 16): the reference (hinged wheels
-// on the floor's box at 60 Hz), the plane floor (physics.robot_floor) and the fast
-// configuration (surface wheels on the plane at 30 Hz; physics.wheels).
+// on the floor's box at 60 Hz), the plane floor (physics.robot_floor), the fast
+// configuration (surface wheels on the plane at 30 Hz; physics.wheels) and its 20 Hz
+// variant (contact error reduction 0.8: with 0.2 robots meeting at 20 Hz ride up).
 struct BodyConfig {
   std::string name;
   std::vector<std::string> sets;
@@ -75,6 +76,8 @@ const std::vector<BodyConfig> kBodyConfigs = {
     {"reference", {"physics.wheels=hinged", "physics.robot_floor=box", "physics.time_step_s=0.016666666666666666"}},
     {"plane", {"physics.wheels=hinged", "physics.robot_floor=plane", "physics.time_step_s=0.016666666666666666"}},
     {"surface30", {"physics.wheels=surface", "physics.robot_floor=plane", "physics.time_step_s=0.03333333333333333"}},
+    {"surface20",
+     {"physics.wheels=surface", "physics.robot_floor=plane", "physics.time_step_s=0.05", "physics.contact_erp=0.8"}},
 };
 class Bodies : public ::testing::TestWithParam<BodyConfig> {
  protected:
