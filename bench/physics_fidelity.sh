@@ -8,8 +8,9 @@
 #   bench/physics_fidelity.sh [REPLICATES] [DURATION_S]      (default 30 and 1800)
 # Environment: FORMICA_BIN (default build/bin/formica), THREADS (default 2),
 # OUT (default /tmp/formica-fidelity), WORLD (default worlds/paper-physics.yaml),
-# CONFIGS: space-separated NAME=key=value,key=value,... (default: the plane floor at
-# 60 Hz, and at 30 Hz).
+# CONFIGS: space-separated NAME=key=value,key=value,... (default: the plane floor alone,
+# the fast configuration (surface wheels, the plane, 30 Hz) and its 20 Hz variant;
+# docs/physics-world.md "Speed").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 reps=${1:-30}
@@ -19,7 +20,8 @@ threads=${THREADS:-2}
 out=${OUT:-/tmp/formica-fidelity}
 world=${WORLD:-worlds/paper-physics.yaml}
 ref="physics.robot_floor=box,physics.time_step_s=0.016666666666666666,physics.solver_iterations=10"
-configs=${CONFIGS:-"plane=physics.robot_floor=plane plane30=physics.robot_floor=plane,physics.time_step_s=0.03333333333333333"}
+fast="physics.wheels=surface,physics.robot_floor=plane,physics.time_step_s=0.03333333333333333"
+configs=${CONFIGS:-"plane=physics.robot_floor=plane fast=$fast fast20=$fast,physics.time_step_s=0.05,physics.contact_erp=0.8"}
 mkdir -p "$out"
 run() {  # NAME SETS
   local name=$1 sets=$2 args=()
