@@ -20,8 +20,8 @@ threads=${THREADS:-2}
 out=${OUT:-/tmp/formica-fidelity}
 world=${WORLD:-worlds/paper-physics.yaml}
 ref="physics.robot_floor=box,physics.time_step_s=0.016666666666666666,physics.solver_iterations=10"
-fast="physics.wheels=surface,physics.robot_floor=plane,physics.time_step_s=0.03333333333333333"
-configs=${CONFIGS:-"plane=physics.robot_floor=plane fast=$fast fast20=$fast,physics.time_step_s=0.05,physics.contact_erp=0.8"}
+surface="physics.wheels=surface,physics.robot_floor=plane"
+configs=${CONFIGS:-"plane=physics.robot_floor=plane fast=$surface,physics.time_step_s=0.03333333333333333 fast20=$surface,physics.time_step_s=0.05,physics.contact_erp=0.8"}
 mkdir -p "$out"
 run() {  # NAME SETS
   local name=$1 sets=$2 args=()
