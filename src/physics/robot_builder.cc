@@ -173,14 +173,14 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
                                 "box, cylinder or sphere (meshes are for visuals)");
           continue;
         }
-        if (surface && &b == &plan.bodies[0]) {
+        // A surface wheel's round shape: where its link hangs on a driven wheel's joint
+        // (from the index above: the model's own lookups are linear scans).
+        const auto pj = parent_joint.find(name);
+        if (surface && &b == &plan.bodies[0] && pj != parent_joint.end() &&
+            (s.kind == Shape::Kind::kCylinder || s.kind == Shape::Kind::kSphere)) {
           for (auto [joint_name, shape] : {std::pair{&spec.left_wheel_joint, &plan.left_wheel_shape},
                                            std::pair{&spec.right_wheel_joint, &plan.right_wheel_shape}}) {
-            const Joint* wj = model.FindJoint(*joint_name);
-            if (wj != nullptr && wj->child == name && *shape < 0 &&
-                (s.kind == Shape::Kind::kCylinder || s.kind == Shape::Kind::kSphere)) {
-              *shape = static_cast<int>(b.collisions.size());
-            }
+            if (pj->second->name == *joint_name && *shape < 0) *shape = static_cast<int>(b.collisions.size());
           }
         }
         b.collisions.push_back({s, X_BG * X_GL * s.X_LS});
