@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -163,11 +164,18 @@ std::string ReadInputFile(const std::string& path) {
   if (!in) {
     throw ConfigError(path, "", std::string("cannot read the file: cannot open it (") + std::strerror(errno) + ")");
   }
-  // Read at most one byte past the limit: the file may have grown since stat.
-  std::string text(kMaxInputFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw ConfigError(path, "", std::string("cannot read the file: ") + std::strerror(errno));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  // Read in chunks, at most one byte past the limit: the file may have grown since
+  // stat (a buffer of the limit's size would cost every command a zeroed 64 MiB).
+  std::string text;
+  text.reserve(static_cast<std::size_t>(st.st_size) + 1);
+  char chunk[1 << 16];
+  while (text.size() <= kMaxInputFileBytes) {
+    const auto want = static_cast<std::size_t>(std::min<std::uintmax_t>(sizeof chunk, kMaxInputFileBytes + 1 - text.size()));
+    in.read(chunk, static_cast<std::streamsize>(want));
+    if (in.bad()) throw ConfigError(path, "", std::string("cannot read the file: ") + std::strerror(errno));
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (in.eof()) break;
+  }
   if (text.size() > kMaxInputFileBytes) throw too_large(text.size());
   return text;
 }
