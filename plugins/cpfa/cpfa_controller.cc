@@ -108,11 +108,21 @@ Trip CpfaTeam::EdgeTrip(Rng& rng) const {
   return Trip{TripKind::kUninformed, ctx_.arena.CellToWorld(c)};
 }
 
-Trip CpfaTeam::Count(Trip t) {
+Trip CpfaTeam::Issue(int robot, Trip t) {
+  // The world draws the give-ups that GiveUpTravel would, from the same stream.
   switch (t.kind) {
-    case TripKind::kUninformed: ++trips_uninformed_; break;
-    case TripKind::kPheromone: ++trips_pheromone_; break;
-    case TripKind::kSiteFidelity: ++trips_site_fidelity_; break;
+    case TripKind::kUninformed:
+      ++trips_uninformed_;
+      t.give_up = {TravelGiveUp::Rule::kChance, p_.travel_give_up, &rng(robot)};
+      break;
+    case TripKind::kPheromone:
+      ++trips_pheromone_;
+      t.give_up = {TravelGiveUp::Rule::kChance, p_.pheromone_give_up, &rng(robot)};
+      break;
+    case TripKind::kSiteFidelity:
+      ++trips_site_fidelity_;
+      t.give_up = {TravelGiveUp::Rule::kNever, 0.0, nullptr};
+      break;
   }
   return t;
 }
@@ -122,10 +132,10 @@ Trip CpfaTeam::Begin(int robot, const Observation&) {
   m = Mind{};
   const Trip t = EdgeTrip(rng(robot));
   m.trip = t.kind;
-  return Count(t);
+  return Issue(robot, t);
 }
 
-bool CpfaTeam::GiveUpTravel(int robot, const Observation&) {
+bool CpfaTeam::GiveUpTravel(int robot, const Observation& obs) {
   Mind& m = minds_[static_cast<std::size_t>(robot)];
   double chance = 0;
   switch (m.trip) {
@@ -134,9 +144,13 @@ bool CpfaTeam::GiveUpTravel(int robot, const Observation&) {
     case TripKind::kSiteFidelity: return false;  // a site-fidelity trip never gives up
   }
   if (!rng(robot).Bernoulli(chance)) return false;
-  m.informed = false;
-  ++travel_give_ups_;
+  TravelGaveUp(robot, obs);
   return true;
+}
+
+void CpfaTeam::TravelGaveUp(int robot, const Observation&) {
+  minds_[static_cast<std::size_t>(robot)].informed = false;
+  ++travel_give_ups_;
 }
 
 void CpfaTeam::Arrived(int robot, const Observation&) {
@@ -227,7 +241,7 @@ Trip CpfaTeam::AtNest(int robot, const Observation& obs, const NestVisit& visit)
   }
   m.trip = t.kind;
   m.informed = false;
-  return Count(t);
+  return Issue(robot, t);
 }
 
 void CpfaTeam::AppendMetrics(Metrics& metrics) const {

@@ -58,8 +58,10 @@ class CpfaTeam final : public TeamController {
 
   Trip Begin(int robot, const Observation& obs) override;
   bool GiveUpTravel(int robot, const Observation& obs) override;
+  void TravelGaveUp(int robot, const Observation& obs) override;
   void Arrived(int robot, const Observation& obs) override;
   SearchAction SearchStep(int robot, const Observation& obs) override;
+  bool PrivateSearch() const override { return true; }  // its own mind and stream only
   void PickedUp(int robot, const Observation& obs, int neighbours) override;
   Trip AtNest(int robot, const Observation& obs, const NestVisit& visit) override;
   void AppendMetrics(Metrics& metrics) const override;
@@ -84,7 +86,9 @@ class CpfaTeam final : public TeamController {
     int neighbours = 0;
   };
   Trip EdgeTrip(Rng& rng) const;
-  Trip Count(Trip t);
+  // Counts a trip for the metrics and gives it robot's give-up rule (its kind's chance
+  // per step, drawn from rng(robot); never for a site-fidelity trip).
+  Trip Issue(int robot, Trip t);
 
   CpfaParams p_;
   TeamContext ctx_;

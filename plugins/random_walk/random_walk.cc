@@ -20,6 +20,7 @@ class RandomWalkTeam final : public TeamController {
   Trip Begin(int, const Observation& obs) override { return {TripKind::kUninformed, obs.p_WR_est}; }
   bool GiveUpTravel(int, const Observation&) override { return false; }
   void Arrived(int, const Observation&) override {}
+  bool PrivateSearch() const override { return true; }  // its own stream only
   SearchAction SearchStep(int robot, const Observation&) override {
     Rng& r = rng_[static_cast<std::size_t>(robot)];
     SearchAction a;

@@ -60,10 +60,30 @@ struct Observation {
   double heading_est_rad = 0.0;
 };
 
+/// How a trip's travel may be given up. A controller whose give-up test is a fixed
+/// chance per travel step says so here, and the world draws that chance itself from
+/// the controller's stream, without a call per step (the same draws in the same order
+/// as a GiveUpTravel that made them).
+struct TravelGiveUp {
+  enum class Rule : std::uint8_t {
+    kAsk,     ///< the world calls GiveUpTravel before each travel step (any rule; the default)
+    kNever,   ///< the travel is never given up: no call, no draw
+    kChance,  ///< before each travel step the world draws stream->Bernoulli(chance); on true
+              ///< the travel is given up as if GiveUpTravel had returned true, and the world
+              ///< calls TravelGaveUp
+  };
+  Rule rule = Rule::kAsk;
+  double chance = 0;      ///< kChance: probability per travel step
+  Rng* stream = nullptr;  ///< kChance: the controller's stream for this robot (it outlives the trip)
+};
+
 /// An intent to travel: where, and why.
 struct Trip {
+  Trip() = default;
+  Trip(TripKind k, Vec2 target, TravelGiveUp g = {}) : kind(k), target_W(target), give_up(g) {}
   TripKind kind = TripKind::kUninformed;
   Vec2 target_W{0, 0};  ///< target in W, metres
+  TravelGiveUp give_up;  ///< how its travel may be given up (default: ask each step)
 };
 
 /// The decision for one search step.
@@ -119,10 +139,21 @@ class TeamController {
   /// once, ahead of the other robots' calls for the same ticks (obs.time_s is
   /// each step's own time).
   virtual bool GiveUpTravel(int robot, const Observation& obs) = 0;
+  /// A trip whose give-up rule is TravelGiveUp::Rule::kChance was given up by the
+  /// world's draw (what GiveUpTravel does after its draw comes true). The same
+  /// contract as GiveUpTravel's.
+  virtual void TravelGaveUp(int robot, const Observation& obs) { (void)robot, (void)obs; }
   /// The robot reached its trip's target and begins searching there.
   virtual void Arrived(int robot, const Observation& obs) = 0;
   /// A search step is due: give up, or move one step (after an optional turn).
   virtual SearchAction SearchStep(int robot, const Observation& obs) = 0;
+  /// True if SearchStep, like GiveUpTravel, depends on and changes only this robot's
+  /// own state (team-wide counters aside) and nothing else reads that state before the
+  /// robot's next other call. The grid then runs a robot's search steps ahead of the
+  /// other robots' calls for the same ticks, up to each look at a cell that holds a
+  /// resource (obs.time_s is each step's own time). False (the default): each step is
+  /// called in the order of (tick, robot).
+  virtual bool PrivateSearch() const { return false; }
   /// The robot picked up a resource; `neighbours` is the number it detected around it.
   virtual void PickedUp(int robot, const Observation& obs, int neighbours) = 0;
   /// The robot is at the nest (after delivering, or after giving up): the next trip.
@@ -130,6 +161,22 @@ class TeamController {
   /// Adds the controller's own per-evaluation metrics (e.g. pheromones laid).
   virtual void AppendMetrics(Metrics& metrics) const { (void)metrics; }
 };
+
+/// The world's give-up test before one travel step of a trip with rule `g`: asks the
+/// controller (kAsk), never gives up (kNever), or draws the declared chance (kChance).
+/// `observe` makes the step's Observation; it is called only where one is needed.
+template <typename Observe>
+bool TravelGivesUp(TeamController& team, const TravelGiveUp& g, int robot, Observe&& observe) {
+  switch (g.rule) {
+    case TravelGiveUp::Rule::kNever: return false;
+    case TravelGiveUp::Rule::kChance:
+      if (!g.stream->Bernoulli(g.chance)) return false;
+      team.TravelGaveUp(robot, observe());
+      return true;
+    case TravelGiveUp::Rule::kAsk: break;
+  }
+  return team.GiveUpTravel(robot, observe());
+}
 
 /// A registered controller: its id, its declared parameters, and a factory.
 class ControllerPlugin {

@@ -136,6 +136,7 @@ Cell GridSim::PerturbByDistance(Cell c, const DistanceError& e, const ArenaGeome
 void GridSim::SetTrip(int i, const Trip& trip) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   r.trip = trip.kind;
+  r.give_up = trip.give_up;
   r.target = arena_.WorldToCell(trip.target_W);
   r.intended = r.target;
   // Positional error on the way out: pheromone and site-fidelity targets only.
@@ -266,7 +267,7 @@ int GridSim::CountNeighbours(Cell centre, int robot) {
 void GridSim::Depart(int i) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   // Give-up test first: an uninformed search here, without moving.
-  if (team_->GiveUpTravel(i, Observe(r))) {
+  if (TravelGivesUp(*team_, r.give_up, i, [&] { return Observe(r); })) {
     r.mode = Mode::kSearching;
     return;
   }
@@ -287,18 +288,23 @@ void GridSim::Arrive(int i, const Observation& o) {
 }
 
 void GridSim::Search(int i) {
+  if (SearchMove(i, tick_)) Look(i);
+}
+
+bool GridSim::SearchMove(int i, long s) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
-  const SearchAction a = team_->SearchStep(i, Observe(r));
+  const SearchAction a = team_->SearchStep(i, ObserveAt(r, s));
   if (a.give_up) {
     r.mode = Mode::kReturning;
-    return;
+    return false;
   }
   if (a.turn) SetHeading(r, r.theta + a.turn_rad);
+  // Its next step is due grid.search_step_ticks on, moved or not.
+  r.last_moved = s;
   if (!a.move) {
-    // A turn alone: the robot stays in its cell, detects nothing (detection is on
-    // moving), and its next step is due kSearchStepTicks on, as after a move.
-    r.last_moved = tick_;
-    return;
+    // A turn alone: the robot stays in its cell and detects nothing (detection is on
+    // moving).
+    return false;
   }
   // Move one cell along the heading; off the grid, redraw the heading until not.
   Cell next = Ahead(r, r.pos);
@@ -309,24 +315,27 @@ void GridSim::Search(int i) {
   }
   r.pos = next;
   ++search_steps_;
+  return true;
+}
+
+void GridSim::Look(int i) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
   // Look ahead: only the next cell along the heading is checked.
   const Cell look = Ahead(r, r.pos);
-  if (arena_.InGrid(look) && res_[Index(look)]) {
-    if (noise_rng(i).Uniform() >= miss_rate_) {
-      res_[Index(look)] = 0;
-      ++pickups_;
-      r.carrying = true;
-      r.found = look;
-      r.neighbours = CountNeighbours(look, i);
-      // Home from the next tick on, or after counting for grid.count_ticks ticks.
-      r.mode = timing_.count_ticks > 0 ? Mode::kCounting : Mode::kReturning;
-      r.count_end = tick_ + 1 + timing_.count_ticks;
-      team_->PickedUp(i, Observe(r), r.neighbours);
-    } else {
-      ++misses_;
-    }
+  if (!arena_.InGrid(look) || !res_[Index(look)]) return;
+  if (noise_rng(i).Uniform() >= miss_rate_) {
+    res_[Index(look)] = 0;
+    ++pickups_;
+    r.carrying = true;
+    r.found = look;
+    r.neighbours = CountNeighbours(look, i);
+    // Home from the next tick on, or after counting for grid.count_ticks ticks.
+    r.mode = timing_.count_ticks > 0 ? Mode::kCounting : Mode::kReturning;
+    r.count_end = tick_ + 1 + timing_.count_ticks;
+    team_->PickedUp(i, Observe(r), r.neighbours);
+  } else {
+    ++misses_;
   }
-  r.last_moved = tick_;
 }
 
 void GridSim::Return(int i) {
@@ -361,9 +370,15 @@ long GridSim::TravelAhead(int i) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   Rng& motion = motion_rng(i);
   const EngineData* data = world_.engine_data.get();
+  // A declared chance is drawn here, without a controller call per step.
+  const TravelGiveUp g = r.give_up;
   for (long s = tick_;; ++s) {
     // Depart(i) at tick s.
-    if (team_->GiveUpTravel(i, ObserveAt(r, s))) {
+    const bool gave_up = g.rule == TravelGiveUp::Rule::kChance
+                             ? g.stream->Bernoulli(g.chance)
+                             : TravelGivesUp(*team_, g, i, [&] { return ObserveAt(r, s); });
+    if (gave_up) {
+      if (g.rule == TravelGiveUp::Rule::kChance) team_->TravelGaveUp(i, ObserveAt(r, s));
       r.mode = Mode::kSearching;
       return s;
     }
@@ -386,6 +401,35 @@ long GridSim::ReturnAhead(int i) {
     KennethMove(r.pos, arena_.nest, arena_, motion, data);
     ++return_steps_;
     if (r.pos == arena_.nest || s + 1 >= ticks_) return s;
+  }
+}
+
+long GridSim::SearchAhead(int i, long& last) {
+  GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  const long step = timing_.search_step_ticks;
+  last = tick_;
+  if (r.look_pending) {
+    // Woken at the look's own tick (last_moved): the cell is checked now, in order.
+    r.look_pending = false;
+    Look(i);
+    if (r.mode != Mode::kSearching) return r.mode == Mode::kCounting ? r.count_end : tick_ + 1;
+  }
+  for (;;) {
+    const long s = std::max(tick_, r.last_moved + step);
+    if (s >= ticks_) return ticks_;  // the evaluation ends before the step
+    last = s;
+    if (!SearchMove(i, s)) {
+      if (r.mode != Mode::kSearching) return s + 1;  // gave up: home from the next tick
+      continue;                                      // a turn alone
+    }
+    const Cell look = Ahead(r, r.pos);
+    if (!arena_.InGrid(look) || !res_[Index(look)]) continue;  // nothing there now, nor then
+    if (s > tick_) {
+      r.look_pending = true;  // another robot may take it first: check at its own tick
+      return s;
+    }
+    Look(i);
+    if (r.mode != Mode::kSearching) return r.mode == Mode::kCounting ? r.count_end : tick_ + 1;
   }
 }
 
@@ -433,7 +477,12 @@ void GridSim::Run() {
   std::vector<long> since(n, tick_);  // the first tick not yet counted in its mode_ticks_
   std::vector<char> nest_due(n, 0);   // its return reached the nest at its key's tick
   const long start = tick_;
-  for (std::size_t k = 0; k < n; ++k) key[k] = (static_cast<std::uint64_t>(start) << bits) | k;
+  const bool private_search = team_->PrivateSearch();
+  for (std::size_t k = 0; k < n; ++k) {
+    // A count under way (Step() ran before) is woken at its end, as at a find.
+    const long first = robots_[k].mode == Mode::kCounting ? std::max(start, robots_[k].count_end) : start;
+    key[k] = (static_cast<std::uint64_t>(first) << bits) | k;
+  }
   for (;;) {
     std::uint64_t first = key[0];
     for (std::size_t k = 1; k < n; ++k) first = std::min(first, key[k]);
@@ -458,6 +507,10 @@ void GridSim::Run() {
         wake = last + 1;
         break;
       case Mode::kSearching:
+        if (private_search) {
+          wake = SearchAhead(i, last);
+          break;
+        }
         if (tick - r.last_moved >= timing_.search_step_ticks) Search(i);
         if (r.mode == Mode::kSearching) wake = std::max(tick + 1, r.last_moved + timing_.search_step_ticks);
         if (r.mode == Mode::kCounting) wake = r.count_end;

@@ -48,6 +48,10 @@ struct GridRobot {
   Cell intended;        ///< an informed trip's target before its travel error (for the travel profile)
   int neighbours = 0;   ///< detected neighbours of the carried resource
   TripKind trip = TripKind::kUninformed;
+  TravelGiveUp give_up;  ///< the current trip's give-up rule
+  /// Run: the search step at tick last_moved has moved, and its look-ahead (at a cell
+  /// that held a resource when the step was run ahead) waits for that tick.
+  bool look_pending = false;
 };
 
 /// One evaluation's state, stepped tick by tick. `GridEngine::Evaluate` runs one
@@ -125,6 +129,12 @@ class GridSim {
   // informed trip's end).
   void Arrive(int i, const Observation& o);
   void Search(int i);
+  // The part of a search step at tick s that is the robot's own: the controller's
+  // decision, the turn, the move and the heading redraws. Returns true if the robot
+  // moved (its look-ahead is due).
+  bool SearchMove(int i, long s);
+  // A search step's look-ahead from where the robot stands, at tick_: detection, pickup.
+  void Look(int i);
   void Return(int i);
   // The nest logic of a return that reached the nest: deliver, record, next trip.
   void AtNest(int i);
@@ -137,6 +147,12 @@ class GridSim {
   // the last tick it ran.
   long TravelAhead(int i);
   long ReturnAhead(int i);
+  // Run's fast path for a private search (TeamController::PrivateSearch): robot i's
+  // search steps from tick_ on, each run at once unless its look-ahead meets a cell that
+  // holds a resource (another robot may take it first: resources are only ever taken, so
+  // a cell empty now is empty then), whose step waits for its own tick (look_pending).
+  // Sets `last` to the last tick it ran in the search and returns the tick to wake at.
+  long SearchAhead(int i, long& last);
 
   const WorldSpec& world_;
   const GridTiming timing_;  // a copy: read in the hot loops

@@ -160,6 +160,7 @@ void Executive::Travel(int i, Vec2 goal_W, double speed) {
 void Executive::StartTrip(int i, const Trip& trip) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
   r.trip = trip.kind;
+  r.give_up = trip.give_up;
   Vec2 target = trip.target_W;
   // Injected positional error on the way out: pheromone and site-fidelity targets only.
   const double sigma_m = world_.errors.positional_sigma_cells * cell_m_;
@@ -278,7 +279,7 @@ void Executive::Control(int i) {
       while (r.travelled >= cell_m_ && !gave_up) {
         r.travelled -= cell_m_;
         ++metrics_.travel_steps;
-        gave_up = team_.GiveUpTravel(i, Observe(i));
+        gave_up = TravelGivesUp(team_, r.give_up, i, [&] { return Observe(i); });
       }
       if (gave_up) {
         BeginSearchStep(i);

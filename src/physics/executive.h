@@ -44,6 +44,7 @@ enum class PhysicsMode : std::uint8_t {
 struct ExecutiveState {
   PhysicsMode mode = PhysicsMode::kDeparting;
   TripKind trip = TripKind::kUninformed;
+  TravelGiveUp give_up;      ///< the trip's give-up rule
   Vec2 target_W{0, 0};       ///< travel target, estimated frame
   double avoid_hold_s = 0;   ///< time left driving straight after an avoidance turn
   bool search_avoided = false;  ///< the last search period was an avoidance turn

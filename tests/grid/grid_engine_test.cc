@@ -494,10 +494,12 @@ TEST(GridSimTest, PaperWorldCollects) {
   EXPECT_GT(h, 0);
 }
 
-// Tests that Run() (travel and return run through per robot, searches waiting
-// unvisited) gives every metric bit-identical to stepping tick by tick, for both
-// genomes the benches use, with and without errors, and for a short world that
-// ends mid-trip; also after some ticks stepped first.
+// Tests that Run() (travel and return run through per robot, private searches run
+// ahead up to each look at a resource) gives every metric bit-identical to stepping
+// tick by tick, for both genomes the benches use, with and without errors, for a
+// short world that ends mid-trip, and for crowded worlds where robots search the
+// same piles and take resources from under each other's looks (24 robots on four
+// piles, with misses and a count after each find); also after some ticks stepped first.
 TEST(GridSimTest, RunEqualsStepping) {
   const std::vector<Genome> genomes{
       Genome{{0.005, 0.005, 0.002, 0.4, 0.15, 0.8, 0.5, 1.5, 0.0005}},
@@ -507,7 +509,9 @@ TEST(GridSimTest, RunEqualsStepping) {
   const std::vector<std::vector<std::string>> worlds{
       {},
       {"errors.positional_sigma_cells=2", "errors.detection_miss_rate=0.4"},
-      {"evaluation.ticks=333"}};
+      {"evaluation.ticks=333"},
+      {"robots.count=24", "layout.type=clustered", "errors.detection_miss_rate=0.5"},
+      {"robots.count=24", "layout.type=clustered", "grid.count_ticks=3", "evaluation.ticks=2000"}};
   for (const auto& sets : worlds) {
     const WorldSpec w = DefaultGridWorld(sets);
     for (const Genome& g : genomes) {
