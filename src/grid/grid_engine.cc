@@ -15,10 +15,10 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 // of the lattice (empty above kMaxTableCells).
 struct GridData final : EngineData {
   GridTiming timing;
-  int cells = 0;                          // of the table; 0 without one
-  std::vector<std::array<double, 5>> cum;  // index ax * cells + ay
+  int cells = 0;                       // of the table; 0 without one
+  std::vector<KennethEntry> kenneth;   // index ax * cells + ay
 };
-constexpr int kMaxTableCells = 256;  // 2.6 MB; larger lattices compute each move
+constexpr int kMaxTableCells = 256;  // 2 MB; larger lattices compute each move
 }  // namespace
 
 const GridTiming& TimingOf(const WorldSpec& world) {
@@ -159,6 +159,43 @@ void KennethWeights(int ax, int ay, double cum[5]) {
   }
 }
 
+KennethEntry MakeKennethEntry(int ax, int ay) {
+  static constexpr int kCx[5] = {1, 0, 1, 1, -1};
+  static constexpr int kCy[5] = {0, 1, 1, -1, 1};
+  double cum[5];
+  KennethWeights(ax, ay, cum);
+  const double total = cum[4];
+  // u = U * total with U = r 2^-53 (exact), one rounding: monotone in r, so each
+  // "u >= c" is "r >= the least r that gives it".
+  constexpr std::uint64_t kSpan = std::uint64_t{1} << 53;
+  const auto u = [&](std::uint64_t r) { return static_cast<double>(r) * 0x1.0p-53 * total; };
+  const auto least = [&](double c) {
+    if (!(u(kSpan - 1) >= c)) return ~std::uint64_t{0};
+    const double guess = std::floor(c / total * 0x1.0p53);
+    std::uint64_t r = guess <= 0 ? 0 : std::min(kSpan - 1, static_cast<std::uint64_t>(guess));
+    while (r > 0 && u(r - 1) >= c) --r;
+    while (u(r) < c) ++r;
+    return r;
+  };
+  KennethEntry e;
+  e.threshold[0] = e.threshold[1] = e.threshold[2] = ~std::uint64_t{0};
+  // The neighbours of positive weight in order: the old rule picks the first j with
+  // cum[j] > u, which is one of them, and the last one when u reaches the total.
+  double before = 0;
+  unsigned k = 0;
+  for (int j = 0; j < 5; ++j) {
+    if (!(cum[j] > before)) continue;
+    FORMICA_THROW_UNLESS(k < 4, ax, ay);
+    e.moves |= static_cast<std::uint32_t>((kCx[j] + 1) | ((kCy[j] + 1) << 2)) << (4 * k);
+    if (k > 0) e.threshold[k - 1] = least(before);  // beyond the previous one: u >= its sum
+    before = cum[j];
+    ++k;
+  }
+  FORMICA_THROW_UNLESS(k > 0, ax, ay);
+  e.fields = k;
+  return e;
+}
+
 namespace {
 // The border case of a Kenneth move (rare): the in-grid neighbours that are
 // closer, weighted by the reduction. Out of line to keep the common path small.
@@ -186,15 +223,17 @@ void GridSim::KennethMove(Cell& pos, Cell target, const ArenaGeometry& arena, Rn
   static constexpr int kCy[5] = {0, 1, 1, -1, 1};
   const int fx = dx < 0 ? -1 : 1, fy = dy < 0 ? -1 : 1;
   const int ax = dx * fx, ay = dy * fy;
-  double local[5];
-  const double* cum = local;
   const auto* table = static_cast<const GridData*>(data);
   if (table && ax < table->cells && ay < table->cells) {
-    cum = table->cum[static_cast<std::size_t>(ax) * static_cast<std::size_t>(table->cells) +
-                     static_cast<std::size_t>(ay)].data();
-  } else {
-    KennethWeights(ax, ay, local);
+    const KennethEntry& e = table->kenneth[static_cast<std::size_t>(ax) * static_cast<std::size_t>(table->cells) +
+                                           static_cast<std::size_t>(ay)];
+    const Cell m = KennethEntryMove(e, rng.Next() >> 11);
+    pos.x += m.x * fx;
+    pos.y += m.y * fy;
+    return;
   }
+  double cum[5];
+  KennethWeights(ax, ay, cum);
   const double u = rng.Uniform() * cum[4];
   int pick = 0;
   for (int j = 0; j < 5; ++j) pick += cum[j] <= u ? 1 : 0;
@@ -590,11 +629,12 @@ std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world, co
   const int n = world.arena.cells;
   if (n > kMaxTableCells) return data;
   data->cells = n;
-  data->cum.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  data->kenneth.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
   for (int ax = 0; ax < n; ++ax) {
     for (int ay = 0; ay < n; ++ay) {
-      KennethWeights(ax, ay, data->cum[static_cast<std::size_t>(ax) * static_cast<std::size_t>(n) +
-                                       static_cast<std::size_t>(ay)].data());
+      if (ax <= 1 && ay <= 1) continue;  // adjacent or the target: no draw
+      data->kenneth[static_cast<std::size_t>(ax) * static_cast<std::size_t>(n) + static_cast<std::size_t>(ay)] =
+          MakeKennethEntry(ax, ay);
     }
   }
   return data;

@@ -74,6 +74,50 @@ TEST(KennethMoveTest, ProportionalToReduction) {
   EXPECT_LT(chi2, 16.27);
 }
 
+// Tests that the integer form of a Kenneth move (the prepared table's) gives the
+// floating-point rule's move for every offset of a 256-cell lattice, at each
+// threshold, one below and one above it, at both ends of the draw's range and at
+// random draws: u = U * total with U = r 2^-53, the first neighbour whose running
+// sum exceeds u, the last neighbour of positive weight if u reaches the total.
+TEST(KennethMoveTest, IntegerFormIsTheFloatingPointRule) {
+  static constexpr int kCx[5] = {1, 0, 1, 1, -1};
+  static constexpr int kCy[5] = {0, 1, 1, -1, 1};
+  const auto rule = [](const double cum[5], std::uint64_t r) {
+    const double u = static_cast<double>(r) * 0x1.0p-53 * cum[4];
+    int pick = 0;
+    for (int j = 0; j < 5; ++j) pick += cum[j] <= u ? 1 : 0;
+    if (pick > 4) {
+      pick = 0;
+      for (int j = 1; j < 5; ++j) pick = cum[j] > cum[j - 1] ? j : pick;
+    }
+    return Cell{kCx[pick], kCy[pick]};
+  };
+  constexpr std::uint64_t kTop = (std::uint64_t{1} << 53) - 1;
+  Rng rng(9);
+  long checked = 0;
+  for (int ax = 0; ax < 256; ++ax) {
+    for (int ay = 0; ay < 256; ++ay) {
+      if (ax <= 1 && ay <= 1) continue;
+      double cum[5];
+      KennethWeights(ax, ay, cum);
+      const KennethEntry e = MakeKennethEntry(ax, ay);
+      std::vector<std::uint64_t> rs{0, 1, kTop - 1, kTop};
+      for (std::uint64_t t : e.threshold) {
+        if (t > kTop) continue;
+        rs.push_back(t);
+        if (t > 0) rs.push_back(t - 1);
+        if (t < kTop) rs.push_back(t + 1);
+      }
+      for (int k = 0; k < 4; ++k) rs.push_back(rng.Next() >> 11);
+      for (std::uint64_t r : rs) {
+        ASSERT_EQ(KennethEntryMove(e, r), rule(cum, r)) << ax << "," << ay << " r " << r;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 65000 * 8);
+}
+
 // Tests that moves along the border stay on the grid and always get closer.
 TEST(KennethMoveTest, BorderStaysOnGrid) {
   const ArenaGeometry arena;
