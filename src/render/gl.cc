@@ -1,9 +1,13 @@
 #include "render/gl.h"
 
+#include <dlfcn.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include <GL/osmesa.h>
@@ -19,6 +23,42 @@ void ChooseThreads(int n) {
   if (g_threads_chosen) return;
   g_threads_chosen = true;
   if (std::getenv("LP_NUM_THREADS") == nullptr) setenv("LP_NUM_THREADS", std::to_string(n).c_str(), 0);
+}
+
+// OSMesa's entry points, from the library opened at the first context (not linked:
+// it brings llvmpipe, whose relocation cost every process about 70 ms at start-up).
+// GL's own functions come through get_proc_address, as before.
+struct OsMesaApi {
+  decltype(&OSMesaCreateContextAttribs) create_context_attribs = nullptr;
+  decltype(&OSMesaDestroyContext) destroy_context = nullptr;
+  decltype(&OSMesaGetCurrentContext) get_current_context = nullptr;
+  decltype(&OSMesaGetProcAddress) get_proc_address = nullptr;
+  decltype(&OSMesaMakeCurrent) make_current = nullptr;
+};
+
+// Throws std::runtime_error saying why if the library or an entry point is missing
+// (and tries again at the next call).
+const OsMesaApi& OsMesa() {
+  static const OsMesaApi api = [] {
+    void* lib = dlopen(FORMICA_OSMESA_SONAME, RTLD_NOW | RTLD_LOCAL);  // never closed
+    if (lib == nullptr) {
+      const char* why = dlerror();
+      throw std::runtime_error(std::string("cannot open OSMesa (" FORMICA_OSMESA_SONAME "): ") +
+                               (why ? why : "unknown reason") + " (is libosmesa6 installed?)");
+    }
+    OsMesaApi a;
+    auto load = [&](auto& fn, const char* name) {
+      fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(lib, name));
+      if (fn == nullptr) throw std::runtime_error(std::string(FORMICA_OSMESA_SONAME " lacks ") + name);
+    };
+    load(a.create_context_attribs, "OSMesaCreateContextAttribs");
+    load(a.destroy_context, "OSMesaDestroyContext");
+    load(a.get_current_context, "OSMesaGetCurrentContext");
+    load(a.get_proc_address, "OSMesaGetProcAddress");
+    load(a.make_current, "OSMesaMakeCurrent");
+    return a;
+  }();
+  return api;
 }
 
 }  // namespace
@@ -40,14 +80,14 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
     const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
                            OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                            OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-    impl_->ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+    impl_->ctx = OsMesa().create_context_attribs(attribs, nullptr);
   }
   if (impl_->ctx == nullptr) {
     throw std::runtime_error("OSMesa could not create an OpenGL 3.3 core-profile context (is Mesa's llvmpipe installed?)");
   }
   MakeCurrent();
 #define FORMICA_GL_LOAD(name)                                                               \
-  gl_.name = reinterpret_cast<decltype(gl_.name)>(OSMesaGetProcAddress("gl" #name));        \
+  gl_.name = reinterpret_cast<decltype(gl_.name)>(OsMesa().get_proc_address("gl" #name));    \
   if (gl_.name == nullptr) throw std::runtime_error("OSMesa context lacks gl" #name);
   FORMICA_GL_FUNCTIONS(FORMICA_GL_LOAD)
 #undef FORMICA_GL_LOAD
@@ -59,11 +99,11 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
 }
 
 GlContext::~GlContext() {
-  if (impl_ && impl_->ctx) OSMesaDestroyContext(impl_->ctx);
+  if (impl_ && impl_->ctx) OsMesa().destroy_context(impl_->ctx);
 }
 
 void GlContext::MakeCurrent() {
-  if (!OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, 4, 4)) {
+  if (!OsMesa().make_current(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, 4, 4)) {
     throw std::runtime_error("OSMesaMakeCurrent failed");
   }
 }
@@ -72,7 +112,7 @@ GlContext& ThreadContext() {
   // One per worker thread, reused by every evaluation on it; holds no run's data.
   thread_local std::unique_ptr<GlContext> context;
   if (!context) context = std::make_unique<GlContext>();
-  else if (OSMesaGetCurrentContext() == nullptr) context->MakeCurrent();
+  else if (OsMesa().get_current_context() == nullptr) context->MakeCurrent();
   return *context;
 }
 
