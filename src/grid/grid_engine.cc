@@ -16,7 +16,8 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 struct GridData final : EngineData {
   GridTiming timing;
   int cells = 0;                       // of the table; 0 without one
-  std::vector<KennethEntry> kenneth;   // index ax * cells + ay
+  int shift = 0;                       // a row of the table is 2^shift >= cells entries
+  std::vector<KennethEntry> kenneth;   // index (ax << shift) + ay
 };
 constexpr int kMaxTableCells = 256;  // 2 MB; larger lattices compute each move
 }  // namespace
@@ -186,13 +187,15 @@ KennethEntry MakeKennethEntry(int ax, int ay) {
   for (int j = 0; j < 5; ++j) {
     if (!(cum[j] > before)) continue;
     FORMICA_THROW_UNLESS(k < 4, ax, ay);
-    e.moves |= static_cast<std::uint32_t>((kCx[j] + 1) | ((kCy[j] + 1) << 2)) << (4 * k);
+    for (unsigned q = 0; q < 4; ++q) {
+      const int x = (q & 1u) ? -kCx[j] : kCx[j], y = (q & 2u) ? -kCy[j] : kCy[j];
+      e.moves |= static_cast<std::uint64_t>((x + 1) | ((y + 1) << 2)) << (16 * q + 4 * k);
+    }
     if (k > 0) e.threshold[k - 1] = least(before);  // beyond the previous one: u >= its sum
     before = cum[j];
     ++k;
   }
   FORMICA_THROW_UNLESS(k > 0, ax, ay);
-  e.fields = k;
   return e;
 }
 
@@ -222,14 +225,13 @@ void GridSim::KennethMove(Cell& pos, Cell target, const ArenaGeometry& arena, Rn
   static constexpr int kCx[5] = {1, 0, 1, 1, -1};
   static constexpr int kCy[5] = {0, 1, 1, -1, 1};
   const int fx = dx < 0 ? -1 : 1, fy = dy < 0 ? -1 : 1;
-  const int ax = dx * fx, ay = dy * fy;
+  const int ax = std::abs(dx), ay = std::abs(dy);
   const auto* table = static_cast<const GridData*>(data);
   if (table && ax < table->cells && ay < table->cells) {
-    const KennethEntry& e = table->kenneth[static_cast<std::size_t>(ax) * static_cast<std::size_t>(table->cells) +
-                                           static_cast<std::size_t>(ay)];
-    const Cell m = KennethEntryMove(e, rng.Next() >> 11);
-    pos.x += m.x * fx;
-    pos.y += m.y * fy;
+    const KennethEntry& e = table->kenneth[(static_cast<std::size_t>(ax) << table->shift) + static_cast<std::size_t>(ay)];
+    const Cell m = KennethEntryMove(e, KennethQuadrant(dx, dy), rng.Next() >> 11);
+    pos.x += m.x;
+    pos.y += m.y;
     return;
   }
   double cum[5];
@@ -629,11 +631,12 @@ std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world, co
   const int n = world.arena.cells;
   if (n > kMaxTableCells) return data;
   data->cells = n;
-  data->kenneth.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  while ((1 << data->shift) < n) ++data->shift;  // a shift, not a multiply, on the move's path
+  data->kenneth.resize(static_cast<std::size_t>(n) << data->shift);
   for (int ax = 0; ax < n; ++ax) {
     for (int ay = 0; ay < n; ++ay) {
       if (ax <= 1 && ay <= 1) continue;  // adjacent or the target: no draw
-      data->kenneth[static_cast<std::size_t>(ax) * static_cast<std::size_t>(n) + static_cast<std::size_t>(ay)] =
+      data->kenneth[(static_cast<std::size_t>(ax) << data->shift) + static_cast<std::size_t>(ay)] =
           MakeKennethEntry(ax, ay);
     }
   }

@@ -204,23 +204,29 @@ class GridEngine final : public Engine {
 /// integers) and then weighs |a| - |a - s|; the others weigh 0.
 void KennethWeights(int ax, int ay, double cum[5]);
 
-/// A Kenneth move from an offset (ax, ay) >= 0, not adjacent, in integers: the
-/// move for r = Rng::Next() >> 11 (the 53 bits Rng::Uniform uses) is moves' field
-/// number #{l : r >= threshold[l]}. The same move as KennethWeights' running sums
-/// give for u = Uniform() * total (the neighbour whose interval holds u, the last
-/// one if rounding puts u at the total), without the floating-point steps.
+/// A Kenneth move toward an offset (dx, dy) with |dx|, |dy| = (ax, ay), not
+/// adjacent, in integers: the move for r = Rng::Next() >> 11 (the 53 bits
+/// Rng::Uniform uses) is field number #{l : r >= threshold[l]} of the offset's
+/// quadrant. The same move as KennethWeights' running sums give for
+/// u = Uniform() * total (the neighbour whose interval holds u, the last one if
+/// rounding puts u at the total), without the floating-point steps.
 struct alignas(32) KennethEntry {
   std::uint64_t threshold[3];  ///< unused ones never reached (2^64 - 1)
-  std::uint32_t moves = 0;     ///< per field l (4 bits): dx + 1, then (dy + 1) << 2
-  std::uint32_t fields = 0;    ///< number of moves (neighbours of positive weight)
+  /// 16 bits per quadrant q = (dx < 0) + 2 (dy < 0), 4 per field l: the move's
+  /// x + 1, then (y + 1) << 2, signs applied.
+  std::uint64_t moves = 0;
 };
 /// The integer form of KennethWeights(ax, ay).
 KennethEntry MakeKennethEntry(int ax, int ay);
-/// The move (dx, dy) an entry gives for the 53 random bits r.
-inline Cell KennethEntryMove(const KennethEntry& e, std::uint64_t r) {
+/// The quadrant of an offset (KennethEntry::moves).
+inline unsigned KennethQuadrant(int dx, int dy) {
+  return static_cast<unsigned>(dx < 0) | (static_cast<unsigned>(dy < 0) << 1);
+}
+/// The move (x, y) an entry gives in quadrant q for the 53 random bits r.
+inline Cell KennethEntryMove(const KennethEntry& e, unsigned q, std::uint64_t r) {
   const unsigned l = static_cast<unsigned>(r >= e.threshold[0]) + static_cast<unsigned>(r >= e.threshold[1]) +
                      static_cast<unsigned>(r >= e.threshold[2]);
-  const unsigned m = e.moves >> (4 * l);
+  const auto m = static_cast<unsigned>(e.moves >> (16 * q + 4 * l));
   return Cell{static_cast<int>(m & 3u) - 1, static_cast<int>((m >> 2) & 3u) - 1};
 }
 

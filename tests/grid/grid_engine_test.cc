@@ -75,14 +75,15 @@ TEST(KennethMoveTest, ProportionalToReduction) {
 }
 
 // Tests that the integer form of a Kenneth move (the prepared table's) gives the
-// floating-point rule's move for every offset of a 256-cell lattice, at each
+// floating-point rule's move for every offset of a 256-cell lattice in each of the
+// four quadrants, at each
 // threshold, one below and one above it, at both ends of the draw's range and at
 // random draws: u = U * total with U = r 2^-53, the first neighbour whose running
 // sum exceeds u, the last neighbour of positive weight if u reaches the total.
 TEST(KennethMoveTest, IntegerFormIsTheFloatingPointRule) {
   static constexpr int kCx[5] = {1, 0, 1, 1, -1};
   static constexpr int kCy[5] = {0, 1, 1, -1, 1};
-  const auto rule = [](const double cum[5], std::uint64_t r) {
+  const auto rule = [](const double cum[5], unsigned q, std::uint64_t r) {
     const double u = static_cast<double>(r) * 0x1.0p-53 * cum[4];
     int pick = 0;
     for (int j = 0; j < 5; ++j) pick += cum[j] <= u ? 1 : 0;
@@ -90,7 +91,7 @@ TEST(KennethMoveTest, IntegerFormIsTheFloatingPointRule) {
       pick = 0;
       for (int j = 1; j < 5; ++j) pick = cum[j] > cum[j - 1] ? j : pick;
     }
-    return Cell{kCx[pick], kCy[pick]};
+    return Cell{(q & 1u) ? -kCx[pick] : kCx[pick], (q & 2u) ? -kCy[pick] : kCy[pick]};
   };
   constexpr std::uint64_t kTop = (std::uint64_t{1} << 53) - 1;
   Rng rng(9);
@@ -110,12 +111,14 @@ TEST(KennethMoveTest, IntegerFormIsTheFloatingPointRule) {
       }
       for (int k = 0; k < 4; ++k) rs.push_back(rng.Next() >> 11);
       for (std::uint64_t r : rs) {
-        ASSERT_EQ(KennethEntryMove(e, r), rule(cum, r)) << ax << "," << ay << " r " << r;
-        ++checked;
+        for (unsigned q = 0; q < 4; ++q) {
+          ASSERT_EQ(KennethEntryMove(e, q, r), rule(cum, q, r)) << ax << "," << ay << " q " << q << " r " << r;
+          ++checked;
+        }
       }
     }
   }
-  EXPECT_GT(checked, 65000 * 8);
+  EXPECT_GT(checked, 65000 * 8 * 4);
 }
 
 // Tests that moves along the border stay on the grid and always get closer.
