@@ -87,6 +87,11 @@ double WaypointWeight(double decay_rate_per_tick, double age_s) {
 
 CpfaTeam::CpfaTeam(const CpfaParams& params, const TeamContext& context)
     : p_(params), ctx_(context), minds_(static_cast<std::size_t>(context.robots)) {
+  for (int c = 0; c <= kMaxTabledNeighbours; ++c) {
+    laying_[static_cast<std::size_t>(c)] = F(c, p_.pheromone_laying_rate);
+    following_[static_cast<std::size_t>(c)] = F(c, p_.pheromone_following_rate);
+    fidelity_[static_cast<std::size_t>(c)] = F(c, p_.site_fidelity_rate);
+  }
   rng_.reserve(minds_.size());
   for (int i = 0; i < context.robots; ++i) {
     rng_.emplace_back(DeriveSeed(context.seed, StreamTag::kController, static_cast<std::uint64_t>(i)));
@@ -219,15 +224,15 @@ Trip CpfaTeam::AtNest(int robot, const Observation& obs, const NestVisit& visit)
   if (visit.carrying) {
     const int c = visit.neighbours;
     // Lay a pheromone at the recorded location with chance F(c; λ_lp).
-    if (r.Bernoulli(F(c, p_.pheromone_laying_rate))) {
+    if (r.Bernoulli(Chance(laying_, c, p_.pheromone_laying_rate))) {
       waypoints_.push_back(Waypoint{visit.found_W_est, obs.time_s, 1.0});
       ++pheromones_laid_;
     }
     DecayAndPrune(obs.time_s);
     const int pick = Roulette(r);
-    if (pick >= 0 && r.Uniform() > F(c, p_.pheromone_following_rate)) {
+    if (pick >= 0 && r.Uniform() > Chance(following_, c, p_.pheromone_following_rate)) {
       t = Trip{TripKind::kPheromone, waypoints_[static_cast<std::size_t>(pick)].p_W};
-    } else if (r.Bernoulli(F(c, p_.site_fidelity_rate))) {
+    } else if (r.Bernoulli(Chance(fidelity_, c, p_.site_fidelity_rate))) {
       t = Trip{TripKind::kSiteFidelity, visit.found_W_est};
     } else {
       t = EdgeTrip(r);

@@ -3,6 +3,7 @@
 /// The central-place foraging algorithm (CPFA) of docs/model.md §1: decisions only. It
 /// includes nothing but src/core, so the same code drives grid and physics robots.
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -90,7 +91,16 @@ class CpfaTeam final : public TeamController {
   // per step, drawn from rng(robot); never for a site-fidelity trip).
   Trip Issue(int robot, Trip t);
 
+  // F(c, lambda) for c = 0..8 (a grid cell's neighbours) of the three rates, made once
+  // per team; other counts (a camera's) are computed.
+  static constexpr int kMaxTabledNeighbours = 8;
+  using Tabled = std::array<double, kMaxTabledNeighbours + 1>;
+  static double Chance(const Tabled& t, int c, double lambda) {
+    return c >= 0 && c <= kMaxTabledNeighbours ? t[static_cast<std::size_t>(c)] : F(c, lambda);
+  }
+
   CpfaParams p_;
+  Tabled laying_{}, following_{}, fidelity_{};
   TeamContext ctx_;
   std::vector<Rng> rng_;
   std::vector<Mind> minds_;

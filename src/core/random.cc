@@ -5,12 +5,11 @@
 
 namespace formica::internal {
 
-namespace {
 // Builds the 256-layer tables for a 52-bit mantissa: layer i has right edge
 // x_i; k[i] is the fraction of layer i wholly under the density, scaled to
 // 2^52; w[i] = x_i / 2^52; f[i] = exp(-x_i^2 / 2). Layer 0 is the base strip
 // plus the tail, of the same area v as every other layer.
-ZigguratTables Build() {
+ZigguratTables BuildZiggurat() {
   ZigguratTables t{};
   const double m = 0x1.0p52;
   const double v = 0.00492867323399;  // area of each layer
@@ -31,12 +30,6 @@ ZigguratTables Build() {
     t.w[i] = dn / m;
   }
   return t;
-}
-}  // namespace
-
-const ZigguratTables& Ziggurat() {
-  static const ZigguratTables tables = Build();  // a constant, built once
-  return tables;
 }
 
 }  // namespace formica::internal

@@ -24,7 +24,12 @@ struct ZigguratTables {
   double w[256];
   double f[256];
 };
-const ZigguratTables& Ziggurat();
+ZigguratTables BuildZiggurat();
+/// The tables (inline, so that a normal draw makes no call through the PLT).
+inline const ZigguratTables& Ziggurat() {
+  static const ZigguratTables tables = BuildZiggurat();  // a constant, built once
+  return tables;
+}
 inline constexpr double kZigguratR = 3.6541528853610088;  // start of the tail
 }  // namespace internal
 

@@ -86,15 +86,20 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
 
 void GridSim::SetHeading(GridRobot& r, double theta) {
   // Kept in [-pi, pi]: the same direction, and cos/sin stay on libm's fast path.
-  if (theta > std::numbers::pi || theta < -std::numbers::pi) {
-    theta = std::remainder(theta, kTwoPi);
+  // Within one turn either way (a turn of at most pi from [-pi, pi], a uniform
+  // redraw) remainder's one subtraction is made directly: exact (Sterbenz), so the
+  // same bits.
+  constexpr double kPi = std::numbers::pi;
+  if (theta > kPi) {
+    theta = theta <= kTwoPi ? theta - kTwoPi : std::remainder(theta, kTwoPi);
+  } else if (theta < -kPi) {
+    theta = theta >= -kTwoPi ? theta + kTwoPi : std::remainder(theta, kTwoPi);
   }
   r.theta = theta;
   // round(cos θ) is 1 for |θ| <= π/3, -1 for |θ| >= 2π/3, else 0; round(sin θ) is
   // sign(θ) for π/6 <= |θ| <= 5π/6, else 0. Integer cells plus these offsets equal
   // the rounded sums exactly unless cos or sin is within rounding of ±1/2, so
   // within 1e-9 rad of those headings the formula is evaluated as written.
-  constexpr double kPi = std::numbers::pi;
   constexpr double kNear = 1e-9;
   const double a = std::fabs(theta);
   const bool near = std::fabs(a - kPi / 3) < kNear || std::fabs(a - 2 * kPi / 3) < kNear ||

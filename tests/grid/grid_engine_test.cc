@@ -327,6 +327,21 @@ TEST(GridSimTest, StepOffsetsMatchRoundedSums) {
   }
 }
 
+// Tests that a heading is kept in [-pi, pi] as std::remainder(theta, 2 pi) keeps it,
+// bit for bit: within one turn either way (turns and redraws) and beyond it.
+TEST(GridSimTest, HeadingWrapIsRemainder) {
+  Rng rng(12);
+  std::vector<double> thetas{kPi, -kPi, 2 * kPi, -2 * kPi, std::nextafter(kPi, 4.0), std::nextafter(-kPi, -4.0),
+                             std::nextafter(2 * kPi, 0.0), std::nextafter(2 * kPi, 7.0), 3 * kPi, -7.5, 100.0};
+  for (int k = 0; k < 200000; ++k) thetas.push_back(rng.Uniform(-2 * kPi, 2 * kPi));
+  for (double t : thetas) {
+    GridRobot r;
+    GridSim::SetHeading(r, t);
+    const double want = t > kPi || t < -kPi ? std::remainder(t, 2 * kPi) : t;
+    ASSERT_EQ(r.theta, want) << "theta " << t;
+  }
+}
+
 // Tests that an off-grid step redraws the heading until the step stays on the grid.
 TEST(GridSimTest, OffGridHeadingRedrawn) {
   ScriptedWorld sw(1, {"nest.cell=[0, 45]"});
