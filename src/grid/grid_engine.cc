@@ -102,16 +102,19 @@ void GridSim::SetHeading(GridRobot& r, double theta) {
   // within 1e-9 rad of those headings the formula is evaluated as written.
   constexpr double kNear = 1e-9;
   const double a = std::fabs(theta);
-  const bool near = std::fabs(a - kPi / 3) < kNear || std::fabs(a - 2 * kPi / 3) < kNear ||
-                    std::fabs(a - kPi / 6) < kNear || std::fabs(a - 5 * kPi / 6) < kNear;
+  // Comparisons combined without branches: a heading is random, its branches would
+  // be mispredicted.
+  const bool near = (std::fabs(a - kPi / 3) < kNear) | (std::fabs(a - 2 * kPi / 3) < kNear) |
+                    (std::fabs(a - kPi / 6) < kNear) | (std::fabs(a - 5 * kPi / 6) < kNear);
   r.exact_step = near;
   if (near) {
     r.cos_theta = std::cos(theta);
     r.sin_theta = std::sin(theta);
     return;
   }
-  r.step_x = a < kPi / 3 ? 1 : (a > 2 * kPi / 3 ? -1 : 0);
-  r.step_y = (a > kPi / 6 && a < 5 * kPi / 6) ? (theta > 0 ? 1 : -1) : 0;
+  r.step_x = static_cast<int>(a < kPi / 3) - static_cast<int>(a > 2 * kPi / 3);
+  r.step_y = (static_cast<int>(a > kPi / 6) & static_cast<int>(a < 5 * kPi / 6)) *
+             (2 * static_cast<int>(theta > 0) - 1);
 }
 
 
