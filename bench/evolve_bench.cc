@@ -1,6 +1,6 @@
 // The study-size evolution (100 teams x 100 generations x 8 evaluations =
 // 80,000 grid evaluations) timed on 1 thread and on all cores, with the
-// parallel speed-up. The issue's target: under 30 s of wall time on 2 cores.
+// parallel speed-up. Issue 16's target: under 20 s of wall time on 2 cores.
 //
 //   build/bin/evolve_bench [generations] [population] [evaluations]
 #include <chrono>

@@ -3,8 +3,9 @@
 //
 //   build/bin/grid_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 //
-// The issue's target: <= 0.3 ms per evaluation on one core (the authors'
-// original simulator needs about 3.2 ms on this machine).
+// Issue 16's target: <= 0.32 ms per evaluation on one core, as a whole process
+// (bench/grid_distributions --time); the authors' original simulator needs about
+// 3.2 ms on this machine.
 #include <benchmark/benchmark.h>
 
 #include "app/builtins.h"
