@@ -30,11 +30,40 @@ const GridTiming& TimingOf(const WorldSpec& world) {
 
 long TicksOf(const WorldSpec& world) { return std::lround(world.duration_s / TimingOf(world).tick_s); }
 
+namespace {
+// The layouts of this thread's last evaluations, by layout seed: teams that share one
+// (a GA generation's teams on its layouts) see the same resources, so each is drawn
+// once. A layout generator is immutable, so a layout depends on the generator, the
+// arena and the seed alone; an entry holds its generator, whose address therefore
+// cannot be reused while it is cached (plug-ins are never unloaded).
+const Layout& CachedLayout(const WorldSpec& world, std::uint64_t seed) {
+  struct Entry {
+    std::shared_ptr<const LayoutGenerator> generator;
+    ArenaGeometry arena;
+    std::uint64_t seed = 0;
+    Layout layout;
+  };
+  constexpr std::size_t kEntries = 16;  // a generation of the study's GA uses 8
+  thread_local std::array<Entry, kEntries> cache;
+  thread_local std::size_t next = 0;
+  const ArenaGeometry& a = world.arena;
+  for (const Entry& e : cache) {
+    if (e.generator == world.layout && e.seed == seed && e.arena.cells == a.cells && e.arena.size_m == a.size_m &&
+        e.arena.nest == a.nest) {
+      return e.layout;
+    }
+  }
+  Rng layout_rng(seed);
+  Layout drawn = world.layout->Generate(a, layout_rng);
+  Entry& e = cache[next];
+  next = (next + 1) % kEntries;
+  e = Entry{world.layout, a, seed, std::move(drawn)};
+  return e.layout;
+}
+}  // namespace
+
 GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds)
-    : GridSim(world, genome, seeds, [&] {
-        Rng layout_rng(seeds.layout);
-        return world.layout->Generate(world.arena, layout_rng);
-      }()) {}
+    : GridSim(world, genome, seeds, CachedLayout(world, seeds.layout)) {}
 
 GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
                  const Layout& layout)

@@ -2,6 +2,7 @@
 // evaluations hashed, the same for 1 and 2 threads, across runs, and equal to a
 // recorded constant. A deliberate change of the model or of a random stream
 // changes the constant; update it in the same commit and say why.
+#include <algorithm>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -71,6 +72,43 @@ TEST(DeterminismTest, LayoutSharedByLayoutSeed) {
   a.Run();
   b.Run();
   EXPECT_NE(a.Result().metric("travel_steps"), b.Result().metric("travel_steps"));
+}
+
+// Tests that an evaluation's layout is the one its generator draws from the layout
+// seed, however many evaluations before it on the thread shared the seed (layouts are
+// cached per thread): also for another world's generator at the same seed, and for
+// the same generator on another arena.
+TEST(DeterminismTest, LayoutsAreTheGeneratorsWhateverRanBefore) {
+  const WorldSpec power = testing::DefaultGridWorld();
+  const WorldSpec piles = testing::DefaultGridWorld({"layout.type=clustered"});
+  const WorldSpec wide = testing::DefaultGridWorld({"arena.cells=120", "nest.cell=[60, 60]"});
+  const auto drawn = [](const WorldSpec& w, std::uint64_t seed) {
+    Rng rng(seed);
+    return w.layout->Generate(w.arena, rng).resources;
+  };
+  const auto held = [](const WorldSpec& w, std::uint64_t seed) {
+    grid::GridSim sim(w, kGenome, EvaluationSeeds{seed, 5});
+    std::vector<Cell> cells;
+    for (int y = 0; y < w.arena.cells; ++y) {
+      for (int x = 0; x < w.arena.cells; ++x) {
+        if (sim.HasResource(Cell{x, y})) cells.push_back(Cell{x, y});
+      }
+    }
+    return cells;
+  };
+  const auto sorted = [](std::vector<Cell> c) {
+    std::sort(c.begin(), c.end(), [](Cell a, Cell b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    return c;
+  };
+  for (int round = 0; round < 2; ++round) {
+    for (std::uint64_t seed : {3u, 4u, 3u}) {
+      for (const WorldSpec* w : {&power, &piles, &wide}) {
+        EXPECT_EQ(held(*w, seed), sorted(drawn(*w, seed))) << "seed " << seed << " cells " << w->arena.cells;
+      }
+    }
+  }
+  EXPECT_NE(held(power, 3), held(piles, 3));
 }
 
 }  // namespace
