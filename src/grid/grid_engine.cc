@@ -113,7 +113,9 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
   }
 }
 
-void GridSim::SetHeading(GridRobot& r, double theta) {
+namespace {
+// GridSim::SetHeading, inlined into the search step.
+[[gnu::always_inline]] inline void SetHeadingInline(GridRobot& r, double theta) {
   // Kept in [-pi, pi]: the same direction, and cos/sin stay on libm's fast path.
   // Within one turn either way (a turn of at most pi from [-pi, pi], a uniform
   // redraw) remainder's one subtraction is made directly: exact (Sterbenz), so the
@@ -145,6 +147,9 @@ void GridSim::SetHeading(GridRobot& r, double theta) {
   r.step_y = (static_cast<int>(a > kPi / 6) & static_cast<int>(a < 5 * kPi / 6)) *
              (2 * static_cast<int>(theta > 0) - 1);
 }
+}  // namespace
+
+void GridSim::SetHeading(GridRobot& r, double theta) { SetHeadingInline(r, theta); }
 
 
 namespace {
@@ -376,7 +381,7 @@ bool GridSim::SearchMove(int i, long s) {
     r.mode = Mode::kReturning;
     return false;
   }
-  if (a.turn) SetHeading(r, r.theta + a.turn_rad);
+  if (a.turn) SetHeadingInline(r, r.theta + a.turn_rad);
   // Its next step is due grid.search_step_ticks on, moved or not.
   r.last_moved = s;
   if (!a.move) {
