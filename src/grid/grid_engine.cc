@@ -11,8 +11,8 @@ namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
-// The grid's prepared data: its clock, and the Kenneth running sums for every offset
-// of the lattice (empty above kMaxTableCells).
+// The grid's prepared data: its clock, and the Kenneth move of every offset of the
+// lattice in integers (KennethEntry; empty above kMaxTableCells).
 struct GridData final : EngineData {
   GridTiming timing;
   int cells = 0;                       // of the table; 0 without one
@@ -48,7 +48,7 @@ const Layout& CachedLayout(const WorldSpec& world, std::uint64_t seed) {
   thread_local std::size_t next = 0;
   const ArenaGeometry& a = world.arena;
   for (const Entry& e : cache) {
-    if (e.generator == world.layout && e.seed == seed && e.arena.cells == a.cells && e.arena.size_m == a.size_m &&
+    if (e.generator && e.generator == world.layout && e.seed == seed && e.arena.cells == a.cells && e.arena.size_m == a.size_m &&
         e.arena.nest == a.nest) {
       return e.layout;
     }
