@@ -61,22 +61,30 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 # Off-screen rendering (OSMesa, core profile), meshes (assimp), PNG (libpng), MP4
 # (FFmpeg's libraries) and the tag family and detector (apriltag + apriltag-utils).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-# OSMesa is opened (dlopen of its soname) at the first GL context rather than linked:
-# it brings llvmpipe, and relocating LLVM cost every process about 70 ms at start-up,
-# rendering or not (src/render/gl.cc).
-find_library(FORMICA_OSMESA_LIBRARY NAMES OSMesa HINTS ${OSMESA_LIBRARY_DIRS} REQUIRED)
+# OSMesa and FFmpeg's libraries are opened (dlopen of their sonames, read here) when
+# first used rather than linked: OSMesa brings llvmpipe (relocating LLVM cost every
+# process about 70 ms at start-up) and libavformat 126 more libraries, rendering or
+# not (src/render/gl.cc, src/render/video_writer.cc).
 find_program(FORMICA_OBJDUMP NAMES objdump REQUIRED)
-execute_process(COMMAND ${FORMICA_OBJDUMP} -p ${FORMICA_OSMESA_LIBRARY}
-                OUTPUT_VARIABLE FORMICA_OSMESA_DYNAMIC ERROR_QUIET)
-string(REGEX MATCH "SONAME +([^\n ]+)" FORMICA_OSMESA_SONAME_LINE "${FORMICA_OSMESA_DYNAMIC}")
-if(NOT CMAKE_MATCH_1)
-  message(FATAL_ERROR "cannot read the SONAME of ${FORMICA_OSMESA_LIBRARY} with ${FORMICA_OBJDUMP} -p")
-endif()
-set(FORMICA_OSMESA_SONAME ${CMAKE_MATCH_1})
-message(STATUS "OSMesa, opened at the first GL context: ${FORMICA_OSMESA_SONAME}")
+function(formica_soname out name)
+  find_library(FORMICA_LIB_${out} NAMES ${name} HINTS ${ARGN} REQUIRED)
+  execute_process(COMMAND ${FORMICA_OBJDUMP} -p ${FORMICA_LIB_${out}} OUTPUT_VARIABLE dynamic ERROR_QUIET)
+  string(REGEX MATCH "SONAME +([^\n ]+)" line "${dynamic}")
+  if(NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "cannot read the SONAME of ${FORMICA_LIB_${out}} with ${FORMICA_OBJDUMP} -p")
+  endif()
+  set(${out} ${CMAKE_MATCH_1} PARENT_SCOPE)
+endfunction()
+formica_soname(FORMICA_OSMESA_SONAME OSMesa ${OSMESA_LIBRARY_DIRS})
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+formica_soname(FORMICA_AVFORMAT_SONAME avformat ${LIBAV_LIBRARY_DIRS})
+formica_soname(FORMICA_AVCODEC_SONAME avcodec ${LIBAV_LIBRARY_DIRS})
+formica_soname(FORMICA_SWSCALE_SONAME swscale ${LIBAV_LIBRARY_DIRS})
+formica_soname(FORMICA_AVUTIL_SONAME avutil ${LIBAV_LIBRARY_DIRS})
+message(STATUS "Opened when first used: ${FORMICA_OSMESA_SONAME}, ${FORMICA_AVFORMAT_SONAME}, "
+               "${FORMICA_AVCODEC_SONAME}, ${FORMICA_SWSCALE_SONAME}, ${FORMICA_AVUTIL_SONAME}")
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 find_library(FORMICA_LIB_APRILTAG_UTILS apriltag-utils REQUIRED)
 

@@ -2,6 +2,7 @@
 
 #include "core/io.h"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -9,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <type_traits>
+#include <vector>
 
 #include "core/error.h"
 
@@ -26,17 +29,71 @@ namespace formica::render {
 
 namespace {
 
+// FFmpeg's libraries, opened at the first video rather than linked: libavformat
+// brings 126 more libraries (codecs, TLS, SVG, ...), whose loading and relocation
+// every formica process paid at start-up, writing a video or not. Their sonames are
+// read by CMake at configure time. Only this file calls FFmpeg.
+#define FORMICA_AV_FUNCTIONS(X)                                                                        \
+  X(av_frame_alloc) X(av_frame_free) X(av_frame_get_buffer) X(av_frame_make_writable)                  \
+  X(av_interleaved_write_frame) X(av_log_set_level) X(av_opt_set) X(av_packet_alloc) X(av_packet_free) \
+  X(av_packet_rescale_ts) X(av_strerror) X(av_write_trailer) X(avcodec_alloc_context3)                 \
+  X(avcodec_find_encoder) X(avcodec_find_encoder_by_name) X(avcodec_free_context) X(avcodec_open2)     \
+  X(avcodec_parameters_from_context) X(avcodec_receive_packet) X(avcodec_send_frame)                   \
+  X(avformat_alloc_output_context2) X(avformat_free_context) X(avformat_new_stream)                    \
+  X(avformat_write_header) X(avio_closep) X(avio_open) X(sws_freeContext) X(sws_getContext) X(sws_scale)
+
+struct AvApi {
+#define FORMICA_AV_MEMBER(name) decltype(&::name) name = nullptr;
+  FORMICA_AV_FUNCTIONS(FORMICA_AV_MEMBER)
+#undef FORMICA_AV_MEMBER
+};
+
+// Throws std::runtime_error saying why if a library or a function is missing (and
+// tries again at the next call).
+const AvApi& Av() {
+  static const AvApi api = [] {
+    const char* const sonames[] = {FORMICA_AVUTIL_SONAME, FORMICA_SWSCALE_SONAME, FORMICA_AVCODEC_SONAME,
+                                   FORMICA_AVFORMAT_SONAME};
+    std::vector<void*> libs;
+    for (const char* soname : sonames) {
+      void* lib = dlopen(soname, RTLD_NOW | RTLD_LOCAL);  // never closed
+      if (lib == nullptr) {
+        const char* why = dlerror();
+        throw std::runtime_error(std::string("video: cannot open FFmpeg's ") + soname + ": " +
+                                 (why ? why : "unknown reason"));
+      }
+      libs.push_back(lib);
+    }
+    AvApi a;
+    auto load = [&](auto& fn, const char* name) {
+      for (void* lib : libs) {
+        if (void* f = dlsym(lib, name)) {
+          fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(f);
+          return;
+        }
+      }
+      throw std::runtime_error(std::string("video: FFmpeg's libraries lack ") + name);
+    };
+#define FORMICA_AV_LOAD(name) load(a.name, #name);
+    FORMICA_AV_FUNCTIONS(FORMICA_AV_LOAD)
+#undef FORMICA_AV_LOAD
+    return a;
+  }();
+  return api;
+}
+
+
 // FFmpeg's error code as text (av_err2str is a C99 compound literal, not C++).
 std::string AvError(int code) {
   char buf[AV_ERROR_MAX_STRING_SIZE] = {};
-  av_strerror(code, buf, sizeof buf);
+  Av().av_strerror(code, buf, sizeof buf);
   return buf;
 }
 
 // FFmpeg prints every informational line to stderr by default; keep only errors.
 void QuietFfmpegLog() {
   static std::once_flag once;
-  std::call_once(once, [] { av_log_set_level(AV_LOG_ERROR); });
+  std::call_once(once, [] { Av().av_log_set_level(AV_LOG_ERROR); });
 }
 
 }  // namespace
@@ -58,14 +115,18 @@ struct VideoWriter::Impl {
   SwsContext* sws = nullptr;
 
   ~Impl() {
-    // Free every FFmpeg object, then drop the unfinished file.
-    sws_freeContext(sws);
-    av_packet_free(&packet);
-    av_frame_free(&frame);
-    avcodec_free_context(&encoder);
-    if (format != nullptr) {
-      if ((format->oformat->flags & AVFMT_NOFILE) == 0) avio_closep(&format->pb);
-      avformat_free_context(format);
+    // Free every FFmpeg object (there are some only if the libraries were opened),
+    // then drop the unfinished file.
+    if (sws != nullptr || packet != nullptr || frame != nullptr || encoder != nullptr || format != nullptr) {
+      const AvApi& av = Av();
+      av.sws_freeContext(sws);
+      av.av_packet_free(&packet);
+      av.av_frame_free(&frame);
+      av.avcodec_free_context(&encoder);
+      if (format != nullptr) {
+        if ((format->oformat->flags & AVFMT_NOFILE) == 0) av.avio_closep(&format->pb);
+        av.avformat_free_context(format);
+      }
     }
     if (!finished && !tmp_path.empty()) {
       std::error_code ec;
@@ -81,19 +142,19 @@ struct VideoWriter::Impl {
 
   // Sends `f` (nullptr = flush) to the encoder and writes every packet it gives back.
   void Encode(const AVFrame* f) {
-    int rc = avcodec_send_frame(encoder, f);
+    int rc = Av().avcodec_send_frame(encoder, f);
     if (rc < 0) Fail("sending a frame to the encoder", rc);
     for (;;) {
-      rc = avcodec_receive_packet(encoder, packet);
+      rc = Av().avcodec_receive_packet(encoder, packet);
       if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) return;
       if (rc < 0) Fail("encoding", rc);
       // Every frame lasts one tick of 1/fps. libx264 in FFmpeg 5 leaves the duration 0,
       // and the MP4 muxer then ends the edit list before the last frame, which players
       // and decoders drop.
       if (packet->duration == 0) packet->duration = 1;
-      av_packet_rescale_ts(packet, encoder->time_base, stream->time_base);
+      Av().av_packet_rescale_ts(packet, encoder->time_base, stream->time_base);
       packet->stream_index = stream->index;
-      rc = av_interleaved_write_frame(format, packet);  // takes the packet's reference
+      rc = Av().av_interleaved_write_frame(format, packet);  // takes the packet's reference
       if (rc < 0) Fail("writing a packet", rc);
     }
   }
@@ -128,11 +189,11 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
   // The MP4 muxer, writing to a temporary name in the same directory.
   m.tmp_path = path + ".tmp-" + std::to_string(::getpid()) + ".mp4";
   m.temp_slot = RegisterTempFile(m.tmp_path);  // a SIGINT or SIGTERM removes it
-  int rc = avformat_alloc_output_context2(&m.format, nullptr, "mp4", m.tmp_path.c_str());
+  int rc = Av().avformat_alloc_output_context2(&m.format, nullptr, "mp4", m.tmp_path.c_str());
   if (rc < 0 || m.format == nullptr) {
     throw ConfigError(path, "", "cannot create an MP4 muxer: " + AvError(rc));
   }
-  rc = avio_open(&m.format->pb, m.tmp_path.c_str(), AVIO_FLAG_WRITE);
+  rc = Av().avio_open(&m.format->pb, m.tmp_path.c_str(), AVIO_FLAG_WRITE);
   if (rc < 0) {
     std::error_code ec;
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
@@ -145,13 +206,13 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
   }
 
   // The H.264 encoder: x264 by name, else whatever H.264 encoder this FFmpeg has.
-  const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
-  if (codec == nullptr) codec = avcodec_find_encoder(AV_CODEC_ID_H264);
+  const AVCodec* codec = Av().avcodec_find_encoder_by_name("libx264");
+  if (codec == nullptr) codec = Av().avcodec_find_encoder(AV_CODEC_ID_H264);
   if (codec == nullptr) {
     throw ConfigError(path, "", "this FFmpeg has no H.264 encoder (libx264 missing)");
   }
-  m.stream = avformat_new_stream(m.format, nullptr);
-  m.encoder = avcodec_alloc_context3(codec);
+  m.stream = Av().avformat_new_stream(m.format, nullptr);
+  m.encoder = Av().avcodec_alloc_context3(codec);
   if (m.stream == nullptr || m.encoder == nullptr) {
     throw ConfigError(path, "", "cannot set up the encoder: out of memory");
   }
@@ -169,14 +230,14 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
     m.encoder->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   }
   if (std::string(codec->name) == "libx264") {
-    rc = av_opt_set(m.encoder->priv_data, "preset", options.preset.c_str(), 0);
+    rc = Av().av_opt_set(m.encoder->priv_data, "preset", options.preset.c_str(), 0);
     if (rc < 0) throw ConfigError(path, "", "x264 preset '" + options.preset + "': " + AvError(rc));
-    rc = av_opt_set(m.encoder->priv_data, "crf", std::to_string(options.crf).c_str(), 0);
+    rc = Av().av_opt_set(m.encoder->priv_data, "crf", std::to_string(options.crf).c_str(), 0);
     if (rc < 0) {
       throw ConfigError(path, "", "x264 crf " + std::to_string(options.crf) + ": " + AvError(rc));
     }
   }
-  rc = avcodec_open2(m.encoder, codec, nullptr);
+  rc = Av().avcodec_open2(m.encoder, codec, nullptr);
   if (rc < 0) {
     throw ConfigError(path, "",
                       std::string("cannot open the ") + codec->name + " encoder (preset '" +
@@ -184,23 +245,23 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
                           "): " + AvError(rc));
   }
   m.stream->time_base = m.encoder->time_base;
-  rc = avcodec_parameters_from_context(m.stream->codecpar, m.encoder);
+  rc = Av().avcodec_parameters_from_context(m.stream->codecpar, m.encoder);
   if (rc < 0) throw ConfigError(path, "", "cannot set the stream parameters: " + AvError(rc));
-  rc = avformat_write_header(m.format, nullptr);
+  rc = Av().avformat_write_header(m.format, nullptr);
   if (rc < 0) throw ConfigError(path, "", "cannot write the MP4 header: " + AvError(rc));
 
   // The reusable frame and packet, and the RGB → yuv420p converter.
-  m.frame = av_frame_alloc();
-  m.packet = av_packet_alloc();
+  m.frame = Av().av_frame_alloc();
+  m.packet = Av().av_packet_alloc();
   if (m.frame == nullptr || m.packet == nullptr) {
     throw ConfigError(path, "", "cannot set up the encoder: out of memory");
   }
   m.frame->format = AV_PIX_FMT_YUV420P;
   m.frame->width = width;
   m.frame->height = height;
-  rc = av_frame_get_buffer(m.frame, 0);
+  rc = Av().av_frame_get_buffer(m.frame, 0);
   if (rc < 0) throw ConfigError(path, "", "cannot allocate a frame: " + AvError(rc));
-  m.sws = sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P,
+  m.sws = Av().sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P,
                          SWS_BILINEAR, nullptr, nullptr, nullptr);
   if (m.sws == nullptr) throw ConfigError(path, "", "cannot create the RGB to yuv420p converter");
 }
@@ -223,11 +284,11 @@ void VideoWriter::Add(const Image& frame) {
 
   // Convert RGB (row 0 at the top) into the yuv420p frame; the encoder may still hold
   // the previous one.
-  int rc = av_frame_make_writable(m.frame);
+  int rc = Av().av_frame_make_writable(m.frame);
   if (rc < 0) m.Fail("making the frame writable", rc);
   const std::uint8_t* src[1] = {frame.pixels.data()};
   const int src_stride[1] = {frame.width * 3};
-  sws_scale(m.sws, src, src_stride, 0, frame.height, m.frame->data, m.frame->linesize);
+  Av().sws_scale(m.sws, src, src_stride, 0, frame.height, m.frame->data, m.frame->linesize);
 
   // Encode it with pts 0, 1, 2, … in units of 1/fps.
   m.frame->pts = m.frames;
@@ -242,9 +303,9 @@ void VideoWriter::Finish() {
 
   // Drain the encoder, write the trailer (the moov atom), close the file.
   m.Encode(nullptr);
-  int rc = av_write_trailer(m.format);
+  int rc = Av().av_write_trailer(m.format);
   if (rc < 0) m.Fail("writing the MP4 trailer", rc);
-  rc = avio_closep(&m.format->pb);
+  rc = Av().avio_closep(&m.format->pb);
   if (rc < 0) m.Fail("closing the file", rc);
 
   // Move it into place.
