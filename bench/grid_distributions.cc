@@ -57,13 +57,27 @@ double CpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 int main(int argc, char** argv) {
   std::uint64_t seed = 2013;
   if (argc > 2 && std::strcmp(argv[1], "--seed") == 0) {
-    seed = std::strtoull(argv[2], nullptr, 10);
+    char* end = nullptr;
+    seed = std::strtoull(argv[2], &end, 10);
+    if (end == argv[2] || *end != '\0') {
+      std::fprintf(stderr, "grid_distributions: --seed wants a whole number, not '%s'\n", argv[2]);
+      return 2;
+    }
     argv += 2;
     argc -= 2;
   }
   const bool time_only = argc > 1 && std::strcmp(argv[1], "--time") == 0;
   const int arg = time_only ? 2 : 1;
-  const long n = argc > arg ? std::atol(argv[arg]) : (time_only ? 2000 : 10000);
+  long n = time_only ? 2000 : 10000;
+  if (argc > arg) {
+    char* end = nullptr;
+    n = std::strtol(argv[arg], &end, 10);
+    if (end == argv[arg] || *end != '\0' || n <= 0 || argc > arg + 1) {
+      std::fprintf(stderr, "usage: grid_distributions [--seed S] [evaluations]\n"
+                           "       grid_distributions --time [evaluations]\n");
+      return 2;
+    }
+  }
   const Registry registry = BuiltinRegistry();
   if (time_only) {
     const WorldSpec world = World(registry, nullptr);
