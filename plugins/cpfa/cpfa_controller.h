@@ -87,7 +87,7 @@ class CpfaTeam final : public TeamController {
     int neighbours = 0;
   };
   Trip EdgeTrip(Rng& rng) const;
-  // Counts a trip for the metrics and gives it robot's give-up rule (its kind's chance
+  // Counts a trip for the metrics and gives it its give-up rule (its kind's chance
   // per step, drawn from rng(robot); never for a site-fidelity trip).
   Trip Issue(int robot, Trip t);
 
