@@ -11,15 +11,11 @@ namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
-// The grid's prepared data: its clock, and the Kenneth move of every offset of the
-// lattice in integers (KennethEntry; empty above kMaxTableCells).
+// The grid's prepared data: its clock, and the Kenneth moves of its lattice.
 struct GridData final : EngineData {
   GridTiming timing;
-  int cells = 0;                       // of the table; 0 without one
-  int shift = 0;                       // a row of the table is 2^shift >= cells entries
-  std::vector<KennethEntry> kenneth;   // index (ax << shift) + ay
+  KennethTable kenneth;
 };
-constexpr int kMaxTableCells = 256;  // 2 MB; larger lattices compute each move
 }  // namespace
 
 const GridTiming& TimingOf(const WorldSpec& world) {
@@ -27,6 +23,13 @@ const GridTiming& TimingOf(const WorldSpec& world) {
   const auto* data = dynamic_cast<const GridData*>(world.engine_data.get());
   return data ? data->timing : kStudy;
 }
+
+namespace {
+const KennethTable* KennethOf(const WorldSpec& world) {
+  const auto* data = dynamic_cast<const GridData*>(world.engine_data.get());
+  return data ? &data->kenneth : nullptr;
+}
+}  // namespace
 
 long TicksOf(const WorldSpec& world) { return std::lround(world.duration_s / TimingOf(world).tick_s); }
 
@@ -69,6 +72,7 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
                  const Layout& layout)
     : world_(world),
       timing_(TimingOf(world)),
+      kenneth_(KennethOf(world)),
       arena_(world.arena),
       cell_m_(world.arena.cell_m()),
       half_m_(0.5 * world.arena.size_m),
@@ -189,145 +193,11 @@ void GridSim::SetTrip(int i, const Trip& trip) {
   }
 }
 
-void KennethWeights(int ax, int ay, double cum[5]) {
-  static constexpr int kCx[5] = {1, 0, 1, 1, -1};
-  static constexpr int kCy[5] = {0, 1, 1, -1, 1};
-  const bool closer[5] = {2 * ax > 1, 2 * ay > 1, ax + ay > 1, ax - ay > 1, ay - ax > 1};
-  const double d0 = std::sqrt(static_cast<double>(ax * ax + ay * ay));
-  double total = 0;
-  for (int j = 0; j < 5; ++j) {
-    const int ex = ax - kCx[j], ey = ay - kCy[j];
-    if (closer[j]) total += d0 - std::sqrt(static_cast<double>(ex * ex + ey * ey));
-    cum[j] = total;
-  }
-}
-
-KennethEntry MakeKennethEntry(int ax, int ay) {
-  static constexpr int kCx[5] = {1, 0, 1, 1, -1};
-  static constexpr int kCy[5] = {0, 1, 1, -1, 1};
-  double cum[5];
-  KennethWeights(ax, ay, cum);
-  const double total = cum[4];
-  // u = U * total with U = r 2^-53 (exact), one rounding: monotone in r, so each
-  // "u >= c" is "r >= the least r that gives it".
-  constexpr std::uint64_t kSpan = std::uint64_t{1} << 53;
-  const auto u = [&](std::uint64_t r) { return static_cast<double>(r) * 0x1.0p-53 * total; };
-  const auto least = [&](double c) {
-    if (!(u(kSpan - 1) >= c)) return ~std::uint64_t{0};
-    const double guess = std::floor(c / total * 0x1.0p53);
-    std::uint64_t r = guess <= 0 ? 0 : std::min(kSpan - 1, static_cast<std::uint64_t>(guess));
-    while (r > 0 && u(r - 1) >= c) --r;
-    while (u(r) < c) ++r;
-    return r;
-  };
-  KennethEntry e;
-  e.threshold[0] = e.threshold[1] = e.threshold[2] = ~std::uint64_t{0};
-  // The neighbours of positive weight in order: the old rule picks the first j with
-  // cum[j] > u, which is one of them, and the last one when u reaches the total.
-  double before = 0;
-  unsigned k = 0;
-  for (int j = 0; j < 5; ++j) {
-    if (!(cum[j] > before)) continue;
-    FORMICA_THROW_UNLESS(k < 4, ax, ay);
-    for (unsigned q = 0; q < 4; ++q) {
-      const int x = (q & 1u) ? -kCx[j] : kCx[j], y = (q & 2u) ? -kCy[j] : kCy[j];
-      e.moves |= static_cast<std::uint64_t>((x + 1) | ((y + 1) << 2)) << (16 * q + 4 * k);
-    }
-    if (k > 0) e.threshold[k - 1] = least(before);  // beyond the previous one: u >= its sum
-    before = cum[j];
-    ++k;
-  }
-  FORMICA_THROW_UNLESS(k > 0, ax, ay);
-  return e;
-}
-
-namespace {
-// The border case of a Kenneth move (rare): the in-grid neighbours that are
-// closer, weighted by the reduction. Out of line to keep the common path small.
-[[gnu::noinline]] void KennethMoveOnBorder(Cell& pos, int dx, int dy, const ArenaGeometry& arena,
-                                           Rng& rng);
-}  // namespace
-
 void GridSim::KennethMove(Cell& pos, Cell target, const ArenaGeometry& arena, Rng& rng,
                           const EngineData* data) {
-  const int dx = target.x - pos.x;
-  const int dy = target.y - pos.y;
-  if (dx == 0 && dy == 0) return;
-  if (static_cast<unsigned>(dx + 1) <= 2u && static_cast<unsigned>(dy + 1) <= 2u) {
-    pos = target;  // an in-grid 8-neighbour: step onto it
-    return;
-  }
-  // Away from the border every neighbour is on the grid: use the weights of the
-  // offset in the frame where it is >= 0 (from the table, else computed).
-  const unsigned inner = static_cast<unsigned>(arena.cells - 2);
-  if (static_cast<unsigned>(pos.x - 1) >= inner || static_cast<unsigned>(pos.y - 1) >= inner) {
-    KennethMoveOnBorder(pos, dx, dy, arena, rng);
-    return;
-  }
-  static constexpr int kCx[5] = {1, 0, 1, 1, -1};
-  static constexpr int kCy[5] = {0, 1, 1, -1, 1};
-  const int fx = dx < 0 ? -1 : 1, fy = dy < 0 ? -1 : 1;
-  const int ax = std::abs(dx), ay = std::abs(dy);
-  const auto* table = static_cast<const GridData*>(data);
-  if (table && ax < table->cells && ay < table->cells) {
-    const KennethEntry& e = table->kenneth[(static_cast<std::size_t>(ax) << table->shift) + static_cast<std::size_t>(ay)];
-    const Cell m = KennethEntryMove(e, KennethQuadrant(dx, dy), rng.Next() >> 11);
-    pos.x += m.x;
-    pos.y += m.y;
-    return;
-  }
-  double cum[5];
-  KennethWeights(ax, ay, cum);
-  const double u = rng.Uniform() * cum[4];
-  int pick = 0;
-  for (int j = 0; j < 5; ++j) pick += cum[j] <= u ? 1 : 0;
-  // u < total always holds (U < 1); the guard keeps a rounding surprise on the grid.
-  if (pick > 4) {
-    pick = 0;
-    for (int j = 1; j < 5; ++j) pick = cum[j] > cum[j - 1] ? j : pick;
-  }
-  pos.x += kCx[pick] * fx;
-  pos.y += kCy[pick] * fy;
+  const auto* grid = dynamic_cast<const GridData*>(data);
+  grid::KennethMove(pos, target, arena, rng, grid ? &grid->kenneth : nullptr);
 }
-
-namespace {
-void KennethMoveOnBorder(Cell& pos, int dx, int dy, const ArenaGeometry& arena, Rng& rng) {
-  // On the border: the in-grid neighbours that are closer, weighted by the reduction.
-  const double d0 = std::sqrt(static_cast<double>(dx * dx + dy * dy));
-  double w[8];
-  int ox[8], oy[8];
-  int k = 0;
-  double total = 0;
-  for (int sy = -1; sy <= 1; ++sy) {
-    for (int sx = -1; sx <= 1; ++sx) {
-      if (sx == 0 && sy == 0) continue;
-      const Cell c{pos.x + sx, pos.y + sy};
-      if (!arena.InGrid(c)) continue;
-      if (2 * (dx * sx + dy * sy) <= sx * sx + sy * sy) continue;  // not closer (exact test)
-      const int ex = dx - sx, ey = dy - sy;
-      const double red = d0 - std::sqrt(static_cast<double>(ex * ex + ey * ey));
-      w[k] = red;
-      ox[k] = sx;
-      oy[k] = sy;
-      total += red;
-      ++k;
-    }
-  }
-  FORMICA_THROW_UNLESS(k > 0, pos.x, pos.y, dx, dy);
-  const double u = rng.Uniform() * total;
-  double acc = 0;
-  int pick = k - 1;
-  for (int j = 0; j < k; ++j) {
-    acc += w[j];
-    if (u < acc) {
-      pick = j;
-      break;
-    }
-  }
-  pos.x += ox[pick];
-  pos.y += oy[pick];
-}
-}  // namespace
 
 int GridSim::CountNeighbours(Cell centre, int robot) {
   int c = 0;
@@ -354,7 +224,7 @@ void GridSim::Depart(int i) {
     r.mode = Mode::kSearching;
     return;
   }
-  KennethMove(r.pos, r.target, arena_, motion_rng(i), world_.engine_data.get());
+  grid::KennethMove(r.pos, r.target, arena_, motion_rng(i), kenneth_);
   ++travel_steps_;
   if (r.pos == r.target) Arrive(i, Observe(r));
 }
@@ -423,7 +293,7 @@ void GridSim::Look(int i) {
 
 void GridSim::Return(int i) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
-  KennethMove(r.pos, arena_.nest, arena_, motion_rng(i), world_.engine_data.get());
+  grid::KennethMove(r.pos, arena_.nest, arena_, motion_rng(i), kenneth_);
   ++return_steps_;
   if (r.pos == arena_.nest) AtNest(i);
 }
@@ -452,20 +322,15 @@ void GridSim::AtNest(int i) {
 long GridSim::TravelAhead(int i) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   Rng& motion = motion_rng(i);
-  const EngineData* data = world_.engine_data.get();
   // A declared chance is drawn here, without a controller call per step.
   const TravelGiveUp g = r.give_up;
   for (long s = tick_;; ++s) {
     // Depart(i) at tick s.
-    const bool gave_up = g.rule == TravelGiveUp::Rule::kChance
-                             ? g.stream->Bernoulli(g.chance)
-                             : TravelGivesUp(*team_, g, i, [&] { return ObserveAt(r, s); });
-    if (gave_up) {
-      if (g.rule == TravelGiveUp::Rule::kChance) team_->TravelGaveUp(i, ObserveAt(r, s));
+    if (TravelGivesUp(*team_, g, i, [&] { return ObserveAt(r, s); })) {
       r.mode = Mode::kSearching;
       return s;
     }
-    KennethMove(r.pos, r.target, arena_, motion, data);
+    grid::KennethMove(r.pos, r.target, arena_, motion, kenneth_);
     ++travel_steps_;
     if (r.pos == r.target) {
       Arrive(i, ObserveAt(r, s));
@@ -478,10 +343,9 @@ long GridSim::TravelAhead(int i) {
 long GridSim::ReturnAhead(int i) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
   Rng& motion = motion_rng(i);
-  const EngineData* data = world_.engine_data.get();
   for (long s = tick_;; ++s) {
     // Return(i) at tick s, up to the nest logic.
-    KennethMove(r.pos, arena_.nest, arena_, motion, data);
+    grid::KennethMove(r.pos, arena_.nest, arena_, motion, kenneth_);
     ++return_steps_;
     if (r.pos == arena_.nest || s + 1 >= ticks_) return s;
   }
@@ -670,18 +534,7 @@ std::vector<KeyDoc> GridEngine::keys() const { return GridTimingKeys(); }
 std::shared_ptr<const EngineData> GridEngine::Prepare(const WorldSpec& world, const ConfigNode& root) const {
   auto data = std::make_shared<GridData>();
   data->timing = ReadGridTiming(world, root);
-  const int n = world.arena.cells;
-  if (n > kMaxTableCells) return data;
-  data->cells = n;
-  while ((1 << data->shift) < n) ++data->shift;  // a shift, not a multiply, on the move's path
-  data->kenneth.resize(static_cast<std::size_t>(n) << data->shift);
-  for (int ax = 0; ax < n; ++ax) {
-    for (int ay = 0; ay < n; ++ay) {
-      if (ax <= 1 && ay <= 1) continue;  // adjacent or the target: no draw
-      data->kenneth[(static_cast<std::size_t>(ax) << data->shift) + static_cast<std::size_t>(ay)] =
-          MakeKennethEntry(ax, ay);
-    }
-  }
+  data->kenneth = KennethTable::For(world.arena.cells);
   return data;
 }
 

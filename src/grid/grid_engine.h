@@ -8,6 +8,7 @@
 #include "core/engine.h"
 #include "core/error_profile.h"
 #include "grid/grid_timing.h"
+#include "grid/kenneth.h"
 
 namespace formica::grid {
 
@@ -156,6 +157,7 @@ class GridSim {
 
   const WorldSpec& world_;
   const GridTiming timing_;  // a copy: read in the hot loops
+  const KennethTable* kenneth_;  // the world's prepared moves (nullptr: computed)
   ArenaGeometry arena_;
   double cell_m_, half_m_;  // cell length and half the arena side, metres
   double sigma_cells_;
@@ -197,38 +199,6 @@ class GridEngine final : public Engine {
                             const EvaluationSeeds& seeds) const override;
 };
 
-
-/// Running sums of the Kenneth weights for an offset (ax, ay) >= 0 to the target,
-/// not adjacent, over the five neighbours that can be closer: (1,0), (0,1),
-/// (1,1), (1,-1), (-1,1). A neighbour s is closer iff 2 (a.s) > |s|^2 (exact in
-/// integers) and then weighs |a| - |a - s|; the others weigh 0.
-void KennethWeights(int ax, int ay, double cum[5]);
-
-/// A Kenneth move toward an offset (dx, dy) with |dx|, |dy| = (ax, ay), not
-/// adjacent, in integers: the move for r = Rng::Next() >> 11 (the 53 bits
-/// Rng::Uniform uses) is field number #{l : r >= threshold[l]} of the offset's
-/// quadrant. The same move as KennethWeights' running sums give for
-/// u = Uniform() * total (the neighbour whose interval holds u, the last one if
-/// rounding puts u at the total), without the floating-point steps.
-struct alignas(32) KennethEntry {
-  std::uint64_t threshold[3];  ///< unused ones never reached (2^64 - 1)
-  /// 16 bits per quadrant q = (dx < 0) + 2 (dy < 0), 4 per field l: the move's
-  /// x + 1, then (y + 1) << 2, signs applied.
-  std::uint64_t moves = 0;
-};
-/// The integer form of KennethWeights(ax, ay).
-KennethEntry MakeKennethEntry(int ax, int ay);
-/// The quadrant of an offset (KennethEntry::moves).
-inline unsigned KennethQuadrant(int dx, int dy) {
-  return static_cast<unsigned>(dx < 0) | (static_cast<unsigned>(dy < 0) << 1);
-}
-/// The move (x, y) an entry gives in quadrant q for the 53 random bits r.
-inline Cell KennethEntryMove(const KennethEntry& e, unsigned q, std::uint64_t r) {
-  const unsigned l = static_cast<unsigned>(r >= e.threshold[0]) + static_cast<unsigned>(r >= e.threshold[1]) +
-                     static_cast<unsigned>(r >= e.threshold[2]);
-  const auto m = static_cast<unsigned>(e.moves >> (16 * q + 4 * l));
-  return Cell{static_cast<int>(m & 3u) - 1, static_cast<int>((m >> 2) & 3u) - 1};
-}
 
 /// Number of ticks of a world's evaluation (its duration in ticks of grid.tick_s).
 long TicksOf(const WorldSpec& world);
