@@ -6,6 +6,10 @@
 #include <cmath>
 #include <numbers>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/random.h"
 #include "render/renderer.h"
 
@@ -169,46 +173,63 @@ void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int he
   }
   const float inv = 1.0f / static_cast<float>(plan.H.size());
   for (int j = 0; j < height; ++j) {
-    for (int i = 0; i < width; ++i) {
-      float& v = out[static_cast<std::size_t>(j) * width + i];
-      const bool inside = i >= box.x0 && i < box.x1 && j >= box.y0 && j < box.y1;
-      v = inside ? v * inv : at(i + plan.margin, j + plan.margin);  // outside: the frame's own pixel
-    }
+    float* row = out.data() + static_cast<std::size_t>(j) * width;
+    // Outside the box: the frame's own pixel; inside: the mean of the samples.
+    const std::uint8_t* src = px + (static_cast<std::size_t>(j + plan.margin) * fw + plan.margin) * ch;
+    const bool rows_box = j >= box.y0 && j < box.y1;
+    const int a = rows_box ? box.x0 : width, b = rows_box ? box.x1 : width;
+    for (int i = 0; i < a; ++i) row[i] = static_cast<float>(src[static_cast<std::size_t>(i) * ch]);
+    for (int i = a; i < b; ++i) row[i] *= inv;
+    for (int i = b; i < width; ++i) row[i] = static_cast<float>(src[static_cast<std::size_t>(i) * ch]);
   }
 }
 
-void Defocus(std::vector<float>& grey, int width, int height, double sigma_px, const PixelBox& box,
-             std::vector<float>& scratch) {
-  if (sigma_px <= 0 || box.x1 <= box.x0 || box.y1 <= box.y0) return;
+std::vector<float> DefocusKernel(double sigma_px) {
   const int r = static_cast<int>(std::ceil(3 * sigma_px));
   std::vector<float> k(static_cast<std::size_t>(2 * r + 1));
   float sum = 0;
   for (int d = -r; d <= r; ++d) sum += k[static_cast<std::size_t>(d + r)] = static_cast<float>(std::exp(-0.5 * d * d / (sigma_px * sigma_px)));
   for (float& v : k) v /= sum;
+  return k;
+}
+
+void Defocus(std::vector<float>& grey, int width, int height, double sigma_px, const PixelBox& box,
+             std::vector<float>& scratch) {
+  if (sigma_px <= 0 || box.empty()) return;
+  const std::vector<float> k = DefocusKernel(sigma_px);
+  const int r = static_cast<int>(k.size() / 2);
+  // Each output pixel is the sum over d = -r..r, in that order, of k[d] times its
+  // neighbour d away (the image's edge repeated). The loops run d outside and the pixels
+  // inside, so each pixel's sum is formed in the same order (the same bits) while
+  // neighbouring pixels are summed side by side.
   // Rows first, over the box grown by the kernel's reach in y (the columns' pass reads them).
   const int y0 = std::max(0, box.y0 - r), y1 = std::min(height, box.y1 + r);
   const int bw = box.x1 - box.x0;
-  scratch.assign(static_cast<std::size_t>(bw) * (y1 - y0), 0.0f);
+  const std::size_t rows_size = static_cast<std::size_t>(bw) * static_cast<std::size_t>(y1 - y0);
+  scratch.assign(rows_size + static_cast<std::size_t>(bw), 0.0f);  // the row sums, then one row of column sums
   for (int j = y0; j < y1; ++j) {
-    const float* row = grey.data() + static_cast<std::size_t>(j) * width;
-    float* o = scratch.data() + static_cast<std::size_t>(j - y0) * bw;
-    for (int i = box.x0; i < box.x1; ++i) {
-      float v = 0;
-      for (int d = -r; d <= r; ++d) v += k[static_cast<std::size_t>(d + r)] * row[std::clamp(i + d, 0, width - 1)];
-      o[i - box.x0] = v;
+    const float* __restrict row = grey.data() + static_cast<std::size_t>(j) * width;
+    float* __restrict o = scratch.data() + static_cast<std::size_t>(j - y0) * bw - box.x0;  // o[i], i in the box
+    for (int d = -r; d <= r; ++d) {
+      const float kd = k[static_cast<std::size_t>(d + r)];
+      // Pixels whose neighbour i + d lies in the row: [lo, hi); left of it the first
+      // pixel repeats, right of it the last.
+      const int lo = std::clamp(-d, box.x0, box.x1), hi = std::clamp(width - d, lo, box.x1);
+      for (int i = box.x0; i < lo; ++i) o[i] += kd * row[0];
+      for (int i = lo; i < hi; ++i) o[i] += kd * row[i + d];
+      for (int i = hi; i < box.x1; ++i) o[i] += kd * row[width - 1];
     }
   }
   // Columns, from the row pass (rows outside it, beyond the image, repeat the edge).
+  float* __restrict acc = scratch.data() + rows_size;
   for (int j = box.y0; j < box.y1; ++j) {
-    float* row = grey.data() + static_cast<std::size_t>(j) * width;
-    for (int i = box.x0; i < box.x1; ++i) {
-      float v = 0;
-      for (int d = -r; d <= r; ++d) {
-        const int jj = std::clamp(j + d, y0, y1 - 1);
-        v += k[static_cast<std::size_t>(d + r)] * scratch[static_cast<std::size_t>(jj - y0) * bw + (i - box.x0)];
-      }
-      row[i] = v;
+    std::fill(acc, acc + bw, 0.0f);
+    for (int d = -r; d <= r; ++d) {
+      const float kd = k[static_cast<std::size_t>(d + r)];
+      const float* __restrict src = scratch.data() + static_cast<std::size_t>(std::clamp(j + d, y0, y1 - 1) - y0) * bw;
+      for (int i = 0; i < bw; ++i) acc[i] += kd * src[i];
     }
+    std::copy(acc, acc + bw, grey.data() + static_cast<std::size_t>(j) * width + box.x0);
   }
 }
 
@@ -247,11 +268,17 @@ void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<
 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
                  const ExposureOptions& o, Rng& noise, Image& out, std::vector<float>& work) {
+  ExposeFrame(renderer, state, cam, t, o, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), noise, out, work);
+}
+
+void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
+                 const ExposureOptions& o, const PixelBox& tag_box, Rng& noise, Image& out,
+                 std::vector<float>& work) {
   const int w = cam.K.width, h = cam.K.height;
   if (o.exposure_s > 0) {
     const BlurPlan plan = PlanBlur(cam, t, o.exposure_s, o.plane_z);
     renderer.Render(state, WithMargin(cam, plan.margin), out, 1);
-    BlurAlongMotion(out, plan, w, h, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), work);
+    BlurAlongMotion(out, plan, w, h, tag_box, work);
   } else {
     renderer.Render(state, cam, out, 1);
     work.assign(out.pixels.begin(), out.pixels.end());
@@ -261,17 +288,45 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
     // lies beyond its white margin (0.5 cm, 7 px at 0.2 m) and 2 px, past 2 sd of a
     // 4.5 px spread (under 3% of the contrast is lost there).
     std::vector<float> scratch;
-    Defocus(work, w, h, o.defocus_px, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), scratch);
+    Defocus(work, w, h, o.defocus_px, tag_box, scratch);
   }
   if (o.light) ApplyGain(*o.light, cam, work);
-  const double read2 = o.noise_sigma * o.noise_sigma, shot2 = o.shot_sigma * o.shot_sigma / 255.0;
-  const bool noisy = read2 > 0 || shot2 > 0;
   if (out.width != w || out.height != h || out.channels != 1) out = Image(w, h, 1);
-  for (std::size_t p = 0; p < work.size(); ++p) {
-    double v = work[p];
-    if (noisy) v += noise.Normal() * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0));
-    out.pixels[p] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+  AddNoiseAndRound(work, o.noise_sigma, o.shot_sigma, noise, out.pixels.data());
+}
+
+void AddNoiseAndRound(const std::vector<float>& work, double noise_sigma, double shot_sigma, Rng& noise,
+                      std::uint8_t* out) {
+  const double read2 = noise_sigma * noise_sigma, shot2 = shot_sigma * shot_sigma / 255.0;
+  if (!(read2 > 0 || shot2 > 0)) {
+    for (std::size_t p = 0; p < work.size(); ++p) out[p] = RoundToGrey(work[p]);
+    return;
   }
+  // v + N(0, 1) sqrt(read2 + shot2 clamp(v, 0, 255)) per pixel, the draws in pixel order.
+  // In blocks: the square roots first (two at a time where SSE2 is there; IEEE square
+  // roots are exact to the bit either way), then the draws (from a local copy of the
+  // stream, which the pixels' byte stores cannot alias), then the sums.
+  constexpr std::size_t kBlock = 64;
+  alignas(16) double sd[kBlock];
+  double z[kBlock];
+  Rng draws = noise;
+  for (std::size_t p0 = 0; p0 < work.size(); p0 += kBlock) {
+    const std::size_t n = std::min(kBlock, work.size() - p0);
+    const float* v = work.data() + p0;
+    std::size_t q = 0;
+#if defined(__SSE2__)
+    const __m128d lo = _mm_setzero_pd(), hi = _mm_set1_pd(255.0), r2 = _mm_set1_pd(read2), s2 = _mm_set1_pd(shot2);
+    for (; q + 2 <= n; q += 2) {
+      const __m128d x = _mm_min_pd(_mm_max_pd(_mm_set_pd(v[q + 1], v[q]), lo), hi);
+      _mm_store_pd(sd + q, _mm_sqrt_pd(_mm_add_pd(r2, _mm_mul_pd(s2, x))));
+    }
+#endif
+    for (; q < n; ++q) sd[q] = std::sqrt(read2 + shot2 * std::clamp(static_cast<double>(v[q]), 0.0, 255.0));
+    for (q = 0; q < n; ++q) z[q] = draws.Normal();
+    std::uint8_t* px = out + p0;
+    for (q = 0; q < n; ++q) px[q] = RoundToGrey(static_cast<double>(v[q]) + z[q] * sd[q]);
+  }
+  noise = draws;
 }
 
 }  // namespace formica::render

@@ -62,6 +62,7 @@ BlurPlan PlanBlur(const CameraView& cam, const Twist& t, double exposure_s, doub
 /// Pixels [x0, x1) x [y0, y1) of an image.
 struct PixelBox {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
 
 /// Motion blur by filtering: out(p) = the mean over the plan's samples of `frame` (grey,
@@ -74,6 +75,8 @@ void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int he
 /// The pixels of `cam`'s image that any tag of `state` (boxes of side `tag_size_m`) covers
 /// at some instant of the plan's exposure, grown by 2 px and clipped to the image: the
 /// only pixels whose blur a decoder can use (elsewhere is floor, nest, fence or robot).
+/// Empty when no tag reaches the image at all (the camera's gate); the whole image when
+/// a tag lies at or behind the camera's plane.
 PixelBox TagPixels(const SceneState& state, const CameraView& cam, const Twist& t, double exposure_s,
                    double tag_size_m);
 
@@ -95,6 +98,10 @@ class BrightnessField {
 /// sees, bilinear between the gains at the image's four corners' floor points (the
 /// field's length scale is far above the camera's footprint).
 void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey);
+
+/// The defocus filter's taps: exp(-d^2 / 2 sigma_px^2) for d = -r..r, r = ceil(3 sigma_px),
+/// summed in float and divided by their sum (entry d + r is tap d).
+std::vector<float> DefocusKernel(double sigma_px);
 
 /// Defocus by filtering: a separable Gaussian point spread of sd `sigma_px` applied to
 /// `grey` (width x height) at the pixels of `box` (neighbours read from the whole image,
@@ -121,5 +128,26 @@ struct ExposureOptions {
 /// into `out`. `work` is scratch space kept between frames.
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
                  const ExposureOptions& options, Rng& noise, Image& out, std::vector<float>& work);
+/// The same with the tags' pixels already found (`tag_box` = TagPixels(state, cam, t,
+/// options.exposure_s, options.tag_size_m)).
+void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
+                 const ExposureOptions& options, const PixelBox& tag_box, Rng& noise, Image& out,
+                 std::vector<float>& work);
+
+/// The sensor's noise and quantisation: out[p] = RoundToGrey(v + N(0, 1) sqrt(noise_sigma^2
+/// + shot_sigma^2 clamp(v, 0, 255) / 255)) for v = work[p], one normal draw from `noise` per
+/// pixel in pixel order (none when both sigmas are 0).
+void AddNoiseAndRound(const std::vector<float>& work, double noise_sigma, double shot_sigma, Rng& noise,
+                      std::uint8_t* out);
+
+/// A grey level rounded to 0..255: std::clamp(std::lround(v), 0, 255), bit for bit
+/// (halves away from zero; NaN gives 0) for any v below 2^63 (where lround overflows),
+/// without the library call.
+inline std::uint8_t RoundToGrey(double v) {
+  if (!(v > 0)) return 0;
+  if (v >= 255) return 255;
+  const int t = static_cast<int>(v);  // v in (0, 255): v - t is exact
+  return static_cast<std::uint8_t>(t + (v - t >= 0.5 ? 1 : 0));
+}
 
 }  // namespace formica::render

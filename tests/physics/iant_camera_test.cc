@@ -4,8 +4,12 @@
 // resolve (too small in pixels, or smeared over more than its own width); defocus
 // spreads a point as its Gaussian and lowers decoding as it grows; the brightness
 // field follows its seed. Renders at the iAnt's 352 x 288.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <iomanip>
+#include <limits>
 #include <cstdlib>
 #include <functional>
 #include <string>
@@ -289,6 +293,96 @@ TEST(CameraDefocus, APointSpreadsIntoAGaussianOfItsSd) {
   }
 }
 
+// The defocus rule as written, one output pixel at a time: the reference the filter is
+// held to bit for bit.
+void DefocusPerPixel(std::vector<float>& grey, int width, int height, double sigma_px, const PixelBox& box) {
+  const std::vector<float> k = DefocusKernel(sigma_px);
+  const int r = static_cast<int>(k.size() / 2);
+  const int y0 = std::max(0, box.y0 - r), y1 = std::min(height, box.y1 + r);
+  std::vector<float> rows(grey.size(), 0.0f);
+  for (int j = y0; j < y1; ++j) {
+    for (int i = box.x0; i < box.x1; ++i) {
+      float v = 0;
+      for (int d = -r; d <= r; ++d) v += k[static_cast<std::size_t>(d + r)] * grey[static_cast<std::size_t>(j) * width + std::clamp(i + d, 0, width - 1)];
+      rows[static_cast<std::size_t>(j) * width + i] = v;
+    }
+  }
+  for (int j = box.y0; j < box.y1; ++j) {
+    for (int i = box.x0; i < box.x1; ++i) {
+      float v = 0;
+      for (int d = -r; d <= r; ++d) v += k[static_cast<std::size_t>(d + r)] * rows[static_cast<std::size_t>(std::clamp(j + d, y0, y1 - 1)) * width + i];
+      grey[static_cast<std::size_t>(j) * width + i] = v;
+    }
+  }
+}
+
+// Tests that the filter (its loops turned round so that neighbouring pixels are summed
+// side by side) gives the per-pixel rule's every bit, for boxes inside the image, on
+// each edge and over all of it, and spreads narrower and wider than the box.
+TEST(CameraDefocus, TheFilterIsThePerPixelRuleBitForBit) {
+  const int w = 61, h = 47;
+  Rng rng(11);
+  std::vector<float> image(static_cast<std::size_t>(w) * h);
+  for (float& v : image) v = static_cast<float>(rng.Uniform(0, 255));
+  for (const PixelBox& box : {PixelBox{10, 6, 50, 42}, PixelBox{0, 0, w, h}, PixelBox{0, 3, 9, 20},
+                              PixelBox{52, 40, w, h}, PixelBox{30, 0, 31, 1}}) {
+    for (double sigma : {0.7, 2.5, 4.53, 9.0}) {
+      SCOPED_TRACE(testing::Message() << box.x0 << "," << box.y0 << "," << box.x1 << "," << box.y1 << " sd " << sigma);
+      std::vector<float> a = image, b = image, scratch;
+      Defocus(a, w, h, sigma, box, scratch);
+      DefocusPerPixel(b, w, h, sigma, box);
+      ASSERT_EQ(a.size(), b.size());
+      int differ = 0;
+      for (std::size_t p = 0; p < a.size(); ++p) differ += std::memcmp(&a[p], &b[p], sizeof(float)) != 0;
+      EXPECT_EQ(differ, 0);
+    }
+  }
+}
+
+// Tests the rounding to grey levels against std::clamp(std::lround(v), 0, 255): halves,
+// the values either side of them and of the ends, NaN, and random values.
+TEST(CameraNoise, RoundToGreyIsClampedLround) {
+  const auto ref = [](double v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L)); };
+  std::vector<double> values = {-1e300, -300, -0.5, -0.49999999999999994, -0.0, 0.0, 0.49999999999999994, 0.5,
+                                1.5, 2.5, 254.49999999999997, 254.5, 254.50000000000003, 255, 255.5, 1e18,
+                                std::numeric_limits<double>::denorm_min()};
+  for (int g = 0; g < 256; ++g) {
+    for (double off : {-0.5, 0.5}) {
+      const double half = g + off;
+      values.push_back(half);
+      values.push_back(std::nextafter(half, -1e9));
+      values.push_back(std::nextafter(half, 1e9));
+    }
+  }
+  Rng rng(3);
+  for (int n = 0; n < 100000; ++n) values.push_back(rng.Uniform(-20, 280));
+  for (double v : values) EXPECT_EQ(RoundToGrey(v), ref(v)) << std::setprecision(17) << v;
+  EXPECT_EQ(RoundToGrey(std::nan("")), 0);
+}
+
+// Tests that the noise pass gives the per-pixel rule's every grey level and leaves the
+// stream where the rule does (one normal per pixel, in pixel order), with either noise
+// alone and both, over an image whose length is no multiple of the pass's blocks.
+TEST(CameraNoise, TheNoisePassIsThePerPixelRule) {
+  std::vector<float> work(5003);
+  Rng fill(5);
+  for (float& v : work) v = static_cast<float>(fill.Uniform(-10, 270));
+  for (const auto& [read, shot] : {std::pair{2.0, 6.0}, std::pair{0.0, 6.0}, std::pair{3.0, 0.0}, std::pair{0.0, 0.0}}) {
+    SCOPED_TRACE(testing::Message() << read << " " << shot);
+    Rng a(9), b(9);
+    std::vector<std::uint8_t> out(work.size()), ref(work.size());
+    AddNoiseAndRound(work, read, shot, a, out.data());
+    const double read2 = read * read, shot2 = shot * shot / 255.0;
+    for (std::size_t p = 0; p < work.size(); ++p) {
+      double v = work[p];
+      if (read2 > 0 || shot2 > 0) v += b.Normal() * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0));
+      ref[p] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    }
+    EXPECT_EQ(out, ref);
+    EXPECT_EQ(a.Next(), b.Next());  // the same draws were taken
+  }
+}
+
 // Tests that a camera at rest decodes a tag in a share of frames that does not grow as
 // its defocus grows (0 to 8 px against the black square's 7.4 px cells) and is zero at
 // the largest.
@@ -371,6 +465,33 @@ TEST(CameraExposure, AnExposedEvaluationRepeatsBitForBit) {
   bool differ = false;
   for (std::size_t k = 0; k < a.metrics.size(); ++k) differ = differ || a.metrics[k].value != sharp.metrics[k].value;
   EXPECT_TRUE(differ);
+}
+
+// Tests that gating frames in which no tag reaches the image changes nothing with every
+// exposure mechanism on (blur, defocus, brightness field, shot and read noise, the iAnt
+// world's settings): every metric but the frame bookkeeping is the same bit for bit as
+// with every frame rendered and decoded, and the same frames were due.
+TEST(CameraExposure, GatingTagFreeFramesChangesNothing) {
+  REQUIRE_OFFSCREEN();
+  std::vector<std::string> on = {"sensing.camera.exposure_s=0.002",
+                                 "sensing.camera.defocus_px=4.53", "sensing.camera.light_amplitude=0.2",
+                                 "sensing.camera.light_scale_m=2", "sensing.camera.light_seed=1",
+                                 "sensing.camera.shot_sigma=6", "sensing.camera.noise_sigma=2"};
+  std::vector<std::string> off = on;
+  off.push_back("sensing.camera.gating=false");
+  const EvaluationResult gated = Evaluate(on), all = Evaluate(off);
+  ASSERT_TRUE(gated.ok) << gated.failure;
+  EXPECT_GT(gated.metric("tags_decoded"), 0);
+  EXPECT_GT(gated.metric("camera_frames_gated"), 0);
+  EXPECT_EQ(all.metric("camera_frames_gated"), 0);
+  EXPECT_EQ(gated.metric("camera_frames") + gated.metric("camera_frames_gated"), all.metric("camera_frames"));
+  EXPECT_EQ(gated.collected, all.collected);
+  ASSERT_EQ(gated.metrics.size(), all.metrics.size());
+  for (std::size_t k = 0; k < gated.metrics.size(); ++k) {
+    const std::string& name = gated.metrics[k].name;
+    if (name == "camera_frames" || name == "camera_frames_gated") continue;
+    EXPECT_EQ(gated.metrics[k].value, all.metrics[k].value) << name;
+  }
 }
 
 }  // namespace

@@ -72,11 +72,8 @@ bool CameraDetector::WholeInView(int i, int k) const {
   return true;
 }
 
-void CameraDetector::Expose(int i, long period, const render::CameraView& cam) {
-  // The chassis' true twist moves the camera during the exposure (blur per pixel along
-  // the path of the floor point it sees, the tags' top plane).
-  render::Twist twist;
-  if (spec_.camera_exposure_s > 0) world_.ChassisTwist(i, twist.w, twist.v);
+void CameraDetector::Expose(int i, long period, const render::CameraView& cam, const render::SceneState& state,
+                            const render::Twist& twist, const render::PixelBox& tag_box) {
   render::ExposureOptions o;
   o.exposure_s = spec_.camera_exposure_s;
   o.plane_z = spec_.tag.thickness_m;
@@ -87,7 +84,7 @@ void CameraDetector::Expose(int i, long period, const render::CameraView& cam) {
   o.light = light_.get();
   // Noise from one stream per robot and frame, so skipping a frame (gating) moves no other draw.
   Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period)));
-  render::ExposeFrame(*renderer_, world_.Snapshot(), cam, twist, o, noise, frame_, grey_);
+  render::ExposeFrame(*renderer_, state, cam, twist, o, tag_box, noise, frame_, grey_);
 }
 
 int CameraDetector::MatchTag(int id, Vec2 p_W) const {
@@ -116,12 +113,25 @@ void CameraDetector::TakeFrame(int i, long period) {
   const auto t0 = timing ? Clock::now() : Clock::time_point{};
   const render::CameraView cam = DownCameraView(spec_, world_, i);
   const Eigen::Isometry3d& X_WC = cam.X_WC;
+  // The chassis' true twist moves the camera during the exposure (blur per pixel along
+  // the path of the floor point it sees, the tags' top plane).
+  render::Twist twist;
+  if (spec_.camera_exposure_s > 0) world_.ChassisTwist(i, twist.w, twist.v);
+  const render::SceneState state = world_.Snapshot();
+  // The pixels any tag can cover during the exposure: none, and the image holds no tag to
+  // decode (the footprint's test above is coarser: its bounds, grown).
+  const render::PixelBox tag_box = render::TagPixels(state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m);
+  if (spec_.camera_gating && tag_box.empty()) {
+    ++metrics_.frames_gated;
+    if (timing) times_->render_s += std::chrono::duration<double>(Clock::now() - t0).count();
+    return;
+  }
   const bool exposed =
       spec_.camera_exposure_s > 0 || light_ || spec_.camera_shot_sigma > 0 || spec_.camera_defocus_px > 0;
   if (exposed) {
-    Expose(i, period, cam);
+    Expose(i, period, cam, state, twist, tag_box);
   } else {
-    renderer_->Render(world_.Snapshot(), cam, frame_, 1);
+    renderer_->Render(state, cam, frame_, 1);
   }
   ++metrics_.frames_rendered;
   if (!exposed && spec_.camera_noise_sigma > 0) {
@@ -129,7 +139,7 @@ void CameraDetector::TakeFrame(int i, long period) {
     Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period)));
     for (std::uint8_t& px : frame_.pixels) {
       const double v = px + noise.Normal(0.0, spec_.camera_noise_sigma);
-      px = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+      px = render::RoundToGrey(v);
     }
   }
   const auto t1 = timing ? Clock::now() : Clock::time_point{};

@@ -22,6 +22,8 @@
 namespace formica::render {
 class Renderer;
 class BrightnessField;
+struct Twist;
+struct PixelBox;
 }
 namespace formica::vision {
 class TagDetector;
@@ -61,8 +63,10 @@ class CameraDetector final : public ResourceDetector {
 
  private:
   int MatchTag(int id, Vec2 p_W) const;
-  /// The exposure pass on the rendered frame_ (blur, brightness field, noise; camera.h keys).
-  void Expose(int i, long period, const render::CameraView& cam);
+  /// The exposure pass on the rendered frame_ (blur, brightness field, noise; camera.h keys),
+  /// of `state` seen from `cam` moving with `twist`; `tag_box` is TagPixels of the same.
+  void Expose(int i, long period, const render::CameraView& cam, const render::SceneState& state,
+              const render::Twist& twist, const render::PixelBox& tag_box);
 
   const PhysicsSpec& spec_;
   const RobotPlan& plan_;
