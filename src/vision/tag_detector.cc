@@ -1,6 +1,7 @@
 #include "vision/tag_detector.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -20,12 +21,14 @@ namespace formica::vision {
 struct TagDetector::Impl {
   apriltag_family_t* family = nullptr;
   apriltag_detector_t* detector = nullptr;
-  std::vector<std::uint8_t> copy;  // the detector wants a stride it can own
+  std::vector<std::uint8_t> masked;  // the image handed over by Detect(..., keep)
+  DetectorOptions options;
 };
 
 TagDetector::TagDetector(const DetectorOptions& options) : impl_(std::make_unique<Impl>()) {
   if (!(options.decimate >= 1.0)) throw std::invalid_argument("detector decimate must be >= 1");
   if (options.bits_corrected < 0 || options.bits_corrected > 2) throw std::invalid_argument("bits_corrected must be 0..2");
+  impl_->options = options;
   impl_->family = tag36h11_create();
   impl_->detector = apriltag_detector_create();
   apriltag_detector_add_family_bits(impl_->detector, impl_->family, options.bits_corrected);
@@ -92,6 +95,34 @@ std::vector<Detection> TagDetector::Detect(const std::uint8_t* grey, int width, 
     return a.centre.y() < b.centre.y();
   });
   return out;
+}
+
+int TagDetector::ContextPx() const {
+  const DetectorOptions& o = impl_->options;
+  const int f = static_cast<int>(std::ceil(o.decimate));
+  // A decimated pixel's threshold reads its own and the neighbouring tiles (4 pixels
+  // each): up to 7 pixels away, 8 to be round; the blur reaches 2 sd and a pixel more.
+  const int blur = o.blur_sigma > 0 ? static_cast<int>(std::ceil(2 * o.blur_sigma)) + 1 : 0;
+  // Decimation samples every f-th pixel; edge refinement and decoding read within the
+  // quad (and a pixel or two of its edge), which `keep` holds.
+  return f * (8 + blur + 1) + 2;
+}
+
+std::vector<Detection> TagDetector::Detect(const std::uint8_t* grey, int width, int height, int stride,
+                                           const PinholeIntrinsics& K, double tag_size_m, const Region& keep) {
+  const int reach = ContextPx();
+  const int x0 = std::max(0, keep.x0 - reach), y0 = std::max(0, keep.y0 - reach);
+  const int x1 = std::min(width, keep.x1 + reach), y1 = std::min(height, keep.y1 + reach);
+  if (x0 == 0 && y0 == 0 && x1 == width && y1 == height) return Detect(grey, width, height, stride, K, tag_size_m);
+  std::vector<std::uint8_t>& m = impl_->masked;
+  // A flat grey: every tile wholly in it has no contrast, so the threshold gives it
+  // "unknown" (127), which the segmentation skips.
+  m.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 127);
+  for (int j = y0; j < y1; ++j) {
+    std::memcpy(m.data() + static_cast<std::size_t>(j) * width + x0, grey + static_cast<std::size_t>(j) * stride + x0,
+                static_cast<std::size_t>(std::max(0, x1 - x0)));
+  }
+  return Detect(m.data(), width, height, width, K, tag_size_m);
 }
 
 }  // namespace formica::vision

@@ -50,6 +50,22 @@ class TagDetector {
   std::vector<Detection> Detect(const std::uint8_t* grey, int width, int height, int stride,
                                 const PinholeIntrinsics& K, double tag_size_m);
 
+  /// Pixels [x0, x1) x [y0, y1) of an image.
+  struct Region {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  };
+  /// The same for tags lying wholly inside `keep`: the detector is handed the whole image
+  /// with every pixel farther than ContextPx() from `keep` made one flat grey (which its
+  /// threshold marks as no edge at all), so the quads of a tag inside are fitted from the
+  /// same pixels, thresholds and coordinates as in the whole image, while the floor's
+  /// noise elsewhere costs nothing to segment.
+  std::vector<Detection> Detect(const std::uint8_t* grey, int width, int height, int stride,
+                                const PinholeIntrinsics& K, double tag_size_m, const Region& keep);
+
+  /// How far (pixels) the detector looks from a pixel to read it: its threshold takes the
+  /// extremes of the 3 x 3 tiles of 4 decimated pixels round it (plus the blur's reach).
+  int ContextPx() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,6 +1,7 @@
 // The tag detector on rendered images: a tag under the camera is decoded with its
 // id and its floor position; one half out of view, or too small, is not; tag-free
 // views give no detections at all.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -8,6 +9,7 @@
 
 #include "core/random.h"
 #include "render/camera.h"
+#include "render/exposure.h"
 #include "render/gl.h"
 #include "tests/render/offscreen.h"
 #include "render/mesh.h"
@@ -141,6 +143,60 @@ TEST(TagDetector, TagFreeViewsOfFloorNestAndRobotsGiveNoDetections) {
   EXPECT_EQ(frames, 1200);
   EXPECT_GT(with_robot, 100);  // the frames really show robots
   EXPECT_EQ(detections, 0);
+}
+
+// Detect(..., keep) is the whole image's answer for the tags inside `keep`: the same
+// ids, corners and poses bit for bit, on noisy frames (the noise is what it saves the
+// work of segmenting) with tags and robots about; a tag outside `keep` is not looked for.
+TEST(TagDetector, DecodingTheTagsRegionOnlyGivesTheWholeImagesAnswer) {
+  REQUIRE_OFFSCREEN();
+  const render::SceneDesc scene = Scene();
+  render::Renderer renderer(scene);
+  TagDetector detector;
+  Rng rng(23);
+  int found_tags = 0, cropped = 0;
+  for (int n = 0; n < 60; ++n) {
+    render::SceneState state;
+    const int tags = 1 + n % 3;
+    for (int t = 0; t < tags; ++t) {
+      state.tags.push_back({FloorPose(rng.Uniform(-0.09, 0.09), rng.Uniform(-0.06, 0.06), 0.5 * kThick, rng.Uniform(-M_PI, M_PI)),
+                            static_cast<int>(rng.Uniform() * 587)});
+    }
+    state.robots.push_back({FloorPose(rng.Uniform(-0.3, 0.3), rng.Uniform(-0.3, 0.3), 0.07, rng.Uniform(-M_PI, M_PI))});
+    const render::CameraView cam = DownCamera(0, 0, rng.Uniform(-M_PI, M_PI), rng.Uniform(0.15, 0.3));
+    render::Image image = renderer.Render(state, cam, 1);
+    for (std::uint8_t& px : image.pixels) px = render::RoundToGrey(px + rng.Normal(0.0, 4.0));
+    const render::PixelBox box = render::TagPixels(state, cam, render::Twist{}, 0.0, kTag);
+    ASSERT_FALSE(box.empty());
+    cropped += box.x1 - box.x0 + 2 * detector.ContextPx() < 160 || box.y1 - box.y0 + 2 * detector.ContextPx() < 120;
+    const std::vector<Detection> all = detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack);
+    const std::vector<Detection> kept =
+        detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack, {box.x0, box.y0, box.x1, box.y1});
+    ASSERT_EQ(kept.size(), all.size()) << "case " << n;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      EXPECT_EQ(kept[k].id, all[k].id);
+      for (int c = 0; c < 4; ++c) EXPECT_EQ(kept[k].corners[static_cast<std::size_t>(c)], all[k].corners[static_cast<std::size_t>(c)]);
+      EXPECT_EQ(kept[k].p_OT, all[k].p_OT);
+      EXPECT_EQ(kept[k].R_OT, all[k].R_OT);
+    }
+    found_tags += static_cast<int>(all.size());
+  }
+  EXPECT_GT(found_tags, 40);  // the frames really hold decodable tags
+  EXPECT_GT(cropped, 20);     // and the region really left part of the image out
+  // Two tags far apart, the region round one of them: only that one is found.
+  render::SceneState two;
+  two.tags.push_back({FloorPose(-0.07, 0.0, 0.5 * kThick, 0.2), 7});
+  two.tags.push_back({FloorPose(0.07, 0.0, 0.5 * kThick, -0.4), 9});
+  const render::CameraView cam = DownCamera(0, 0, M_PI / 2, 0.25);
+  const render::Image image = renderer.Render(two, cam, 1);
+  ASSERT_EQ(detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack).size(), 2u);
+  render::SceneState one = two;
+  one.tags.pop_back();
+  const render::PixelBox box = render::TagPixels(one, cam, render::Twist{}, 0.0, kTag);
+  const std::vector<Detection> kept =
+      detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack, {box.x0, box.y0, box.x1, box.y1});
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].id, 7);
 }
 
 }  // namespace

@@ -145,8 +145,13 @@ void CameraDetector::TakeFrame(int i, long period) {
   const auto t1 = timing ? Clock::now() : Clock::time_point{};
   const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};
   // The tag's black square is 8 of its image's 10 cells across (tag36h11).
+  // With gating, the decoder is shown the tags' pixels and its context only (the floor's
+  // noise elsewhere is most of its work and holds no tag).
   const std::vector<vision::Detection> found =
-      tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m);
+      spec_.camera_gating
+          ? tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m,
+                                  {tag_box.x0, tag_box.y0, tag_box.x1, tag_box.y1})
+          : tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m);
   for (const vision::Detection& d : found) {
     ++metrics_.tags_decoded;
     const Eigen::Vector3d p_C = render::R_CO() * d.p_OT;
