@@ -31,6 +31,22 @@ inline const ZigguratTables& Ziggurat() {
   return tables;
 }
 inline constexpr double kZigguratR = 3.6541528853610088;  // start of the tail
+/// A 64-bit word as the ziggurat reads it: its layer (the low 8 bits), its sign (the
+/// next bit), its magnitude (the next 52) and the point x = +-magnitude w[layer].
+struct ZigguratWord {
+  unsigned layer;
+  bool negative;
+  std::uint64_t mag;
+  double x;
+};
+inline ZigguratWord ReadZigguratWord(std::uint64_t r, const ZigguratTables& z) {
+  const unsigned layer = static_cast<unsigned>(r & 0xff);
+  r >>= 8;
+  const bool negative = r & 1;
+  const std::uint64_t mag = (r >> 1) & 0x000fffffffffffffull;  // 52 bits
+  const double x = static_cast<double>(mag) * z.w[layer];
+  return {layer, negative, mag, negative ? -x : x};
+}
 }  // namespace internal
 
 /// SplitMix64 finaliser: a bijective 64-bit mix with good avalanche.
@@ -133,13 +149,7 @@ class Rng {
 inline double Rng::Normal() {
   const internal::ZigguratTables& z = internal::Ziggurat();
   for (;;) {
-    std::uint64_t r = Next();
-    const unsigned layer = static_cast<unsigned>(r & 0xff);
-    r >>= 8;
-    const bool negative = r & 1;
-    const std::uint64_t mag = (r >> 1) & 0x000fffffffffffffull;  // 52 bits
-    double x = static_cast<double>(mag) * z.w[layer];
-    if (negative) x = -x;
+    const auto [layer, negative, mag, x] = internal::ReadZigguratWord(Next(), z);
     // Inside the layer's rectangle: accept at once.
     if (mag < z.k[layer]) return x;
     if (layer == 0) {

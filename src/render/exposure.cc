@@ -6,9 +6,6 @@
 #include <cmath>
 #include <numbers>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "core/random.h"
 #include "render/renderer.h"
@@ -267,13 +264,12 @@ void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<
 }
 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
-                 const ExposureOptions& o, Rng& noise, Image& out, std::vector<float>& work) {
-  ExposeFrame(renderer, state, cam, t, o, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), noise, out, work);
+                 const ExposureOptions& o, Image& out, std::vector<float>& work) {
+  ExposeFrame(renderer, state, cam, t, o, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), out, work);
 }
 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
-                 const ExposureOptions& o, const PixelBox& tag_box, Rng& noise, Image& out,
-                 std::vector<float>& work) {
+                 const ExposureOptions& o, const PixelBox& tag_box, Image& out, std::vector<float>& work) {
   const int w = cam.K.width, h = cam.K.height;
   if (o.exposure_s > 0) {
     const BlurPlan plan = PlanBlur(cam, t, o.exposure_s, o.plane_z);
@@ -284,7 +280,7 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
     work.assign(out.pixels.begin(), out.pixels.end());
   }
   if (o.defocus_px > 0) {
-    // Over the tags' box only: a black square's spread is cut at the box's edge, which
+    // Over the tags' pixels only: defocus shows in a decode only where a tag's black
     // lies beyond its white margin (0.5 cm, 7 px at 0.2 m) and 2 px, past 2 sd of a
     // 4.5 px spread (under 3% of the contrast is lost there).
     std::vector<float> scratch;
@@ -292,41 +288,68 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
   }
   if (o.light) ApplyGain(*o.light, cam, work);
   if (out.width != w || out.height != h || out.channels != 1) out = Image(w, h, 1);
-  AddNoiseAndRound(work, o.noise_sigma, o.shot_sigma, noise, out.pixels.data());
+  AddNoiseAndRound(work, w, o.noise_sigma, o.shot_sigma, o.noise_seed, o.noise_region.value_or(PixelBox{0, 0, w, h}),
+                   out.pixels.data());
 }
 
-void AddNoiseAndRound(const std::vector<float>& work, double noise_sigma, double shot_sigma, Rng& noise,
-                      std::uint8_t* out) {
+namespace {
+constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment
+}  // namespace
+
+double PixelNormal(std::uint64_t seed, std::uint64_t p) {
+  // Rng::Normal's ziggurat (core/random.h), its words from the pixel's own counter.
+  // Its loop is written out again rather than shared through a template taking the
+  // words' source: Rng::Normal built that way cost the grid 16% per evaluation
+  // (grid_distributions --time 2000, 0.397 against 0.342 ms, full builds).
+  const internal::ZigguratTables& z = internal::Ziggurat();
+  std::uint64_t r = Mix64(seed + p * kGamma);
+  std::uint64_t more = 0, k = 0;  // the further words' stream, made when first needed
+  const auto next = [&] {
+    if (k == 0) more = DeriveSeed(seed, p);
+    return Mix64(more + k++ * kGamma);
+  };
+  const auto uniform = [&] { return static_cast<double>(next() >> 11) * 0x1.0p-53; };
+  for (;;) {
+    const auto [layer, negative, mag, x] = internal::ReadZigguratWord(r, z);
+    if (mag < z.k[layer]) return x;  // inside the layer's rectangle
+    if (layer == 0) {
+      for (;;) {  // the tail beyond R
+        const double xx = -std::log1p(-uniform()) / internal::kZigguratR;
+        const double yy = -std::log1p(-uniform());
+        if (yy + yy > xx * xx) return negative ? -(internal::kZigguratR + xx) : internal::kZigguratR + xx;
+      }
+    }
+    if ((z.f[layer - 1] - z.f[layer]) * uniform() + z.f[layer] < std::exp(-0.5 * x * x)) return x;  // the wedge
+    r = next();
+  }
+}
+
+void AddNoiseAndRound(const std::vector<float>& work, int width, double noise_sigma, double shot_sigma,
+                      std::uint64_t seed, const PixelBox& region, std::uint8_t* out) {
   const double read2 = noise_sigma * noise_sigma, shot2 = shot_sigma * shot_sigma / 255.0;
-  if (!(read2 > 0 || shot2 > 0)) {
-    for (std::size_t p = 0; p < work.size(); ++p) out[p] = RoundToGrey(work[p]);
+  const bool noisy = read2 > 0 || shot2 > 0;
+  const std::size_t n = work.size();
+  const std::size_t rows = width > 0 ? n / static_cast<std::size_t>(width) : 0;
+  const int y0 = std::clamp(region.y0, 0, static_cast<int>(rows)), y1 = std::clamp(region.y1, y0, static_cast<int>(rows));
+  const int x0 = std::clamp(region.x0, 0, width), x1 = std::clamp(region.x1, x0, width);
+  const auto plain = [&](std::size_t a, std::size_t b) {
+    for (std::size_t p = a; p < b; ++p) out[p] = RoundToGrey(work[p]);
+  };
+  if (!noisy || region.empty()) {
+    plain(0, n);
     return;
   }
-  // v + N(0, 1) sqrt(read2 + shot2 clamp(v, 0, 255)) per pixel, the draws in pixel order.
-  // In blocks: the square roots first (two at a time where SSE2 is there; IEEE square
-  // roots are exact to the bit either way), then the draws (from a local copy of the
-  // stream, which the pixels' byte stores cannot alias), then the sums.
-  constexpr std::size_t kBlock = 64;
-  alignas(16) double sd[kBlock];
-  double z[kBlock];
-  Rng draws = noise;
-  for (std::size_t p0 = 0; p0 < work.size(); p0 += kBlock) {
-    const std::size_t n = std::min(kBlock, work.size() - p0);
-    const float* v = work.data() + p0;
-    std::size_t q = 0;
-#if defined(__SSE2__)
-    const __m128d lo = _mm_setzero_pd(), hi = _mm_set1_pd(255.0), r2 = _mm_set1_pd(read2), s2 = _mm_set1_pd(shot2);
-    for (; q + 2 <= n; q += 2) {
-      const __m128d x = _mm_min_pd(_mm_max_pd(_mm_set_pd(v[q + 1], v[q]), lo), hi);
-      _mm_store_pd(sd + q, _mm_sqrt_pd(_mm_add_pd(r2, _mm_mul_pd(s2, x))));
+  plain(0, static_cast<std::size_t>(y0) * width);
+  for (int j = y0; j < y1; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * width;
+    plain(row, row + x0);
+    for (std::size_t p = row + x0; p < row + x1; ++p) {
+      const double v = work[p];
+      out[p] = RoundToGrey(v + PixelNormal(seed, p) * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0)));
     }
-#endif
-    for (; q < n; ++q) sd[q] = std::sqrt(read2 + shot2 * std::clamp(static_cast<double>(v[q]), 0.0, 255.0));
-    for (q = 0; q < n; ++q) z[q] = draws.Normal();
-    std::uint8_t* px = out + p0;
-    for (q = 0; q < n; ++q) px[q] = RoundToGrey(static_cast<double>(v[q]) + z[q] * sd[q]);
+    plain(row + x1, row + width);
   }
-  noise = draws;
+  plain(static_cast<std::size_t>(y1) * width, n);
 }
 
 }  // namespace formica::render

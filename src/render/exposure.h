@@ -7,6 +7,7 @@
 /// camera's twist).
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -120,25 +121,34 @@ struct ExposureOptions {
   double shot_sigma = 0;    ///< shot noise at white, grey levels (sd grows as sqrt(grey / 255))
   double defocus_px = 0;    ///< sd of the lens's Gaussian point spread on the floor's image (defocus), px
   const BrightnessField* light = nullptr;
+  std::uint64_t noise_seed = 0;             ///< the frame's noise (PixelNormal)
+  std::optional<PixelBox> noise_region;     ///< where noise is added (none: the whole image)
 };
 
 /// One exposed grey frame of `state` from `cam` moving with twist `t`: rendered (with the
 /// blur's margin), blurred along the motion where tags lie (TagPixels), defocused there, multiplied by the brightness field, noise
-/// added (a normal draw from `noise` per pixel when any noise is on), rounded to 0..255
-/// into `out`. `work` is scratch space kept between frames.
+/// added (AddNoiseAndRound, over options.noise_region), rounded to 0..255 into `out`.
+/// `work` is scratch space kept between frames.
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
-                 const ExposureOptions& options, Rng& noise, Image& out, std::vector<float>& work);
+                 const ExposureOptions& options, Image& out, std::vector<float>& work);
 /// The same with the tags' pixels already found (`tag_box` = TagPixels(state, cam, t,
 /// options.exposure_s, options.tag_size_m)).
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
-                 const ExposureOptions& options, const PixelBox& tag_box, Rng& noise, Image& out,
-                 std::vector<float>& work);
+                 const ExposureOptions& options, const PixelBox& tag_box, Image& out, std::vector<float>& work);
 
-/// The sensor's noise and quantisation: out[p] = RoundToGrey(v + N(0, 1) sqrt(noise_sigma^2
-/// + shot_sigma^2 clamp(v, 0, 255) / 255)) for v = work[p], one normal draw from `noise` per
-/// pixel in pixel order (none when both sigmas are 0).
-void AddNoiseAndRound(const std::vector<float>& work, double noise_sigma, double shot_sigma, Rng& noise,
-                      std::uint8_t* out);
+/// Pixel p's standard normal draw for a frame of seed `seed`, counter-based: its first
+/// 64-bit word is SplitMix64's p-th output for `seed` (Mix64(seed + p * golden gamma)), the
+/// rare further words the ziggurat needs (about one pixel in 80) come from the SplitMix64
+/// stream of DeriveSeed(seed, p). Each pixel's draw is its own, so noising any part of an
+/// image gives that part the values the whole image's pass would.
+double PixelNormal(std::uint64_t seed, std::uint64_t p);
+
+/// The sensor's noise and quantisation: out[p] = RoundToGrey(v + PixelNormal(seed, p)
+/// sqrt(noise_sigma^2 + shot_sigma^2 clamp(v, 0, 255) / 255)) for v = work[p] (an image
+/// `width` pixels wide) at the pixels of `region`, RoundToGrey(v) elsewhere and everywhere
+/// when both sigmas are 0.
+void AddNoiseAndRound(const std::vector<float>& work, int width, double noise_sigma, double shot_sigma,
+                      std::uint64_t seed, const PixelBox& region, std::uint8_t* out);
 
 /// A grey level rounded to 0..255: std::clamp(std::lround(v), 0, 255), bit for bit
 /// (halves away from zero; NaN gives 0) for any v below 2^63 (where lround overflows),

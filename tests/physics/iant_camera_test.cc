@@ -142,10 +142,9 @@ TEST(CameraBlur, FilteringMatchesAveragedSubFrames) {
     ExposureOptions o;
     o.exposure_s = c.exposure_s;
     o.plane_z = kThick;
-    Rng unused(1);
     Image filtered;
     std::vector<float> work;
-    ExposeFrame(renderer, state, cam, c.t, o, unused, filtered, work);
+    ExposeFrame(renderer, state, cam, c.t, o, filtered, work);
     ASSERT_EQ(filtered.width, kW);
     ASSERT_EQ(filtered.height, kH);
     const Image sharp = renderer.Render(state, cam, 1);
@@ -179,8 +178,7 @@ double DecodeFraction(Renderer& renderer, vision::TagDetector& detector, double 
       o.exposure_s = exposure_s;
       o.plane_z = kThick;
       o.defocus_px = defocus_px;
-      Rng unused(1);
-      ExposeFrame(renderer, state, cam, Drive(x, y, 0.24, v, w), o, unused, frame, work);
+        ExposeFrame(renderer, state, cam, Drive(x, y, 0.24, v, w), o, frame, work);
       const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};
       for (const vision::Detection& d : detector.Detect(frame.pixels.data(), kW, kH, kW, K, kBlack)) {
         if (d.id == 42) ++decoded;
@@ -360,27 +358,49 @@ TEST(CameraNoise, RoundToGreyIsClampedLround) {
   EXPECT_EQ(RoundToGrey(std::nan("")), 0);
 }
 
-// Tests that the noise pass gives the per-pixel rule's every grey level and leaves the
-// stream where the rule does (one normal per pixel, in pixel order), with either noise
-// alone and both, over an image whose length is no multiple of the pass's blocks.
-TEST(CameraNoise, TheNoisePassIsThePerPixelRule) {
-  std::vector<float> work(5003);
+// Tests that the noise pass is the per-pixel rule (RoundToGrey(v + PixelNormal(seed, p)
+// sd(v))) inside its region and rounding alone outside, that a region's pixels get the
+// whole image's values, and that the draws are standard normals: mean within 4 standard
+// errors of 0 and sd within 1% of 1 over 400,000 pixels (its standard error is 0.11%),
+// no correlation between neighbours (|r| < 0.01, 6 standard errors), and another seed's
+// draws unrelated (|r| < 0.01).
+TEST(CameraNoise, EachPixelsNoiseIsItsOwnAndStandardNormal) {
+  constexpr int w = 97, h = 53;  // no multiple of anything
+  std::vector<float> work(static_cast<std::size_t>(w) * h);
   Rng fill(5);
   for (float& v : work) v = static_cast<float>(fill.Uniform(-10, 270));
+  const PixelBox all{0, 0, w, h}, part{13, 7, 61, 40};
   for (const auto& [read, shot] : {std::pair{2.0, 6.0}, std::pair{0.0, 6.0}, std::pair{3.0, 0.0}, std::pair{0.0, 0.0}}) {
     SCOPED_TRACE(testing::Message() << read << " " << shot);
-    Rng a(9), b(9);
-    std::vector<std::uint8_t> out(work.size()), ref(work.size());
-    AddNoiseAndRound(work, read, shot, a, out.data());
+    std::vector<std::uint8_t> whole(work.size()), some(work.size()), ref(work.size());
+    AddNoiseAndRound(work, w, read, shot, 99, all, whole.data());
+    AddNoiseAndRound(work, w, read, shot, 99, part, some.data());
     const double read2 = read * read, shot2 = shot * shot / 255.0;
-    for (std::size_t p = 0; p < work.size(); ++p) {
-      double v = work[p];
-      if (read2 > 0 || shot2 > 0) v += b.Normal() * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0));
-      ref[p] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; ++i) {
+        const std::size_t p = static_cast<std::size_t>(j) * w + i;
+        double v = work[p];
+        if (read2 > 0 || shot2 > 0) v += PixelNormal(99, p) * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0));
+        ref[p] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+        const bool inside = i >= part.x0 && i < part.x1 && j >= part.y0 && j < part.y1;
+        EXPECT_EQ(some[p], inside ? ref[p] : RoundToGrey(work[p])) << i << " " << j;
+      }
     }
-    EXPECT_EQ(out, ref);
-    EXPECT_EQ(a.Next(), b.Next());  // the same draws were taken
+    EXPECT_EQ(whole, ref);
   }
+  constexpr std::uint64_t n = 400000;
+  double sum = 0, sum2 = 0, lag = 0, cross = 0;
+  double prev = PixelNormal(7, 0);
+  for (std::uint64_t p = 1; p <= n; ++p) {
+    const double z = PixelNormal(7, p);
+    sum += z, sum2 += z * z, lag += z * prev, cross += z * PixelNormal(8, p);
+    prev = z;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 4.0 / std::sqrt(static_cast<double>(n)));
+  EXPECT_NEAR(sd, 1.0, 0.01);
+  EXPECT_LT(std::abs(lag / n), 0.01);
+  EXPECT_LT(std::abs(cross / n), 0.01);
 }
 
 // Tests that a camera at rest decodes a tag in a share of frames that does not grow as

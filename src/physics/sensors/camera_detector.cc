@@ -82,9 +82,26 @@ void CameraDetector::Expose(int i, long period, const render::CameraView& cam, c
   o.shot_sigma = spec_.camera_shot_sigma;
   o.defocus_px = spec_.camera_defocus_px;
   o.light = light_.get();
-  // Noise from one stream per robot and frame, so skipping a frame (gating) moves no other draw.
-  Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period)));
-  render::ExposeFrame(*renderer_, state, cam, twist, o, tag_box, noise, frame_, grey_);
+  o.noise_seed = NoiseSeed(i, period);
+  o.noise_region = NoiseRegion(cam, tag_box);
+  render::ExposeFrame(*renderer_, state, cam, twist, o, tag_box, frame_, grey_);
+}
+
+std::uint64_t CameraDetector::NoiseSeed(int i, long period) const {
+  // One seed per robot and frame, and a draw per pixel (render::PixelNormal), so
+  // skipping a frame (gating) or a pixel moves no other draw.
+  return DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period));
+}
+
+std::optional<render::PixelBox> CameraDetector::NoiseRegion(const render::CameraView& cam,
+                                                            const render::PixelBox& tag_box) const {
+  // With gating, only the pixels the decoder will read (the tags' and their context,
+  // below) get noise: each pixel's draw is its own, so they get the values a whole
+  // image's pass would.
+  if (!spec_.camera_gating) return std::nullopt;
+  const int c = tag_detector_->ContextPx(), w = cam.K.width, h = cam.K.height;
+  return render::PixelBox{std::max(0, tag_box.x0 - c), std::max(0, tag_box.y0 - c), std::min(w, tag_box.x1 + c),
+                          std::min(h, tag_box.y1 + c)};
 }
 
 int CameraDetector::MatchTag(int id, Vec2 p_W) const {
@@ -135,12 +152,10 @@ void CameraDetector::TakeFrame(int i, long period) {
   }
   ++metrics_.frames_rendered;
   if (!exposed && spec_.camera_noise_sigma > 0) {
-    // One stream per robot and frame, so skipping a frame (gating) moves no other draw.
-    Rng noise(DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period)));
-    for (std::uint8_t& px : frame_.pixels) {
-      const double v = px + noise.Normal(0.0, spec_.camera_noise_sigma);
-      px = render::RoundToGrey(v);
-    }
+    grey_.assign(frame_.pixels.begin(), frame_.pixels.end());
+    render::AddNoiseAndRound(grey_, frame_.width, spec_.camera_noise_sigma, 0.0, NoiseSeed(i, period),
+                             NoiseRegion(cam, tag_box).value_or(render::PixelBox{0, 0, frame_.width, frame_.height}),
+                             frame_.pixels.data());
   }
   const auto t1 = timing ? Clock::now() : Clock::time_point{};
   const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};

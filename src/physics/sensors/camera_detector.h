@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "physics/physics_spec.h"
 #include "physics/robot_builder.h"
@@ -47,7 +48,8 @@ class CameraDetector final : public ResourceDetector {
                  PhysicsMetrics& metrics);
   ~CameraDetector() override;
 
-  /// The last image taken (empty before the first frame), after the exposure pass.
+  /// The last image taken (empty before the first frame), after the exposure pass (with
+  /// gating, its noise only where the decoder looked: NoiseRegion).
   const render::Image& last_frame() const { return frame_; }
   /// Adds render and decode times to `times` (nullptr: not timed).
   void set_timing(PhaseTimes* times) { times_ = times; }
@@ -67,6 +69,11 @@ class CameraDetector final : public ResourceDetector {
   /// of `state` seen from `cam` moving with `twist`; `tag_box` is TagPixels of the same.
   void Expose(int i, long period, const render::CameraView& cam, const render::SceneState& state,
               const render::Twist& twist, const render::PixelBox& tag_box);
+  /// Robot i's frame `period`'s noise seed (render::PixelNormal).
+  std::uint64_t NoiseSeed(int i, long period) const;
+  /// The pixels that get noise: with gating, `tag_box` grown by the decoder's context;
+  /// without, the whole image (none).
+  std::optional<render::PixelBox> NoiseRegion(const render::CameraView& cam, const render::PixelBox& tag_box) const;
 
   const PhysicsSpec& spec_;
   const RobotPlan& plan_;
