@@ -163,6 +163,9 @@ def swap_in_iant(out):
             continue
         b = [base[i] for i in sorted(base)]
         mb = sum(b) / len(b)
+        if len(xs) < 2:  # one layout: a difference, no test
+            lines.append(f"| {NAMES[k]} | {len(xs)} | {m:.1f} | — | {100 * (m - mb) / mb:+.1f}% | n < 2 | n < 2 |")
+            continue
         t2, dof2, p2 = ttest_ind(xs, b)
         both = sorted(set(r) & set(base))
         tp, dofp, pp = ttest_rel([r[i] for i in both], [base[i] for i in both])
@@ -251,7 +254,7 @@ def figures(out):
         fig, ax = plt.subplots(figsize=(6, 3.2))
         for x, (k, r) in enumerate(runs.items()):
             m, _, ci = mean_ci(list(r.values()))
-            ax.errorbar([x], [m], yerr=[ci], fmt="o", capsize=4)
+            ax.errorbar([x], [m], yerr=[ci] if math.isfinite(ci) else None, fmt="o", capsize=4)
         ax.set_xticks(range(len(runs)), [NAMES[k].split(" ", 1)[1] for k in runs], fontsize=7)
         ax.set_ylabel("collected per hour in iant.yaml")
         ax.set_title("Genomes evolved in each stand-in, in the iAnt world (95% CI)", fontsize=9)

@@ -110,6 +110,7 @@ int TagDetector::ContextPx() const {
 
 std::vector<Detection> TagDetector::Detect(const std::uint8_t* grey, int width, int height, int stride,
                                            const PinholeIntrinsics& K, double tag_size_m, const Region& keep) {
+  if (keep.x1 <= keep.x0 || keep.y1 <= keep.y0) return {};  // no tag lies wholly in nothing
   const int reach = ContextPx();
   const int x0 = std::max(0, keep.x0 - reach), y0 = std::max(0, keep.y0 - reach);
   const int x1 = std::min(width, keep.x1 + reach), y1 = std::min(height, keep.y1 + reach);

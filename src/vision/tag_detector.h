@@ -58,7 +58,7 @@ class TagDetector {
   /// with every pixel farther than ContextPx() from `keep` made one flat grey (which its
   /// threshold marks as no edge at all), so the quads of a tag inside are fitted from the
   /// same pixels, thresholds and coordinates as in the whole image, while the floor's
-  /// noise elsewhere costs nothing to segment.
+  /// noise elsewhere costs nothing to segment. An empty `keep` finds nothing.
   std::vector<Detection> Detect(const std::uint8_t* grey, int width, int height, int stride,
                                 const PinholeIntrinsics& K, double tag_size_m, const Region& keep);
 

@@ -197,6 +197,7 @@ TEST(TagDetector, DecodingTheTagsRegionOnlyGivesTheWholeImagesAnswer) {
       detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack, {box.x0, box.y0, box.x1, box.y1});
   ASSERT_EQ(kept.size(), 1u);
   EXPECT_EQ(kept[0].id, 7);
+  EXPECT_TRUE(detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack, {}).empty());
 }
 
 }  // namespace

@@ -159,13 +159,13 @@ void CameraDetector::TakeFrame(int i, long period) {
   }
   const auto t1 = timing ? Clock::now() : Clock::time_point{};
   const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};
-  // The tag's black square is 8 of its image's 10 cells across (tag36h11).
   // With gating, a noisy frame's decoder is shown the tags' pixels and its context only
   // (the floor's noise elsewhere is most of its work and holds no tag). A noise-free
   // floor is flat, which the threshold already skips, and the grey mask's own edge
   // would cost more than it saves (paper-physics-camera: 0.46 s against 0.39 s of
   // decoding per evaluation).
   const bool noisy = spec_.camera_noise_sigma > 0 || spec_.camera_shot_sigma > 0;
+  // The tag's black square is 8 of its image's 10 cells across (tag36h11).
   const std::vector<vision::Detection> found =
       spec_.camera_gating && noisy
           ? tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m,
