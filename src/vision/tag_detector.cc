@@ -108,12 +108,17 @@ int TagDetector::ContextPx() const {
   return f * (8 + blur + 1) + 2;
 }
 
+TagDetector::Region TagDetector::ContextOf(const Region& keep, int width, int height) const {
+  if (keep.x1 <= keep.x0 || keep.y1 <= keep.y0) return {};
+  const int reach = ContextPx();
+  return {std::max(0, keep.x0 - reach), std::max(0, keep.y0 - reach), std::min(width, keep.x1 + reach),
+          std::min(height, keep.y1 + reach)};
+}
+
 std::vector<Detection> TagDetector::Detect(const std::uint8_t* grey, int width, int height, int stride,
                                            const PinholeIntrinsics& K, double tag_size_m, const Region& keep) {
   if (keep.x1 <= keep.x0 || keep.y1 <= keep.y0) return {};  // no tag lies wholly in nothing
-  const int reach = ContextPx();
-  const int x0 = std::max(0, keep.x0 - reach), y0 = std::max(0, keep.y0 - reach);
-  const int x1 = std::min(width, keep.x1 + reach), y1 = std::min(height, keep.y1 + reach);
+  const auto [x0, y0, x1, y1] = ContextOf(keep, width, height);
   if (x0 == 0 && y0 == 0 && x1 == width && y1 == height) return Detect(grey, width, height, stride, K, tag_size_m);
   std::vector<std::uint8_t>& m = impl_->masked;
   // A flat grey: every tile wholly in it has no contrast, so the threshold gives it

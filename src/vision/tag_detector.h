@@ -65,6 +65,9 @@ class TagDetector {
   /// How far (pixels) the detector looks from a pixel to read it: its threshold takes the
   /// extremes of the 3 x 3 tiles of 4 decimated pixels round it (plus the blur's reach).
   int ContextPx() const;
+  /// `keep` grown by ContextPx() and clipped to a width x height image: the pixels
+  /// Detect(..., keep) hands over as they are (empty for an empty `keep`).
+  Region ContextOf(const Region& keep, int width, int height) const;
 
  private:
   struct Impl;

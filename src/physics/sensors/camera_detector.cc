@@ -99,9 +99,9 @@ std::optional<render::PixelBox> CameraDetector::NoiseRegion(const render::Camera
   // below) get noise: each pixel's draw is its own, so they get the values a whole
   // image's pass would.
   if (!spec_.camera_gating) return std::nullopt;
-  const int c = tag_detector_->ContextPx(), w = cam.K.width, h = cam.K.height;
-  return render::PixelBox{std::max(0, tag_box.x0 - c), std::max(0, tag_box.y0 - c), std::min(w, tag_box.x1 + c),
-                          std::min(h, tag_box.y1 + c)};
+  const auto [x0, y0, x1, y1] = tag_detector_->ContextOf({tag_box.x0, tag_box.y0, tag_box.x1, tag_box.y1}, cam.K.width,
+                                                         cam.K.height);
+  return render::PixelBox{x0, y0, x1, y1};
 }
 
 int CameraDetector::MatchTag(int id, Vec2 p_W) const {
