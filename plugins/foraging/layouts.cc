@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <stdexcept>
 
 namespace formica::foraging {
@@ -41,6 +42,51 @@ std::string PilesLayout::Misfit(const ArenaGeometry& arena) const {
            "] on a " + lattice + ": at most " + std::to_string(room / 18);
   }
   return "";
+}
+
+namespace {
+// (cos t, sin t) for |t| <= pi/4 + 1e-6 by their Taylor series to t^14 and t^13: the
+// first terms left out are below 2e-14 there.
+void SinCosReduced(double t, double& c, double& s) {
+  const double t2 = t * t;
+  c = 1 + t2 * (-1.0 / 2 + t2 * (1.0 / 24 + t2 * (-1.0 / 720 + t2 * (1.0 / 40320 + t2 * (-1.0 / 3628800 +
+      t2 * (1.0 / 479001600 + t2 * (-1.0 / 87178291200.0)))))));
+  s = t * (1 + t2 * (-1.0 / 6 + t2 * (1.0 / 120 + t2 * (-1.0 / 5040 + t2 * (1.0 / 362880 + t2 * (-1.0 / 39916800 +
+      t2 * (1.0 / 6227020800.0)))))));
+}
+
+// How far x lies from the nearest rounding boundary (a half-integer).
+double FromBoundary(double x) { return std::fabs(x - std::floor(x) - 0.5); }
+}  // namespace
+
+Cell PolarCell(Cell centre, double r, double a) {
+  const auto libm = [&] {
+    return Cell{static_cast<int>(RoundHalfAwayAny(centre.x + r * std::cos(a))),
+                static_cast<int>(RoundHalfAwayAny(centre.y + r * std::sin(a)))};
+  };
+  constexpr double kMaxAngle = 0x1.0p20;
+  if (!(std::fabs(a) <= kMaxAngle) || !(std::fabs(r) < 1e6)) return libm();
+  // a = k pi/2 + t with |t| <= pi/4 (to within the reduction's rounding): pi/2 in two
+  // parts, the first with 33 bits so that k * kHalfPiHi is exact for |k| < 2^20.
+  constexpr double kHalfPiHi = 1.5707963267341256;        // pi/2 to 33 bits
+  constexpr double kHalfPiLo = 6.0771005065061922e-11;    // pi/2 - kHalfPiHi
+  const double k = std::nearbyint(a * (2 / std::numbers::pi));
+  const double t = (a - k * kHalfPiHi) - k * kHalfPiLo;
+  double c = 0, s = 0;
+  SinCosReduced(t, c, s);
+  switch (static_cast<long>(k) & 3) {
+    case 0: break;
+    case 1: std::swap(c, s), c = -c; break;
+    case 2: c = -c, s = -s; break;
+    default: std::swap(c, s), s = -s; break;
+  }
+  const double x = centre.x + r * c, y = centre.y + r * s;
+  // Each of cos and sin is within 3e-14 of libm's (the series' 2e-14, the reduction's
+  // and the evaluation's few 1e-16, libm's ulp), so 1e-13 r and the sums' rounding bound
+  // how far x and y lie from libm's; farther than that from a boundary, they round alike.
+  const double margin = 1e-13 * std::fabs(r) + 1e-12 * (std::fabs(x) + std::fabs(y) + 1);
+  if (FromBoundary(x) <= margin || FromBoundary(y) <= margin) return libm();
+  return Cell{static_cast<int>(RoundHalfAway(x)), static_cast<int>(RoundHalfAway(y))};
 }
 
 Layout PilesLayout::Generate(const ArenaGeometry& arena, Rng& rng) const {
@@ -93,8 +139,8 @@ Layout PilesLayout::Generate(const ArenaGeometry& arena, Rng& rng) const {
         while (true) {
           const double r = rng.Uniform(0.0, radius);
           const double a = rng.Uniform(0.0, 2 * std::numbers::pi);
-          const Cell c{clip(std::lround(centre.x + r * std::cos(a))),
-                       clip(std::lround(centre.y + r * std::sin(a)))};
+          const Cell polar = PolarCell(centre, r, a);
+          const Cell c{clip(polar.x), clip(polar.y)};
           if (!at(c)) {
             place(c);
             break;

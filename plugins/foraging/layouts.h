@@ -40,6 +40,14 @@ class PilesLayout final : public LayoutGenerator {
   std::vector<PileGroup> piles_;
 };
 
+/// The cell round(centre + r (cos a, sin a)) per axis, rounding half away from zero
+/// and unclipped, with libm's std::cos and std::sin: the same integers, but cos and sin
+/// come from a short polynomial wherever its error (below 1e-13) cannot move a
+/// coordinate across a rounding boundary, and from libm where it could (about one call
+/// in 10^8) or where the angle lies outside [-2^20, 2^20]. Half of PilesLayout's cost
+/// was libm's sincos.
+Cell PolarCell(Cell centre, double r, double a);
+
 /// Most resources a layout may hold (half the largest lattice's cells).
 inline constexpr long long kMaxResources = 50000000;
 

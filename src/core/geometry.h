@@ -33,6 +33,18 @@ struct Cell {
   friend bool operator==(const Cell&, const Cell&) = default;
 };
 
+/// Rounds half away from zero, as std::lround does, without a library call
+/// (|x| < 2^52).
+inline long RoundHalfAway(double x) {
+  const long i = static_cast<long>(x);  // truncates toward zero
+  const double f = x - static_cast<double>(i);  // exact
+  return i + static_cast<long>(f >= 0.5) - static_cast<long>(f <= -0.5);  // branch-free
+}
+
+/// std::lround(x) for any x: RoundHalfAway where it is exact, the library call for
+/// the rest (huge, infinite or NaN).
+inline long RoundHalfAwayAny(double x) { return std::fabs(x) < 0x1.0p52 ? RoundHalfAway(x) : std::lround(x); }
+
 /// The arena's lattice: `cells` per side over `size_m` metres.
 struct ArenaGeometry {
   int cells = 90;
@@ -55,8 +67,8 @@ struct ArenaGeometry {
   Cell WorldToCell(const Vec2& p_W) const {
     const double h = 0.5 * size_m;
     auto clip = [this](long v) { return static_cast<int>(v < 0 ? 0 : (v >= cells ? cells - 1 : v)); };
-    return Cell{clip(std::lround((p_W.x() + h) / cell_m() - 0.5)),
-                clip(std::lround((p_W.y() + h) / cell_m() - 0.5))};
+    return Cell{clip(RoundHalfAwayAny((p_W.x() + h) / cell_m() - 0.5)),
+                clip(RoundHalfAwayAny((p_W.y() + h) / cell_m() - 0.5))};
   }
 };
 

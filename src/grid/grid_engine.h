@@ -12,14 +12,6 @@
 
 namespace formica::grid {
 
-/// Rounds half away from zero, as std::lround does, without a library call
-/// (|x| < 2^52).
-inline long RoundHalfAway(double x) {
-  const long i = static_cast<long>(x);  // truncates toward zero
-  const double f = x - static_cast<double>(i);  // exact
-  return i + static_cast<long>(f >= 0.5) - static_cast<long>(f <= -0.5);  // branch-free
-}
-
 /// What a grid robot is doing (kCounting: after a find, before its return, for
 /// grid.count_ticks ticks).
 enum class Mode : std::uint8_t { kDeparting, kSearching, kReturning, kCounting };

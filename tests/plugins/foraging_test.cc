@@ -1,6 +1,8 @@
 #include "foraging/layouts.h"
 
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -70,6 +72,47 @@ TEST(LayoutTest, PilesAreCompact) {
     for (int p = 0; p < 4; ++p) EXPECT_LT(Spread(l, 128 + 16 * static_cast<std::size_t>(p), 16), 3.5);
     EXPECT_LT(Spread(l, 192, 64), 5.0);
   }
+}
+
+// Tests that PolarCell gives the integers the formula gives with libm's cos and sin:
+// on 2 million random placements like a pile's (angles in [0, 2 pi), radii up to the
+// 720 a 90-cell lattice can reach), at angles and radii far outside them, and where a
+// coordinate lies on or next to a rounding boundary (the fallback's cases), e.g. r = 1
+// at a = pi/3, where cos is 1/2 to within an ulp.
+TEST(LayoutTest, PolarCellIsTheLibmFormulaBitForBit) {
+  const auto libm = [](Cell c, double r, double a) {
+    return Cell{static_cast<int>(std::lround(c.x + r * std::cos(a))),
+                static_cast<int>(std::lround(c.y + r * std::sin(a)))};
+  };
+  Rng rng(17);
+  long checked = 0;
+  const auto check = [&](Cell c, double r, double a) {
+    ASSERT_EQ(PolarCell(c, r, a), libm(c, r, a)) << c.x << " " << c.y << " r " << r << " a " << a;
+    ++checked;
+  };
+  for (int i = 0; i < 2000000; ++i) {
+    const Cell c{2 + static_cast<int>(rng.UniformInt(84)), 2 + static_cast<int>(rng.UniformInt(84))};
+    const double radius = i % 4 == 0 ? 720.0 : 2.0 + static_cast<double>(rng.UniformInt(12));
+    check(c, rng.Uniform(0.0, radius), rng.Uniform(0.0, 2 * std::numbers::pi));
+  }
+  for (int i = 0; i < 100000; ++i) {
+    const Cell c{static_cast<int>(rng.UniformInt(200)) - 100, static_cast<int>(rng.UniformInt(200)) - 100};
+    check(c, rng.Uniform(-50.0, 50.0), rng.Uniform(-0x1.0p21, 0x1.0p21));
+  }
+  // Boundaries: multiples of pi/6 and pi/4 (cos or sin near 0, 1/2, sqrt(2)/2, 1) at
+  // radii that put the sum on a half-integer, and the neighbouring doubles of each.
+  const double pi = std::numbers::pi;
+  for (int m = -24; m <= 24; ++m) {
+    for (const double base : {m * pi / 6, m * pi / 4}) {
+      for (const double r : {0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 2.5 * std::sqrt(2.0), 5.0, 7.0, 11.0}) {
+        double a = base;
+        for (int k = 0; k < 4; ++k) a = std::nextafter(a, -10.0);
+        for (int k = 0; k < 9; ++k, a = std::nextafter(a, 10.0)) check(Cell{45, 45}, r, a);
+      }
+    }
+  }
+  check(Cell{3, 4}, 0.0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_GT(checked, 2100000);
 }
 
 // Tests that the same seed gives the same layout and another seed another.
