@@ -1,13 +1,15 @@
 // The grid's outcome distributions and its whole-process speed (issue 16).
 //
-//   build/bin/grid_distributions [--seed S] [evaluations]      (default seed 2013, 10000)
+//   build/bin/grid_distributions [--seed S] [evaluations]      (default 10000 per seed)
 //     For each of the five reference conditions (no error; positional sigma 2 and
 //     5.625 cells; detection miss rate 0.4 and 0.8), the evolved genome
 //     (worlds/params/paper-evolved.yaml) on worlds/paper-grid.yaml: the mean
-//     resources collected over `evaluations` evaluations (replicates 0.. of seed
-//     S) with its standard error, and the mean pickups. Run it on two builds
-//     to compare a change of the random generator: each mean should lie within
-//     one combined standard error, sqrt(se_a^2 + se_b^2), of the other's.
+//     resources collected over `evaluations` evaluations (replicates 0.. of each
+//     seed; seeds 2013, 7, 8 and 9 pooled unless --seed names one) with its standard
+//     error and the mean pickups; beside them the same means as the PCG64 generator
+//     gave them (formica at 869488f, before SplitMix64), where recorded (10000
+//     evaluations per seed), and the difference in combined standard errors,
+//     (mean - reference) / sqrt(se^2 + se_reference^2).
 //
 //   build/bin/grid_distributions --time [evaluations]   (default 2000)
 //     Runs that many error-free evaluations on one thread and prints the
@@ -17,6 +19,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -40,6 +43,20 @@ const Condition kConditions[] = {
     {"detection miss 0.8", "errors.detection_miss_rate=0.8"},
 };
 
+// PCG64's means and standard errors (grid_distributions --seed S at 869488f, 10000
+// evaluations), per seed, in kConditions' order.
+struct Reference {
+  std::uint64_t seed;
+  double mean[5], se[5];
+};
+const Reference kPcg64[] = {
+    {2013, {166.147, 153.380, 118.345, 137.978, 73.746}, {0.127, 0.142, 0.116, 0.125, 0.116}},
+    {7, {165.760, 153.113, 118.186, 137.831, 73.579}, {0.127, 0.142, 0.113, 0.124, 0.117}},
+    {8, {165.762, 153.537, 118.466, 137.948, 73.686}, {0.130, 0.142, 0.115, 0.124, 0.117}},
+    {9, {165.637, 153.278, 118.236, 137.739, 73.502}, {0.130, 0.142, 0.116, 0.124, 0.116}},
+};
+constexpr long kReferenceEvaluations = 10000;
+
 WorldSpec World(const Registry& registry, const char* set) {
   std::vector<ConfigOverride> o;
   if (set) o.push_back(ConfigOverride::Parse(set));
@@ -55,10 +72,10 @@ double CpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::uint64_t seed = 2013;
+  std::vector<std::uint64_t> seeds = {2013, 7, 8, 9};
   if (argc > 2 && std::strcmp(argv[1], "--seed") == 0) {
     char* end = nullptr;
-    seed = std::strtoull(argv[2], &end, 10);
+    seeds = {std::strtoull(argv[2], &end, 10)};
     if (end == argv[2] || *end != '\0') {
       std::fprintf(stderr, "grid_distributions: --seed wants a whole number, not '%s'\n", argv[2]);
       return 2;
@@ -92,21 +109,49 @@ int main(int argc, char** argv) {
                 static_cast<double>(collected) / static_cast<double>(n));
     return 0;
   }
-  std::printf("%-20s %10s %12s %8s %12s\n", "condition", "n", "mean", "se", "pickups");
-  for (const Condition& c : kConditions) {
-    const WorldSpec world = World(registry, c.set);
+  // The reference for these seeds: every seed recorded, at the recorded count.
+  std::vector<const Reference*> refs;
+  for (std::uint64_t s : seeds) {
+    for (const Reference& r : kPcg64) {
+      if (r.seed == s && n == kReferenceEvaluations) refs.push_back(&r);
+    }
+  }
+  const bool have_ref = refs.size() == seeds.size();
+  std::printf("seeds");
+  for (std::uint64_t s : seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
+  std::printf(", %ld evaluations each%s\n", n, have_ref ? "; reference: PCG64 at 869488f" : "; no reference recorded");
+  std::printf("%-20s %8s %10s %7s %10s %10s %7s %8s\n", "condition", "n", "mean", "se", "pickups", "PCG64", "se",
+              "diff/se");
+  for (std::size_t c = 0; c < std::size(kConditions); ++c) {
+    const WorldSpec world = World(registry, kConditions[c].set);
     const Genome genome = Evolved(world);
     double sum = 0, sum2 = 0, pickups = 0;
-    for (long i = 0; i < n; ++i) {
-      const EvaluationResult r = Evaluate(world, genome, SeedsForReplicate(seed, static_cast<std::uint64_t>(i)));
-      sum += r.collected;
-      sum2 += static_cast<double>(r.collected) * r.collected;
-      pickups += r.metric("pickups");
+    for (std::uint64_t s : seeds) {
+      for (long i = 0; i < n; ++i) {
+        const EvaluationResult r = Evaluate(world, genome, SeedsForReplicate(s, static_cast<std::uint64_t>(i)));
+        sum += r.collected;
+        sum2 += static_cast<double>(r.collected) * r.collected;
+        pickups += r.metric("pickups");
+      }
     }
-    const double nd = static_cast<double>(n);
+    const double nd = static_cast<double>(n) * static_cast<double>(seeds.size());
     const double mean = sum / nd;
     const double var = (sum2 - nd * mean * mean) / (nd - 1);
-    std::printf("%-20s %10ld %12.3f %8.3f %12.3f\n", c.name, n, mean, std::sqrt(var / nd), pickups / nd);
+    const double se = std::sqrt(var / nd);
+    std::printf("%-20s %8.0f %10.3f %7.3f %10.3f", kConditions[c].name, nd, mean, se, pickups / nd);
+    if (have_ref) {
+      // Equal counts per seed: the pooled mean is the seeds' mean, its variance theirs over k^2.
+      double ref_mean = 0, ref_var = 0;
+      for (const Reference* r : refs) {
+        ref_mean += r->mean[c];
+        ref_var += r->se[c] * r->se[c];
+      }
+      const double k = static_cast<double>(refs.size());
+      ref_mean /= k;
+      const double ref_se = std::sqrt(ref_var) / k;
+      std::printf(" %10.3f %7.3f %+8.2f", ref_mean, ref_se, (mean - ref_mean) / std::sqrt(se * se + ref_se * ref_se));
+    }
+    std::printf("\n");
   }
   return 0;
 }

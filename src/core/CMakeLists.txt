@@ -15,7 +15,7 @@ set_target_properties(formica_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 target_compile_options(formica_core PRIVATE -fno-semantic-interposition)
 target_include_directories(formica_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<BUILD_INTERFACE:${PCG_INCLUDE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/formica>)
 target_link_libraries(formica_core
   PUBLIC yaml-cpp Eigen3::Eigen Threads::Threads

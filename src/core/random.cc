@@ -36,17 +36,27 @@ ZigguratTables BuildZiggurat() {
 
 namespace formica {
 
-std::string Rng::SaveState() const { return std::to_string(seed_) + " " + std::to_string(draws_); }
+// The text names the generator, so that a state another generator wrote (PCG64's
+// "seed draws", before formica moved to SplitMix64) is refused, not resumed on
+// another stream.
+constexpr const char* kStateTag = "splitmix64";
+
+std::string Rng::SaveState() const {
+  const std::uint64_t draws = (state_ - Mix64(seed_)) * kGammaInverse;
+  return std::string(kStateTag) + " " + std::to_string(seed_) + " " + std::to_string(draws);
+}
 
 void Rng::LoadState(const std::string& text) {
   std::istringstream is(text);
+  std::string tag, rest;
   std::uint64_t seed = 0, draws = 0;
-  std::string rest;
+  if (!(is >> tag) || tag != kStateTag) {
+    throw std::invalid_argument("random generator state '" + text + "' is not a " + kStateTag +
+                                " state (a checkpoint written before formica's generator became SplitMix64 cannot be resumed)");
+  }
   if (!(is >> seed >> draws) || (is >> rest)) throw std::invalid_argument("malformed random generator state");
-  engine_ = Engine(seed);
-  engine_.discard(draws);
   seed_ = seed;
-  draws_ = draws;
+  state_ = Mix64(seed) + draws * kGamma;
 }
 
 }  // namespace formica

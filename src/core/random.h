@@ -13,8 +13,6 @@
 #include <numbers>
 #include <string>
 
-#include <pcg_random.hpp>
-
 namespace formica {
 
 namespace internal {
@@ -88,15 +86,19 @@ constexpr std::uint64_t DeriveSeed(std::uint64_t parent, StreamTag tag, std::uin
 
 __extension__ typedef unsigned __int128 Uint128;  // GCC/Clang built-in
 
-/// One random stream (PCG64) with portable distributions.
+/// One random stream: SplitMix64 (Steele, Lea & Flood 2014), the golden-gamma Weyl
+/// sequence from Mix64(seed) put through Mix64, with portable distributions. Its i-th
+/// word is Mix64(Mix64(seed) + i gamma), so any point of the stream is reached at once
+/// (LoadState) and a draw is an add and Mix64's two multiplies.
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed = 0) : engine_(Engine(seed)), seed_(seed) {}
+  explicit Rng(std::uint64_t seed = 0) : state_(Mix64(seed)), seed_(seed) {}
 
   /// Raw 64 random bits.
   std::uint64_t Next() {
-    ++draws_;
-    return engine_();
+    const std::uint64_t word = Mix64(state_);
+    state_ += kGamma;
+    return word;
   }
 
   /// Uniform on [0, 1) with 53 bits of resolution.
@@ -133,17 +135,23 @@ class Rng {
   double Exponential(double rate) { return -std::log1p(-Uniform()) / rate; }
 
   /// The generator's complete state as text (for checkpoints): its seed and the
-  /// number of draws made, from which PCG jumps back to the same point.
+  /// number of draws made, from which the stream is at once back at the same point.
   std::string SaveState() const;
   /// Restores a state written by SaveState; throws std::invalid_argument if malformed.
   void LoadState(const std::string& text);
 
  private:
-  static pcg64 Engine(std::uint64_t seed) { return pcg64(Mix64(seed), Mix64(seed ^ 0x5851F42D4C957F2Dull)); }
+  static constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ull;  // Mix64's increment (odd)
+  /// kGamma's inverse modulo 2^64 (Newton's iteration doubles the correct low bits).
+  static constexpr std::uint64_t kGammaInverse = [] {
+    std::uint64_t x = kGamma;  // correct to 3 bits: g * g = 1 mod 8 for odd g
+    for (int i = 0; i < 5; ++i) x *= 2 - kGamma * x;
+    return x;
+  }();
+  static_assert(kGamma * kGammaInverse == 1);
 
-  pcg64 engine_;
+  std::uint64_t state_ = 0;  ///< Mix64(seed) + draws * kGamma
   std::uint64_t seed_ = 0;
-  std::uint64_t draws_ = 0;
 };
 
 inline double Rng::Normal() {

@@ -1,6 +1,7 @@
 #include "core/random.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <set>
 #include <vector>
 
@@ -24,11 +25,31 @@ TEST(RandomTest, SameSeedSameStream) {
 // Tests that the first draws of a fixed seed never change (a changed generator
 // or distribution would silently change every published result).
 TEST(RandomTest, GoldenDraws) {
+  // Next, Uniform and UniformInt against the published SplitMix64 (Vigna's splitmix64.c,
+  // seeded with its own first output for 2013), computed apart from this code; the
+  // normal (the ziggurat on the third word) pinned from this build.
   Rng r(2013);
-  EXPECT_EQ(r.Next(), 2658974762327340532ull);
-  EXPECT_EQ(r.Uniform(), 0.84065911659263381);
-  EXPECT_EQ(r.Normal(), 0.42506443893517587);
-  EXPECT_EQ(r.UniformInt(90), 82u);
+  EXPECT_EQ(r.Next(), 13543446167380850286ull);
+  EXPECT_EQ(r.Uniform(), 0.7958337667587071);
+  EXPECT_EQ(r.Normal(), -0.81940037591078418);
+  EXPECT_EQ(r.UniformInt(90), 65u);
+}
+
+// Tests that a saved state restores the stream where it was: after 1,000 draws of seed
+// 2013 the next word is the reference's 1,001st, in a fresh generator too; a state
+// with another generator's tag is refused.
+TEST(RandomTest, SavedStateJumpsToTheSamePoint) {
+  Rng a(2013);
+  for (int i = 0; i < 1000; ++i) a.Next();
+  EXPECT_EQ(a.SaveState(), "splitmix64 2013 1000");
+  Rng b(5);
+  b.LoadState(a.SaveState());
+  EXPECT_EQ(b.Next(), 2017599443832372002ull);
+  EXPECT_EQ(a.Next(), 2017599443832372002ull);
+  EXPECT_EQ(b.SaveState(), "splitmix64 2013 1001");
+  EXPECT_THROW(b.LoadState("2013 1000"), std::invalid_argument);  // a PCG64 state (before the change)
+  EXPECT_THROW(b.LoadState("splitmix64 2013"), std::invalid_argument);
+  EXPECT_THROW(b.LoadState("splitmix64 2013 10 x"), std::invalid_argument);
 }
 
 // Tests that derived seeds differ by tag and index and are stable.

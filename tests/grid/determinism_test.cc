@@ -48,7 +48,10 @@ TEST(DeterminismTest, MatchesRecordedHash) {
   // 2026-12-17: robot_s_counting, neighbours_true/_counted and the lab's error profiles
   // (*_error_bin*) joined them; with those left out it still hashes to the previous
   // 0x3f881237bee4ee1f (checked).
-  EXPECT_EQ(BatchHash(2, w, kGenome), 0xaf67c51a154295aaull) << std::hex << BatchHash(2, w, kGenome);
+  // 2026-12-24: the random generator became SplitMix64 (was PCG64): every draw changed.
+  // The pile layout's PolarCell and RoundHalfAway in place of lround, built with PCG64,
+  // still hash to the previous 0xaf67c51a154295aa (checked).
+  EXPECT_EQ(BatchHash(2, w, kGenome), 0x8d858601e156f103ull) << std::hex << BatchHash(2, w, kGenome);
 }
 
 // Tests that layouts depend only on the layout seed: two teams with different

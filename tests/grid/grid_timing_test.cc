@@ -173,7 +173,7 @@ TEST(GridTiming, TheProfilesRecordTheInjectedError) {
                     double& d, double& counted) {
     double sx = 0, sy = 0, qx = 0, qy = 0, sum_d = 0, nb_true = 0, nb_counted = 0;
     n = 0;
-    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    for (std::uint64_t seed = 1; seed <= 60; ++seed) {
       GridSim sim(w, g, EvaluationSeeds{seed, seed});
       sim.Run();
       const EvaluationResult r = sim.Result();

@@ -97,11 +97,14 @@ TEST(CameraMode, GatingTagFreeFramesChangesNothing) {
 TEST(CameraMode, ImageNoiseIsSeededAndHasAnEffect) {
   REQUIRE_OFFSCREEN();
   std::vector<std::string> heavy = kNoisy;
-  heavy.push_back("sensing.camera.noise_sigma=40");
+  heavy.push_back("sensing.camera.noise_sigma=120");
   const CameraRun a = RunCamera(heavy), b = RunCamera(heavy), clean = RunCamera(kNoisy);
   ExpectSame(a.result, b.result);
-  // Heavy noise (sigma 40 grey levels) makes the decoder miss tags it sees whole when clean.
-  EXPECT_NE(a.result.metric("tags_decoded"), clean.result.metric("tags_decoded"));
+  // Heavy noise (sigma 120 grey levels, half the range) makes the decoder miss most of
+  // the tags: under half of the clean run's decodes (16 clean; 0 at sigma 120, 6 at 80;
+  // sigma 40 decodes as many as clean in this run, so it is not used).
+  EXPECT_GT(clean.result.metric("tags_decoded"), 8);
+  EXPECT_LT(a.result.metric("tags_decoded"), 0.5 * clean.result.metric("tags_decoded"));
 }
 
 }  // namespace
