@@ -44,10 +44,11 @@ fi
 # 2. (d): the GA in the iAnt world.
 genomes=(a:"$out/grid/genomes/no-error.yaml" b:"$out/grid/genomes/measured.yaml" c:"$out/grid/genomes/calibrated.yaml")
 if [ "$d_pop" -gt 0 ]; then
-  if [ ! -f "$out/iant-ga/mean.yaml" ]; then
+  # Done when its table holds every generation (mean.yaml is written after each one).
+  if [ ! -f "$out/iant-ga/generations.csv" ] || [ "$(($(wc -l < "$out/iant-ga/generations.csv") - 1))" -lt "$d_gen" ]; then
     stamp "(d) GA in worlds/iant.yaml: population $d_pop, generations $d_gen, evaluations $d_evals: start"
     $bin evolve --world worlds/iant.yaml --population "$d_pop" --generations "$d_gen" --evaluations "$d_evals" \
-      --seed 1 --threads "$threads" --out "$out/iant-ga"
+      --seed 1 --threads "$threads" --out "$out/iant-ga" --resume
     stamp "(d) GA: done"
   fi
   genomes+=(d:"$out/iant-ga/mean.yaml")
