@@ -14,7 +14,7 @@
 # Every step skips what its output already holds, so a killed run goes on where it stopped.
 #   scripts/iant_swap.sh [OUT]     (default runs/iant-swap; FORMICA_BIN names another binary)
 # The study's size for (d) and the swap, on a cluster (a 100 x 100 x 8 GA is 80,000 hour-long
-# evaluations of about 310 s CPU each: 6,900 CPU-hours):
+# evaluations of 20-150 s CPU each, about 76 s with grid-evolved genomes: some 1,700 CPU-hours):
 #   mpirun -np 512 formica evolve --world worlds/iant.yaml --population 100 --generations 100 \
 #     --evaluations 8 --seed 1 --mpi --out runs/iant-ga
 set -euo pipefail
