@@ -6,7 +6,8 @@
 #      the grid's own swap (its prediction);
 #   2. (d) evolve in worlds/iant.yaml itself, if D_POP > 0 (a GA of D_POP x D_GEN x D_EVALS);
 #   3. the swap in worlds/iant.yaml: each condition's genome (and (d)'s) on SWAP_LAYOUTS paired
-#      layouts (the same seeds for every genome; SWAP_SET overrides its keys);
+#      layouts (the same seeds for every genome; SWAP_SET overrides its keys), in parts of
+#      SWAP_PART layouts, so that a longer swap later adds layouts to a shorter one;
 #   4. the rank test: every replicate's final mean and final best genome, with the shipped
 #      parameter files, in each grid (GRID_LAYOUTS layouts) and in the iAnt world (RANK_LAYOUTS
 #      layouts; RANK_SET overrides its keys, e.g. "sensing.detector=footprint");
@@ -23,6 +24,7 @@ out=${1:-runs/iant-swap}
 bin=${FORMICA_BIN:-build/bin/formica}
 threads=${THREADS:-0}
 swap_layouts=${SWAP_LAYOUTS:-100}
+swap_part=${SWAP_PART:-10}
 grid_layouts=${GRID_LAYOUTS:-100}
 rank_layouts=${RANK_LAYOUTS:-10}
 rank_set=${RANK_SET:-}
@@ -54,20 +56,31 @@ if [ "$d_pop" -gt 0 ]; then
   genomes+=(d:"$out/iant-ga/mean.yaml")
 fi
 
-# 3. The swap in worlds/iant.yaml: paired layouts (seed 7 for every genome).
+# 3. The swap in worlds/iant.yaml: paired layouts (seed 7 for every genome), run in parts of
+#    SWAP_PART layouts (evaluate --first-replicate), every genome through one part before any
+#    starts the next, so a stopped run leaves all genomes on the same layouts; a part is skipped
+#    when the genome's folder (its evaluations.csv, or a part's) already holds all its replicates.
 mkdir -p "$out/iant"
 swap_args=()
 for s in $swap_set; do swap_args+=(--set "$s"); done
-for g in "${genomes[@]}"; do
-  name=${g%%:*}
-  file=${g#*:}
-  if [ ! -f "$out/iant/$name/evaluations.csv" ]; then
-    stamp "swap in worlds/iant.yaml ${swap_set:+($swap_set) }: genome $name ($file), $swap_layouts layouts: start"
-    $bin evaluate --world worlds/iant.yaml --params "$file" --replicates "$swap_layouts" --seed 7 \
-      --threads "$threads" --format json "${swap_args[@]}" --out "$out/iant/$name" > "$out/iant/$name.json.tmp"
-    mv "$out/iant/$name.json.tmp" "$out/iant/$name.json"
-    stamp "swap: genome $name done"
-  fi
+held() {  # held FOLDER FIRST END: how many of replicates FIRST..END-1 the folder's tables hold
+  { cat "$1"/evaluations.csv "$1"/*/evaluations.csv 2>/dev/null || true; } |
+    awk -F, -v a="$2" -v b="$3" '$1 ~ /^[0-9]+$/ && $1 >= a && $1 < b { s[$1] = 1 } END { print length(s) }'
+}
+for ((first = 0; first < swap_layouts; first += swap_part)); do
+  n=$((swap_layouts - first < swap_part ? swap_layouts - first : swap_part))
+  for g in "${genomes[@]}"; do
+    name=${g%%:*}
+    file=${g#*:}
+    dir="$out/iant/$name"
+    [ "$(held "$dir" "$first" $((first + n)))" -eq "$n" ] && continue
+    part="$dir/part-$first"
+    stamp "swap in worlds/iant.yaml ${swap_set:+($swap_set) }: genome $name ($file), layouts $first-$((first + n - 1)): start"
+    $bin evaluate --world worlds/iant.yaml --params "$file" --replicates "$n" --first-replicate "$first" --seed 7 \
+      --threads "$threads" --format json "${swap_args[@]}" --out "$part" > "$dir.part.json.tmp"
+    mv "$dir.part.json.tmp" "$part/summary.json"
+    stamp "swap: genome $name, layouts $first-$((first + n - 1)) done"
+  done
 done
 
 # 4. The rank test: the genomes, each in every grid and in the iAnt world.

@@ -15,6 +15,7 @@ With --figures (matplotlib): OUT/swap.png (each genome's mean in the iAnt world 
 95% interval) and OUT/rank.png (each grid's score of every genome against the iAnt world's).
 """
 import csv
+import glob
 import json
 import math
 import os
@@ -134,6 +135,22 @@ def collected(path):
     return out
 
 
+def swap_runs(folder):
+    """Each genome's collected per layout in the swap: its folder's evaluations.csv and those of
+    its parts (part-K/, run with evaluate --first-replicate K), by replicate index."""
+    runs = {}
+    for k in "abcd":
+        tables = [os.path.join(folder, k, "evaluations.csv")] + sorted(
+            glob.glob(os.path.join(folder, k, "*", "evaluations.csv")))
+        held = {}
+        for t in tables:
+            if os.path.exists(t):
+                held.update(collected(t))
+        if held:
+            runs[k] = held
+    return runs
+
+
 def mean_ci(xs):
     n = len(xs)
     m = sum(xs) / n
@@ -145,8 +162,7 @@ def mean_ci(xs):
 
 def swap_in_iant(out):
     folder = os.path.join(out, "iant")
-    runs = {k: collected(os.path.join(folder, k, "evaluations.csv"))
-            for k in "abcd" if os.path.exists(os.path.join(folder, k, "evaluations.csv"))}
+    runs = swap_runs(folder)
     if "a" not in runs:
         return "No swap in worlds/iant.yaml yet (OUT/iant/a/evaluations.csv is missing).\n"
     # Every genome on the layouts all of them ran (the same seeds: paired).
@@ -248,8 +264,7 @@ def figures(out):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     folder = os.path.join(out, "iant")
-    runs = {k: collected(os.path.join(folder, k, "evaluations.csv"))
-            for k in "abcd" if os.path.exists(os.path.join(folder, k, "evaluations.csv"))}
+    runs = swap_runs(folder)
     if runs:
         fig, ax = plt.subplots(figsize=(6, 3.2))
         for x, (k, r) in enumerate(runs.items()):

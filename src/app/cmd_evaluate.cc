@@ -26,6 +26,10 @@ void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o) {
   app.add_option("--world", o.world, "world file (YAML)")->required();
   app.add_option("--params", o.params, "parameter file (YAML)")->required();
   app.add_option("--replicates", o.replicates, "number of evaluations")->check(CLI::Range(1, 100000000));
+  app.add_option("--first-replicate", o.first_replicate,
+                 "index of the first replicate: --first-replicate K --replicates N runs replicates K..K+N-1, "
+                 "the same layouts and draws as those of one longer run (to run a long evaluation in parts)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 52));
   AddSeedOption(app, o.seed, "master seed; replicate seeds are derived from it");
   AddParallelOptions(app, o.threads, o.mpi);
   app.add_option("--set", o.sets, "override a world key, e.g. errors.positional_sigma_cells=4.5");
@@ -46,8 +50,9 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   // Run the replicates through the batch evaluator; results are keyed by task,
   // so the thread count never matters.
   const auto n = static_cast<std::size_t>(o.replicates);
+  const auto first = static_cast<std::uint64_t>(o.first_replicate);
   std::vector<ga::EvaluationTask> tasks;
-  for (std::size_t i = 0; i < n; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, i)});
+  for (std::size_t i = 0; i < n; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, first + i)});
   ga::ThreadEvaluator threads(o.threads);
   ga::BatchEvaluator& evaluator = Pick(threads, mpi);
   // On a terminal, the evaluations done and how far the running ones have got (threads
@@ -74,9 +79,9 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     for (const Metric& m : results.front().metrics) csv << "," << m.name;
     csv << ",failure\n";
     for (std::size_t i = 0; i < n; ++i) {
-      const EvaluationSeeds s = SeedsForReplicate(o.seed, i);
+      const EvaluationSeeds s = SeedsForReplicate(o.seed, first + i);
       const EvaluationResult& r = results[i];
-      csv << i << "," << s.layout << "," << s.behaviour << "," << (r.ok ? 1 : 0) << "," << r.collected;
+      csv << first + i << "," << s.layout << "," << s.behaviour << "," << (r.ok ? 1 : 0) << "," << r.collected;
       for (const Metric& m : r.metrics) csv << "," << FormatDouble(m.value);
       csv << "," << CsvCell(r.failure) << "\n";
     }
@@ -84,6 +89,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     nlohmann::json extra;
     extra["subcommand"] = "evaluate";
     extra["replicates"] = o.replicates;
+    extra["first_replicate"] = o.first_replicate;
     extra[mpi ? "mpi_ranks" : "threads"] = evaluator.parallelism();
     extra["overrides"] = o.sets;
     extra["wall_s"] = wall_s;
@@ -94,7 +100,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
 
   // The failure policy, once what is valid is written: beyond it, exit code 1.
   const ga::FailurePolicy policy{o.max_failed};
-  auto label = [](std::size_t i) { return "replicate " + std::to_string(i); };
+  auto label = [first](std::size_t i) { return "replicate " + std::to_string(first + i); };
   const ga::FailureCount count = ga::ApplyFailurePolicy(results, policy, "evaluate", label);
   if (count.failed > 0) std::cerr << "formica " << ga::DescribeFailures(results, count, policy, "evaluate", label) << "\n";
 
@@ -115,6 +121,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     j["world"] = o.world;
     j["params"] = o.params;
     j["seed"] = o.seed;
+    j["first_replicate"] = o.first_replicate;
     j["wall_s"] = wall_s;
     nlohmann::json metrics;
     for (std::size_t k = 0; k < results.front().metrics.size(); ++k) {
@@ -134,7 +141,9 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     std::cout << "collected per evaluation: mean " << s.mean << ", sd " << s.sd;
     if (std::isfinite(s.ci95)) std::cout << ", 95% CI +/- " << s.ci95;
     std::cout << " (n = " << s.n << (failed ? ", " + std::to_string(failed) + " failed" : "") << ", seed "
-              << o.seed << ", " << wall_s << " s)\n";
+              << o.seed;
+    if (first > 0) std::cout << ", replicates " << first << "-" << first + n - 1;
+    std::cout << ", " << wall_s << " s)\n";
     if (physics) {
       auto fmt = [](const nlohmann::json& v) { return v.is_null() ? std::string("-") : FormatDouble(v.get<double>()); };
       for (const char* k : {"pickup_error", "arrival_error"}) {

@@ -57,6 +57,9 @@ struct EvaluateOptions {
   std::string world;
   std::string params;
   int replicates = 30;
+  /// --first-replicate: the index of the first replicate run, so that a long evaluation
+  /// can be run in parts (replicates k..k+n-1 of one seed are those of a single run).
+  std::int64_t first_replicate = 0;
   std::uint64_t seed = 1;
   int threads = 0;
   std::vector<std::string> sets;

@@ -94,6 +94,34 @@ TEST(CliTest, SameResultsAnyThreads) {
   EXPECT_EQ(a, Slurp(dir / "c" / "evaluations.csv"));
 }
 
+// Tests that --first-replicate K runs replicates K.. of the seed: a long evaluation run in
+// parts gives the rows of one run, replicate numbers and seeds included.
+TEST(CliTest, FirstReplicateRunsAPartOfOneLongerRun) {
+  const fs::path dir = Scratch();
+  ASSERT_EQ(RunFormica(Evaluate(kWorld, kParams, "--seed 9 --out " + (dir / "whole").string(), 6), dir).code, 0);
+  const Outcome part = RunFormica(
+      Evaluate(kWorld, kParams, "--seed 9 --first-replicate 4 --format json --out " + (dir / "part").string(), 2), dir);
+  ASSERT_EQ(part.code, 0) << part.err;
+  EXPECT_EQ(nlohmann::json::parse(part.out)["first_replicate"], 4);
+  auto rows = [](const fs::path& p) {
+    std::vector<std::string> out;
+    std::istringstream in(Slurp(p));
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  };
+  const std::vector<std::string> whole = rows(dir / "whole" / "evaluations.csv");
+  const std::vector<std::string> tail = rows(dir / "part" / "evaluations.csv");
+  ASSERT_EQ(whole.size(), 7u);
+  ASSERT_EQ(tail.size(), 3u);
+  EXPECT_EQ(tail[0], whole[0]);  // the header
+  EXPECT_EQ(tail[1], whole[5]);
+  EXPECT_EQ(tail[2], whole[6]);
+  EXPECT_EQ(Cells(tail[1])[0], "4");
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir / "part" / "manifest.json"))["first_replicate"], 4);
+  // A negative first replicate is refused as bad input.
+  EXPECT_EQ(RunFormica(Evaluate(kWorld, kParams, "--first-replicate -1", 1), dir).code, 2);
+}
+
 // Tests that --set overrides a world key (detection error 0.95 collects far less).
 TEST(CliTest, SetOverridesWorld) {
   const fs::path dir = Scratch();
