@@ -9,8 +9,9 @@
 #      layouts (the same seeds for every genome; SWAP_SET overrides its keys), in parts of
 #      SWAP_PART layouts, so that a longer swap later adds layouts to a shorter one;
 #   4. the rank test: every replicate's final mean and final best genome, with the shipped
-#      parameter files, in each grid (GRID_LAYOUTS layouts) and in the iAnt world (RANK_LAYOUTS
-#      layouts; RANK_SET overrides its keys, e.g. "sensing.detector=footprint");
+#      parameter files (and with (d), every generation's best and mean genome of its GA), in
+#      each grid (GRID_LAYOUTS layouts) and in the iAnt world (RANK_LAYOUTS layouts; RANK_SET
+#      overrides its keys, e.g. "sensing.detector=footprint");
 #   5. the tables (scripts/iant_swap_report.py).
 # Every step skips what its output already holds, so a killed run goes on where it stopped.
 #   scripts/iant_swap.sh [OUT]     (default runs/iant-swap; FORMICA_BIN names another binary)
@@ -32,6 +33,9 @@ swap_set=${SWAP_SET:-}
 d_pop=${D_POP:-0}
 d_gen=${D_GEN:-0}
 d_evals=${D_EVALS:-1}
+# Debian's python3 (with python3-matplotlib) where it exists, for the figures.
+python=python3
+[ -x /usr/bin/python3 ] && python=/usr/bin/python3
 mkdir -p "$out"
 log="$out/wall.txt"
 stamp() { echo "$(date -u +%FT%TZ) $*" | tee -a "$log"; }
@@ -91,6 +95,11 @@ for f in "$out"/grid/runs/*/rep*/mean.yaml "$out"/grid/runs/*/rep*/best.yaml wor
   worlds/params/example.yaml; do
   echo "$f" >> "$list.tmp"
 done
+# With (d): every generation's best and mean genome of its GA (scripts/generation_genomes.py),
+# genomes of every level of skill, after the others (so that their numbers stay).
+if [ "$d_pop" -gt 0 ]; then
+  $python scripts/generation_genomes.py "$out/iant-ga/generations.csv" "$out/rank/d-genomes" >> "$list.tmp"
+fi
 mv "$list.tmp" "$list"
 rank_args=()
 for s in $rank_set; do rank_args+=(--set "$s"); done
@@ -111,7 +120,5 @@ while read -r f; do
 done < "$list"
 stamp "rank: done"
 
-# 5. The tables and figures (Debian's python3, with python3-matplotlib, where it exists).
-python=python3
-[ -x /usr/bin/python3 ] && python=/usr/bin/python3
+# 5. The tables and figures.
 $python scripts/iant_swap_report.py "$out" --figures | tee "$out/report.md"

@@ -9,8 +9,9 @@ Prints markdown:
   collected per hour with its 95% t-interval, and against (a) the percentage difference, the two-sample t-test (pooled
   variance, as the study reported its swap) and the paired t-test by layout;
 - the rank test: Spearman's rho of each grid's scores with the iAnt world's over the
-  genomes, with a 95% interval by Fisher's z with the standard error 1.06 / sqrt(n - 3)
-  (Fieller, Hartley and Pearson 1957).
+  genomes (and, where (d)'s per-generation genomes are among them, over the others alone),
+  with a 95% interval by Fisher's z with the standard error 1.06 / sqrt(n - 3) (Fieller,
+  Hartley and Pearson 1957).
 With --figures (matplotlib): OUT/swap.png (each genome's mean in the iAnt world with its
 95% interval) and OUT/rank.png (each grid's score of every genome against the iAnt world's).
 """
@@ -243,17 +244,26 @@ def rank_test(out):
             used.append(g)
             for w in scores:
                 scores[w].append(row[w])
-    n = len(used)
-    lines = [f"Rank test over {n} genomes (each grid's mean score against the iAnt world's):", "",
-             "| grid | Spearman rho | 95% CI | p |", "|---|---|---|---|"]
-    for w in ("iant-grid", "iant-grid-measured", "iant-grid-calibrated"):
-        if n < 4:
-            break
-        rho, p = spearman(scores[w], scores["iant"])
-        z, se = math.atanh(max(min(rho, 0.999999), -0.999999)), 1.06 / math.sqrt(n - 3)
-        lo, hi = math.tanh(z - 1.96 * se), math.tanh(z + 1.96 * se)
-        lines.append(f"| {w} | {rho:.3f} | [{lo:.3f}, {hi:.3f}] | {p:.3g} |")
-    lines += ["", "| genome | iant-grid | measured | calibrated | iAnt world |", "|---|---|---|---|---|"]
+    # Over every genome, and over the grid GAs' finals and the shipped files alone (without
+    # (d)'s per-generation genomes, rank/d-genomes/, whose skills range far wider).
+    subsets = [("every genome", list(range(len(used))))]
+    alike = [k for k, g in enumerate(used) if "/rank/d-genomes/" not in g]
+    if len(alike) < len(used):
+        subsets.append(("the grid GAs' finals and the shipped files", alike))
+    lines = []
+    for label, ks in subsets:
+        n = len(ks)
+        lines += [f"Rank test over {n} genomes, {label} (each grid's mean score against the iAnt world's):", "",
+                  "| grid | Spearman rho | 95% CI | p |", "|---|---|---|---|"]
+        for w in ("iant-grid", "iant-grid-measured", "iant-grid-calibrated"):
+            if n < 4:
+                break
+            rho, p = spearman([scores[w][k] for k in ks], [scores["iant"][k] for k in ks])
+            z, se = math.atanh(max(min(rho, 0.999999), -0.999999)), 1.06 / math.sqrt(n - 3)
+            lo, hi = math.tanh(z - 1.96 * se), math.tanh(z + 1.96 * se)
+            lines.append(f"| {w} | {rho:.3f} | [{lo:.3f}, {hi:.3f}] | {p:.3g} |")
+        lines.append("")
+    lines += ["| genome | iant-grid | measured | calibrated | iAnt world |", "|---|---|---|---|---|"]
     for k, g in enumerate(used):
         lines.append(f"| {g} | " + " | ".join(f"{scores[w][k]:.1f}" for w in scores) + " |")
     return "\n".join(lines) + "\n"
