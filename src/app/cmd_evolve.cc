@@ -49,6 +49,9 @@ void AddEvolveOptions(CLI::App& app, EvolveOptions& o) {
   app.add_option("--mutation-rate", o.mutation_rate, "GA: chance a gene mutates")->check(CLI::Range(0.0, 1.0));
   app.add_option("--mutation-sd", o.mutation_sd, "GA: mutation sd relative to |v|")->check(CLI::Range(0.0, 100.0));
   app.add_option("--sigma0", o.sigma0, "CMA-ES: initial step, fraction of each gene's range")->check(CLI::Range(1e-6, 10.0));
+  app.add_option("--initial", o.initial,
+                 "GA: parameter files whose genomes take the first places of the first population "
+                 "(at most --population; the rest drawn as usual), e.g. genomes evolved in a grid");
   app.add_option("--out", o.out, "output folder")->required();
   app.add_flag("--resume", o.resume, "continue the run whose checkpoint is in --out");
   AddFailureOption(app, o.max_failed);
@@ -57,7 +60,8 @@ void AddEvolveOptions(CLI::App& app, EvolveOptions& o) {
   RefuseWhereInapplicable(app, {{"--sigma0", cmaes, "CMA-ES only (--optimizer cmaes); this run uses the GA"},
                                 {"--crossover-rate", ga, "the GA only; this run uses CMA-ES"},
                                 {"--mutation-rate", ga, "the GA only; this run uses CMA-ES"},
-                                {"--mutation-sd", ga, "the GA only; this run uses CMA-ES"}});
+                                {"--mutation-sd", ga, "the GA only; this run uses CMA-ES"},
+                                {"--initial", ga, "the GA only; this run uses CMA-ES"}});
 }
 
 int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
@@ -81,6 +85,15 @@ int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vecto
   eo.settings.mutation_rate = o.mutation_rate;
   eo.settings.mutation_sd = o.mutation_sd;
   eo.settings.cmaes_sigma0 = o.sigma0;
+  if (o.initial.size() > static_cast<std::size_t>(o.population)) {
+    throw ConfigError("--initial", "initial",
+                      std::to_string(o.initial.size()) + " parameter files for a population of " +
+                          std::to_string(o.population));
+  }
+  for (const std::string& f : o.initial) {
+    eo.settings.initial.push_back(
+        LoadGenomeFile(f, world.controller->parameters(), world.controller_id, &registry, world.file));
+  }
   eo.out_dir = o.out;
   eo.resume = o.resume;
   eo.failures.max_failed = o.max_failed;
@@ -106,8 +119,9 @@ int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vecto
   extra["overrides"] = o.sets;
   extra["resumed"] = o.resume;
   extra["wall_s_this_invocation"] = wall_s;
-  WriteFileAtomic(o.out + "/manifest.json",
-                  MakeManifest(argv, o.seed, {{"world", o.world}}, extra).dump(2) + "\n");
+  std::vector<ManifestInput> inputs{{"world", o.world}};
+  for (const std::string& f : o.initial) inputs.push_back({"initial", f});
+  WriteFileAtomic(o.out + "/manifest.json", MakeManifest(argv, o.seed, inputs, extra).dump(2) + "\n");
 
   if (last.generation == 0) {
     std::cout << "run in " << o.out << " was already complete\n";

@@ -88,6 +88,7 @@ struct EvolveOptions {
   double mutation_rate = 0.10;
   double mutation_sd = 0.05;
   double sigma0 = 0.3;
+  std::vector<std::string> initial;  ///< --initial: parameter files that start the first population
   std::string out;
   bool resume = false;
   bool mpi = false;

@@ -81,6 +81,7 @@ CmaesOptimizer::CmaesOptimizer(const std::vector<ParameterSpec>& specs, const Op
     : specs_(specs), settings_(settings), impl_(std::make_unique<Impl>()) {
   FORMICA_THROW_UNLESS(settings.population >= 5, settings.population);  // pagmo's cmaes needs 5
   FORMICA_THROW_UNLESS(settings.cmaes_sigma0 > 0, settings.cmaes_sigma0);
+  FORMICA_THROW_UNLESS(settings.initial.empty(), settings.initial.size());  // the GA's only
   for (const ParameterSpec& s : specs_) upper_.push_back(UpperBound(s.initial));
   impl_->udp = ExchangeProblem{impl_->exchange, pagmo::vector_double(specs_.size(), 0.0), upper_};
   // One generation per evolve(), state kept between calls, no early stops

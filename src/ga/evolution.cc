@@ -24,7 +24,7 @@ constexpr const char* kMagic = "formica-checkpoint 1";
 std::vector<std::pair<std::string, std::string>> Identity(const EvolutionOptions& o, const WorldSpec& w) {
   std::string genes;
   for (const ParameterSpec& s : w.controller->parameters()) genes += (genes.empty() ? "" : ",") + s.name;
-  return {
+  std::vector<std::pair<std::string, std::string>> id = {
       {"world_hash", Hex64(w.hash)},
       {"controller", w.controller_id},
       {"genes", genes},
@@ -38,6 +38,17 @@ std::vector<std::pair<std::string, std::string>> Identity(const EvolutionOptions
       {"mutation_sd", FormatDouble(o.settings.mutation_sd)},
       {"cmaes_sigma0", FormatDouble(o.settings.cmaes_sigma0)},
   };
+  // Genomes the first population starts from: their count and a hash of their values
+  // (only where there are some, so that earlier checkpoints still match).
+  if (!o.settings.initial.empty()) {
+    std::string values;
+    for (const Genome& g : o.settings.initial) {
+      for (double v : g.values) values += FormatDouble(v) + ",";
+      values += ";";
+    }
+    id.emplace_back("initial", std::to_string(o.settings.initial.size()) + " " + Hex64(Fnv1a(values)));
+  }
+  return id;
 }
 
 // A checkpoint: identity, the world file as first given, the next generation,
@@ -279,6 +290,16 @@ GenerationRecord RunEvolution(const EvolutionOptions& o, const WorldSpec& world,
   }
   if (have_checkpoint) {
     const Checkpoint saved = Parse(ckpt_path.string(), ReadFile(ckpt_path.string()));
+    // A setting the checkpoint names and this run does not (a start from given genomes).
+    for (const auto& [sk, sv] : saved.identity) {
+      bool named = false;
+      for (const auto& [k, v] : ck.identity) named = named || k == sk;
+      if (!named) {
+        throw ConfigError(ckpt_path.string(), sk,
+                          "the checkpoint was made with " + sk + " = " + sv + ", this run asks for none" +
+                              "; resume with the same settings or choose another --out");
+      }
+    }
     for (const auto& [k, v] : ck.identity) {
       std::string have = "(absent)";
       for (const auto& [sk, sv] : saved.identity) {

@@ -24,6 +24,10 @@ struct OptimizerSettings {
   double mutation_sd = 0.05;     ///< mutation sd, relative to |v|
   // CMA-ES.
   double cmaes_sigma0 = 0.3;  ///< initial step, as a fraction of each gene's search range
+  /// The GA: genomes that take the first places of the first population, in order (at
+  /// most `population`; the other places are drawn from the initial distributions, and
+  /// every place's draws are made as without them, so the rest are those of an unseeded run).
+  std::vector<Genome> initial;
 };
 
 class Optimizer {

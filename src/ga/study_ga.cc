@@ -18,6 +18,12 @@ StudyGa::StudyGa(const std::vector<ParameterSpec>& specs, const OptimizerSetting
   for (Genome& g : population_) {
     for (const ParameterSpec& s : specs_) g.values.push_back(s.initial.Sample(rng_));
   }
+  // Genomes given to start from take the first places (their draws are made and dropped).
+  FORMICA_THROW_UNLESS(settings.initial.size() <= population_.size(), settings.initial.size(), population_.size());
+  for (std::size_t i = 0; i < settings.initial.size(); ++i) {
+    FORMICA_THROW_UNLESS(settings.initial[i].values.size() == specs_.size(), i, settings.initial[i].values.size());
+    population_[i] = settings.initial[i];
+  }
 }
 
 std::size_t StudyGa::Tournament(const std::vector<double>& fitness) {

@@ -258,6 +258,55 @@ TEST(CliTest, EvolveGuardsItsFolder) {
   EXPECT_EQ(Slurp(dir / "run" / "generations.csv"), csv);
 }
 
+// Tests that evolve --initial starts the GA's first population from the files given: with
+// two teams, both given, generation 1's best genome is one of them and its mean genome
+// their mean; more files than teams, a bad file, or CMA-ES are bad input (exit 2).
+TEST(CliTest, EvolveStartsFromGivenGenomes) {
+  const fs::path dir = Scratch();
+  const std::string a = kParams;
+  const std::string b = std::string(FORMICA_SOURCE_DIR) + "/worlds/params/paper-evolved.yaml";
+  const std::string args = "evolve --world " + kWorld + " --generations 1 --evaluations 1 ";
+  ASSERT_EQ(RunFormica(args + "--population 2 --initial " + a + " " + b + " --out " + (dir / "run").string(), dir).code, 0);
+  // The genes of a parameter file, in the CSV's order (the header's best.GENE columns).
+  const std::vector<std::string> rows = [&] {
+    std::vector<std::string> out;
+    std::istringstream in(Slurp(dir / "run" / "generations.csv"));
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  }();
+  ASSERT_EQ(rows.size(), 2u);
+  const std::vector<std::string> header = Cells(rows[0]), row = Cells(rows[1]);
+  auto gene = [](const std::string& file, const std::string& name) {
+    const std::string line = LineStartingWith(Slurp(file), name + ":");
+    return std::stod(line.substr(name.size() + 1));
+  };
+  bool best_is_a = true, best_is_b = true;
+  int genes = 0;
+  for (std::size_t k = 0; k < header.size(); ++k) {
+    if (header[k].rfind("best.", 0) == 0) {
+      const std::string name = header[k].substr(5);
+      best_is_a = best_is_a && std::stod(row[k]) == gene(a, name);
+      best_is_b = best_is_b && std::stod(row[k]) == gene(b, name);
+      ++genes;
+    } else if (header[k].rfind("mean.", 0) == 0) {
+      const std::string name = header[k].substr(5);
+      EXPECT_NEAR(std::stod(row[k]), 0.5 * (gene(a, name) + gene(b, name)), 1e-12 * (1 + gene(b, name))) << name;
+    }
+  }
+  EXPECT_EQ(genes, 9);
+  EXPECT_TRUE(best_is_a || best_is_b);
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir / "run" / "manifest.json"));
+  ASSERT_EQ(m["inputs"].size(), 3u);
+  EXPECT_EQ(m["inputs"][1]["role"], "initial");
+  // Bad input.
+  ExpectBadInput(RunFormica(args + "--population 2 --initial " + a + " " + a + " " + b + " --out " + (dir / "x").string(), dir),
+                 {"--initial", "3 parameter files for a population of 2"});
+  const fs::path bad = Write(dir, "bad.yaml", "controller: formica.cpfa\ntravel_give_up: -1\n");
+  ExpectBadInput(RunFormica(args + "--population 2 --initial " + bad.string() + " --out " + (dir / "y").string(), dir),
+                 {"bad.yaml"});
+  EXPECT_EQ(RunFormica(args + "--population 6 --optimizer cmaes --initial " + a + " --out " + (dir / "z").string(), dir).code, 2);
+}
+
 // Tests that `formica --version` is `git describe` of the source tree as it is now
 // (found at build time, not configure time; skipped outside a git checkout).
 TEST(CliTest, VersionIsTheCommitBuilt) {

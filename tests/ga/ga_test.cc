@@ -129,6 +129,30 @@ TEST(StudyGaTest, InitialPopulation) {
   EXPECT_NEAR(decay / 5000, 0.1, 5 * 0.1 / std::sqrt(5000.0));
 }
 
+// Tests that genomes given to start from take the first places of the GA's first
+// population, in order, and that the other places are those of an unseeded run.
+TEST(StudyGaTest, InitialGenomesTakeTheFirstPlaces) {
+  const StudyGa plain(Specs(), Settings(6, 4));
+  OptimizerSettings s = Settings(6, 4);
+  Genome a, b;
+  for (std::size_t j = 0; j < Specs().size(); ++j) {
+    a.values.push_back(0.01 * static_cast<double>(j + 1));
+    b.values.push_back(0.5 + 0.01 * static_cast<double>(j));
+  }
+  s.initial = {a, b};
+  const StudyGa seeded(Specs(), s);
+  ASSERT_EQ(seeded.population().size(), 6u);
+  EXPECT_EQ(seeded.population()[0], a);
+  EXPECT_EQ(seeded.population()[1], b);
+  for (std::size_t i = 2; i < 6; ++i) EXPECT_EQ(seeded.population()[i], plain.population()[i]) << i;
+  EXPECT_NE(seeded.population()[0], plain.population()[0]);
+  // More genomes than places, or a genome of another length, is a caller's error.
+  s.initial.assign(7, a);
+  EXPECT_THROW(StudyGa(Specs(), s), std::logic_error);
+  s.initial = {Genome{{0.1}}};
+  EXPECT_THROW(StudyGa(Specs(), s), std::logic_error);
+}
+
 // Tests that an optimiser's saved state continues exactly like the original.
 TEST(OptimizerTest, StateRoundTripContinuesIdentically) {
   for (const std::string id : {"ga", "cmaes"}) {
@@ -273,6 +297,57 @@ struct StopAfter final : EvolutionObserver {
     if (r.generation == stop) throw std::runtime_error("stopped");
   }
 };
+
+// Tests that the genomes a run starts from are part of its checkpoint's identity: a run
+// started from genomes resumes only from the same ones, and a run started without them
+// does not resume with them.
+TEST(EvolutionTest, InitialGenomesMustMatchOnResume) {
+  const WorldSpec w = testing::DefaultGridWorld();
+  ThreadEvaluator ev(1);
+  Genome a;
+  for (std::size_t j = 0; j < Specs().size(); ++j) a.values.push_back(0.02 * static_cast<double>(j + 1));
+  Genome b = a;
+  b.values[3] = 1.5;
+  auto field_of = [&](const EvolutionOptions& o) {
+    try {
+      RunEvolution(o, w, ev);
+    } catch (const ConfigError& e) {
+      return e.field();
+    }
+    return std::string("(resumed)");
+  };
+  const fs::path seeded_dir = Scratch("initial-seeded");
+  EvolutionOptions seeded = Small(seeded_dir);
+  seeded.generations = 2;
+  seeded.settings.initial = {a};
+  StopAfter stop(1);
+  EXPECT_THROW(RunEvolution(seeded, w, ev, &stop), std::runtime_error);
+  seeded.resume = true;
+  EvolutionOptions without = seeded;
+  without.settings.initial.clear();
+  EXPECT_EQ(field_of(without), "initial");
+  EvolutionOptions other = seeded;
+  other.settings.initial = {b};
+  EXPECT_EQ(field_of(other), "initial");
+  EXPECT_EQ(field_of(seeded), "(resumed)");
+  // Resumed, the run is the one made in one go.
+  const fs::path whole_dir = Scratch("initial-whole");
+  EvolutionOptions whole = seeded;
+  whole.resume = false;
+  whole.out_dir = whole_dir.string();
+  RunEvolution(whole, w, ev);
+  EXPECT_EQ(ReadFile((whole_dir / "generations.csv").string()), ReadFile((seeded_dir / "generations.csv").string()));
+  // A run made without genomes to start from does not resume with some.
+  const fs::path plain_dir = Scratch("initial-plain");
+  EvolutionOptions plain = Small(plain_dir);
+  plain.generations = 1;
+  RunEvolution(plain, w, ev);
+  EvolutionOptions plain_resumed_with = plain;
+  plain_resumed_with.resume = true;
+  plain_resumed_with.settings.initial = {a};
+  EXPECT_EQ(field_of(plain_resumed_with), "initial");
+}
+
 
 // An evaluator whose evaluations of team 0 fail (as a physics blow-up would), all of
 // them (`every` true) or only its first of each generation; the rest run for real.
