@@ -6,7 +6,8 @@ Usage: iant_swap_report.py OUT [--figures]   (the folder iant_swap.sh wrote)
 Prints markdown:
 - the grid's own swap (the prediction): from OUT/grid/tables/swap.csv and swap_all.csv;
 - the swap in worlds/iant.yaml, on the layouts every genome ran: per genome the mean
-  collected per hour with its 95% t-interval, and against (a) the percentage difference, the two-sample t-test (pooled
+  collected per hour with its 95% t-interval, and against (a) the percentage difference,
+  the paired difference by layout with its 95% t-interval, the two-sample t-test (pooled
   variance, as the study reported its swap) and the paired t-test by layout;
 - the rank test: Spearman's rho of each grid's scores with the iAnt world's over the
   genomes (and, where (d)'s per-generation genomes are among them, over the others alone),
@@ -169,24 +170,28 @@ def swap_in_iant(out):
     # Every genome on the layouts all of them ran (the same seeds: paired).
     common = sorted(set.intersection(*(set(r) for r in runs.values())))
     runs = {k: {i: r[i] for i in common} for k, r in runs.items()}
-    lines = ["| genome | n | collected per hour (mean ± 95% CI) | sd | vs (a) | two-sample t (dof), p | paired t (dof), p |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| genome | n | collected per hour (mean ± 95% CI) | sd | vs (a) | paired difference (95% CI) | "
+             "two-sample t (dof), p | paired t (dof), p |",
+             "|---|---|---|---|---|---|---|---|"]
     base = runs["a"]
     for k, r in runs.items():
         xs = [r[i] for i in sorted(r)]
         m, sd, ci = mean_ci(xs)
         if k == "a":
-            lines.append(f"| {NAMES[k]} | {len(xs)} | {m:.1f} ± {ci:.1f} | {sd:.1f} | — | — | — |")
+            lines.append(f"| {NAMES[k]} | {len(xs)} | {m:.1f} ± {ci:.1f} | {sd:.1f} | — | — | — | — |")
             continue
         b = [base[i] for i in sorted(base)]
         mb = sum(b) / len(b)
         if len(xs) < 2:  # one layout: a difference, no test
-            lines.append(f"| {NAMES[k]} | {len(xs)} | {m:.1f} | — | {100 * (m - mb) / mb:+.1f}% | n < 2 | n < 2 |")
+            lines.append(f"| {NAMES[k]} | {len(xs)} | {m:.1f} | — | {100 * (m - mb) / mb:+.1f}% | n < 2 | n < 2 | n < 2 |")
             continue
         t2, dof2, p2 = ttest_ind(xs, b)
         both = sorted(set(r) & set(base))
         tp, dofp, pp = ttest_rel([r[i] for i in both], [base[i] for i in both])
+        # The paired difference per layout, with its t-interval, in collected and in % of (a)'s mean.
+        dm, _, dci = mean_ci([r[i] - base[i] for i in both])
         lines.append(f"| {NAMES[k]} | {len(xs)} | {m:.1f} ± {ci:.1f} | {sd:.1f} | {100 * (m - mb) / mb:+.1f}% | "
+                     f"{dm:+.1f} ± {dci:.1f} ({100 * (dm - dci) / mb:+.1f}% to {100 * (dm + dci) / mb:+.1f}%) | "
                      f"{t2:.2f} ({dof2}), {p2:.3g} | {tp:.2f} ({dofp}), {pp:.3g} |")
     return "\n".join(lines) + "\n"
 
