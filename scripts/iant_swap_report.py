@@ -14,7 +14,7 @@ Prints markdown:
   with a 95% interval by Fisher's z with the standard error 1.06 / sqrt(n - 3) (Fieller,
   Hartley and Pearson 1957).
 With --figures (matplotlib): OUT/swap.png (each genome's mean in the iAnt world with its
-95% interval) and OUT/rank.png (each grid's score of every genome against the iAnt world's).
+95% interval, and the paired difference of each from (a)) and OUT/rank.png (each grid's score of every genome against the iAnt world's).
 """
 import csv
 import glob
@@ -281,13 +281,34 @@ def figures(out):
     folder = os.path.join(out, "iant")
     runs = swap_runs(folder)
     if runs:
-        fig, ax = plt.subplots(figsize=(6, 3.2))
+        # On the layouts every genome ran: each genome's mean, and its paired difference from (a).
+        common = sorted(set.intersection(*(set(r) for r in runs.values())))
+        fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.4), gridspec_kw={"width_ratios": [4, 3]})
+        labels = [NAMES[k].split(" ", 1)[1].replace(", ", ",\n").replace(" from ", "\nfrom ").replace(" in ", "\nin ")
+                  for k in runs]
         for x, (k, r) in enumerate(runs.items()):
-            m, _, ci = mean_ci(list(r.values()))
-            ax.errorbar([x], [m], yerr=[ci] if math.isfinite(ci) else None, fmt="o", capsize=4)
-        ax.set_xticks(range(len(runs)), [NAMES[k].split(" ", 1)[1] for k in runs], fontsize=7)
+            m, _, ci = mean_ci([r[i] for i in common])
+            ax.errorbar([x], [m], yerr=[ci] if math.isfinite(ci) else None, fmt="o", capsize=4, color=f"C{x}")
+        ax.set_xticks(range(len(runs)), labels, fontsize=7)
         ax.set_ylabel("collected per hour in iant.yaml")
-        ax.set_title("Genomes evolved in each stand-in, in the iAnt world (95% CI)", fontsize=9)
+        ax.set_title(f"Each genome in the iAnt world, {len(common)} layouts (95% CI)", fontsize=9)
+        if "a" in runs and len(common) > 1:
+            base = sum(runs["a"][i] for i in common) / len(common)
+            others = [k for k in runs if k != "a"]
+            for x, k in enumerate(others):
+                m, _, ci = mean_ci([runs[k][i] - runs["a"][i] for i in common])
+                bx.errorbar([x], [100 * m / base], yerr=[100 * ci / base], fmt="o", capsize=4,
+                            color=f"C{list(runs).index(k)}")
+            bx.axhline(0, color="grey", lw=0.8)
+            bx.set_xticks(range(len(others)), [labels[list(runs).index(k)] for k in others], fontsize=7)
+            bx.set_ylabel("paired difference from (a), % of (a)")
+            bx.set_title("Against the error-free grid's genome (95% CI)", fontsize=9)
+            if "d" in others:  # (d) lies far below: its own scale would hide the others' intervals
+                lo = min(100 * (sum(runs[k][i] - runs["a"][i] for i in common) / len(common)) / base
+                         for k in others if k != "d")
+                bx.set_ylim(min(-10, lo - 5), 10)
+                dd = 100 * (sum(runs["d"][i] - runs["a"][i] for i in common) / len(common)) / base
+                bx.annotate(f"(d): {dd:+.1f}%,\noff the scale", xy=(others.index("d"), -9), fontsize=7, ha="center")
         fig.tight_layout()
         fig.savefig(os.path.join(out, "swap.png"), dpi=110)
         plt.close(fig)
