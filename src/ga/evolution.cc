@@ -127,6 +127,32 @@ Checkpoint Parse(const std::string& path, const std::string& text) {
   return c;
 }
 
+// The value `c`'s identity gives `key`, or nullptr where it names none.
+const std::string* IdentityValue(const Checkpoint& c, const std::string& key) {
+  for (const auto& [k, v] : c.identity) {
+    if (k == key) return &v;
+  }
+  return nullptr;
+}
+
+// Refuses a resume unless the checkpoint `saved` names the same settings as this run
+// (`now`), each with the same value: one that either names and the other does not
+// (a start from given genomes) counts as changed.
+void CheckIdentity(const std::string& path, const Checkpoint& saved, const Checkpoint& now) {
+  const auto refuse = [&](const std::string& key, const std::string& was, const std::string& asks) {
+    throw ConfigError(path, key,
+                      "the checkpoint was made with " + key + " = " + was + ", this run asks for " + asks +
+                          "; resume with the same settings or choose another --out");
+  };
+  for (const auto& [k, v] : saved.identity) {
+    if (!IdentityValue(now, k)) refuse(k, v, "none");
+  }
+  for (const auto& [k, v] : now.identity) {
+    const std::string* was = IdentityValue(saved, k);
+    if (!was || *was != v) refuse(k, was ? *was : "(absent)", v);
+  }
+}
+
 // Checks a parsed checkpoint's generations against its own CSV: the header is
 // this controller's, there is one row per generation done, numbered 1..next.
 void CheckGenerations(const std::string& path, const Checkpoint& c, const std::vector<ParameterSpec>& specs,
@@ -290,27 +316,7 @@ GenerationRecord RunEvolution(const EvolutionOptions& o, const WorldSpec& world,
   }
   if (have_checkpoint) {
     const Checkpoint saved = Parse(ckpt_path.string(), ReadFile(ckpt_path.string()));
-    // A setting the checkpoint names and this run does not (a start from given genomes).
-    for (const auto& [sk, sv] : saved.identity) {
-      bool named = false;
-      for (const auto& [k, v] : ck.identity) named = named || k == sk;
-      if (!named) {
-        throw ConfigError(ckpt_path.string(), sk,
-                          "the checkpoint was made with " + sk + " = " + sv + ", this run asks for none" +
-                              "; resume with the same settings or choose another --out");
-      }
-    }
-    for (const auto& [k, v] : ck.identity) {
-      std::string have = "(absent)";
-      for (const auto& [sk, sv] : saved.identity) {
-        if (sk == k) have = sv;
-      }
-      if (have != v) {
-        throw ConfigError(ckpt_path.string(), k,
-                          "the checkpoint was made with " + k + " = " + have + ", this run asks for " + v +
-                              "; resume with the same settings or choose another --out");
-      }
-    }
+    CheckIdentity(ckpt_path.string(), saved, ck);
     CheckGenerations(ckpt_path.string(), saved, specs, o.generations);
     try {
       opt->LoadState(saved.state);

@@ -27,6 +27,14 @@ inline std::string Slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
+/// The lines of `text`, without their newlines.
+inline std::vector<std::string> LinesOf(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
 /// `text` (a line or a whole world file of worlds/) with its first relative robot model
 /// path ("../models/...") made absolute, so a copy of the world may live in a scratch folder.
 inline std::string WithAbsoluteModel(std::string text) {

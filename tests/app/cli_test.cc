@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 
 fs::path Scratch() { return formica::testing::Scratch("cli"); }
 using formica::testing::Lines;
+using formica::testing::LinesOf;
 using formica::testing::Outcome;
 
 // The comma-separated cells of a CSV line (an empty last cell is no element).
@@ -103,14 +104,8 @@ TEST(CliTest, FirstReplicateRunsAPartOfOneLongerRun) {
       Evaluate(kWorld, kParams, "--seed 9 --first-replicate 4 --format json --out " + (dir / "part").string(), 2), dir);
   ASSERT_EQ(part.code, 0) << part.err;
   EXPECT_EQ(nlohmann::json::parse(part.out)["first_replicate"], 4);
-  auto rows = [](const fs::path& p) {
-    std::vector<std::string> out;
-    std::istringstream in(Slurp(p));
-    for (std::string line; std::getline(in, line);) out.push_back(line);
-    return out;
-  };
-  const std::vector<std::string> whole = rows(dir / "whole" / "evaluations.csv");
-  const std::vector<std::string> tail = rows(dir / "part" / "evaluations.csv");
+  const std::vector<std::string> whole = LinesOf(Slurp(dir / "whole" / "evaluations.csv"));
+  const std::vector<std::string> tail = LinesOf(Slurp(dir / "part" / "evaluations.csv"));
   ASSERT_EQ(whole.size(), 7u);
   ASSERT_EQ(tail.size(), 3u);
   EXPECT_EQ(tail[0], whole[0]);  // the header
@@ -268,12 +263,7 @@ TEST(CliTest, EvolveStartsFromGivenGenomes) {
   const std::string args = "evolve --world " + kWorld + " --generations 1 --evaluations 1 ";
   ASSERT_EQ(RunFormica(args + "--population 2 --initial " + a + " " + b + " --out " + (dir / "run").string(), dir).code, 0);
   // The genes of a parameter file, in the CSV's order (the header's best.GENE columns).
-  const std::vector<std::string> rows = [&] {
-    std::vector<std::string> out;
-    std::istringstream in(Slurp(dir / "run" / "generations.csv"));
-    for (std::string line; std::getline(in, line);) out.push_back(line);
-    return out;
-  }();
+  const std::vector<std::string> rows = LinesOf(Slurp(dir / "run" / "generations.csv"));
   ASSERT_EQ(rows.size(), 2u);
   const std::vector<std::string> header = Cells(rows[0]), row = Cells(rows[1]);
   auto gene = [](const std::string& file, const std::string& name) {

@@ -15,6 +15,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using formica::testing::LinesOf;
 using formica::testing::Outcome;
 using formica::testing::RunFormica;
 using formica::testing::Slurp;
@@ -40,14 +41,6 @@ void ExpectRefused(const Outcome& o, const std::vector<std::string>& words) {
 // A short evaluation of `world` (refused input never gets to run it).
 std::string Evaluate(const std::string& world, const std::string& extra = "") {
   return "evaluate --world " + world + " --params " + kParams + " --replicates 2 --threads 1 " + extra;
-}
-
-// The lines of a file.
-std::vector<std::string> LinesOf(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
 }
 
 // The dotted paths of every mapping in a YAML file ("" for the top).
