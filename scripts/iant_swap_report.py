@@ -10,7 +10,8 @@ Prints markdown:
   the paired difference by layout with its 95% t-interval, the two-sample t-test (pooled
   variance, as the study reported its swap) and the paired t-test by layout;
 - the rank test: Spearman's rho of each grid's scores with the iAnt world's over the
-  genomes (and, where (d)'s per-generation genomes are among them, over the others alone),
+  genomes (and, where (d)'s per-generation genomes are among them, over the others alone
+  and over (d)'s alone),
   with a 95% interval by Fisher's z with the standard error 1.06 / sqrt(n - 3) (Fieller,
   Hartley and Pearson 1957).
 With --figures (matplotlib): OUT/swap.png (each genome's mean in the iAnt world with its
@@ -249,12 +250,14 @@ def rank_test(out):
             used.append(g)
             for w in scores:
                 scores[w].append(row[w])
-    # Over every genome, and over the grid GAs' finals and the shipped files alone (without
-    # (d)'s per-generation genomes, rank/d-genomes/, whose skills range far wider).
+    # Over every genome, over the grid GAs' finals and the shipped files alone (without
+    # (d)'s per-generation genomes, rank/d-genomes/, whose skills range far wider), and over
+    # (d)'s alone (the two groups apart, so a correlation that only separates them shows).
     subsets = [("every genome", list(range(len(used))))]
     alike = [k for k, g in enumerate(used) if "/rank/d-genomes/" not in g]
     if len(alike) < len(used):
         subsets.append(("the grid GAs' finals and the shipped files", alike))
+        subsets.append(("(d)'s per-generation genomes", [k for k in range(len(used)) if k not in alike]))
     lines = []
     for label, ks in subsets:
         n = len(ks)

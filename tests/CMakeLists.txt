@@ -172,3 +172,14 @@ formica_add_test(iant_motion_test
 formica_add_test(iant_motion_cli_test
   SOURCES physics/iant_motion_cli_test.cc
   LIBS GTest::gtest LABELS integration CLI)
+
+# The swap's and rank test's statistics and reading (scripts/iant_swap_report.py, issue
+# 17): Python's standard library only (scripts/setup installs python3).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME iant_swap_report_test
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/iant_swap_report_test.py)
+  set_tests_properties(iant_swap_report_test PROPERTIES LABELS unit)
+else()
+  message(STATUS "python3 not found: iant_swap_report_test left out")
+endif()
