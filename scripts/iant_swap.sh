@@ -5,6 +5,8 @@
 #      (a) error-free, (b) the lab's measured errors, (c) calibrated from worlds/iant.yaml), with
 #      the grid's own swap (its prediction);
 #   2. (d) evolve in worlds/iant.yaml itself, if D_POP > 0 (a GA of D_POP x D_GEN x D_EVALS);
+#      with D_SEEDED=1 also (e), the same GA with (a), (b) and (c)'s genomes in the first three
+#      places of its first population (evolve --initial; every other draw as (d)'s);
 #   3. the swap in worlds/iant.yaml: each condition's genome (and (d)'s) on SWAP_LAYOUTS paired
 #      layouts (the same seeds for every genome; SWAP_SET overrides its keys), in parts of
 #      SWAP_PART layouts, so that a longer swap later adds layouts to a shorter one;
@@ -33,6 +35,7 @@ swap_set=${SWAP_SET:-}
 d_pop=${D_POP:-0}
 d_gen=${D_GEN:-0}
 d_evals=${D_EVALS:-1}
+d_seeded=${D_SEEDED:-0}
 # Debian's python3 (with python3-matplotlib) where it exists, for the figures.
 python=python3
 [ -x /usr/bin/python3 ] && python=/usr/bin/python3
@@ -58,6 +61,16 @@ if [ "$d_pop" -gt 0 ]; then
     stamp "(d) GA: done"
   fi
   genomes+=(d:"$out/iant-ga/mean.yaml")
+fi
+if [ "$d_pop" -gt 0 ] && [ "$d_seeded" = 1 ]; then
+  if [ ! -f "$out/iant-ga-seeded/generations.csv" ] || [ "$(($(wc -l < "$out/iant-ga-seeded/generations.csv") - 1))" -lt "$d_gen" ]; then
+    stamp "(e) GA in worlds/iant.yaml from (a), (b) and (c): population $d_pop, generations $d_gen, evaluations $d_evals: start"
+    $bin evolve --world worlds/iant.yaml --population "$d_pop" --generations "$d_gen" --evaluations "$d_evals" \
+      --seed 1 --threads "$threads" --initial "${genomes[0]#*:}" "${genomes[1]#*:}" "${genomes[2]#*:}" \
+      --out "$out/iant-ga-seeded" --resume
+    stamp "(e) GA: done"
+  fi
+  genomes+=(e:"$out/iant-ga-seeded/mean.yaml")
 fi
 
 # 3. The swap in worlds/iant.yaml: paired layouts (seed 7 for every genome), run in parts of

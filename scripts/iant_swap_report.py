@@ -5,10 +5,11 @@ Usage: iant_swap_report.py OUT [--figures]   (the folder iant_swap.sh wrote)
 
 Prints markdown:
 - the grid's own swap (the prediction): from OUT/grid/tables/swap.csv and swap_all.csv;
-- the swap in worlds/iant.yaml, on the layouts every genome ran: per genome the mean
+- the swap in worlds/iant.yaml, on the layouts (a) to (d) all ran: per genome the mean
   collected per hour with its 95% t-interval, and against (a) the percentage difference,
   the paired difference by layout with its 95% t-interval, the two-sample t-test (pooled
-  variance, as the study reported its swap) and the paired t-test by layout;
+  variance, as the study reported its swap) and the paired t-test by layout; where (e), the
+  seeded GA's genome, ran, a second table of every genome on (e)'s layouts;
 - the rank test: Spearman's rho of each grid's scores with the iAnt world's over the
   genomes (and, where (d)'s per-generation genomes are among them, over the others alone
   and over (d)'s alone),
@@ -125,7 +126,8 @@ def spearman(x, y):
 
 
 NAMES = {"a": "(a) error-free grid", "b": "(b) grid, the lab's measured errors",
-         "c": "(c) grid calibrated from iant.yaml", "d": "(d) evolved in iant.yaml"}
+         "c": "(c) grid calibrated from iant.yaml", "d": "(d) evolved in iant.yaml",
+         "e": "(e) evolved in iant.yaml from (a), (b) and (c)"}
 
 
 def collected(path):
@@ -138,11 +140,11 @@ def collected(path):
     return out
 
 
-def swap_runs(folder):
+def swap_runs(folder, keys="abcd"):
     """Each genome's collected per layout in the swap: its folder's evaluations.csv and those of
     its parts (part-K/, run with evaluate --first-replicate K), by replicate index."""
     runs = {}
-    for k in "abcd":
+    for k in keys:
         tables = [os.path.join(folder, k, "evaluations.csv")] + sorted(
             glob.glob(os.path.join(folder, k, "*", "evaluations.csv")))
         held = {}
@@ -163,12 +165,9 @@ def mean_ci(xs):
     return m, sd, t_quantile_975(n - 1) * sd / math.sqrt(n)
 
 
-def swap_in_iant(out):
-    folder = os.path.join(out, "iant")
-    runs = swap_runs(folder)
-    if "a" not in runs:
-        return "No swap in worlds/iant.yaml yet (OUT/iant/a/evaluations.csv is missing).\n"
-    # Every genome on the layouts all of them ran (the same seeds: paired).
+def swap_table(runs):
+    """The swap's table: each genome in `runs` (with "a") on the layouts all of them ran (the
+    same seeds: paired), against (a)."""
     common = sorted(set.intersection(*(set(r) for r in runs.values())))
     runs = {k: {i: r[i] for i in common} for k, r in runs.items()}
     lines = ["| genome | n | collected per hour (mean ± 95% CI) | sd | vs (a) | paired difference (95% CI) | "
@@ -195,6 +194,20 @@ def swap_in_iant(out):
                      f"{dm:+.1f} ± {dci:.1f} ({100 * (dm - dci) / mb:+.1f}% to {100 * (dm + dci) / mb:+.1f}%) | "
                      f"{t2:.2f} ({dof2}), {p2:.3g} | {tp:.2f} ({dofp}), {pp:.3g} |")
     return "\n".join(lines) + "\n"
+
+
+def swap_in_iant(out):
+    folder = os.path.join(out, "iant")
+    runs = swap_runs(folder)
+    if "a" not in runs:
+        return "No swap in worlds/iant.yaml yet (OUT/iant/a/evaluations.csv is missing).\n"
+    text = swap_table(runs)
+    # (e), a GA in the iAnt world whose first population held the three grid genomes, where it
+    # ran: every genome on (e)'s layouts.
+    more = swap_runs(folder, "abcde")
+    if "e" in more:
+        text += "\nWith (e), on the layouts it ran:\n\n" + swap_table(more)
+    return text
 
 
 def grid_swap(out):

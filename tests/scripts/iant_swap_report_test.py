@@ -70,6 +70,22 @@ class Reading(unittest.TestCase):
             # A failed evaluation (ok 0) is left out; a genome with parts alone is read.
             self.assertEqual(runs, {"a": {0: 10.0, 1: 11.0, 2: 12.0}, "b": {2: 20.0}})
 
+    def test_the_swap_table_pairs_by_layout_and_e_gets_its_own(self):
+        with tempfile.TemporaryDirectory() as d:
+            iant = os.path.join(d, "iant")
+            write_csv(os.path.join(iant, "a", "evaluations.csv"), [(0, 1, 10), (1, 1, 20), (2, 1, 30), (3, 1, 40)])
+            write_csv(os.path.join(iant, "b", "evaluations.csv"), [(0, 1, 11), (1, 1, 22), (2, 1, 31), (3, 1, 42)])
+            write_csv(os.path.join(iant, "e", "part-0", "evaluations.csv"), [(0, 1, 12), (1, 1, 21)])
+            text = report.swap_in_iant(d)
+            main, more = text.split("With (e)")
+            # (b) on all 4 layouts: mean 26.5 against 25, +6.0%; the paired differences 1, 2, 1, 2.
+            self.assertIn("| (b) grid, the lab's measured errors | 4 | 26.5 ", main)
+            self.assertIn("| +6.0% | +1.5 ± ", main)
+            self.assertNotIn("(e)", main)
+            # With (e): every genome on (e)'s 2 layouts.
+            self.assertIn("| (a) error-free grid | 2 | 15.0 ", more)
+            self.assertIn("| (e) evolved in iant.yaml from (a), (b) and (c) | 2 | 16.5 ", more)
+
     def test_rank_test_reports_the_groups_apart(self):
         with tempfile.TemporaryDirectory() as d:
             rank = os.path.join(d, "rank")
