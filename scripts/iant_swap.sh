@@ -51,10 +51,11 @@ if [ ! -f "$out/grid/tables/swap_all.csv" ]; then
 fi
 
 # 2. (d): the GA in the iAnt world.
+# A GA in folder $1 is done when its table holds every generation (mean.yaml is written after each one).
+ga_done() { [ -f "$1/generations.csv" ] && [ "$(($(wc -l < "$1/generations.csv") - 1))" -ge "$d_gen" ]; }
 genomes=(a:"$out/grid/genomes/no-error.yaml" b:"$out/grid/genomes/measured.yaml" c:"$out/grid/genomes/calibrated.yaml")
 if [ "$d_pop" -gt 0 ]; then
-  # Done when its table holds every generation (mean.yaml is written after each one).
-  if [ ! -f "$out/iant-ga/generations.csv" ] || [ "$(($(wc -l < "$out/iant-ga/generations.csv") - 1))" -lt "$d_gen" ]; then
+  if ! ga_done "$out/iant-ga"; then
     stamp "(d) GA in worlds/iant.yaml: population $d_pop, generations $d_gen, evaluations $d_evals: start"
     $bin evolve --world worlds/iant.yaml --population "$d_pop" --generations "$d_gen" --evaluations "$d_evals" \
       --seed 1 --threads "$threads" --out "$out/iant-ga" --resume
@@ -63,7 +64,7 @@ if [ "$d_pop" -gt 0 ]; then
   genomes+=(d:"$out/iant-ga/mean.yaml")
 fi
 if [ "$d_pop" -gt 0 ] && [ "$d_seeded" = 1 ]; then
-  if [ ! -f "$out/iant-ga-seeded/generations.csv" ] || [ "$(($(wc -l < "$out/iant-ga-seeded/generations.csv") - 1))" -lt "$d_gen" ]; then
+  if ! ga_done "$out/iant-ga-seeded"; then
     stamp "(e) GA in worlds/iant.yaml from (a), (b) and (c): population $d_pop, generations $d_gen, evaluations $d_evals: start"
     $bin evolve --world worlds/iant.yaml --population "$d_pop" --generations "$d_gen" --evaluations "$d_evals" \
       --seed 1 --threads "$threads" --initial "${genomes[0]#*:}" "${genomes[1]#*:}" "${genomes[2]#*:}" \

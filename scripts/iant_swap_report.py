@@ -165,10 +165,15 @@ def mean_ci(xs):
     return m, sd, t_quantile_975(n - 1) * sd / math.sqrt(n)
 
 
+def common_layouts(runs):
+    """The layouts every genome in `runs` ran (the same seeds: paired), in order."""
+    return sorted(set.intersection(*(set(r) for r in runs.values())))
+
+
 def swap_table(runs):
     """The swap's table: each genome in `runs` (with "a") on the layouts all of them ran (the
     same seeds: paired), against (a)."""
-    common = sorted(set.intersection(*(set(r) for r in runs.values())))
+    common = common_layouts(runs)
     runs = {k: {i: r[i] for i in common} for k, r in runs.items()}
     lines = ["| genome | n | collected per hour (mean ± 95% CI) | sd | vs (a) | paired difference (95% CI) | "
              "two-sample t (dof), p | paired t (dof), p |",
@@ -298,7 +303,7 @@ def figures(out):
     runs = swap_runs(folder)
     if runs:
         # On the layouts every genome ran: each genome's mean, and its paired difference from (a).
-        common = sorted(set.intersection(*(set(r) for r in runs.values())))
+        common = common_layouts(runs)
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.4), gridspec_kw={"width_ratios": [4, 3]})
         labels = [NAMES[k].split(" ", 1)[1].replace(", ", ",\n").replace(" from ", "\nfrom ").replace(" in ", "\nin ")
                   for k in runs]
@@ -311,20 +316,20 @@ def figures(out):
         if "a" in runs and len(common) > 1:
             base = sum(runs["a"][i] for i in common) / len(common)
             others = [k for k in runs if k != "a"]
+            pct = {}  # each genome's mean paired difference from (a), % of (a)'s mean
             for x, k in enumerate(others):
                 m, _, ci = mean_ci([runs[k][i] - runs["a"][i] for i in common])
-                bx.errorbar([x], [100 * m / base], yerr=[100 * ci / base], fmt="o", capsize=4,
+                pct[k] = 100 * m / base
+                bx.errorbar([x], [pct[k]], yerr=[100 * ci / base], fmt="o", capsize=4,
                             color=f"C{list(runs).index(k)}")
             bx.axhline(0, color="grey", lw=0.8)
             bx.set_xticks(range(len(others)), [labels[list(runs).index(k)] for k in others], fontsize=7)
             bx.set_ylabel("paired difference from (a), % of (a)")
             bx.set_title("Against the error-free grid's genome (95% CI)", fontsize=9)
             if "d" in others:  # (d) lies far below: its own scale would hide the others' intervals
-                lo = min(100 * (sum(runs[k][i] - runs["a"][i] for i in common) / len(common)) / base
-                         for k in others if k != "d")
+                lo = min([pct[k] for k in others if k != "d"], default=0)
                 bx.set_ylim(min(-10, lo - 5), 10)
-                dd = 100 * (sum(runs["d"][i] - runs["a"][i] for i in common) / len(common)) / base
-                bx.annotate(f"(d): {dd:+.1f}%,\noff the scale", xy=(others.index("d"), -9), fontsize=7, ha="center")
+                bx.annotate(f"(d): {pct['d']:+.1f}%,\noff the scale", xy=(others.index("d"), -9), fontsize=7, ha="center")
         fig.tight_layout()
         fig.savefig(os.path.join(out, "swap.png"), dpi=110)
         plt.close(fig)
