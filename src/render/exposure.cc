@@ -143,19 +143,28 @@ PixelBox TagPixels(const SceneState& state, const CameraView& cam, const Twist& 
 }
 
 void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int height, const PixelBox& box,
-                     std::vector<float>& out) {
-  out.assign(static_cast<std::size_t>(width) * height, 0.0f);
+                     const PixelBox& live, std::vector<float>& out) {
+  out.resize(static_cast<std::size_t>(width) * height);
+  const PixelBox made = Clipped(live, width, height);
+  const PixelBox blurred = Clipped(PixelBox{std::max(box.x0, made.x0), std::max(box.y0, made.y0),
+                                            std::min(box.x1, made.x1), std::min(box.y1, made.y1)},
+                                   width, height);
   const int fw = frame.width, fh = frame.height;
   const std::uint8_t* px = frame.pixels.data();
   const int ch = frame.channels;
   const auto at = [&](int x, int y) { return static_cast<float>(px[(static_cast<std::size_t>(y) * fw + x) * ch]); };
+  // The blurred pixels' sums start at 0.
+  for (int j = blurred.y0; j < blurred.y1; ++j) {
+    float* row = out.data() + static_cast<std::size_t>(j) * width;
+    std::fill(row + blurred.x0, row + blurred.x1, 0.0f);
+  }
   for (const Eigen::Matrix3d& H : plan.H) {
-    for (int j = box.y0; j < box.y1; ++j) {
+    for (int j = blurred.y0; j < blurred.y1; ++j) {
       // q = H (i + 0.5, j + 0.5, 1), stepped along the row.
       const Eigen::Vector3d dq = H.col(0);
-      Eigen::Vector3d q = H * Eigen::Vector3d(box.x0 + 0.5, j + 0.5, 1.0);
+      Eigen::Vector3d q = H * Eigen::Vector3d(blurred.x0 + 0.5, j + 0.5, 1.0);
       float* row = out.data() + static_cast<std::size_t>(j) * width;
-      for (int i = box.x0; i < box.x1; ++i, q += dq) {
+      for (int i = blurred.x0; i < blurred.x1; ++i, q += dq) {
         // Bilinear at the rendered frame's continuous coordinates (pixel centres at +0.5),
         // the edge repeated beyond the margin.
         const double x = std::clamp(q.x() / q.z() - 0.5, 0.0, fw - 1.0);
@@ -169,20 +178,49 @@ void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int he
     }
   }
   const float inv = 1.0f / static_cast<float>(plan.H.size());
-  for (int j = 0; j < height; ++j) {
+  for (int j = made.y0; j < made.y1; ++j) {
     float* row = out.data() + static_cast<std::size_t>(j) * width;
-    // Outside the box: the frame's own pixel; inside: the mean of the samples.
+    // Outside the blurred box: the frame's own pixel; inside: the mean of the samples.
     const std::uint8_t* src = px + (static_cast<std::size_t>(j + plan.margin) * fw + plan.margin) * ch;
-    const bool rows_box = j >= box.y0 && j < box.y1;
-    const int a = rows_box ? box.x0 : width, b = rows_box ? box.x1 : width;
-    for (int i = 0; i < a; ++i) row[i] = static_cast<float>(src[static_cast<std::size_t>(i) * ch]);
+    const bool rows_box = j >= blurred.y0 && j < blurred.y1;
+    const int a = rows_box ? blurred.x0 : made.x1, b = rows_box ? blurred.x1 : made.x1;
+    for (int i = made.x0; i < a; ++i) row[i] = static_cast<float>(src[static_cast<std::size_t>(i) * ch]);
     for (int i = a; i < b; ++i) row[i] *= inv;
-    for (int i = b; i < width; ++i) row[i] = static_cast<float>(src[static_cast<std::size_t>(i) * ch]);
+    for (int i = b; i < made.x1; ++i) row[i] = static_cast<float>(src[static_cast<std::size_t>(i) * ch]);
   }
 }
 
+PixelBox BlurReads(const BlurPlan& plan, const PixelBox& box, const PixelBox& live, int framed_width, int framed_height) {
+  const PixelBox all{0, 0, framed_width, framed_height};
+  // The frame's own pixels, margin pixels on.
+  const int m = plan.margin;
+  PixelBox reads = Clipped(PixelBox{live.x0 + m, live.y0 + m, live.x1 + m, live.y1 + m}, framed_width, framed_height);
+  const PixelBox blurred{std::max(box.x0, live.x0), std::max(box.y0, live.y0), std::min(box.x1, live.x1),
+                         std::min(box.y1, live.y1)};
+  if (blurred.empty()) return reads;
+  // A homography keeps a box in front of the camera as a convex quadrilateral, so the
+  // samples of its pixel centres lie within the images of its four corner centres.
+  const double u0 = blurred.x0 + 0.5, u1 = blurred.x1 - 0.5, v0 = blurred.y0 + 0.5, v1 = blurred.y1 - 0.5;
+  double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+  for (const Eigen::Matrix3d& H : plan.H) {
+    for (const Eigen::Vector2d& c : {Eigen::Vector2d(u0, v0), Eigen::Vector2d(u1, v0), Eigen::Vector2d(u0, v1), Eigen::Vector2d(u1, v1)}) {
+      const Eigen::Vector3d q = H * Eigen::Vector3d(c.x(), c.y(), 1.0);
+      if (!(q.z() > 0) || !std::isfinite(q.x() / q.z()) || !std::isfinite(q.y() / q.z())) return all;
+      lo_x = std::min(lo_x, q.x() / q.z() - 0.5), hi_x = std::max(hi_x, q.x() / q.z() - 0.5);
+      lo_y = std::min(lo_y, q.y() / q.z() - 0.5), hi_y = std::max(hi_y, q.y() / q.z() - 0.5);
+    }
+  }
+  // Bilinear reads pixels floor(s) and floor(s) + 1 (the edge clamped): a pixel of slack
+  // either side for the rounding of the corners' images.
+  const auto lo = [](double s) { return static_cast<int>(std::floor(std::max(s, -1e9))) - 1; };
+  const auto hi = [](double s) { return static_cast<int>(std::floor(std::min(s, 1e9))) + 3; };
+  return Union(reads, Clipped(PixelBox{lo(lo_x), lo(lo_y), hi(hi_x), hi(hi_y)}, framed_width, framed_height));
+}
+
+int DefocusReach(double sigma_px) { return sigma_px > 0 ? static_cast<int>(std::ceil(3 * sigma_px)) : 0; }
+
 std::vector<float> DefocusKernel(double sigma_px) {
-  const int r = static_cast<int>(std::ceil(3 * sigma_px));
+  const int r = DefocusReach(sigma_px);
   std::vector<float> k(static_cast<std::size_t>(2 * r + 1));
   float sum = 0;
   for (int d = -r; d <= r; ++d) sum += k[static_cast<std::size_t>(d + r)] = static_cast<float>(std::exp(-0.5 * d * d / (sigma_px * sigma_px)));
@@ -246,17 +284,22 @@ double BrightnessField::Gain(double x_m, double y_m) const {
 }
 
 void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey) {
+  ApplyGain(field, cam, grey, PixelBox{0, 0, cam.K.width, cam.K.height});
+}
+
+void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey, const PixelBox& live) {
   const int w = cam.K.width, h = cam.K.height;
+  const PixelBox box = Clipped(live, w, h);
   double g[4];  // at the corners (0,0), (w,0), (0,h), (w,h)
   const Eigen::Vector2d corners[4] = {{0, 0}, {double(w), 0}, {0, double(h)}, {double(w), double(h)}};
   for (int c = 0; c < 4; ++c) {
     const auto p = PixelToFloor(cam, corners[c]);
     g[c] = p ? field.Gain(p->x(), p->y()) : 1.0;
   }
-  for (int j = 0; j < h; ++j) {
+  for (int j = box.y0; j < box.y1; ++j) {
     const double t = (j + 0.5) / h;
     const double left = g[0] + t * (g[2] - g[0]), right = g[1] + t * (g[3] - g[1]);
-    for (int i = 0; i < w; ++i) {
+    for (int i = box.x0; i < box.x1; ++i) {
       const double s = (i + 0.5) / w;
       grey[static_cast<std::size_t>(j) * w + i] *= static_cast<float>(left + s * (right - left));
     }
@@ -271,25 +314,39 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
                  const ExposureOptions& o, const PixelBox& tag_box, Image& out, std::vector<float>& work) {
   const int w = cam.K.width, h = cam.K.height;
+  const PixelBox all{0, 0, w, h};
+  // The pixels made, and those the defocus reads to make them: the blurred image over
+  // its reach round the tags' pixels among them.
+  const PixelBox live = o.region ? Clipped(*o.region, w, h) : all;
+  if (live.empty()) return;
+  const PixelBox tags_live{std::max(tag_box.x0, live.x0), std::max(tag_box.y0, live.y0), std::min(tag_box.x1, live.x1),
+                           std::min(tag_box.y1, live.y1)};
+  const PixelBox filtered =
+      o.defocus_px > 0 && !tags_live.empty() ? Union(live, Clipped(Grown(tags_live, DefocusReach(o.defocus_px)), w, h)) : live;
   if (o.exposure_s > 0) {
     const BlurPlan plan = PlanBlur(cam, t, o.exposure_s, o.plane_z);
-    renderer.Render(state, WithMargin(cam, plan.margin), out, 1);
-    BlurAlongMotion(out, plan, w, h, tag_box, work);
+    const CameraView framed = WithMargin(cam, plan.margin);
+    renderer.Render(state, framed, out, 1, BlurReads(plan, tag_box, filtered, framed.K.width, framed.K.height));
+    BlurAlongMotion(out, plan, w, h, tag_box, filtered, work);
   } else {
-    renderer.Render(state, cam, out, 1);
-    work.assign(out.pixels.begin(), out.pixels.end());
+    renderer.Render(state, cam, out, 1, filtered);
+    work.resize(static_cast<std::size_t>(w) * h);
+    for (int j = filtered.y0; j < filtered.y1; ++j) {
+      const std::size_t row = static_cast<std::size_t>(j) * w;
+      std::copy(out.pixels.begin() + static_cast<std::ptrdiff_t>(row + filtered.x0),
+                out.pixels.begin() + static_cast<std::ptrdiff_t>(row + filtered.x1), work.begin() + static_cast<std::ptrdiff_t>(row + filtered.x0));
+    }
   }
   if (o.defocus_px > 0) {
     // Over the tags' pixels only: defocus shows in a decode only where a tag's black
     // lies beyond its white margin (0.5 cm, 7 px at 0.2 m) and 2 px, past 2 sd of a
     // 4.5 px spread (under 3% of the contrast is lost there).
     std::vector<float> scratch;
-    Defocus(work, w, h, o.defocus_px, tag_box, scratch);
+    Defocus(work, w, h, o.defocus_px, tags_live, scratch);
   }
-  if (o.light) ApplyGain(*o.light, cam, work);
+  if (o.light) ApplyGain(*o.light, cam, work, live);
   if (out.width != w || out.height != h || out.channels != 1) out = Image(w, h, 1);
-  AddNoiseAndRound(work, w, o.noise_sigma, o.shot_sigma, o.noise_seed, o.noise_region.value_or(PixelBox{0, 0, w, h}),
-                   out.pixels.data());
+  AddNoiseAndRound(work, w, o.noise_sigma, o.shot_sigma, o.noise_seed, live, out.pixels.data());
 }
 
 namespace {
@@ -328,28 +385,19 @@ void AddNoiseAndRound(const std::vector<float>& work, int width, double noise_si
                       std::uint64_t seed, const PixelBox& region, std::uint8_t* out) {
   const double read2 = noise_sigma * noise_sigma, shot2 = shot_sigma * shot_sigma / 255.0;
   const bool noisy = read2 > 0 || shot2 > 0;
-  const std::size_t n = work.size();
-  const std::size_t rows = width > 0 ? n / static_cast<std::size_t>(width) : 0;
-  const int y0 = std::clamp(region.y0, 0, static_cast<int>(rows)), y1 = std::clamp(region.y1, y0, static_cast<int>(rows));
-  const int x0 = std::clamp(region.x0, 0, width), x1 = std::clamp(region.x1, x0, width);
-  const auto plain = [&](std::size_t a, std::size_t b) {
-    for (std::size_t p = a; p < b; ++p) out[p] = RoundToGrey(work[p]);
-  };
-  if (!noisy || region.empty()) {
-    plain(0, n);
-    return;
-  }
-  plain(0, static_cast<std::size_t>(y0) * width);
-  for (int j = y0; j < y1; ++j) {
+  const int rows = width > 0 ? static_cast<int>(work.size() / static_cast<std::size_t>(width)) : 0;
+  const PixelBox box = Clipped(region, width, rows);
+  for (int j = box.y0; j < box.y1; ++j) {
     const std::size_t row = static_cast<std::size_t>(j) * width;
-    plain(row, row + x0);
-    for (std::size_t p = row + x0; p < row + x1; ++p) {
+    if (!noisy) {
+      for (std::size_t p = row + box.x0; p < row + box.x1; ++p) out[p] = RoundToGrey(work[p]);
+      continue;
+    }
+    for (std::size_t p = row + box.x0; p < row + box.x1; ++p) {
       const double v = work[p];
       out[p] = RoundToGrey(v + PixelNormal(seed, p) * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0)));
     }
-    plain(row + x1, row + width);
   }
-  plain(static_cast<std::size_t>(y1) * width, n);
 }
 
 }  // namespace formica::render

@@ -60,18 +60,19 @@ struct BlurPlan {
 BlurPlan PlanBlur(const CameraView& cam, const Twist& t, double exposure_s, double plane_z, int max_samples = 64,
                   int max_margin = 160);
 
-/// Pixels [x0, x1) x [y0, y1) of an image.
-struct PixelBox {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool empty() const { return x1 <= x0 || y1 <= y0; }
-};
-
 /// Motion blur by filtering: out(p) = the mean over the plan's samples of `frame` (grey,
 /// rendered with the plan's margin) at H_k p, bilinear, for p in `box`; elsewhere the
-/// frame's own pixel. `out` is the camera's size (frame's size less the margins), in
-/// grey levels (not rounded).
+/// frame's own pixel. Only the pixels of `live` are made (the rest of `out` is left as it
+/// was). `out` is the camera's size (frame's size less the margins), in grey levels (not
+/// rounded).
 void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int height, const PixelBox& box,
-                     std::vector<float>& out);
+                     const PixelBox& live, std::vector<float>& out);
+
+/// The pixels of the rendered frame (with the plan's margin, `framed_width` x
+/// `framed_height`) that BlurAlongMotion reads to make `live` with the blur over `box`
+/// (the bilinear samples' neighbours and a pixel of slack; the whole frame where a
+/// sample's homography does not keep the box in front of the camera).
+PixelBox BlurReads(const BlurPlan& plan, const PixelBox& box, const PixelBox& live, int framed_width, int framed_height);
 
 /// The pixels of `cam`'s image that any tag of `state` (boxes of side `tag_size_m`) covers
 /// at some instant of the plan's exposure, grown by 2 px and clipped to the image: the
@@ -97,12 +98,16 @@ class BrightnessField {
 
 /// Multiplies `grey` (width x height) by the field's gain at the floor point each pixel
 /// sees, bilinear between the gains at the image's four corners' floor points (the
-/// field's length scale is far above the camera's footprint).
+/// field's length scale is far above the camera's footprint), at the pixels of `live`
+/// (default: all).
 void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey);
+void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<float>& grey, const PixelBox& live);
 
-/// The defocus filter's taps: exp(-d^2 / 2 sigma_px^2) for d = -r..r, r = ceil(3 sigma_px),
-/// summed in float and divided by their sum (entry d + r is tap d).
+/// The defocus filter's taps: exp(-d^2 / 2 sigma_px^2) for d = -r..r, r = ceil(3 sigma_px)
+/// (DefocusReach), summed in float and divided by their sum (entry d + r is tap d).
 std::vector<float> DefocusKernel(double sigma_px);
+/// How far (pixels) the defocus filter reads from a pixel: ceil(3 sigma_px), 0 when off.
+int DefocusReach(double sigma_px);
 
 /// Defocus by filtering: a separable Gaussian point spread of sd `sigma_px` applied to
 /// `grey` (width x height) at the pixels of `box` (neighbours read from the whole image,
@@ -122,13 +127,17 @@ struct ExposureOptions {
   double defocus_px = 0;    ///< sd of the lens's Gaussian point spread on the floor's image (defocus), px
   const BrightnessField* light = nullptr;
   std::uint64_t noise_seed = 0;             ///< the frame's noise (PixelNormal)
-  std::optional<PixelBox> noise_region;     ///< where noise is added (none: the whole image)
+  /// The pixels made (none: the whole image). Each gets the value the whole image's pass
+  /// gives it; only what they read is rendered and filtered, and the rest of `out` is
+  /// unspecified.
+  std::optional<PixelBox> region;
 };
 
 /// One exposed grey frame of `state` from `cam` moving with twist `t`: rendered (with the
-/// blur's margin), blurred along the motion where tags lie (TagPixels), defocused there, multiplied by the brightness field, noise
-/// added (AddNoiseAndRound, over options.noise_region), rounded to 0..255 into `out`.
-/// `work` is scratch space kept between frames.
+/// blur's margin), blurred along the motion where tags lie (TagPixels), defocused there,
+/// multiplied by the brightness field, noise added and rounded to 0..255 into `out`
+/// (AddNoiseAndRound), at the pixels of options.region. `work` is scratch space kept
+/// between frames.
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
                  const ExposureOptions& options, Image& out, std::vector<float>& work);
 /// The same with the tags' pixels already found (`tag_box` = TagPixels(state, cam, t,
@@ -145,8 +154,8 @@ double PixelNormal(std::uint64_t seed, std::uint64_t p);
 
 /// The sensor's noise and quantisation: out[p] = RoundToGrey(v + PixelNormal(seed, p)
 /// sqrt(noise_sigma^2 + shot_sigma^2 clamp(v, 0, 255) / 255)) for v = work[p] (an image
-/// `width` pixels wide) at the pixels of `region`, RoundToGrey(v) elsewhere and everywhere
-/// when both sigmas are 0.
+/// `width` pixels wide) at the pixels of `region` (RoundToGrey(v) when both sigmas are
+/// 0); the other pixels of `out` are left as they were.
 void AddNoiseAndRound(const std::vector<float>& work, int width, double noise_sigma, double shot_sigma,
                       std::uint64_t seed, const PixelBox& region, std::uint8_t* out);
 

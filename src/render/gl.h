@@ -33,7 +33,7 @@ namespace formica::render {
   X(RenderbufferStorage) X(RenderbufferStorageMultisample) X(DeleteRenderbuffers)            \
   X(BlitFramebuffer) X(Viewport) X(ClearColor) X(Clear) X(Enable) X(Disable) X(CullFace)     \
   X(DepthFunc) X(DrawElements) X(DrawElementsInstanced) X(ReadPixels) X(PixelStorei)         \
-  X(Finish) X(GetError) X(GetString) X(ReadBuffer) X(PolygonOffset) X(DepthMask)
+  X(Finish) X(GetError) X(GetString) X(ReadBuffer) X(PolygonOffset) X(DepthMask) X(Scissor)
 
 /// The GL functions of one context.
 struct GlFunctions {

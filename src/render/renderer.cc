@@ -360,6 +360,11 @@ Image Renderer::Render(const SceneState& state, const CameraView& camera, int ch
 }
 
 void Renderer::Render(const SceneState& state, const CameraView& camera, Image& out, int channels) {
+  Render(state, camera, out, channels, PixelBox{0, 0, camera.K.width, camera.K.height});
+}
+
+void Renderer::Render(const SceneState& state, const CameraView& camera, Image& out, int channels,
+                      const PixelBox& region) {
   Impl& r = *impl_;
   const GlFunctions& gl = r.gl;
   if (std::this_thread::get_id() != r.thread) throw std::logic_error("a Renderer is used on another thread than its own");
@@ -368,6 +373,10 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
   if (w < 1 || h < 1 || w > 16384 || h > 16384) throw std::invalid_argument("image size out of range");
   r.context.MakeCurrent();
   stats_ = FrameStats{};
+  if (out.width != w || out.height != h || out.channels != channels) out = Image(w, h, channels);
+  const PixelBox box = Clipped(region, w, h);
+  if (box.empty()) return;
+  const bool whole = box == PixelBox{0, 0, w, h};
 
   // The frame buffer for this size (kept for the next frame of the same size).
   const int samples = r.options.samples;
@@ -399,6 +408,15 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
   }
   gl.BindFramebuffer(GL_FRAMEBUFFER, t.fbo);
   gl.Viewport(0, 0, w, h);
+  // A region is drawn through the scissor (GL's rows count from the bottom): the clear
+  // and every fragment outside it are skipped, those inside are rasterised as in the
+  // whole frame.
+  if (whole) {
+    gl.Disable(GL_SCISSOR_TEST);
+  } else {
+    gl.Enable(GL_SCISSOR_TEST);
+    gl.Scissor(box.x0, h - box.y1, box.x1 - box.x0, box.y1 - box.y0);
+  }
   const Eigen::Vector3f& bg = r.scene.background_rgb;
   gl.ClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -546,26 +564,27 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
   } else {
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo);
   }
-  r.rgba.resize(static_cast<std::size_t>(w) * h * 4);
+  const int bw = box.x1 - box.x0, bh = box.y1 - box.y0;
+  r.rgba.resize(static_cast<std::size_t>(bw) * bh * 4);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba.data());
+  gl.ReadPixels(box.x0, h - box.y1, bw, bh, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba.data());
+  if (!whole) gl.Disable(GL_SCISSOR_TEST);
   CheckGl(gl, "rendering a frame");
 
-  if (out.width != w || out.height != h || out.channels != channels) out = Image(w, h, channels);
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* src = r.rgba.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
-    std::uint8_t* dst = out.row(y);
+  for (int y = box.y0; y < box.y1; ++y) {
+    const std::uint8_t* src = r.rgba.data() + static_cast<std::size_t>(box.y1 - 1 - y) * bw * 4;
+    std::uint8_t* dst = out.row(y) + static_cast<std::size_t>(box.x0) * channels;
     if (channels == 4) {
-      std::memcpy(dst, src, static_cast<std::size_t>(w) * 4);
+      std::memcpy(dst, src, static_cast<std::size_t>(bw) * 4);
     } else if (channels == 3) {
-      for (int x = 0; x < w; ++x) {
+      for (int x = 0; x < bw; ++x) {
         dst[3 * x] = src[4 * x];
         dst[3 * x + 1] = src[4 * x + 1];
         dst[3 * x + 2] = src[4 * x + 2];
       }
     } else {
       // Luma (ITU-R BT.601 weights in 8-bit fixed point), as a grey camera would see.
-      for (int x = 0; x < w; ++x) {
+      for (int x = 0; x < bw; ++x) {
         dst[x] = static_cast<std::uint8_t>((77 * src[4 * x] + 150 * src[4 * x + 1] + 29 * src[4 * x + 2] + 128) >> 8);
       }
     }

@@ -36,6 +36,11 @@ class Renderer {
   /// Renders `state` seen by `camera` into `out` (resized to the camera's image;
   /// `channels` 1 = grey (luma), 3 = RGB, 4 = RGBA). Row 0 is the top.
   void Render(const SceneState& state, const CameraView& camera, Image& out, int channels = 3);
+  /// The same, drawing and reading back only the pixels of `region` (clipped to the
+  /// image) through the scissor test, which leaves each of them the value the whole
+  /// frame gives it; `out` (resized to the camera's image) keeps whatever its other
+  /// pixels held. An empty region draws nothing.
+  void Render(const SceneState& state, const CameraView& camera, Image& out, int channels, const PixelBox& region);
   Image Render(const SceneState& state, const CameraView& camera, int channels = 3);
 
   const FrameStats& last_frame() const { return stats_; }

@@ -358,9 +358,74 @@ TEST(CameraNoise, RoundToGreyIsClampedLround) {
   EXPECT_EQ(RoundToGrey(std::nan("")), 0);
 }
 
+// Tests that the exposure pass over a region (what a gated camera decodes) gives each of
+// its pixels the whole image's value bit for bit, with every mechanism on (blur at rest, driving, turning in place; defocus; brightness
+// field; shot and read noise) and regions inside, across and along the image's edges; and
+// that a region of the scissored render is the whole render's there.
+TEST(CameraExposure, ARegionIsTheWholeImagesPassThere) {
+  REQUIRE_OFFSCREEN();
+  const SceneDesc scene = Scene();
+  Renderer renderer(scene);
+  SceneState state;
+  // A pile: tags overlapping the image's edges and each other's margins.
+  const double spots[][3] = {{0.0, 0.0, 0.3}, {0.06, 0.03, 1.1}, {-0.09, -0.05, 2.0}, {0.11, -0.08, 0.7}, {-0.12, 0.09, 2.9}};
+  for (int k = 0; k < 5; ++k) state.tags.push_back({FloorPose(spots[k][0], spots[k][1], spots[k][2]), 40 + k});
+  const BrightnessField light(0.2, 2.0, 1);
+  const Twist motions[] = {Twist{}, Drive(0, 0, 0.24, 0.163, 0), Drive(0, 0, 0.24, 0, 2.0)};
+  const PixelBox regions[] = {{100, 80, 220, 200}, {0, 0, 90, 288}, {300, 250, kW, kH}, {0, 0, kW, kH}, {170, 0, 171, 1}};
+  for (const Twist& t : motions) {
+    for (const double exposure_s : {0.0, 0.002, 0.03}) {
+      const CameraView cam = Down(0.01, -0.02, 0.4);
+      ExposureOptions o;
+      o.exposure_s = exposure_s;
+      o.plane_z = kThick;
+      o.tag_size_m = kTag;
+      o.defocus_px = 4.53;
+      o.light = &light;
+      o.noise_sigma = 2;
+      o.shot_sigma = 6;
+      o.noise_seed = 17;
+      const PixelBox tags = TagPixels(state, cam, t, exposure_s, kTag);
+      ASSERT_FALSE(tags.empty());
+      Image whole;
+      std::vector<float> work;
+      ExposeFrame(renderer, state, cam, t, o, tags, whole, work);
+      for (const PixelBox& region : regions) {
+        SCOPED_TRACE(testing::Message() << exposure_s << " s, region " << region.x0 << " " << region.y0 << " " << region.x1
+                                        << " " << region.y1);
+        Image part;
+        std::vector<float> part_work;
+        o.region = region;
+        ExposeFrame(renderer, state, cam, t, o, tags, part, part_work);
+        o.region.reset();
+        ASSERT_EQ(part.width, kW);
+        ASSERT_EQ(part.height, kH);
+        int wrong = 0;
+        for (int y = region.y0; y < region.y1; ++y) {
+          for (int x = region.x0; x < region.x1; ++x) wrong += part.at(x, y) != whole.at(x, y);
+        }
+        EXPECT_EQ(wrong, 0);
+      }
+    }
+  }
+  const CameraView cam = Down(0.02, 0.01, 1.0);
+  const Image full = renderer.Render(state, cam, 3);
+  for (const PixelBox& region : regions) {
+    Image part(kW, kH, 3);
+    renderer.Render(state, cam, part, 3, region);
+    int wrong = 0;
+    for (int y = region.y0; y < region.y1; ++y) {
+      for (int x = region.x0; x < region.x1; ++x) {
+        for (int c = 0; c < 3; ++c) wrong += part.at(x, y, c) != full.at(x, y, c);
+      }
+    }
+    EXPECT_EQ(wrong, 0) << region.x0 << " " << region.y0;
+  }
+}
+
 // Tests that the noise pass is the per-pixel rule (RoundToGrey(v + PixelNormal(seed, p)
-// sd(v))) inside its region and rounding alone outside, that a region's pixels get the
-// whole image's values, and that the draws are standard normals: mean within 4 standard
+// sd(v))) inside its region and leaves every pixel outside it alone, that a region's
+// pixels get the whole image's values, and that the draws are standard normals: mean within 4 standard
 // errors of 0 and sd within 1% of 1 over 400,000 pixels (its standard error is 0.11%),
 // no correlation between neighbours (|r| < 0.01, 6 standard errors), and another seed's
 // draws unrelated (|r| < 0.01).
@@ -372,7 +437,7 @@ TEST(CameraNoise, EachPixelsNoiseIsItsOwnAndStandardNormal) {
   const PixelBox all{0, 0, w, h}, part{13, 7, 61, 40};
   for (const auto& [read, shot] : {std::pair{2.0, 6.0}, std::pair{0.0, 6.0}, std::pair{3.0, 0.0}, std::pair{0.0, 0.0}}) {
     SCOPED_TRACE(testing::Message() << read << " " << shot);
-    std::vector<std::uint8_t> whole(work.size()), some(work.size()), ref(work.size());
+    std::vector<std::uint8_t> whole(work.size()), some(work.size(), 77), ref(work.size());
     AddNoiseAndRound(work, w, read, shot, 99, all, whole.data());
     AddNoiseAndRound(work, w, read, shot, 99, part, some.data());
     const double read2 = read * read, shot2 = shot * shot / 255.0;
@@ -383,7 +448,7 @@ TEST(CameraNoise, EachPixelsNoiseIsItsOwnAndStandardNormal) {
         if (read2 > 0 || shot2 > 0) v += PixelNormal(99, p) * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0));
         ref[p] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
         const bool inside = i >= part.x0 && i < part.x1 && j >= part.y0 && j < part.y1;
-        EXPECT_EQ(some[p], inside ? ref[p] : RoundToGrey(work[p])) << i << " " << j;
+        EXPECT_EQ(some[p], inside ? ref[p] : 77) << i << " " << j;
       }
     }
     EXPECT_EQ(whole, ref);

@@ -30,6 +30,12 @@ CameraDetector::CameraDetector(const PhysicsSpec& spec, const RobotPlan& plan, c
                                PhysicsMetrics& metrics)
     : spec_(spec), plan_(plan), world_(world), view_(view), metrics_(metrics) {
   camera_every_ = static_cast<int>(std::lround(spec_.control_rate_hz / spec_.camera_rate_hz));
+  // With gating, a noisy frame's decoder is shown the tags' pixels and its context only
+  // (the floor's noise elsewhere is most of its work and holds no tag). A noise-free
+  // floor is flat, which the threshold already skips, and the grey mask's own edge
+  // would cost more than it saves (paper-physics-camera: 0.46 s against 0.39 s of
+  // decoding per evaluation).
+  masked_decode_ = spec_.camera_gating && (spec_.camera_noise_sigma > 0 || spec_.camera_shot_sigma > 0);
   image_seed_ = DeriveSeed(behaviour_seed, StreamTag::kImage);
   renderer_ = std::make_unique<render::Renderer>(scene);
   vision::DetectorOptions options;
@@ -83,7 +89,7 @@ void CameraDetector::Expose(int i, long period, const render::CameraView& cam, c
   o.defocus_px = spec_.camera_defocus_px;
   o.light = light_.get();
   o.noise_seed = NoiseSeed(i, period);
-  o.noise_region = NoiseRegion(cam, tag_box);
+  o.region = DecodedRegion(cam, tag_box);
   render::ExposeFrame(*renderer_, state, cam, twist, o, tag_box, frame_, grey_);
 }
 
@@ -93,12 +99,12 @@ std::uint64_t CameraDetector::NoiseSeed(int i, long period) const {
   return DeriveSeed(DeriveSeed(image_seed_, static_cast<std::uint64_t>(i)), static_cast<std::uint64_t>(period));
 }
 
-std::optional<render::PixelBox> CameraDetector::NoiseRegion(const render::CameraView& cam,
-                                                            const render::PixelBox& tag_box) const {
+std::optional<render::PixelBox> CameraDetector::DecodedRegion(const render::CameraView& cam,
+                                                              const render::PixelBox& tag_box) const {
   // With gating, only the pixels the decoder will read (the tags' and their context,
-  // below) get noise: each pixel's draw is its own, so they get the values a whole
-  // image's pass would.
-  if (!spec_.camera_gating) return std::nullopt;
+  // below) are rendered, filtered and given noise: each pixel's value and noise draw are
+  // its own, so they get the values a whole image's pass would.
+  if (!masked_decode_) return std::nullopt;
   const auto [x0, y0, x1, y1] = tag_detector_->ContextOf({tag_box.x0, tag_box.y0, tag_box.x1, tag_box.y1}, cam.K.width,
                                                          cam.K.height);
   return render::PixelBox{x0, y0, x1, y1};
@@ -145,29 +151,24 @@ void CameraDetector::TakeFrame(int i, long period) {
   }
   const bool exposed =
       spec_.camera_exposure_s > 0 || light_ || spec_.camera_shot_sigma > 0 || spec_.camera_defocus_px > 0;
+  const render::PixelBox decoded =
+      DecodedRegion(cam, tag_box).value_or(render::PixelBox{0, 0, cam.K.width, cam.K.height});
   if (exposed) {
     Expose(i, period, cam, state, twist, tag_box);
   } else {
-    renderer_->Render(state, cam, frame_, 1);
+    renderer_->Render(state, cam, frame_, 1, decoded);
   }
   ++metrics_.frames_rendered;
   if (!exposed && spec_.camera_noise_sigma > 0) {
     grey_.assign(frame_.pixels.begin(), frame_.pixels.end());
-    render::AddNoiseAndRound(grey_, frame_.width, spec_.camera_noise_sigma, 0.0, NoiseSeed(i, period),
-                             NoiseRegion(cam, tag_box).value_or(render::PixelBox{0, 0, frame_.width, frame_.height}),
+    render::AddNoiseAndRound(grey_, frame_.width, spec_.camera_noise_sigma, 0.0, NoiseSeed(i, period), decoded,
                              frame_.pixels.data());
   }
   const auto t1 = timing ? Clock::now() : Clock::time_point{};
   const vision::PinholeIntrinsics K{cam.K.fx(), cam.K.fx(), cam.K.cx(), cam.K.cy()};
-  // With gating, a noisy frame's decoder is shown the tags' pixels and its context only
-  // (the floor's noise elsewhere is most of its work and holds no tag). A noise-free
-  // floor is flat, which the threshold already skips, and the grey mask's own edge
-  // would cost more than it saves (paper-physics-camera: 0.46 s against 0.39 s of
-  // decoding per evaluation).
-  const bool noisy = spec_.camera_noise_sigma > 0 || spec_.camera_shot_sigma > 0;
   // The tag's black square is 8 of its image's 10 cells across (tag36h11).
   const std::vector<vision::Detection> found =
-      spec_.camera_gating && noisy
+      masked_decode_
           ? tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m,
                                   {tag_box.x0, tag_box.y0, tag_box.x1, tag_box.y1})
           : tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m);

@@ -48,8 +48,8 @@ class CameraDetector final : public ResourceDetector {
                  PhysicsMetrics& metrics);
   ~CameraDetector() override;
 
-  /// The last image taken (empty before the first frame), after the exposure pass (with
-  /// gating, its noise only where the decoder looked: NoiseRegion).
+  /// The last image taken (empty before the first frame), after the exposure pass; with
+  /// gating, only the pixels the decoder read (DecodedRegion) are this frame's.
   const render::Image& last_frame() const { return frame_; }
   /// Adds render and decode times to `times` (nullptr: not timed).
   void set_timing(PhaseTimes* times) { times_ = times; }
@@ -71,9 +71,9 @@ class CameraDetector final : public ResourceDetector {
               const render::Twist& twist, const render::PixelBox& tag_box);
   /// Robot i's frame `period`'s noise seed (render::PixelNormal).
   std::uint64_t NoiseSeed(int i, long period) const;
-  /// The pixels that get noise: with gating, `tag_box` grown by the decoder's context;
-  /// without, the whole image (none).
-  std::optional<render::PixelBox> NoiseRegion(const render::CameraView& cam, const render::PixelBox& tag_box) const;
+  /// The pixels the decoder reads, and so the only ones made: with a masked decode,
+  /// `tag_box` grown by the decoder's context; otherwise the whole image (none).
+  std::optional<render::PixelBox> DecodedRegion(const render::CameraView& cam, const render::PixelBox& tag_box) const;
 
   const PhysicsSpec& spec_;
   const RobotPlan& plan_;
@@ -86,6 +86,7 @@ class CameraDetector final : public ResourceDetector {
   std::vector<float> grey_;                         // the exposure pass's working image
   render::Image frame_;
   int camera_every_ = 1;          // control periods per camera frame
+  bool masked_decode_ = false;    // the decoder reads only DecodedRegion (gating, a noisy image)
   std::uint64_t image_seed_ = 0;  // image noise: one stream per robot and frame
   PhaseTimes* times_ = nullptr;
   std::vector<int> decoded_;        // this frame's decoded, usable tags
