@@ -3,7 +3,8 @@
 # replicates (layouts and behaviour seeds) of worlds/paper-physics.yaml in the reference
 # (robots on the floor's box at 60 Hz, 10 solver iterations) and in each configuration named,
 # then per-seed paired differences of resources collected and the emergent errors with
-# 95% intervals, and the CPU per evaluation of each.
+# 95% intervals, and the CPU per evaluation of each. The reference is named key by key,
+# so that a world whose file chooses another profile is held against it all the same.
 #
 #   bench/physics_fidelity.sh [REPLICATES] [DURATION_S]      (default 30 and 1800)
 # Environment: FORMICA_BIN (default build/bin/formica), THREADS (default 2),
@@ -19,9 +20,9 @@ bin=${FORMICA_BIN:-build/bin/formica}
 threads=${THREADS:-2}
 out=${OUT:-/tmp/formica-fidelity}
 world=${WORLD:-worlds/paper-physics.yaml}
-ref="physics.robot_floor=box,physics.time_step_s=0.016666666666666666,physics.solver_iterations=10"
+ref="physics.profile=reference,physics.wheels=hinged,physics.robot_floor=box,physics.time_step_s=0.016666666666666666,physics.solver_iterations=10"
 surface="physics.wheels=surface,physics.robot_floor=plane"
-configs=${CONFIGS:-"plane=physics.robot_floor=plane fast=$surface,physics.time_step_s=0.03333333333333333 fast20=$surface,physics.time_step_s=0.05,physics.contact_erp=0.8"}
+configs=${CONFIGS:-"plane=physics.profile=reference,physics.robot_floor=plane fast=physics.profile=fast fast20=$surface,physics.time_step_s=0.05,physics.contact_erp=0.8"}
 mkdir -p "$out"
 run() {  # NAME SETS
   local name=$1 sets=$2 args=()

@@ -27,8 +27,8 @@ errors:                          # nothing injected
   positional_sigma_cells: 0
   detection_miss_rate: 0
 physics:
-  time_step_s: 0.016666666666666666   # 60 Hz
-  solver_iterations: 10
+  profile: reference             # hinged wheels on the floor's box at 60 Hz: the camera's and the motion's fits were
+                                 # made on it (docs/iant-world.md); physics.profile: fast is not yet refitted
   nest_radius_m: 0.25
   floor_friction: 1.0
   tag: {size_m: 0.05, thickness_m: 0.005, mass_kg: 0.01}   # choice: tag size not recorded (black square 4 cm)

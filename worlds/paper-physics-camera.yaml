@@ -26,8 +26,8 @@ errors:                          # injected errors (docs/model.md §3), on top o
   positional_sigma_cells: 0
   detection_miss_rate: 0
 physics:
-  time_step_s: 0.016666666666666666   # 60 Hz
-  solver_iterations: 10
+  profile: fast                  # surface wheels on the plane at 30 Hz, 4-5x the reference's speed; its paired
+                                 # fidelity: docs/physics-world.md "Speed" (--set physics.profile=reference: the reference)
   nest_radius_m: 0.25
   floor_friction: 1.0
   tag: {size_m: 0.05, thickness_m: 0.005, mass_kg: 0.01}

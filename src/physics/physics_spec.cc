@@ -119,6 +119,7 @@ std::vector<KeyDoc> PhysicsKeys() {
   for (KeyDoc& k : docs) {
     if (k.name == "robot.search_step_m") k.fallback = "the cell size";
   }
+  docs.push_back({"physics.profile", "string", "", "reference", "the simulation's defaults: reference (physics.wheels: hinged, physics.robot_floor: box, physics.time_step_s: 1/60) or fast (surface, plane, 1/30: 4-5x faster, paired fidelity in docs/physics-world.md); keys given beside it override it"});
   docs.push_back({"physics.solver_iterations", "integer", "", "10", "sequential-impulse solver iterations"});
   docs.push_back({"physics.wheels", "string", "", "hinged", "hinged: each driven wheel a rigid body on a motorised hinge (the reference); surface: the wheels are part of the chassis' rigid body and each wheel's floor contact drives it at the wheel's surface speed, slipping beyond its friction"});
   docs.push_back({"physics.robot_floor", "string", "", "box", "what the robots' wheels and casters meet: box (the floor's box, the reference) or plane (a plane at the box's top, a cheaper contact; tags keep the box)"});
@@ -133,6 +134,7 @@ std::vector<KeyDoc> PhysicsKeys() {
   docs.push_back({"robot.sweep.steps", "integer", "", "0", "the neighbour count's sweep: this many turns of robot.sweep.step_deg, the detector looking at each stop (0: one continuous turn)"});
   docs.push_back({"sensing.detector", "string", "", "footprint", "footprint: a tag whose centre lies in the camera's ground footprint is seen; camera: the rendered image goes through the tag detector and only a decoded tag is seen"});
   docs.push_back({"sensing.camera.gating", "boolean", "", "true", "skip rendering and detection of frames in which no tag can be in view (results are identical)"});
+  docs.push_back({"sensing.camera.whole_tags", "boolean", "", "false", "decode a tag only when its black square lies wholly inside the image: frames with no such tag are skipped and the decoder reads only those tags' pixels (false: a decode of a tag the image's edge cuts counts too, the reference)"});
   docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest), dead_reckoning (commanded speed x drive time along the compass, no encoders) or perfect"});
   docs.push_back({"sensing.nest_fix.method", "string", "", "beacon", "how the estimate is reset at the nest: beacon (the true position) or light_range (the nest light's bearing by the compass and an ultrasonic range)"});
   docs.push_back({"sensing.camera.width", "integer", "px", "160", "down camera image width"});
@@ -165,7 +167,7 @@ void CheckRates(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& probl
     const ConfigNode& at = control ? *control : step ? *step : root;
     problems.Add(ConfigError(at.Location(), control ? "robot.control_rate_hz" : "physics.time_step_s",
                              "the control period of " + control_text + " must be a whole number of physics.time_step_s (" +
-                                 Fmt(s.time_step_s) + " s" + (step ? "" : ", the default") + ") steps (got " + Fmt(steps) + ")"));
+                                 Fmt(s.time_step_s) + " s" + (step ? "" : s.profile == PhysicsProfile::kFast ? ", physics.profile fast's" : ", the default") + ") steps (got " + Fmt(steps) + ")"));
   }
   if (s.detector == Detector::kCamera && !whole(s.control_rate_hz / s.camera_rate_hz)) {
     const ConfigNode& at = camera ? *camera : control ? *control : root;
@@ -279,6 +281,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
       sections[i]->RequireMap();
       std::vector<std::string> allowed = keys_of(names[i], "");
       if (i == 0) {
+        allowed.push_back("profile");
         allowed.push_back("solver_iterations");
         allowed.push_back("robot_floor");
         allowed.push_back("wheels");
@@ -310,6 +313,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
             sub_allowed.push_back("width");
             sub_allowed.push_back("height");
             sub_allowed.push_back("gating");
+            sub_allowed.push_back("whole_tags");
             sub_allowed.push_back("light_seed");
           }
           if (i == 2 && key == "nest_fix") sub_allowed.push_back("method");
@@ -317,6 +321,21 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
         });
       }
     });
+  }
+
+  // The profile first: the keys below override its defaults.
+  if (sections[0] && sections[0]->IsMap()) {
+    attempt([&] {
+      if (auto n = sections[0]->Find("profile")) {
+        ReadChoice(*n, "profile", {std::pair{"reference", PhysicsProfile::kReference}, std::pair{"fast", PhysicsProfile::kFast}},
+                   s.profile);
+      }
+    });
+  }
+  if (s.profile == PhysicsProfile::kFast) {
+    s.wheels = WheelModel::kSurface;
+    s.robot_floor = RobotFloor::kPlane;
+    s.time_step_s = 1.0 / 30.0;
   }
 
   // Numbers, each range-checked.
@@ -428,6 +447,9 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
       if (!cam || !cam->IsMap()) return;
       attempt([&] {
         if (auto n = cam->Find("gating")) s.camera_gating = n->AsBool();
+      });
+      attempt([&] {
+        if (auto n = cam->Find("whole_tags")) s.camera_whole_tags = n->AsBool();
       });
       attempt([&] {
         if (auto n = cam->Find("light_seed")) {

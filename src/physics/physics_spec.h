@@ -43,6 +43,10 @@ enum class RobotFloor { kBox, kPlane };
 /// driving the chassis at the wheel's surface speed and slipping beyond its friction
 /// (physics.wheels: surface; docs/physics-world.md "Speed").
 enum class WheelModel { kHinged, kSurface };
+/// A named set of the simulation's defaults (physics.profile): the reference (hinged
+/// wheels on the floor's box at 60 Hz) or the fast one (surface wheels on the plane at
+/// 30 Hz; docs/physics-world.md "Speed"). Keys given beside it override its values.
+enum class PhysicsProfile { kReference, kFast };
 
 struct TagSpec {
   double size_m = 0.05;       ///< side of the square tag
@@ -54,6 +58,7 @@ struct TagSpec {
 
 struct PhysicsSpec {
   // Simulation.
+  PhysicsProfile profile = PhysicsProfile::kReference;
   double time_step_s = 1.0 / 60.0;
   int solver_iterations = 10;
   RobotFloor robot_floor = RobotFloor::kBox;
@@ -107,6 +112,10 @@ struct PhysicsSpec {
   double camera_decimate = 2.0;      ///< the tag detector's quad decimation
   double camera_noise_sigma = 0.0;   ///< Gaussian image noise, grey levels (0..255)
   bool camera_gating = true;         ///< skip frames in which no tag can be in view (changes no result)
+  /// Decode a tag only when its black square lies wholly inside the image (frames with no
+  /// such tag are skipped, the decoder reads only those tags' pixels); false: any decode
+  /// counts, also of a tag the image's edge cuts (the reference).
+  bool camera_whole_tags = false;
   // The camera's exposure (docs/iant-world.md, "The camera"); each 0 = off (today's image).
   double camera_exposure_s = 0.0;        ///< exposure time: motion blur along the floor's image motion
   double camera_shot_sigma = 0.0;        ///< shot noise, grey levels at white (sd grows as sqrt(grey / 255))

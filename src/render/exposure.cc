@@ -307,12 +307,12 @@ void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<
 }
 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
-                 const ExposureOptions& o, Image& out, std::vector<float>& work) {
+                 const ExposureOptions& o, Image& out, ExposureScratch& work) {
   ExposeFrame(renderer, state, cam, t, o, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), out, work);
 }
 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
-                 const ExposureOptions& o, const PixelBox& tag_box, Image& out, std::vector<float>& work) {
+                 const ExposureOptions& o, const PixelBox& tag_box, Image& out, ExposureScratch& work) {
   const int w = cam.K.width, h = cam.K.height;
   const PixelBox all{0, 0, w, h};
   // The pixels made, and those the defocus reads to make them: the blurred image over
@@ -323,30 +323,32 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
                            std::min(tag_box.y1, live.y1)};
   const PixelBox filtered =
       o.defocus_px > 0 && !tags_live.empty() ? Union(live, Clipped(Grown(tags_live, DefocusReach(o.defocus_px)), w, h)) : live;
+  Image& frame = work.rendered;
+  std::vector<float>& grey = work.grey;
   if (o.exposure_s > 0) {
     const BlurPlan plan = PlanBlur(cam, t, o.exposure_s, o.plane_z);
     const CameraView framed = WithMargin(cam, plan.margin);
-    renderer.Render(state, framed, out, 1, BlurReads(plan, tag_box, filtered, framed.K.width, framed.K.height));
-    BlurAlongMotion(out, plan, w, h, tag_box, filtered, work);
+    renderer.Render(state, framed, frame, 1, BlurReads(plan, tag_box, filtered, framed.K.width, framed.K.height));
+    BlurAlongMotion(frame, plan, w, h, tag_box, filtered, grey);
   } else {
-    renderer.Render(state, cam, out, 1, filtered);
-    work.resize(static_cast<std::size_t>(w) * h);
+    renderer.Render(state, cam, frame, 1, filtered);
+    grey.resize(static_cast<std::size_t>(w) * h);
     for (int j = filtered.y0; j < filtered.y1; ++j) {
       const std::size_t row = static_cast<std::size_t>(j) * w;
-      std::copy(out.pixels.begin() + static_cast<std::ptrdiff_t>(row + filtered.x0),
-                out.pixels.begin() + static_cast<std::ptrdiff_t>(row + filtered.x1), work.begin() + static_cast<std::ptrdiff_t>(row + filtered.x0));
+      std::copy(frame.pixels.begin() + static_cast<std::ptrdiff_t>(row + filtered.x0),
+                frame.pixels.begin() + static_cast<std::ptrdiff_t>(row + filtered.x1),
+                grey.begin() + static_cast<std::ptrdiff_t>(row + filtered.x0));
     }
   }
   if (o.defocus_px > 0) {
     // Over the tags' pixels only: defocus shows in a decode only where a tag's black
     // lies beyond its white margin (0.5 cm, 7 px at 0.2 m) and 2 px, past 2 sd of a
     // 4.5 px spread (under 3% of the contrast is lost there).
-    std::vector<float> scratch;
-    Defocus(work, w, h, o.defocus_px, tags_live, scratch);
+    Defocus(grey, w, h, o.defocus_px, tags_live, work.rows);
   }
-  if (o.light) ApplyGain(*o.light, cam, work, live);
+  if (o.light) ApplyGain(*o.light, cam, grey, live);
   if (out.width != w || out.height != h || out.channels != 1) out = Image(w, h, 1);
-  AddNoiseAndRound(work, w, o.noise_sigma, o.shot_sigma, o.noise_seed, live, out.pixels.data());
+  AddNoiseAndRound(grey, w, o.noise_sigma, o.shot_sigma, o.noise_seed, live, out.pixels.data());
 }
 
 namespace {

@@ -133,17 +133,26 @@ struct ExposureOptions {
   std::optional<PixelBox> region;
 };
 
+/// Working space of the exposure pass, kept between frames (so that a frame allocates
+/// nothing): the rendered frame (with the blur's margin), the filtered grey image and the
+/// defocus filter's row sums.
+struct ExposureScratch {
+  Image rendered;
+  std::vector<float> grey;
+  std::vector<float> rows;
+};
+
 /// One exposed grey frame of `state` from `cam` moving with twist `t`: rendered (with the
 /// blur's margin), blurred along the motion where tags lie (TagPixels), defocused there,
 /// multiplied by the brightness field, noise added and rounded to 0..255 into `out`
 /// (AddNoiseAndRound), at the pixels of options.region. `work` is scratch space kept
 /// between frames.
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
-                 const ExposureOptions& options, Image& out, std::vector<float>& work);
+                 const ExposureOptions& options, Image& out, ExposureScratch& work);
 /// The same with the tags' pixels already found (`tag_box` = TagPixels(state, cam, t,
 /// options.exposure_s, options.tag_size_m)).
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
-                 const ExposureOptions& options, const PixelBox& tag_box, Image& out, std::vector<float>& work);
+                 const ExposureOptions& options, const PixelBox& tag_box, Image& out, ExposureScratch& work);
 
 /// Pixel p's standard normal draw for a frame of seed `seed`, counter-based: its first
 /// 64-bit word is SplitMix64's p-th output for `seed` (Mix64(seed + p * golden gamma)), the

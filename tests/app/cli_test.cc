@@ -665,7 +665,9 @@ namespace {
 // A physics world whose evaluations fail while they run (legal at load: a coarse
 // step with one solver iteration flips robots over within seconds; at the default
 // seed in 40 s it flips one in replicate 0 and in most others).
-const std::string kFlipping = " --set physics.time_step_s=0.1 --set physics.solver_iterations=1 --set evaluation.duration_s=40";
+// The reference's robots on hinges flip at so coarse a step (the fast profile's fail sooner).
+const std::string kFlipping =
+    " --set physics.profile=reference --set physics.time_step_s=0.1 --set physics.solver_iterations=1 --set evaluation.duration_s=40";
 
 // Tests the one failed-evaluation policy across the commands that evaluate: with the
 // default --max-failed 0 each ends with exit code 1 naming the first failure's reason
@@ -702,12 +704,13 @@ TEST(CliTest, FailedEvaluationsEndEveryCommand) {
                 "calibrate");
   EXPECT_FALSE(fs::exists(dir / "cal.yaml"));
   const fs::path exp = Write(dir, "exp.yaml", "world: " + physics + "\nreplicates: 1\nga: {population: 4, generations: 1, evaluations: 1}\n"
-                             "validation_layouts: 2\nswap_layouts: 2\nconditions:\n  - name: flipping\n    set: {physics.time_step_s: 0.1,"
+                             "validation_layouts: 2\nswap_layouts: 2\nconditions:\n  - name: flipping\n    set: {physics.profile: reference, physics.time_step_s: 0.1,"
                              " physics.solver_iterations: 1, evaluation.duration_s: 40}\n");
   expect_failed(RunFormica("experiment " + exp.string() + " --no-figures --out " + (dir / "exp").string(), dir), "experiment");
 
   // Within the rule: in 20 s the coarse step fails 1 of these 4 evaluations (the last).
-  const std::string some = " --set physics.time_step_s=0.1 --set physics.solver_iterations=1 --set evaluation.duration_s=20";
+  const std::string some = " --set physics.profile=reference --set physics.time_step_s=0.1 --set physics.solver_iterations=1"
+                           " --set evaluation.duration_s=20";
   const Outcome allowed = RunFormica("evaluate --world " + physics + " --params " + params + " --replicates 4 --format json"
                                      " --max-failed 0.5" + some, dir);
   ASSERT_EQ(allowed.code, 0) << allowed.err;

@@ -60,7 +60,8 @@ void ExpectSame(const EvaluationResult& a, const EvaluationResult& b) {
 }
 
 const std::vector<std::string> kShort = {"evaluation.duration_s=100"};
-// Image noise costs a normal draw per pixel per frame: shorter runs.
+// Image noise costs a normal draw per pixel the decoder reads, per frame: shorter runs
+// where a run need not be long.
 const std::vector<std::string> kNoisy = {"evaluation.duration_s=50"};
 
 TEST(CameraMode, AShortEvaluationCollectsAndRepeatsBitForBit) {
@@ -96,13 +97,12 @@ TEST(CameraMode, GatingTagFreeFramesChangesNothing) {
 
 TEST(CameraMode, ImageNoiseIsSeededAndHasAnEffect) {
   REQUIRE_OFFSCREEN();
-  std::vector<std::string> heavy = kNoisy;
+  std::vector<std::string> heavy = kShort;
   heavy.push_back("sensing.camera.noise_sigma=120");
-  const CameraRun a = RunCamera(heavy), b = RunCamera(heavy), clean = RunCamera(kNoisy);
+  const CameraRun a = RunCamera(heavy), b = RunCamera(heavy), clean = RunCamera(kShort);
   ExpectSame(a.result, b.result);
   // Heavy noise (sigma 120 grey levels, half the range) makes the decoder miss most of
-  // the tags: under half of the clean run's decodes (16 clean; 0 at sigma 120, 6 at 80;
-  // sigma 40 decodes as many as clean in this run, so it is not used).
+  // the tags: under half of the clean run's decodes (49 clean, 1 at sigma 120 in this run).
   EXPECT_GT(clean.result.metric("tags_decoded"), 8);
   EXPECT_LT(a.result.metric("tags_decoded"), 0.5 * clean.result.metric("tags_decoded"));
 }

@@ -143,7 +143,7 @@ TEST(CameraBlur, FilteringMatchesAveragedSubFrames) {
     o.exposure_s = c.exposure_s;
     o.plane_z = kThick;
     Image filtered;
-    std::vector<float> work;
+    ExposureScratch work;
     ExposeFrame(renderer, state, cam, c.t, o, filtered, work);
     ASSERT_EQ(filtered.width, kW);
     ASSERT_EQ(filtered.height, kH);
@@ -167,7 +167,7 @@ double DecodeFraction(Renderer& renderer, vision::TagDetector& detector, double 
   state.tags.push_back({X_WT, 42});
   int whole = 0, decoded = 0;
   Image frame;
-  std::vector<float> work;
+  ExposureScratch work;
   for (double y : {0.0, 0.03}) {
     for (int k = 0; k <= 20; ++k) {
       const double x = -0.08 + 0.008 * k;
@@ -388,13 +388,13 @@ TEST(CameraExposure, ARegionIsTheWholeImagesPassThere) {
       const PixelBox tags = TagPixels(state, cam, t, exposure_s, kTag);
       ASSERT_FALSE(tags.empty());
       Image whole;
-      std::vector<float> work;
+      ExposureScratch work;
       ExposeFrame(renderer, state, cam, t, o, tags, whole, work);
       for (const PixelBox& region : regions) {
         SCOPED_TRACE(testing::Message() << exposure_s << " s, region " << region.x0 << " " << region.y0 << " " << region.x1
                                         << " " << region.y1);
         Image part;
-        std::vector<float> part_work;
+        ExposureScratch part_work;
         o.region = region;
         ExposeFrame(renderer, state, cam, t, o, tags, part, part_work);
         o.region.reset();
@@ -577,6 +577,28 @@ TEST(CameraExposure, GatingTagFreeFramesChangesNothing) {
     if (name == "camera_frames" || name == "camera_frames_gated") continue;
     EXPECT_EQ(gated.metrics[k].value, all.metrics[k].value) << name;
   }
+}
+
+// Tests that with sensing.camera.whole_tags a tag is decoded only while its black square
+// lies wholly in the image: every pass it detects had the tag whole in some frame, it
+// renders fewer frames than the reference camera (frames with no whole tag are skipped),
+// which does decode tags the edge cuts; and that the key is refused unless it is a boolean.
+TEST(CameraExposure, WholeTagsDecodesOnlyTagsWhollyInView) {
+  REQUIRE_OFFSCREEN();
+  const std::vector<std::string> iant = {"sensing.camera.exposure_s=0.002", "sensing.camera.defocus_px=3",
+                                         "sensing.camera.shot_sigma=6", "sensing.camera.noise_sigma=2",
+                                         "evaluation.duration_s=120"};
+  std::vector<std::string> whole = iant;
+  whole.push_back("sensing.camera.whole_tags=true");
+  const EvaluationResult ref = Evaluate(iant), only = Evaluate(whole);
+  ASSERT_TRUE(only.ok) << only.failure;
+  EXPECT_GT(only.metric("tag_detections"), 0);
+  EXPECT_EQ(only.metric("tag_detections"), only.metric("tag_detections_whole"));
+  EXPECT_LT(only.metric("camera_frames"), ref.metric("camera_frames"));
+  // The reference camera does decode tags the image's edge cuts (4 of its 30 detected
+  // passes here never had the tag whole), so the equality above says something.
+  EXPECT_GT(ref.metric("tag_detections"), ref.metric("tag_detections_whole"));
+  EXPECT_THROW(Evaluate({"sensing.camera.whole_tags=sometimes"}), ConfigError);
 }
 
 }  // namespace

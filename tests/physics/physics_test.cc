@@ -12,6 +12,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "physics/frames.h"
+#include "physics/physics_engine.h"
 #include "physics/physics_sim.h"
 #include "tests/test_worlds.h"
 
@@ -477,6 +478,29 @@ TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
   ExpectWorldError({"physics.gravity=1"}, "physics", "gravity");
   ExpectWorldError({"physics.robot_floor=ice"}, "physics.robot_floor", "unknown robot_floor 'ice' (known: box, plane)");
   ExpectWorldError({"physics.wheels=tracks"}, "physics.wheels", "unknown wheels 'tracks' (known: hinged, surface)");
+  ExpectWorldError({"physics.profile=quick"}, "physics.profile", "unknown profile 'quick' (known: reference, fast)");
+  ExpectWorldError({"physics.profile=fast", "physics.time_step_s=0.03"}, "physics.time_step_s", "whole number");
+}
+
+// Tests that physics.profile names the simulation's defaults (reference: hinged wheels on
+// the box at 60 Hz; fast: surface wheels on the plane at 30 Hz) and that a key given
+// beside it overrides its value, whatever the world file says.
+TEST(PhysicsWorldFile, AProfileSetsTheDefaultsAndKeysBesideItWin) {
+  const auto spec = [](const std::vector<std::string>& sets) { return PhysicsDataOf(LoadPhysicsWorld(sets)).spec; };
+  const PhysicsSpec ref = spec({"physics.profile=reference"});
+  EXPECT_EQ(ref.profile, PhysicsProfile::kReference);
+  EXPECT_EQ(ref.wheels, WheelModel::kHinged);
+  EXPECT_EQ(ref.robot_floor, RobotFloor::kBox);
+  EXPECT_EQ(ref.time_step_s, 1.0 / 60.0);
+  const PhysicsSpec fast = spec({"physics.profile=fast"});
+  EXPECT_EQ(fast.profile, PhysicsProfile::kFast);
+  EXPECT_EQ(fast.wheels, WheelModel::kSurface);
+  EXPECT_EQ(fast.robot_floor, RobotFloor::kPlane);
+  EXPECT_EQ(fast.time_step_s, 1.0 / 30.0);
+  const PhysicsSpec mixed = spec({"physics.profile=fast", "physics.wheels=hinged", "physics.time_step_s=0.05"});
+  EXPECT_EQ(mixed.wheels, WheelModel::kHinged);
+  EXPECT_EQ(mixed.robot_floor, RobotFloor::kPlane);
+  EXPECT_EQ(mixed.time_step_s, 0.05);
 }
 
 }  // namespace

@@ -362,7 +362,8 @@ TEST(UrdfTest, SurfaceWheelsAreRefusedForARobotWithAnotherMovingJoint) {
   WriteFile(urdf, text);
   // Hinged wheels build it (the caster a hinged body of its own) ...
   EXPECT_NO_THROW(LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",
-                                {ConfigOverride::Parse("robot.model=" + urdf.string())}, formica::testing::TestRegistry()));
+                                {ConfigOverride::Parse("robot.model=" + urdf.string()), ConfigOverride::Parse("physics.wheels=hinged")},
+                                formica::testing::TestRegistry()));
   // ... surface wheels do not.
   try {
     LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/paper-physics.yaml",

@@ -79,7 +79,8 @@ bool CameraDetector::WholeInView(int i, int k) const {
 }
 
 void CameraDetector::Expose(int i, long period, const render::CameraView& cam, const render::SceneState& state,
-                            const render::Twist& twist, const render::PixelBox& tag_box) {
+                            const render::Twist& twist, const render::PixelBox& tag_box,
+                            const render::PixelBox& decode_box) {
   render::ExposureOptions o;
   o.exposure_s = spec_.camera_exposure_s;
   o.plane_z = spec_.tag.thickness_m;
@@ -89,8 +90,8 @@ void CameraDetector::Expose(int i, long period, const render::CameraView& cam, c
   o.defocus_px = spec_.camera_defocus_px;
   o.light = light_.get();
   o.noise_seed = NoiseSeed(i, period);
-  o.region = DecodedRegion(cam, tag_box);
-  render::ExposeFrame(*renderer_, state, cam, twist, o, tag_box, frame_, grey_);
+  o.region = DecodedRegion(cam, decode_box);
+  render::ExposeFrame(*renderer_, state, cam, twist, o, tag_box, frame_, exposure_);
 }
 
 std::uint64_t CameraDetector::NoiseSeed(int i, long period) const {
@@ -144,7 +145,22 @@ void CameraDetector::TakeFrame(int i, long period) {
   // The pixels any tag can cover during the exposure: none, and the image holds no tag to
   // decode (the footprint's test above is coarser: its bounds, grown).
   const render::PixelBox tag_box = render::TagPixels(state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m);
-  if (spec_.camera_gating && tag_box.empty()) {
+  // With whole tags only: the tags the decoder may report (their black square wholly in
+  // the image; a tag so placed has its centre in the footprint) and their pixels, the only
+  // ones it needs; none, and the frame has nothing to decode.
+  render::PixelBox decode_box = tag_box;
+  if (spec_.camera_whole_tags && !tag_box.empty()) {
+    whole_.clear();
+    render::SceneState whole_state;
+    for (int k : view_.TagsInFootprint(i)) {
+      if (!WholeInView(i, k)) continue;
+      whole_.push_back(k);
+      whole_state.tags.push_back(state.tags[static_cast<std::size_t>(k)]);
+    }
+    decode_box = whole_.empty() ? render::PixelBox{}
+                                : render::TagPixels(whole_state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m);
+  }
+  if ((spec_.camera_gating || spec_.camera_whole_tags) && decode_box.empty()) {
     ++metrics_.frames_gated;
     if (timing) times_->render_s += std::chrono::duration<double>(Clock::now() - t0).count();
     return;
@@ -152,16 +168,17 @@ void CameraDetector::TakeFrame(int i, long period) {
   const bool exposed =
       spec_.camera_exposure_s > 0 || light_ || spec_.camera_shot_sigma > 0 || spec_.camera_defocus_px > 0;
   const render::PixelBox decoded =
-      DecodedRegion(cam, tag_box).value_or(render::PixelBox{0, 0, cam.K.width, cam.K.height});
+      DecodedRegion(cam, decode_box).value_or(render::PixelBox{0, 0, cam.K.width, cam.K.height});
   if (exposed) {
-    Expose(i, period, cam, state, twist, tag_box);
+    Expose(i, period, cam, state, twist, tag_box, decode_box);
   } else {
     renderer_->Render(state, cam, frame_, 1, decoded);
   }
   ++metrics_.frames_rendered;
   if (!exposed && spec_.camera_noise_sigma > 0) {
-    grey_.assign(frame_.pixels.begin(), frame_.pixels.end());
-    render::AddNoiseAndRound(grey_, frame_.width, spec_.camera_noise_sigma, 0.0, NoiseSeed(i, period), decoded,
+    std::vector<float>& grey = exposure_.grey;
+    grey.assign(frame_.pixels.begin(), frame_.pixels.end());
+    render::AddNoiseAndRound(grey, frame_.width, spec_.camera_noise_sigma, 0.0, NoiseSeed(i, period), decoded,
                              frame_.pixels.data());
   }
   const auto t1 = timing ? Clock::now() : Clock::time_point{};
@@ -170,13 +187,15 @@ void CameraDetector::TakeFrame(int i, long period) {
   const std::vector<vision::Detection> found =
       masked_decode_
           ? tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m,
-                                  {tag_box.x0, tag_box.y0, tag_box.x1, tag_box.y1})
+                                  {decode_box.x0, decode_box.y0, decode_box.x1, decode_box.y1})
           : tag_detector_->Detect(frame_.pixels.data(), frame_.width, frame_.height, frame_.width, K, 0.8 * spec_.tag.size_m);
   for (const vision::Detection& d : found) {
-    ++metrics_.tags_decoded;
     const Eigen::Vector3d p_C = render::R_CO() * d.p_OT;
     const Eigen::Vector3d p_W = X_WC * p_C;
     const int k = MatchTag(d.id, Vec2(p_W.x(), p_W.y()));
+    // With whole tags only, a tag the image's edge cuts is not decoded.
+    if (spec_.camera_whole_tags && std::find(whole_.begin(), whole_.end(), k) == whole_.end()) continue;
+    ++metrics_.tags_decoded;
     if (k < 0 || !world_.tags()[static_cast<std::size_t>(k)].available) {
       ++metrics_.decoded_unusable;  // a carried or delivered tag, or (never seen) a false positive
       continue;

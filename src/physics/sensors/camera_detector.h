@@ -17,14 +17,13 @@
 #include "physics/robot_builder.h"
 #include "physics/sensors/detector.h"
 #include "render/camera.h"
+#include "render/exposure.h"
 #include "render/image.h"
 #include "render/scene.h"
 
 namespace formica::render {
 class Renderer;
 class BrightnessField;
-struct Twist;
-struct PixelBox;
 }
 namespace formica::vision {
 class TagDetector;
@@ -66,9 +65,10 @@ class CameraDetector final : public ResourceDetector {
  private:
   int MatchTag(int id, Vec2 p_W) const;
   /// The exposure pass on the rendered frame_ (blur, brightness field, noise; camera.h keys),
-  /// of `state` seen from `cam` moving with `twist`; `tag_box` is TagPixels of the same.
+  /// of `state` seen from `cam` moving with `twist`; `tag_box` is TagPixels of the same,
+  /// `decode_box` those of the tags the decoder may report.
   void Expose(int i, long period, const render::CameraView& cam, const render::SceneState& state,
-              const render::Twist& twist, const render::PixelBox& tag_box);
+              const render::Twist& twist, const render::PixelBox& tag_box, const render::PixelBox& decode_box);
   /// Robot i's frame `period`'s noise seed (render::PixelNormal).
   std::uint64_t NoiseSeed(int i, long period) const;
   /// The pixels the decoder reads, and so the only ones made: with a masked decode,
@@ -83,12 +83,13 @@ class CameraDetector final : public ResourceDetector {
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<vision::TagDetector> tag_detector_;
   std::unique_ptr<render::BrightnessField> light_;  // null: uniform
-  std::vector<float> grey_;                         // the exposure pass's working image
+  render::ExposureScratch exposure_;                // the exposure pass's working space
   render::Image frame_;
   int camera_every_ = 1;          // control periods per camera frame
   bool masked_decode_ = false;    // the decoder reads only DecodedRegion (gating, a noisy image)
   std::uint64_t image_seed_ = 0;  // image noise: one stream per robot and frame
   PhaseTimes* times_ = nullptr;
+  std::vector<int> whole_;          // this frame's tags wholly in view (sensing.camera.whole_tags)
   std::vector<int> decoded_;        // this frame's decoded, usable tags
   std::vector<Sighting> measured_;  // and where the robot measured them
 };
