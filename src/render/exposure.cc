@@ -106,7 +106,7 @@ BlurPlan PlanBlur(const CameraView& cam, const Twist& t, double exposure_s, doub
 }
 
 PixelBox TagPixels(const SceneState& state, const CameraView& cam, const Twist& t, double exposure_s,
-                   double tag_size_m) {
+                   double tag_size_m, double tag_thickness_m) {
   const int w = cam.K.width, h = cam.K.height;
   const CameraView start = At(cam, t, -exposure_s);
   const Eigen::Vector3d c0 = cam.X_WC.translation(), c1 = start.X_WC.translation();
@@ -118,13 +118,14 @@ PixelBox TagPixels(const SceneState& state, const CameraView& cam, const Twist& 
   for (const TagPose& tag : state.tags) {
     const Eigen::Vector3d p = tag.X_WT.translation();
     if (std::hypot(p.x() - c0.x(), p.y() - c0.y()) > reach + (c1 - c0).norm()) continue;
-    const double s = 0.5 * tag_size_m;
+    const double s = 0.5 * tag_size_m, half_thick = 0.5 * tag_thickness_m;
     double lo_x = 1e9, lo_y = 1e9, hi_x = -1e9, hi_y = -1e9;
     for (const CameraView* c : {&cam, &start}) {
-      // A cube round the tag (a tilted or falling tag too).
-      for (double z : {-1.0, 1.0}) {
+      // The tag's box, whatever its pose (a tilted or falling tag too): a box in front of
+      // the camera projects within the bounds of its corners' images.
+      for (double z : {-half_thick, half_thick}) {
         for (const Eigen::Vector2d& xy : {Eigen::Vector2d(s, s), Eigen::Vector2d(-s, s), Eigen::Vector2d(-s, -s), Eigen::Vector2d(s, -s)}) {
-          const auto uv = ProjectToPixel(*c, tag.X_WT * Eigen::Vector3d(xy.x(), xy.y(), z * s));
+          const auto uv = ProjectToPixel(*c, tag.X_WT * Eigen::Vector3d(xy.x(), xy.y(), z));
           if (!uv) return PixelBox{0, 0, w, h};  // at or behind the camera: blur everything
           lo_x = std::min(lo_x, uv->x()), lo_y = std::min(lo_y, uv->y());
           hi_x = std::max(hi_x, uv->x()), hi_y = std::max(hi_y, uv->y());
@@ -308,7 +309,7 @@ void ApplyGain(const BrightnessField& field, const CameraView& cam, std::vector<
 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
                  const ExposureOptions& o, Image& out, ExposureScratch& work) {
-  ExposeFrame(renderer, state, cam, t, o, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m), out, work);
+  ExposeFrame(renderer, state, cam, t, o, TagPixels(state, cam, t, o.exposure_s, o.tag_size_m, o.tag_thickness_m), out, work);
 }
 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,

@@ -74,13 +74,14 @@ void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int he
 /// sample's homography does not keep the box in front of the camera).
 PixelBox BlurReads(const BlurPlan& plan, const PixelBox& box, const PixelBox& live, int framed_width, int framed_height);
 
-/// The pixels of `cam`'s image that any tag of `state` (boxes of side `tag_size_m`) covers
-/// at some instant of the plan's exposure, grown by 2 px and clipped to the image: the
-/// only pixels whose blur a decoder can use (elsewhere is floor, nest, fence or robot).
-/// Empty when no tag reaches the image at all (the camera's gate); the whole image when
-/// a tag lies at or behind the camera's plane.
+/// The pixels of `cam`'s image that any tag of `state` (boxes of side `tag_size_m` and
+/// thickness `tag_thickness_m`, in any pose: the bounds of their eight corners' images)
+/// covers at some instant of the plan's exposure, grown by 2 px and clipped to the image:
+/// the only pixels whose blur a decoder can use (elsewhere is floor, nest, fence or
+/// robot). Empty when no tag reaches the image at all (the camera's gate); the whole image
+/// when a tag lies at or behind the camera's plane.
 PixelBox TagPixels(const SceneState& state, const CameraView& cam, const Twist& t, double exposure_s,
-                   double tag_size_m);
+                   double tag_size_m, double tag_thickness_m);
 
 /// A smooth brightness field over the floor: gain(p) = max(0, 1 + amplitude f(p)),
 /// f a sum of 32 random cosines with wave vectors ~ N(0, 1/scale^2) per axis (unit
@@ -122,6 +123,7 @@ struct ExposureOptions {
   double exposure_s = 0;    ///< motion blur over this exposure (ending at the frame's instant)
   double plane_z = 0;       ///< the height of the floor points the blur follows (the tags' tops)
   double tag_size_m = 0.05; ///< side of a tag (where the blur is computed)
+  double tag_thickness_m = 0.005;  ///< and its thickness
   double noise_sigma = 0;   ///< read noise, grey levels
   double shot_sigma = 0;    ///< shot noise at white, grey levels (sd grows as sqrt(grey / 255))
   double defocus_px = 0;    ///< sd of the lens's Gaussian point spread on the floor's image (defocus), px
@@ -150,7 +152,7 @@ struct ExposureScratch {
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
                  const ExposureOptions& options, Image& out, ExposureScratch& work);
 /// The same with the tags' pixels already found (`tag_box` = TagPixels(state, cam, t,
-/// options.exposure_s, options.tag_size_m)).
+/// options.exposure_s, options.tag_size_m, options.tag_thickness_m)).
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
                  const ExposureOptions& options, const PixelBox& tag_box, Image& out, ExposureScratch& work);
 

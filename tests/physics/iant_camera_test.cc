@@ -380,12 +380,13 @@ TEST(CameraExposure, ARegionIsTheWholeImagesPassThere) {
       o.exposure_s = exposure_s;
       o.plane_z = kThick;
       o.tag_size_m = kTag;
+      o.tag_thickness_m = kThick;
       o.defocus_px = 4.53;
       o.light = &light;
       o.noise_sigma = 2;
       o.shot_sigma = 6;
       o.noise_seed = 17;
-      const PixelBox tags = TagPixels(state, cam, t, exposure_s, kTag);
+      const PixelBox tags = TagPixels(state, cam, t, exposure_s, kTag, kThick);
       ASSERT_FALSE(tags.empty());
       Image whole;
       ExposureScratch work;

@@ -166,7 +166,7 @@ TEST(TagDetector, DecodingTheTagsRegionOnlyGivesTheWholeImagesAnswer) {
     const render::CameraView cam = DownCamera(0, 0, rng.Uniform(-M_PI, M_PI), rng.Uniform(0.15, 0.3));
     render::Image image = renderer.Render(state, cam, 1);
     for (std::uint8_t& px : image.pixels) px = render::RoundToGrey(px + rng.Normal(0.0, 4.0));
-    const render::PixelBox box = render::TagPixels(state, cam, render::Twist{}, 0.0, kTag);
+    const render::PixelBox box = render::TagPixels(state, cam, render::Twist{}, 0.0, kTag, kThick);
     ASSERT_FALSE(box.empty());
     cropped += box.x1 - box.x0 + 2 * detector.ContextPx() < 160 || box.y1 - box.y0 + 2 * detector.ContextPx() < 120;
     const std::vector<Detection> all = detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack);
@@ -192,7 +192,7 @@ TEST(TagDetector, DecodingTheTagsRegionOnlyGivesTheWholeImagesAnswer) {
   ASSERT_EQ(detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack).size(), 2u);
   render::SceneState one = two;
   one.tags.pop_back();
-  const render::PixelBox box = render::TagPixels(one, cam, render::Twist{}, 0.0, kTag);
+  const render::PixelBox box = render::TagPixels(one, cam, render::Twist{}, 0.0, kTag, kThick);
   const std::vector<Detection> kept =
       detector.Detect(image.pixels.data(), 160, 120, 160, Pinhole(cam.K), kBlack, {box.x0, box.y0, box.x1, box.y1});
   ASSERT_EQ(kept.size(), 1u);

@@ -85,6 +85,7 @@ void CameraDetector::Expose(int i, long period, const render::CameraView& cam, c
   o.exposure_s = spec_.camera_exposure_s;
   o.plane_z = spec_.tag.thickness_m;
   o.tag_size_m = spec_.tag.size_m;
+  o.tag_thickness_m = spec_.tag.thickness_m;
   o.noise_sigma = spec_.camera_noise_sigma;
   o.shot_sigma = spec_.camera_shot_sigma;
   o.defocus_px = spec_.camera_defocus_px;
@@ -144,7 +145,8 @@ void CameraDetector::TakeFrame(int i, long period) {
   const render::SceneState state = world_.Snapshot();
   // The pixels any tag can cover during the exposure: none, and the image holds no tag to
   // decode (the footprint's test above is coarser: its bounds, grown).
-  const render::PixelBox tag_box = render::TagPixels(state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m);
+  const render::PixelBox tag_box = render::TagPixels(state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m,
+                                                             spec_.tag.thickness_m);
   // With whole tags only: the tags the decoder may report (their black square wholly in
   // the image; a tag so placed has its centre in the footprint) and their pixels, the only
   // ones it needs; none, and the frame has nothing to decode.
@@ -158,7 +160,8 @@ void CameraDetector::TakeFrame(int i, long period) {
       whole_state.tags.push_back(state.tags[static_cast<std::size_t>(k)]);
     }
     decode_box = whole_.empty() ? render::PixelBox{}
-                                : render::TagPixels(whole_state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m);
+                                : render::TagPixels(whole_state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m,
+                                                    spec_.tag.thickness_m);
   }
   if ((spec_.camera_gating || spec_.camera_whole_tags) && decode_box.empty()) {
     ++metrics_.frames_gated;
