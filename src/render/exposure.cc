@@ -159,22 +159,35 @@ void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int he
     float* row = out.data() + static_cast<std::size_t>(j) * width;
     std::fill(row + blurred.x0, row + blurred.x1, 0.0f);
   }
+  // In runs of pixels along a row: their sample points first (q = H (i + 0.5, j + 0.5, 1),
+  // stepped along the row, then divided and clamped in a loop the compiler vectorises),
+  // then the bilinear reads; each pixel's value is formed by the same operations in the
+  // same order as one expression per pixel would.
+  constexpr int kRun = 64;
+  double qx[kRun], qy[kRun], qz[kRun], xs[kRun], ys[kRun];
+  const double x_hi = fw - 1.0, y_hi = fh - 1.0;
   for (const Eigen::Matrix3d& H : plan.H) {
     for (int j = blurred.y0; j < blurred.y1; ++j) {
-      // q = H (i + 0.5, j + 0.5, 1), stepped along the row.
       const Eigen::Vector3d dq = H.col(0);
       Eigen::Vector3d q = H * Eigen::Vector3d(blurred.x0 + 0.5, j + 0.5, 1.0);
       float* row = out.data() + static_cast<std::size_t>(j) * width;
-      for (int i = blurred.x0; i < blurred.x1; ++i, q += dq) {
-        // Bilinear at the rendered frame's continuous coordinates (pixel centres at +0.5),
-        // the edge repeated beyond the margin.
-        const double x = std::clamp(q.x() / q.z() - 0.5, 0.0, fw - 1.0);
-        const double y = std::clamp(q.y() / q.z() - 0.5, 0.0, fh - 1.0);
-        const int x0 = std::min(static_cast<int>(x), fw - 2), y0 = std::min(static_cast<int>(y), fh - 2);
-        const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-        const float top = at(x0, y0) + ax * (at(x0 + 1, y0) - at(x0, y0));
-        const float bottom = at(x0, y0 + 1) + ax * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
-        row[i] += top + ay * (bottom - top);
+      for (int a = blurred.x0; a < blurred.x1; a += kRun) {
+        const int n = std::min(kRun, blurred.x1 - a);
+        for (int k = 0; k < n; ++k, q += dq) qx[k] = q.x(), qy[k] = q.y(), qz[k] = q.z();
+        // The rendered frame's continuous coordinates (pixel centres at +0.5), the edge
+        // repeated beyond the margin.
+        for (int k = 0; k < n; ++k) {
+          xs[k] = std::clamp(qx[k] / qz[k] - 0.5, 0.0, x_hi);
+          ys[k] = std::clamp(qy[k] / qz[k] - 0.5, 0.0, y_hi);
+        }
+        for (int k = 0; k < n; ++k) {
+          const double x = xs[k], y = ys[k];
+          const int x0 = std::min(static_cast<int>(x), fw - 2), y0 = std::min(static_cast<int>(y), fh - 2);
+          const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+          const float top = at(x0, y0) + ax * (at(x0 + 1, y0) - at(x0, y0));
+          const float bottom = at(x0, y0 + 1) + ax * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+          row[a + k] += top + ay * (bottom - top);
+        }
       }
     }
   }
