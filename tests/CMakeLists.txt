@@ -183,3 +183,9 @@ if(Python3_Interpreter_FOUND)
 else()
   message(STATUS "python3 not found: iant_swap_report_test left out")
 endif()
+
+# The grid-then-iAnt route (scripts/evolve_grid_then_iant.sh) at a tiny size: both
+# stages, the seeding, a repeat call and a resume.
+add_test(NAME evolve_grid_then_iant_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/evolve_grid_then_iant_test.sh $<TARGET_FILE:formica>)
+set_tests_properties(evolve_grid_then_iant_test PROPERTIES LABELS "integration;render" TIMEOUT 300)
