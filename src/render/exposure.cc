@@ -147,9 +147,7 @@ void BlurAlongMotion(const Image& frame, const BlurPlan& plan, int width, int he
                      const PixelBox& live, std::vector<float>& out) {
   out.resize(static_cast<std::size_t>(width) * height);
   const PixelBox made = Clipped(live, width, height);
-  const PixelBox blurred = Clipped(PixelBox{std::max(box.x0, made.x0), std::max(box.y0, made.y0),
-                                            std::min(box.x1, made.x1), std::min(box.y1, made.y1)},
-                                   width, height);
+  const PixelBox blurred = Intersection(box, made);
   const int fw = frame.width, fh = frame.height;
   const std::uint8_t* px = frame.pixels.data();
   const int ch = frame.channels;
@@ -209,8 +207,7 @@ PixelBox BlurReads(const BlurPlan& plan, const PixelBox& box, const PixelBox& li
   // The frame's own pixels, margin pixels on.
   const int m = plan.margin;
   PixelBox reads = Clipped(PixelBox{live.x0 + m, live.y0 + m, live.x1 + m, live.y1 + m}, framed_width, framed_height);
-  const PixelBox blurred{std::max(box.x0, live.x0), std::max(box.y0, live.y0), std::min(box.x1, live.x1),
-                         std::min(box.y1, live.y1)};
+  const PixelBox blurred = Intersection(box, live);
   if (blurred.empty()) return reads;
   // A homography keeps a box in front of the camera as a convex quadrilateral, so the
   // samples of its pixel centres lie within the images of its four corner centres.
@@ -333,8 +330,7 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
   // its reach round the tags' pixels among them.
   const PixelBox live = o.region ? Clipped(*o.region, w, h) : all;
   if (live.empty()) return;
-  const PixelBox tags_live{std::max(tag_box.x0, live.x0), std::max(tag_box.y0, live.y0), std::min(tag_box.x1, live.x1),
-                           std::min(tag_box.y1, live.y1)};
+  const PixelBox tags_live = Intersection(tag_box, live);
   const PixelBox filtered =
       o.defocus_px > 0 && !tags_live.empty() ? Union(live, Clipped(Grown(tags_live, DefocusReach(o.defocus_px)), w, h)) : live;
   Image& frame = work.rendered;

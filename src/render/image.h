@@ -35,6 +35,11 @@ inline PixelBox Grown(const PixelBox& b, int d) { return {b.x0 - d, b.y0 - d, b.
 inline PixelBox Clipped(const PixelBox& b, int width, int height) {
   return {std::clamp(b.x0, 0, width), std::clamp(b.y0, 0, height), std::clamp(b.x1, 0, width), std::clamp(b.y1, 0, height)};
 }
+/// The pixels in both ({0, 0, 0, 0} if they do not overlap).
+inline PixelBox Intersection(const PixelBox& a, const PixelBox& b) {
+  const PixelBox c{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+  return c.empty() ? PixelBox{} : c;
+}
 /// The smallest box holding both (an empty one adds nothing).
 inline PixelBox Union(const PixelBox& a, const PixelBox& b) {
   if (a.empty()) return b;

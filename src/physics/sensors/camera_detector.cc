@@ -103,8 +103,8 @@ std::uint64_t CameraDetector::NoiseSeed(int i, long period) const {
 
 std::optional<render::PixelBox> CameraDetector::DecodedRegion(const render::CameraView& cam,
                                                               const render::PixelBox& tag_box) const {
-  // With gating, only the pixels the decoder will read (the tags' and their context,
-  // below) are rendered, filtered and given noise: each pixel's value and noise draw are
+  // With a masked decode, only the pixels the decoder will read (the tags' and their
+  // context, below) are rendered, filtered and given noise: each pixel's value and noise draw are
   // its own, so they get the values a whole image's pass would.
   if (!masked_decode_) return std::nullopt;
   const auto [x0, y0, x1, y1] = tag_detector_->ContextOf({tag_box.x0, tag_box.y0, tag_box.x1, tag_box.y1}, cam.K.width,
@@ -145,8 +145,8 @@ void CameraDetector::TakeFrame(int i, long period) {
   const render::SceneState state = world_.Snapshot();
   // The pixels any tag can cover during the exposure: none, and the image holds no tag to
   // decode (the footprint's test above is coarser: its bounds, grown).
-  const render::PixelBox tag_box = render::TagPixels(state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m,
-                                                             spec_.tag.thickness_m);
+  const render::PixelBox tag_box =
+      render::TagPixels(state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m, spec_.tag.thickness_m);
   // With whole tags only: the tags the decoder may report (their black square wholly in
   // the image; a tag so placed has its centre in the footprint) and their pixels, the only
   // ones it needs; none, and the frame has nothing to decode.
@@ -196,7 +196,8 @@ void CameraDetector::TakeFrame(int i, long period) {
     const Eigen::Vector3d p_C = render::R_CO() * d.p_OT;
     const Eigen::Vector3d p_W = X_WC * p_C;
     const int k = MatchTag(d.id, Vec2(p_W.x(), p_W.y()));
-    // With whole tags only, a tag the image's edge cuts is not decoded.
+    // With whole tags only, a tag the image's edge cuts is not decoded (nor counted, nor
+    // is a decode matching no tag wholly in view).
     if (spec_.camera_whole_tags && std::find(whole_.begin(), whole_.end(), k) == whole_.end()) continue;
     ++metrics_.tags_decoded;
     if (k < 0 || !world_.tags()[static_cast<std::size_t>(k)].available) {

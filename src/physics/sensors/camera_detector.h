@@ -6,7 +6,8 @@
 /// field over the floor, image and shot noise from a stream per robot and frame;
 /// docs/iant-world.md, "The camera") and through the tag36h11 detector; a decoded tag is found where
 /// the detection places it through the robot's own camera mount. Frames in which no tag
-/// can be in view are skipped (gating; changes no result). Owns this evaluation's
+/// can be in view are skipped (gating; changes no result); with `sensing.camera.whole_tags`
+/// only tags wholly in the image are decoded, and frames with none are skipped. Owns this evaluation's
 /// renderer, tag detector and last image, and counts frames and decodes.
 
 #include <cstdint>
