@@ -26,6 +26,42 @@ QUANTITIES = [
     ("detection_miss", "detection miss rate"),
     ("approach_failures", "approach failures"),
 ]
+# The iAnt world's figures (docs/iant-world.md), where a run has them: the lab's tag and
+# neighbour detection probabilities and, per 1 m bin of distance from the nest, the
+# localisation error's sd per axis and the travel error's rms of the two axes' sd (cm),
+# each evaluation's own.
+IANT_QUANTITIES = [
+    ("tag_detection_probability", "tag detection probability (searches)"),
+    ("neighbour_detection_probability", "neighbour detection probability"),
+] + [(f"localisation_sd_{a}_bin{b}", f"localisation sd {a}, {b}-{b + 1} m (cm)") for b in (2, 3, 4) for a in "xy"] + [
+    (f"travel_rms_bin{b}", f"travel rms of the axes' sd, {b}-{b + 1} m (cm)") for b in (2, 3, 4)]
+
+
+def ratio(num, den):
+    return str(num / den) if den > 0 else "nan"
+
+
+def axis_sd_cm(r, profile, b, a):
+    n = float(r.get(f"{profile}_bin{b}_n") or 0)
+    if n < 2:
+        return float("nan")
+    mean = float(r[f"{profile}_bin{b}_sum_{a}_m"]) / n
+    return 100 * math.sqrt(max(float(r[f"{profile}_bin{b}_sq_{a}_m2"]) / n - mean * mean, 0.0))
+
+
+def add_iant(r):
+    """The iAnt figures of one evaluation's row (absent where the run has no profiles)."""
+    if "localisation_error_bin2_n" not in r:
+        return
+    passes = float(r["tag_passes"]) - float(r.get("count_tag_passes") or 0)
+    seen = float(r["tag_detections"]) - float(r.get("count_tag_detections") or 0)
+    r["tag_detection_probability"] = ratio(seen, passes)
+    r["neighbour_detection_probability"] = ratio(float(r["neighbours_counted"]), float(r["neighbours_true"]))
+    for b in (2, 3, 4):
+        for a in "xy":
+            r[f"localisation_sd_{a}_bin{b}"] = str(axis_sd_cm(r, "localisation_error", b, a))
+        tx, ty = axis_sd_cm(r, "travel_error", b, "x"), axis_sd_cm(r, "travel_error", b, "y")
+        r[f"travel_rms_bin{b}"] = str(math.sqrt((tx * tx + ty * ty) / 2))
 
 
 def load(out, name):
@@ -35,6 +71,7 @@ def load(out, name):
             ok = r["ok"].strip().lower() in ("1", "true", "yes")
             passes = float(r.get("tag_passes") or 0)
             r["detection_miss"] = str(1 - float(r["tag_detections"]) / passes) if passes > 0 else "nan"
+            add_iant(r)
             rows[int(r["replicate"])] = r if ok else None
     with open(os.path.join(out, name, "cpu.txt")) as f:
         user, sys_s = (float(x) for x in f.read().split()[-2:])
@@ -73,7 +110,8 @@ def main():
               f"({ref_cpu / len(ref) / (cpu / len(rows)):.2f}x the reference's speed)")
         print(f"| quantity | reference | {name} | paired difference [95% interval] | within zero's interval |")
         print("|---|---|---|---|---|")
-        for key, label in QUANTITIES:
+        iant = bool(seeds) and "tag_detection_probability" in ref[seeds[0]]
+        for key, label in QUANTITIES + (IANT_QUANTITIES if iant else []):
             a = [value(ref[s], key) for s in seeds]
             b = [value(rows[s], key) for s in seeds]
             d = [y - x for x, y in zip(a, b) if not (math.isnan(x) or math.isnan(y))]
