@@ -22,8 +22,8 @@ errors:                          # injected errors (docs/model.md §3), on top o
   positional_sigma_cells: 0
   detection_miss_rate: 0
 physics:
-  profile: reference             # hinged wheels on the floor's box at 60 Hz: the camera's and the motion's fits were
-                                 # made on it (docs/iant-world.md); physics.profile: fast is not yet refitted
+  profile: reference             # hinged wheels on the box at 60 Hz: on the fast profile the wheel odometry errs 60% more
+                                 # at the iAnt's speed and the team collects 12% less (docs/physics-world.md "Speed")
   nest_radius_m: 0.25
   floor_friction: 1.0
   tag: {size_m: 0.05, thickness_m: 0.005, mass_kg: 0.01}

@@ -27,8 +27,11 @@ errors:                          # nothing injected
   positional_sigma_cells: 0
   detection_miss_rate: 0
 physics:
-  profile: reference             # hinged wheels on the floor's box at 60 Hz: the camera's and the motion's fits were
-                                 # made on it (docs/iant-world.md); physics.profile: fast is not yet refitted
+  profile: fast                  # surface wheels on the plane at 30 Hz (docs/physics-world.md "Speed"); the camera's
+                                 # defocus and the turn's efficiency refitted on it (docs/iant-world.md "The fast
+                                 # profile"). The world as first fitted, on the reference: --set physics.profile=reference
+                                 # --set sensing.camera.defocus_px=4.53 --set sensing.camera.whole_tags=false
+                                 # --set robot.motor.turn_efficiency=0.8
   nest_radius_m: 0.25
   floor_friction: 1.0
   tag: {size_m: 0.05, thickness_m: 0.005, mass_kg: 0.01}   # choice: tag size not recorded (black square 4 cm)
@@ -52,7 +55,8 @@ robot:
     speed_sd: 0.16               # fitted (to the lab's localisation slope): robot-to-robot spread of true over assumed speed
     imbalance_sd: 0.03           # choice: 3% left/right difference per robot
     sag_per_h: 0.1               # choice: 10% of the speed lost over the hour's battery discharge
-    turn_efficiency: 0.8         # choice: treads scrub in a turn in place and achieve 80% of it
+    turn_efficiency: 0.72        # choice: treads scrub in a turn in place and achieve 80% of what the reference's
+                                 # hinged wheels turn (90% of the kinematic rate; surface wheels turn at 100%)
     turn_sd: 0.1                 # choice: 10% per-side variation from one turn to the next
 sensing:
   detector: camera               # IANT.md: tags read from the back camera's image
@@ -64,13 +68,16 @@ sensing:
     rate_hz: 10                  # choice (frame rate not recorded)
     decimate: 2
     exposure_s: 0.002            # fitted with defocus_px to the lab's detection probabilities (docs/iant-world.md)
-    defocus_px: 4.53             # fitted: a fixed-focus phone camera 0.2 m above the floor (Gaussian spread, px)
+    defocus_px: 4.34             # fitted: a fixed-focus phone camera 0.2 m above the floor (Gaussian spread, px;
+                                 # 4.53 on the reference, whose hinged chassis rides 1.5-3 mm lower)
     noise_sigma: 2               # choice: read noise, grey levels
     shot_sigma: 6                # choice: shot noise at white, grey levels
     light_amplitude: 0.2         # choice: 20% brightness variation across the floor (overhead lights)
     light_scale_m: 2             # choice: its length scale
     light_seed: 1
     gating: true                 # skips frames with no tag in view (changes no result)
+    whole_tags: true             # choice: a tag is read only while its black square lies wholly in the image
+                                 # (frames with none are skipped: half the camera's cost)
   compass:
     sigma_deg: 0.5               # choice: HMC6352 noise after its 4 internal readings (IANT.md: error not found)
     bias_sigma_deg: 0            # a constant offset is in the deviation's calibration residual below

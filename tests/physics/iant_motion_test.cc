@@ -422,11 +422,14 @@ TEST(IantAvoidance, ATargetNearTheFenceIsReachedOnlyIfObstaclesPastTheGoalAreIgn
 // 1.2 m ahead. Resuming (the default), every step after the avoidance turns is still
 // along +x, so it keeps coming back to avoid; adopting, the search goes on along the
 // heading the turn left (at least 30 degrees off +x: the range's side rays at +-30
-// degrees must clear 0.45 m), and it avoids for far fewer periods.
+// degrees must clear 0.45 m), and it avoids for far fewer periods. On the reference
+// physics profile: on the fast one the resuming robot slides past the parked one after
+// fewer returns (12 avoid periods against 28; the adopting one 5 against 6), a matter of
+// the two chassis' contact, not of the choice tested here.
 TEST(IantAvoidance, ASearchAdoptsTheHeadingAnAvoidanceTurnLeftOnlyWhenAskedTo) {
   long avoided[2] = {0, 0};
   for (const bool adopt : {false, true}) {
-    ScriptedIant p(2, {std::string("robot.search_after_avoid=") + (adopt ? "adopt" : "resume")});
+    ScriptedIant p(2, {std::string("robot.search_after_avoid=") + (adopt ? "adopt" : "resume"), "physics.profile=reference"});
     std::vector<double> headings;
     bool first = true;
     p.script.search_step = [&](int i, const Observation& o) {
