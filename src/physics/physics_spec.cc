@@ -449,7 +449,11 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
         if (auto n = cam->Find("gating")) s.camera_gating = n->AsBool();
       });
       attempt([&] {
-        if (auto n = cam->Find("whole_tags")) s.camera_whole_tags = n->AsBool();
+        if (auto n = cam->Find("whole_tags")) {
+          s.camera_whole_tags = n->AsBool();
+          // Only the camera detector has an image whose edge can cut a tag.
+          if (s.camera_whole_tags && s.detector != Detector::kCamera) n->Fail("applies only with sensing.detector: camera");
+        }
       });
       attempt([&] {
         if (auto n = cam->Find("light_seed")) {

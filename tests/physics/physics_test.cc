@@ -479,6 +479,7 @@ TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
   ExpectWorldError({"physics.robot_floor=ice"}, "physics.robot_floor", "unknown robot_floor 'ice' (known: box, plane)");
   ExpectWorldError({"physics.wheels=tracks"}, "physics.wheels", "unknown wheels 'tracks' (known: hinged, surface)");
   ExpectWorldError({"physics.profile=quick"}, "physics.profile", "unknown profile 'quick' (known: reference, fast)");
+  ExpectWorldError({"sensing.camera.whole_tags=true"}, "sensing.camera.whole_tags", "applies only with sensing.detector: camera");
   ExpectWorldError({"physics.profile=fast", "physics.time_step_s=0.03"}, "physics.time_step_s", "whole number");
 }
 
