@@ -8,6 +8,7 @@
 /// standard library's distributions are implementation-defined, so their
 /// draws would differ between standard libraries.
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -42,8 +43,10 @@ inline ZigguratWord ReadZigguratWord(std::uint64_t r, const ZigguratTables& z) {
   r >>= 8;
   const bool negative = r & 1;
   const std::uint64_t mag = (r >> 1) & 0x000fffffffffffffull;  // 52 bits
-  const double x = static_cast<double>(mag) * z.w[layer];
-  return {layer, negative, mag, negative ? -x : x};
+  // Below 2^52 the signed conversion is exact (one instruction), and the product is >= 0,
+  // so its sign goes on as a bit: -x bit for bit, without a branch on a coin flip.
+  const double x = static_cast<double>(static_cast<std::int64_t>(mag)) * z.w[layer];
+  return {layer, negative, mag, std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) | (std::uint64_t{negative} << 63))};
 }
 }  // namespace internal
 

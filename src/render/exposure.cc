@@ -365,33 +365,40 @@ namespace {
 constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment
 }  // namespace
 
-double PixelNormal(std::uint64_t seed, std::uint64_t p) {
-  // Rng::Normal's ziggurat (core/random.h), its words from the pixel's own counter.
-  // Its loop is written out again rather than shared through a template taking the
-  // words' source: Rng::Normal built that way cost the grid 16% per evaluation
-  // (grid_distributions --time 2000, 0.397 against 0.342 ms, full builds).
-  const internal::ZigguratTables& z = internal::Ziggurat();
-  std::uint64_t r = Mix64(seed + p * kGamma);
+double PixelNormal(std::uint64_t seed, std::uint64_t p) { return PixelNormalInline(seed, p); }
+
+namespace internal {
+
+double PixelNormalAfter(std::uint64_t seed, std::uint64_t p, std::uint64_t r) {
+  // Rng::Normal's ziggurat (core/random.h), its words from the pixel's own counter; `r`,
+  // the first, fell outside its layer's rectangle. Its loop is written out again rather
+  // than shared through a template taking the words' source: Rng::Normal built that way
+  // cost the grid 16% per evaluation (grid_distributions --time 2000, 0.397 against
+  // 0.342 ms, full builds).
+  using formica::internal::kZigguratR;
+  const formica::internal::ZigguratTables& z = formica::internal::Ziggurat();
   std::uint64_t more = 0, k = 0;  // the further words' stream, made when first needed
   const auto next = [&] {
     if (k == 0) more = DeriveSeed(seed, p);
     return Mix64(more + k++ * kGamma);
   };
   const auto uniform = [&] { return static_cast<double>(next() >> 11) * 0x1.0p-53; };
-  for (;;) {
-    const auto [layer, negative, mag, x] = internal::ReadZigguratWord(r, z);
-    if (mag < z.k[layer]) return x;  // inside the layer's rectangle
+  for (bool first = true;; first = false) {
+    const auto [layer, negative, mag, x] = formica::internal::ReadZigguratWord(r, z);
+    if (!first && mag < z.k[layer]) return x;  // inside the layer's rectangle
     if (layer == 0) {
       for (;;) {  // the tail beyond R
-        const double xx = -std::log1p(-uniform()) / internal::kZigguratR;
+        const double xx = -std::log1p(-uniform()) / kZigguratR;
         const double yy = -std::log1p(-uniform());
-        if (yy + yy > xx * xx) return negative ? -(internal::kZigguratR + xx) : internal::kZigguratR + xx;
+        if (yy + yy > xx * xx) return negative ? -(kZigguratR + xx) : kZigguratR + xx;
       }
     }
     if ((z.f[layer - 1] - z.f[layer]) * uniform() + z.f[layer] < std::exp(-0.5 * x * x)) return x;  // the wedge
     r = next();
   }
 }
+
+}  // namespace internal
 
 void AddNoiseAndRound(const std::vector<float>& work, int width, double noise_sigma, double shot_sigma,
                       std::uint64_t seed, const PixelBox& region, std::uint8_t* out) {
@@ -407,7 +414,7 @@ void AddNoiseAndRound(const std::vector<float>& work, int width, double noise_si
     }
     for (std::size_t p = row + box.x0; p < row + box.x1; ++p) {
       const double v = work[p];
-      out[p] = RoundToGrey(v + PixelNormal(seed, p) * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0)));
+      out[p] = RoundToGrey(v + PixelNormalInline(seed, p) * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0)));
     }
   }
 }

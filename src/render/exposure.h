@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/random.h"
 #include "render/camera.h"
 #include "render/image.h"
 #include "render/scene.h"
@@ -162,6 +163,21 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
 /// stream of DeriveSeed(seed, p). Each pixel's draw is its own, so noising any part of an
 /// image gives that part the values the whole image's pass would.
 double PixelNormal(std::uint64_t seed, std::uint64_t p);
+
+namespace internal {
+/// PixelNormal's draw after its first word `r` fell outside its layer's rectangle.
+double PixelNormalAfter(std::uint64_t seed, std::uint64_t p, std::uint64_t r);
+}  // namespace internal
+
+/// PixelNormal with its common path (the first word inside its layer's rectangle, all but
+/// about one pixel in 80) inline, for the noise pass's loop; the same value bit for bit.
+inline double PixelNormalInline(std::uint64_t seed, std::uint64_t p) {
+  const formica::internal::ZigguratTables& z = formica::internal::Ziggurat();
+  const std::uint64_t r = Mix64(seed + p * 0x9E3779B97F4A7C15ull);
+  const formica::internal::ZigguratWord word = formica::internal::ReadZigguratWord(r, z);
+  if (word.mag < z.k[word.layer]) return word.x;
+  return internal::PixelNormalAfter(seed, p, r);
+}
 
 /// The sensor's noise and quantisation: out[p] = RoundToGrey(v + PixelNormal(seed, p)
 /// sqrt(noise_sigma^2 + shot_sigma^2 clamp(v, 0, 255) / 255)) for v = work[p] (an image
