@@ -361,12 +361,6 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
   AddNoiseAndRound(grey, w, o.noise_sigma, o.shot_sigma, o.noise_seed, live, out.pixels.data());
 }
 
-namespace {
-constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment
-}  // namespace
-
-double PixelNormal(std::uint64_t seed, std::uint64_t p) { return PixelNormalInline(seed, p); }
-
 namespace internal {
 
 double PixelNormalAfter(std::uint64_t seed, std::uint64_t p, std::uint64_t r) {
@@ -414,7 +408,7 @@ void AddNoiseAndRound(const std::vector<float>& work, int width, double noise_si
     }
     for (std::size_t p = row + box.x0; p < row + box.x1; ++p) {
       const double v = work[p];
-      out[p] = RoundToGrey(v + PixelNormalInline(seed, p) * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0)));
+      out[p] = RoundToGrey(v + PixelNormal(seed, p) * std::sqrt(read2 + shot2 * std::clamp(v, 0.0, 255.0)));
     }
   }
 }

@@ -157,23 +157,21 @@ void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& 
 void ExposeFrame(Renderer& renderer, const SceneState& state, const CameraView& cam, const Twist& t,
                  const ExposureOptions& options, const PixelBox& tag_box, Image& out, ExposureScratch& work);
 
-/// Pixel p's standard normal draw for a frame of seed `seed`, counter-based: its first
-/// 64-bit word is SplitMix64's p-th output for `seed` (Mix64(seed + p * golden gamma)), the
-/// rare further words the ziggurat needs (about one pixel in 80) come from the SplitMix64
-/// stream of DeriveSeed(seed, p). Each pixel's draw is its own, so noising any part of an
-/// image gives that part the values the whole image's pass would.
-double PixelNormal(std::uint64_t seed, std::uint64_t p);
-
 namespace internal {
+inline constexpr std::uint64_t kGamma = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment
 /// PixelNormal's draw after its first word `r` fell outside its layer's rectangle.
 double PixelNormalAfter(std::uint64_t seed, std::uint64_t p, std::uint64_t r);
 }  // namespace internal
 
-/// PixelNormal with its common path (the first word inside its layer's rectangle, all but
-/// about one pixel in 80) inline, for the noise pass's loop; the same value bit for bit.
-inline double PixelNormalInline(std::uint64_t seed, std::uint64_t p) {
+/// Pixel p's standard normal draw for a frame of seed `seed`, counter-based: its first
+/// 64-bit word is SplitMix64's p-th output for `seed` (Mix64(seed + p * golden gamma)), the
+/// rare further words the ziggurat needs (about one pixel in 80) come from the SplitMix64
+/// stream of DeriveSeed(seed, p). Each pixel's draw is its own, so noising any part of an
+/// image gives that part the values the whole image's pass would. Inline: the common
+/// path (the first word inside its layer's rectangle) is the noise pass's inner loop.
+inline double PixelNormal(std::uint64_t seed, std::uint64_t p) {
   const formica::internal::ZigguratTables& z = formica::internal::Ziggurat();
-  const std::uint64_t r = Mix64(seed + p * 0x9E3779B97F4A7C15ull);
+  const std::uint64_t r = Mix64(seed + p * internal::kGamma);
   const formica::internal::ZigguratWord word = formica::internal::ReadZigguratWord(r, z);
   if (word.mag < z.k[word.layer]) return word.x;
   return internal::PixelNormalAfter(seed, p, r);
