@@ -12,11 +12,13 @@
 #   GRID_WORLD [worlds/iant-grid-calibrated.yaml], GRID_POP [100], GRID_GEN [100], GRID_EVALS [8]
 #   IANT_WORLD [worlds/iant.yaml], IANT_POP [25], IANT_GEN [40], IANT_EVALS [2]
 #   SEED [1], THREADS [0: every core], FORMICA [build/bin/formica, else formica on PATH]
-#   IANT_SETS: extra --set KEY=VALUE words for the iAnt stage (e.g. a shorter evaluation)
+#   IANT_SETS [robot.old_tags=pass_over]: --set KEY=VALUE words for the iAnt stage (e.g. a
+#     shorter evaluation). The default has searches pass over tags read before undecoded:
+#     the same fitness for about a quarter less work (docs/evolve.md).
 # Outputs: OUT/grid and OUT/iant, each an evolve output folder (docs/evolve.md).
 set -euo pipefail
 if [ $# -ne 1 ] || [ "${1#-}" != "$1" ]; then
-  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 out=$1
@@ -29,7 +31,7 @@ grid_world=${GRID_WORLD:-$here/worlds/iant-grid-calibrated.yaml}
 iant_world=${IANT_WORLD:-$here/worlds/iant.yaml}
 seed=${SEED:-1}
 threads=${THREADS:-0}
-read -r -a iant_sets <<< "${IANT_SETS:-}"
+read -r -a iant_sets <<< "${IANT_SETS-robot.old_tags=pass_over}"
 
 # Whether an evolve folder holds every generation asked for (mean.yaml is written after
 # each generation, so only the table's length says a run ended).

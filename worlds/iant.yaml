@@ -47,6 +47,9 @@ robot:
   gripper_reach_m: 0.05            # unused with read collection (no gripper)
   control_rate_hz: 10
   collection: read               # IANT.md: no gripper; the server counts a tag at its first read
+  old_tags: decode               # a search decodes tags read before (the server answers "old"); a GA may
+                                 # set pass_over: the same fitness for a quarter less work, only the
+                                 # search's detection counts then count unread tags
   sweep: {steps: 36, step_deg: 10}   # IANT.md: the neighbour count as 36 turns of 10 degrees
   drop_radius_m: 0.68            # IANT.md: the drop point, 68 cm from the nest centre
   search_after_avoid: adopt      # choice: once an avoidance turn clears the way, search on along the new heading

@@ -331,7 +331,8 @@ void Executive::Search(int i) {
       return;
     }
   }
-  const std::vector<Sighting> seen = sensing_.Sightings(i, period_);
+  const std::vector<Sighting> seen =
+      sensing_.Sightings(i, period_, spec_.pass_over_old_tags ? Wanted::kUnread : Wanted::kAny);
   if (!seen.empty() && spec_.collection == Collection::kRead) {
     if (Read(i, seen)) return;
     // Only tags read before ("old"): nothing happens, the search goes on.
@@ -475,7 +476,7 @@ void Executive::Look(int i) {
   // The distinct tags the detector reports, and those truly in view (by geometry), the
   // tag just read left out of both; the passes of a count are tallied apart from the search's.
   const long passes = metrics_.tag_passes, detections = metrics_.tag_detections;
-  for (const Sighting& s : sensing_.Sightings(i, period_)) {
+  for (const Sighting& s : sensing_.Sightings(i, period_, Wanted::kAny)) {
     if (s.tag == r.read_tag) continue;
     if (std::find(r.counted.begin(), r.counted.end(), s.tag) == r.counted.end()) r.counted.push_back(s.tag);
   }

@@ -57,7 +57,7 @@ PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const Evalu
     footprint_ = MakeFootprintDetector(spec_, *physics_);
     detector = footprint_.get();
   }
-  sensing_ = std::make_unique<TagSensing>(world, *view_, *detector, seed, n, metrics_);
+  sensing_ = std::make_unique<TagSensing>(world, *physics_, *view_, *detector, seed, n, metrics_);
   encoders_ = std::make_unique<WheelEncoders>(spec_, plan_, *physics_, seed, n);
   compass_ = std::make_unique<Compass>(spec_, *physics_, seed, n);
   nest_fix_ = std::make_unique<NestFix>(spec_, *physics_, seed, n);
@@ -92,7 +92,7 @@ void PhysicsSim::set_timing(bool on) {
 render::CameraView PhysicsSim::CameraView(int i) const { return DownCameraView(spec_, *physics_, i); }
 std::vector<Vec2> PhysicsSim::Footprint(int i) const { return view_->Footprint(i); }
 std::vector<int> PhysicsSim::TagsInFootprint(int i) const { return view_->TagsInFootprint(i); }
-std::vector<Sighting> PhysicsSim::Sightings(int i) { return sensing_->Sightings(i, period_); }
+std::vector<Sighting> PhysicsSim::Sightings(int i) { return sensing_->Sightings(i, period_, Wanted::kAny); }
 std::array<double, 3> PhysicsSim::RangeReadings(int i) { return range_->Readings(i); }
 
 const render::Image& PhysicsSim::last_frame() const {

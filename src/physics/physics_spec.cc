@@ -129,11 +129,12 @@ std::vector<KeyDoc> PhysicsKeys() {
   docs.push_back({"robot.camera_link", "string", "", d.camera_link, "the down camera's link (+x is the optical axis)"});
   docs.push_back({"robot.carry_link", "string", "", d.carry_link, "where a carried tag is held"});
   docs.push_back({"robot.collection", "string", "", "grip", "grip: the gripper takes a found tag to the nest, where it counts; read: a tag the detector reports is read where it lies, counted at its first read by anyone, and stays on the floor"});
+  docs.push_back({"robot.old_tags", "string", "", "decode", "with robot.collection: read, what a searching robot's detector does with tags read before: decode (as the lab's robots did; the server answers 'old', the search goes on, and they count in the search's detection figures) or pass_over (not decoded, nor counted: the controller is told the same, so every result is identical but the search's detection figures, which then count unread tags only, and the frame and decode counts; for a GA, the same fitness for less work)"});
   docs.push_back({"robot.search_after_avoid", "string", "", "resume", "resume: once an avoidance turn has cleared the way, a searching robot steers back to its search heading; adopt: it searches on along the heading the turn left it with"});
   docs.push_back({"robot.obstacles_past_goal", "string", "", "avoid", "avoid: any obstacle nearer than sensing.range.avoid_distance_m is turned from; ignore: not one farther than the travel goal or the search step's end (by the estimate)"});
   docs.push_back({"robot.sweep.steps", "integer", "", "0", "the neighbour count's sweep: this many turns of robot.sweep.step_deg, the detector looking at each stop (0: one continuous turn)"});
   docs.push_back({"sensing.detector", "string", "", "footprint", "footprint: a tag whose centre lies in the camera's ground footprint is seen; camera: the rendered image goes through the tag detector and only a decoded tag is seen"});
-  docs.push_back({"sensing.camera.gating", "boolean", "", "true", "skip rendering and detection of frames in which no tag can be in view (results are identical)"});
+  docs.push_back({"sensing.camera.gating", "boolean", "", "true", "skip rendering and detection of frames in which no tag can be in view, or no tag not already sensed in its pass (results are identical but for the frame and decode counts)"});
   docs.push_back({"sensing.camera.whole_tags", "boolean", "", "false", "decode a tag only when its black square lies wholly inside the image: frames with no such tag are skipped and the decoder reads only those tags' pixels (false: a decode of a tag the image's edge cuts counts too, the reference)"});
   docs.push_back({"sensing.localisation", "string", "", "odometry", "odometry (wheels + compass, reset at the nest), dead_reckoning (commanded speed x drive time along the compass, no encoders) or perfect"});
   docs.push_back({"sensing.nest_fix.method", "string", "", "beacon", "how the estimate is reset at the nest: beacon (the true position) or light_range (the nest light's bearing by the compass and an ultrasonic range)"});
@@ -194,7 +195,8 @@ void ReadChoice(const ConfigNode& n, const char* what, std::initializer_list<std
 
 // The robot's collection keys (robot.collection, robot.sweep.steps; robot.sweep.step_deg and
 // robot.drop_radius_m are read with the numbers), that a drop point comes with reading, and
-// the avoidance's two choices (robot.search_after_avoid, robot.obstacles_past_goal).
+// the avoidance's two choices (robot.search_after_avoid, robot.obstacles_past_goal), and
+// what a search does with tags read before (robot.old_tags, which needs reading).
 void ReadCollection(const ConfigNode& robot, PhysicsSpec& s, Diagnostics& problems) {
   bool known = true;
   problems.Try([&] {
@@ -203,6 +205,14 @@ void ReadCollection(const ConfigNode& robot, PhysicsSpec& s, Diagnostics& proble
       ReadChoice(*n, "collection", {std::pair{"grip", Collection::kGrip}, std::pair{"read", Collection::kRead}},
                  s.collection);
       known = true;
+    }
+  });
+  problems.Try([&] {
+    if (auto n = robot.Find("old_tags")) {
+      ReadChoice(*n, "old_tags", {std::pair{"decode", false}, std::pair{"pass_over", true}}, s.pass_over_old_tags);
+      if (known && s.pass_over_old_tags && s.collection != Collection::kRead) {
+        n->Fail("passing over tags read before needs robot.collection: read (a gripped tag leaves the floor)");
+      }
     }
   });
   problems.Try([&] {
@@ -291,6 +301,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
           allowed.push_back(k);
         }
         allowed.push_back("collection");  // (and `sweep`, from robot.sweep.step_deg)
+        allowed.push_back("old_tags");
         allowed.push_back("search_after_avoid");
         allowed.push_back("obstacles_past_goal");
       }

@@ -101,6 +101,7 @@ struct PhysicsSpec {
   double drop_radius_m = 0;         ///< 0: a returning robot reports in the nest; else at this distance from its centre
   // Obstacle avoidance's behaviour (docs/iant-world.md, "Avoidance"); the defaults are today's.
   SearchAfterAvoid search_after_avoid = SearchAfterAvoid::kResume;  ///< adopt: the search goes on along the heading the turn left
+  bool pass_over_old_tags = false;  ///< robot.old_tags: pass_over (a search does not decode tags read before)
   bool ignore_obstacles_past_goal = false;  ///< an obstacle farther than the goal (or the step's end) is not avoided
 
   // Sensing.

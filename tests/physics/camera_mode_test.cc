@@ -1,5 +1,5 @@
 // The camera detector in the loop: a camera-mode evaluation collects resources, is
-// bit-identical when repeated, and gating tag-free frames changes nothing.
+// bit-identical when repeated, and gating frames with no tag or no new tag changes nothing.
 #include <string>
 #include <vector>
 
@@ -39,11 +39,15 @@ CameraRun RunCamera(const std::vector<std::string>& sets, std::uint64_t seed = 3
   return out;
 }
 
-// Every metric but the frame bookkeeping, which gating is there to change.
+// Every metric but the frame and decode bookkeeping, which gating is there to change.
+bool Bookkeeping(const std::string& name) {
+  return name == "camera_frames" || name == "camera_frames_gated" || name == "tags_decoded" || name == "decoded_unusable";
+}
+
 std::vector<Metric> Comparable(const EvaluationResult& r) {
   std::vector<Metric> out;
   for (const Metric& m : r.metrics) {
-    if (m.name != "camera_frames" && m.name != "camera_frames_gated") out.push_back(m);
+    if (!Bookkeeping(m.name)) out.push_back(m);
   }
   return out;
 }
@@ -91,8 +95,42 @@ TEST(CameraMode, GatingTagFreeFramesChangesNothing) {
   EXPECT_EQ(all.gated, 0);
   EXPECT_EQ(gated.frames + gated.gated, all.frames);  // the same frames were due
   ExpectSame(gated.result, all.result);
+  // Frames in which every tag in the footprint was already sensed in its pass are skipped
+  // too: fewer decodes for the same detections.
+  EXPECT_LT(gated.result.metric("tags_decoded"), all.result.metric("tags_decoded"));
+  EXPECT_GT(gated.result.metric("tag_detections"), 0);
   const CameraRun ngated = RunCamera(noisy), nall = RunCamera(noisy_off);
   ExpectSame(ngated.result, nall.result);
+}
+
+// Tests that robot.old_tags: pass_over (a search passes over tags read before, undecoded)
+// changes no result but the search's detection counts and the frame and decode counts:
+// the controller is told the same (an old tag is passed over either way), so what it
+// collects, where it errs and what its neighbour counts see are the same bit for bit,
+// and the search's passes are the unread tags' only.
+TEST(CameraMode, PassingOverOldTagsChangesOnlyTheSearchsDetectionCounts) {
+  REQUIRE_OFFSCREEN();
+  const std::vector<std::string> read = {"evaluation.duration_s=200", "robot.collection=read"};
+  std::vector<std::string> over = read;
+  over.push_back("robot.old_tags=pass_over");
+  const CameraRun decode = RunCamera(read), pass = RunCamera(over);
+  ASSERT_TRUE(pass.result.ok) << pass.result.failure;
+  EXPECT_GT(decode.result.collected, 5);
+  EXPECT_EQ(decode.result.collected, pass.result.collected);
+  auto search_counts = [](const std::string& name) {
+    return name == "tag_passes" || name == "tag_detections" || name == "tag_passes_whole" || name == "tag_detections_whole";
+  };
+  ASSERT_EQ(decode.result.metrics.size(), pass.result.metrics.size());
+  for (std::size_t k = 0; k < decode.result.metrics.size(); ++k) {
+    const std::string& name = decode.result.metrics[k].name;
+    if (Bookkeeping(name) || search_counts(name)) continue;
+    EXPECT_EQ(decode.result.metrics[k].value, pass.result.metrics[k].value) << name;
+  }
+  // Old tags were passed over in searches (171 passes with them, 145 without, here)
+  // and not decoded; the neighbour counts (count_tag_*, compared above) still see them.
+  EXPECT_LT(pass.result.metric("tag_passes"), decode.result.metric("tag_passes"));
+  EXPECT_LT(pass.frames, decode.frames);
+  EXPECT_GT(pass.result.metric("count_tag_detections"), 0);
 }
 
 TEST(CameraMode, ImageNoiseIsSeededAndHasAnEffect) {

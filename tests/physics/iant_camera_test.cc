@@ -553,10 +553,11 @@ TEST(CameraExposure, AnExposedEvaluationRepeatsBitForBit) {
   EXPECT_TRUE(differ);
 }
 
-// Tests that gating frames in which no tag reaches the image changes nothing with every
-// exposure mechanism on (blur, defocus, brightness field, shot and read noise, the iAnt
-// world's settings): every metric but the frame bookkeeping is the same bit for bit as
-// with every frame rendered and decoded, and the same frames were due.
+// Tests that gating frames in which no tag reaches the image, or in which every tag was
+// already sensed in its pass, changes nothing with every exposure mechanism on (blur,
+// defocus, brightness field, shot and read noise, the iAnt world's settings): every metric
+// but the frame and decode bookkeeping is the same bit for bit as with every frame rendered
+// and decoded, and the same frames were due.
 TEST(CameraExposure, GatingTagFreeFramesChangesNothing) {
   REQUIRE_OFFSCREEN();
   std::vector<std::string> on = {"sensing.camera.exposure_s=0.002",
@@ -572,10 +573,12 @@ TEST(CameraExposure, GatingTagFreeFramesChangesNothing) {
   EXPECT_EQ(all.metric("camera_frames_gated"), 0);
   EXPECT_EQ(gated.metric("camera_frames") + gated.metric("camera_frames_gated"), all.metric("camera_frames"));
   EXPECT_EQ(gated.collected, all.collected);
+  // Tags already sensed in their pass are not decoded again.
+  EXPECT_LT(gated.metric("tags_decoded"), all.metric("tags_decoded"));
   ASSERT_EQ(gated.metrics.size(), all.metrics.size());
   for (std::size_t k = 0; k < gated.metrics.size(); ++k) {
     const std::string& name = gated.metrics[k].name;
-    if (name == "camera_frames" || name == "camera_frames_gated") continue;
+    if (name == "camera_frames" || name == "camera_frames_gated" || name == "tags_decoded" || name == "decoded_unusable") continue;
     EXPECT_EQ(gated.metrics[k].value, all.metrics[k].value) << name;
   }
 }

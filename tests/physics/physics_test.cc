@@ -467,6 +467,8 @@ TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
   ExpectWorldError({"sensing.detector=camera", "sensing.camera.rate_hz=3"}, "sensing.camera.rate_hz", "must divide");
   ExpectWorldError({"sensing.camera.decimate=0.5"}, "sensing.camera.decimate", "must be >=");
   ExpectWorldError({"sensing.camera.gating=maybe"}, "sensing.camera.gating", "");
+  ExpectWorldError({"robot.collection=read", "robot.old_tags=skip"}, "robot.old_tags", "unknown old_tags 'skip' (known: decode, pass_over)");
+  ExpectWorldError({"robot.old_tags=pass_over"}, "robot.old_tags", "needs robot.collection: read");
   ExpectWorldError({"sensing.detector=sonar"}, "sensing.detector", "unknown detector");
   ExpectWorldError({"physics.time_step_s=0.03"}, "physics.time_step_s", "whole number");
   ExpectWorldError({"physics.time_step_s=-1"}, "physics.time_step_s", "must be >");

@@ -126,7 +126,17 @@ int CameraDetector::MatchTag(int id, Vec2 p_W) const {
   return best;
 }
 
-void CameraDetector::TakeFrame(int i, long period) {
+bool CameraDetector::NothingNew(int i, const std::vector<int>& known) const {
+  // The tags whose sensing the frame could change: those wholly in view with whole tags
+  // (the decoder reports no other), else those in the footprint (TagSensing asks of no
+  // other). Each already sensed in its pass: decoding them again changes nothing.
+  auto is_known = [&](int k) { return std::find(known.begin(), known.end(), k) != known.end(); };
+  if (spec_.camera_whole_tags) return std::all_of(whole_.begin(), whole_.end(), is_known);
+  const std::vector<int> in_view = view_.TagsInFootprint(i);
+  return std::all_of(in_view.begin(), in_view.end(), is_known);
+}
+
+void CameraDetector::TakeFrame(int i, long period, const std::vector<int>& known) {
   decoded_.clear();
   measured_.clear();
   if (spec_.camera_gating && !view_.MayBeInView(i)) {
@@ -163,7 +173,8 @@ void CameraDetector::TakeFrame(int i, long period) {
                                 : render::TagPixels(whole_state, cam, twist, spec_.camera_exposure_s, spec_.tag.size_m,
                                                     spec_.tag.thickness_m);
   }
-  if ((spec_.camera_gating || spec_.camera_whole_tags) && decode_box.empty()) {
+  if (((spec_.camera_gating || spec_.camera_whole_tags) && decode_box.empty()) ||
+      (spec_.camera_gating && NothingNew(i, known))) {
     ++metrics_.frames_gated;
     if (timing) times_->render_s += std::chrono::duration<double>(Clock::now() - t0).count();
     return;

@@ -6,7 +6,9 @@
 /// field over the floor, image and shot noise from a stream per robot and frame;
 /// docs/iant-world.md, "The camera") and through the tag36h11 detector; a decoded tag is found where
 /// the detection places it through the robot's own camera mount. Frames in which no tag
-/// can be in view are skipped (gating; changes no result); with `sensing.camera.whole_tags`
+/// can be in view, or in which every tag the frame could sense was already sensed in its
+/// pass through the view, are skipped (gating; changes no result but the counts of frames
+/// and decodes); with `sensing.camera.whole_tags`
 /// only tags wholly in the image are decoded, and frames with none are skipped. Owns this evaluation's
 /// renderer, tag detector and last image, and counts frames and decodes.
 
@@ -56,7 +58,7 @@ class CameraDetector final : public ResourceDetector {
 
   // The camera takes a frame every camera_every_ control periods.
   bool FrameDue(long period) const override { return period % camera_every_ == 0; }
-  void TakeFrame(int i, long period) override;
+  void TakeFrame(int i, long period, const std::vector<int>& known) override;
   // Decided per frame, by the decoder: no per-pass draw.
   bool SeesPass(Rng& draws) override;
   bool Senses(int k, bool pass_sees) const override;
@@ -65,6 +67,8 @@ class CameraDetector final : public ResourceDetector {
 
  private:
   int MatchTag(int id, Vec2 p_W) const;
+  /// Whether robot i's frame could sense no tag not in `known` (gating skips it).
+  bool NothingNew(int i, const std::vector<int>& known) const;
   /// The exposure pass on the rendered frame_ (blur, brightness field, noise; camera.h keys),
   /// of `state` seen from `cam` moving with `twist`; `tag_box` is TagPixels of the same,
   /// `decode_box` those of the tags the decoder may report.

@@ -25,7 +25,10 @@ class ResourceDetector {
   /// Whether the detector takes frames in control period `period`.
   virtual bool FrameDue(long period) const = 0;
   /// Takes robot i's frame of control period `period` (before any other call for it).
-  virtual void TakeFrame(int i, long period) = 0;
+  /// `known`: the tags it has already sensed in their present pass through its view, which
+  /// a detector deciding per frame need not decode again (sensing them again changes
+  /// nothing: a pass is detected once, and its tag was reported when it was).
+  virtual void TakeFrame(int i, long period, const std::vector<int>& known) = 0;
   /// A tag has come into the view: whether the detector sees it for the whole pass (a
   /// detector that decides per pass draws from `draws`; one that decides per frame
   /// answers false and draws nothing).

@@ -17,8 +17,8 @@ class FootprintDetector final : public ResourceDetector {
     (void)period;
     return true;
   }
-  void TakeFrame(int i, long period) override {
-    (void)period;
+  void TakeFrame(int i, long period, const std::vector<int>& known) override {
+    (void)period, (void)known;
     X_RW_ = world_.RootPose(i).inverse();
   }
   // Its own miss (part of the measured detection miss rate), once per pass.
