@@ -6,7 +6,7 @@
 Each DIR is the `tables/` folder of a `formica experiment` run (or a copy of its
 resources_vs_error.csv, swap.csv, parameters.csv and, where there is one,
 swap_all.csv and generations.csv). Writes FOLDER/claims.md (one line per claim of
-../shared/PAPER.md, the study's figure and formica's in each reading with a
+docs/study.md, the study's figure and formica's in each reading with a
 verdict) and FOLDER/readings_*.png (the resources-vs-sigma curves on one figure
 with the study's sigma in cm on the x axis, the swap bars of every reading beside
 the study's five values, the parameter directions). Needs matplotlib.
@@ -41,7 +41,7 @@ SYMBOL = {
     "pheromone_following_rate": "λ_fp",
 }
 
-# The study's swap figures (PAPER.md): world -> (pct, t).
+# The study's swap figures (docs/study.md): world -> (pct, t).
 STUDY_SWAP = [
     ("45 cm", {"sigma_cm": 45, "d_e": 0}, 2.0, 4.5),
     ("90 cm", {"sigma_cm": 90, "d_e": 0}, 2.5, 5.2),
@@ -50,7 +50,7 @@ STUDY_SWAP = [
     ("45 cm + 40%", {"sigma_cm": 45, "d_e": 0.4}, 1.1, 2.2),
 ]
 
-# The study's parameter shifts, combined error against none (PAPER.md).
+# The study's parameter shifts, combined error against none (docs/study.md).
 STUDY_COMBINED_SHIFT = {"site_fidelity_rate": -10, "pheromone_laying_rate": 40,
                         "pheromone_following_rate": 5, "informed_search_decay": 20}
 

@@ -9,7 +9,7 @@ in its tables) after '#'. Two
 panels (localisation error, travel error): the measured sd per axis in each 1 m bin of
 distance from the nest, at the bin's middle, with a 95% interval for an sd from n
 normal errors (chi-square quantiles by the Wilson-Hilferty approximation), bins with
-fewer than 3 events left out; and the lab's lines (../shared/IANT.md, iAnt-Sim 2014)."""
+fewer than 3 events left out; and the lab's lines (docs/iant-robot.md, iAnt-Sim 2014)."""
 import json
 import math
 import sys
@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-# The lab's sd per axis, cm, of distance d in cm (IANT.md).
+# The lab's sd per axis, cm, of distance d in cm (docs/iant-robot.md).
 LAB = {
     "localisation_error": (lambda d: max(0.164 * d - 15.3, 0), lambda d: max(0.166 * d - 16.1, 0)),
     "travel_error": (lambda d: max(0.045 * d + 9.32, 0), lambda d: max(0.173 * d - 13.9, 0)),

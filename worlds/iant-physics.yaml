@@ -17,7 +17,7 @@ robots:
 layout:
   type: power_law
 evaluation:
-  duration_s: 3600               # one hour, as worlds/iant.yaml (IANT.md), for `formica compare` against it
+  duration_s: 3600               # one hour, as worlds/iant.yaml (docs/iant-robot.md), for `formica compare` against it
 errors:                          # injected errors (docs/model.md §3), on top of the emergent ones
   positional_sigma_cells: 0
   detection_miss_rate: 0

@@ -14,7 +14,7 @@
 // the detector's own miss rate, which is not the grid's unit (a pass through a view
 // wider than one cell is no look-ahead check).
 //
-// --model distance (the lab's form, ../shared/IANT.md): the localisation and travel
+// --model distance (the lab's form, docs/iant-robot.md): the localisation and travel
 // profiles measured in 1 m bins of distance (app/emergent.h) are fitted with the lab's
 // lines per axis (experiments/calibration.h FitDistanceError), and the two detection
 // probabilities are written as the grid's miss rates: d_e = 1 − the tag detection

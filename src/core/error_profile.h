@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The lab's error profiles (../shared/IANT.md): an error per axis binned by the distance
+/// The lab's error profiles (docs/iant-robot.md): an error per axis binned by the distance
 /// from the nest centre, kept as counts, sums and sums of squares so that evaluations
 /// pool exactly. Both engines keep them (the grid for its injected errors, the physics
 /// world for its emergent ones); `app/emergent.h` pools them, `formica calibrate --model

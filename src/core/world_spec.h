@@ -18,7 +18,7 @@ class Engine;
 class EngineData;
 class Registry;
 
-/// A distance-dependent Gaussian error (the lab's measured model, IANT.md): per axis
+/// A distance-dependent Gaussian error (the lab's measured model, docs/iant-robot.md): per axis
 /// a = 0 (x), 1 (y), sd = max(slope[a] * d + intercept_m[a], 0) m at a distance d m
 /// from the nest centre.
 struct DistanceError {

@@ -55,7 +55,7 @@ struct ProfileBin {
   double sd_m[2] = {0, 0};
 };
 
-/// The lab's line (sd = slope · d + intercept per axis, ../shared/IANT.md) fitted to a
+/// The lab's line (sd = slope · d + intercept per axis, docs/iant-robot.md) fitted to a
 /// measured profile, for a grid of cell `cell_m` whose nest lies `fence_m` from the
 /// nearest side of its arena.
 struct DistanceFit {

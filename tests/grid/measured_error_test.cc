@@ -17,7 +17,7 @@ namespace {
 using formica::testing::DefaultGridWorld;
 using formica::testing::ScriptedWorld;
 
-// The lab's localisation line (IANT.md), in metres.
+// The lab's localisation line (docs/iant-robot.md), in metres.
 DistanceError LabLocalisation() {
   DistanceError e;
   e.on = true;
