@@ -11,6 +11,9 @@
 # evolve's own progress. Environment (defaults in brackets):
 #   GRID_WORLD [worlds/iant-grid-calibrated.yaml], GRID_POP [100], GRID_GEN [100], GRID_EVALS [8]
 #   IANT_WORLD [worlds/iant.yaml], IANT_POP [25], IANT_GEN [40], IANT_EVALS [2]
+#   IANT_MAX_FAILED [0.1]: the iAnt stage's evolve --max-failed (a random team can crowd the
+#     nest until a robot climbs another and flips, about 1 in 50 half-hours in a first
+#     generation; such an evaluation is reported and never scored)
 #   SEED [1], THREADS [0: every core], FORMICA [build/bin/formica, else formica on PATH]
 #   IANT_SETS [robot.old_tags=pass_over]: --set KEY=VALUE words for the iAnt stage (e.g. a
 #     shorter evaluation). The default has searches pass over tags read before undecoded:
@@ -18,7 +21,7 @@
 # Outputs: OUT/grid and OUT/iant, each an evolve output folder (docs/evolve.md).
 set -euo pipefail
 if [ $# -ne 1 ] || [ "${1#-}" != "$1" ]; then
-  sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 out=$1
@@ -56,7 +59,7 @@ if done_with "$out/iant" "$iant_gen"; then
 else
   stage "iAnt GA in $iant_world from the grid's mean and best genomes: ${IANT_POP:-25} teams x $iant_gen generations x ${IANT_EVALS:-2} evaluations"
   "$formica" evolve --world "$iant_world" --population "${IANT_POP:-25}" --generations "$iant_gen" \
-    --evaluations "${IANT_EVALS:-2}" --seed "$seed" --threads "$threads" "${sets[@]}" \
+    --evaluations "${IANT_EVALS:-2}" --seed "$seed" --threads "$threads" "${sets[@]}" --max-failed "${IANT_MAX_FAILED:-0.1}" \
     --initial "$out/grid/mean.yaml" "$out/grid/best.yaml" --out "$out/iant" --resume
 fi
 stage "done: $out/iant/mean.yaml (the final mean genome), $out/iant/generations.csv (the convergence curve)"
