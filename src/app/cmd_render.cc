@@ -135,6 +135,8 @@ void AddRenderOptions(CLI::App& app, RenderCommandOptions& o) {
   AddSeedOption(app, o.seed, "master seed: the run is evaluate's first replicate with this seed");
   app.add_option("--duration", o.duration_s, "simulated seconds of video; for a .png, the time of the still")
       ->check(CLI::Range(0.0, 1e7));
+  app.add_option("--start", o.start_s, "a video starts at this simulated time (the run before it is simulated, not drawn)")
+      ->check(CLI::Range(0.0, 1e7));
   app.add_option("--fps", o.fps, "video frames per second")->check(CLI::Range(1, 240));
   app.add_option("--size", o.size, "frame size WxH (default 1280x720; robot:N: the camera's own size)");
   app.add_option("--camera", o.camera, "overview | oblique | robot:N (its down camera) | follow:N");
@@ -148,7 +150,8 @@ void AddRenderOptions(CLI::App& app, RenderCommandOptions& o) {
   RefuseWhereInapplicable(
       app, {{"--pip", [own_camera] { return !own_camera(); }, "--camera robot:N already shows the robot's own camera"},
             {"--samples", [own_camera] { return !own_camera(); }, "--camera robot:N renders as the robot's camera sees (no multisampling)"},
-            {"--fps", [png] { return !png(); }, "a .png is one still (--duration sets its time)"}});
+            {"--fps", [png] { return !png(); }, "a .png is one still (--duration sets its time)"},
+            {"--start", [png] { return !png(); }, "a .png is one still (--duration sets its time)"}});
 }
 
 int RunRender(const RenderCommandOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
@@ -176,7 +179,12 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   };
   if (choice.kind == CameraChoice::Kind::kRobot || choice.kind == CameraChoice::Kind::kFollow) check_robot("--camera", choice.robot);
   if (o.pip >= 0) check_robot("--pip", o.pip);
-  const double duration = std::min(o.duration_s, world.duration_s);
+  if (video && o.start_s >= world.duration_s) {
+    throw ConfigError("--start", "start", "the run ends at " + FormatDouble(world.duration_s) + " s (evaluation.duration_s); a video cannot start at " +
+                                              FormatDouble(o.start_s) + " s");
+  }
+  const double start = video ? o.start_s : 0;
+  const double duration = std::min(o.duration_s, world.duration_s - start);
 
   // The view's intrinsics.
   render::Intrinsics K;
@@ -287,16 +295,16 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
     ++taken;
   };
 
-  // Frame k shows the world at k / fps: taken after the physics step that reaches it.
+  // Frame k shows the world at start + k / fps: taken after the physics step that reaches it.
   const auto wall0 = std::chrono::steady_clock::now();
-  auto due = [&](long k) { return (video ? static_cast<double>(k) / o.fps : duration) - 1e-9; };
+  auto due = [&](long k) { return (video ? start + static_cast<double>(k) / o.fps : duration) - 1e-9; };
   if (due(0) <= 0) take();
   sim.set_step_observer([&](double t) {
     while (taken < frames && t >= due(taken)) take();
     progress.Update(taken, t);
   });
   // The run goes on to the asked duration (the last frame lies within its last 1 / fps).
-  while (!sim.failed() && (taken < frames || sim.time_s() < duration - 1e-9) && sim.time_s() < world.duration_s - 1e-9) {
+  while (!sim.failed() && (taken < frames || sim.time_s() < start + duration - 1e-9) && sim.time_s() < world.duration_s - 1e-9) {
     sim.Step();
   }
   sim.set_step_observer(nullptr);
@@ -313,6 +321,7 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   extra["camera"] = o.camera;
   extra["frames"] = taken;
   extra["fps"] = video ? o.fps : 0;
+  extra["start_s"] = start;
   extra["size"] = std::to_string(K.width) + "x" + std::to_string(K.height);
   extra["simulated_s"] = sim.time_s();
   extra["collected"] = sim.collected();

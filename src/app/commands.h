@@ -161,6 +161,7 @@ struct RenderCommandOptions {
   std::string params;
   std::uint64_t seed = 1;
   double duration_s = 30;
+  double start_s = 0;  ///< a video shows [start_s, start_s + duration_s] of the run
   int fps = 30;
   std::string size;
   std::string camera = "overview";

@@ -79,6 +79,44 @@ TEST(RenderCli, TheVideoIsTheRunEvaluateMakesWithThatSeed) {
   EXPECT_EQ(still.height, 720);
 }
 
+// Tests that --start T renders the same run from T on (the run before it simulated, not
+// drawn): the frames asked for, the same end and collection as the whole run; and that a
+// start at or past the run's end, or a start for a still, is refused with exit code 2.
+TEST(RenderCli, AVideoStartedMidRunIsTheSameRunFromThere) {
+  REQUIRE_OFFSCREEN();
+  const fs::path dir = Scratch();
+  const std::string set = " --set evaluation.duration_s=40";
+  const fs::path whole = dir / "whole.mp4", late = dir / "late.mp4";
+  const Outcome a = RunFormica(Render("--seed 7 --duration 40 --fps 2 --size 64x48" + set + " --out " + whole.string()), dir);
+  ASSERT_EQ(a.code, 0) << a.err;
+  const Outcome b = RunFormica(Render("--seed 7 --start 25 --duration 10 --fps 2 --size 64x48" + set + " --out " + late.string()), dir);
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(formica::testing::DecodeAll(late.string()).frames, 20);
+  const nlohmann::json mw = nlohmann::json::parse(Slurp(whole.string() + ".json"));
+  const nlohmann::json ml = nlohmann::json::parse(Slurp(late.string() + ".json"));
+  EXPECT_EQ(ml["start_s"].get<double>(), 25.0);
+  EXPECT_EQ(ml["frames"], 20);
+  EXPECT_EQ(ml["simulated_s"].get<double>(), 35.0);
+  // The video's duration may run past the run's end: it is cut there.
+  const fs::path tail = dir / "tail.mp4";
+  const Outcome c = RunFormica(Render("--seed 7 --start 30 --duration 30 --fps 2 --size 64x48" + set + " --out " + tail.string()), dir);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const nlohmann::json mt = nlohmann::json::parse(Slurp(tail.string() + ".json"));
+  EXPECT_EQ(mt["frames"], 20);
+  EXPECT_EQ(mt["simulated_s"].get<double>(), mw["simulated_s"].get<double>());
+  EXPECT_EQ(mt["collected"].get<double>(), mw["collected"].get<double>());  // the same run
+  const fs::path past = dir / "past.mp4", still = dir / "still.png";
+  const Outcome d = RunFormica(Render("--start 40 --duration 5" + set + " --out " + past.string()), dir);
+  EXPECT_EQ(d.code, 2) << d.err;
+  EXPECT_NE(d.err.find("--start"), std::string::npos) << d.err;
+  EXPECT_NE(d.err.find("ends at 40 s"), std::string::npos) << d.err;
+  EXPECT_FALSE(fs::exists(past));
+  const Outcome e = RunFormica(Render("--start 5 --duration 10" + set + " --out " + still.string()), dir);
+  EXPECT_EQ(e.code, 2) << e.err;
+  EXPECT_NE(e.err.find("--start"), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(still));
+}
+
 // A copy of the iAnt whose chassis visual is `mesh` (relative to the copy).
 fs::path IantWithMesh(const fs::path& dir, const std::string& mesh) {
   std::string urdf = Slurp(kSrc + "/models/iant/iant.urdf");
