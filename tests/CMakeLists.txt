@@ -180,6 +180,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME iant_swap_report_test
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/iant_swap_report_test.py)
   set_tests_properties(iant_swap_report_test PROPERTIES LABELS unit)
+  # The main job's summary page (scripts/story.py).
+  add_test(NAME story_test COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/story_test.py)
+  set_tests_properties(story_test PROPERTIES LABELS unit)
 else()
   message(STATUS "python3 not found: iant_swap_report_test left out")
 endif()
