@@ -13,10 +13,14 @@ import math
 import os
 import sys
 
-import matplotlib
+try:  # without matplotlib the report is still written, and the figures' failure said
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: E402
+except ImportError as e:
+    plt = None
+    NO_MATPLOTLIB = str(e)
 
 KEY = ["site_fidelity_rate", "pheromone_following_rate", "pheromone_laying_rate", "informed_search_decay"]
 SYMBOL = {
@@ -169,15 +173,6 @@ def main():
         r["pct_interval"] = "[%.2f, %.2f]" % (float(lo), float(hi)) if lo and hi else ""
         r["pairs_won"] = f"{r['pairs_evolved_better']} of {r['pairs']}"
     conditions = [r["condition"] for r in res]
-    for cond in conditions:
-        fitness_figure(gens, cond, os.path.join(f, f"fitness_{cond}.png"))
-    sweep_figure(res, None, "positional_sigma_cells", "detection_miss_rate", "positional error σ (cells of 10/90 m)",
-                 os.path.join(f, "resources_vs_positional_error.png"), "resources vs positional error")
-    sweep_figure(res, None, "detection_miss_rate", "positional_sigma_cells", "detection error d_e (miss probability)",
-                 os.path.join(f, "resources_vs_detection_error.png"), "resources vs detection error")
-    curves_figure(params, meta["curves"], os.path.join(f, "fc_curves.png"))
-    if swap:
-        swap_figure(swap, meta["baseline"], os.path.join(f, "swap.png"))
 
     two = lambda v: "%.2f" % float(v) if v else ""
     pval = lambda v: "%.2g" % float(v)
@@ -245,6 +240,32 @@ def main():
     with open(tmp, "w") as out:
         out.write("\n".join(lines) + "\n")
     os.replace(tmp, os.path.join(d, "report.md"))
+
+    # The figures after the report: one that fails costs itself only (exit 1, each named).
+    figures = [(f"fitness_{cond}.png", lambda path, cond=cond: fitness_figure(gens, cond, path)) for cond in conditions]
+    figures += [
+        ("resources_vs_positional_error.png", lambda path: sweep_figure(
+            res, None, "positional_sigma_cells", "detection_miss_rate", "positional error σ (cells of 10/90 m)", path,
+            "resources vs positional error")),
+        ("resources_vs_detection_error.png", lambda path: sweep_figure(
+            res, None, "detection_miss_rate", "positional_sigma_cells", "detection error d_e (miss probability)", path,
+            "resources vs detection error")),
+        ("fc_curves.png", lambda path: curves_figure(params, meta["curves"], path)),
+    ]
+    if swap:
+        figures.append(("swap.png", lambda path: swap_figure(swap, meta["baseline"], path)))
+    failed = []
+    for name, draw in figures:
+        if plt is None:
+            failed.append(f"{name}: matplotlib is missing ({NO_MATPLOTLIB})")
+            continue
+        try:
+            draw(os.path.join(f, name))
+        except Exception as e:  # noqa: BLE001 - any failure is the figure's alone
+            failed.append(f"{name}: {type(e).__name__}: {e}")
+    if failed:
+        print("plot_experiment.py: the report is written; these figures failed:\n  " + "\n  ".join(failed), file=sys.stderr)
+        sys.exit(1)
 
 
 if __name__ == "__main__":

@@ -193,6 +193,11 @@ add_test(NAME evolve_grid_then_iant_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/evolve_grid_then_iant_test.sh $<TARGET_FILE:formica>)
 set_tests_properties(evolve_grid_then_iant_test PROPERTIES LABELS "integration;render" TIMEOUT 300)
 
+# The experiment's figures cost only themselves when they fail (scripts/plot_experiment.py).
+add_test(NAME plot_experiment_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_experiment_test.sh $<TARGET_FILE:formica>)
+set_tests_properties(plot_experiment_test PROPERTIES LABELS "slow" TIMEOUT 300)
+
 # scripts/performance.sh: its refusals, and one whole run of the benches (about a minute).
 add_test(NAME performance_script_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/performance_test.sh ${CMAKE_BINARY_DIR})

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "core/process.h"
 #include "app/emergent.h"
 #include "experiments/calibration.h"
 #include "app/manifest.h"
@@ -239,14 +240,25 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   extra["replicates"] = o.replicates;
   extra[mpi ? "mpi_ranks" : "threads"] = evaluator.parallelism();
   extra["overrides"] = o.sets;
+  // The figure, by a script run without a shell (no character of --out is interpreted);
+  // its failure costs the figure only: the tables, report and manifest are written.
+  std::string figure_failure;
   if (!o.no_figures) {
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + std::string(FORMICA_SCRIPTS_DIR) + "/plot_compare.py' '" + o.out + "'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("the figure script failed: " + cmd);
-    report << "![resources collected per world](compare.png)\n";
+    const std::string script = std::string(FORMICA_SCRIPTS_DIR) + "/plot_compare.py";
+    const ProgramResult fig = RunProgram({PythonInterpreter(), script, o.out});
+    if (fig.ok()) {
+      report << "![resources collected per world](compare.png)\n";
+    } else {
+      figure_failure = "the figure script " + script + " failed (" + fig.Describe() + ")";
+      report << "(No figure: " << figure_failure << ".)\n";
+    }
+    extra["figures"] = fig.ok() ? "compare.png" : figure_failure;
   }
   WriteFileAtomic(o.out + "/report.md", report.str());
   WriteFileAtomic(o.out + "/manifest.json", MakeManifest(argv, o.seed, inputs, extra).dump(2) + "\n");
+  if (!figure_failure.empty()) {
+    throw std::runtime_error(figure_failure + "; the tables, report and manifest are in " + o.out);
+  }
   std::cout << "tables, report and figures in " << o.out << "\n";
   return 0;
 }

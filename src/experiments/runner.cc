@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/process.h"
 #include "core/csv.h"
 #include "core/hash.h"
 #include "core/io.h"
@@ -379,10 +380,13 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
   meta["curves"] = spec.curves;
   WriteFileAtomic((t / "experiment.json").string(), meta.dump(2) + "\n");
   if (!o.plot_script.empty()) {
-    // Debian's python3 (with python3-matplotlib) where it exists, else whatever python3 is first.
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + o.plot_script + "' '" + dir.string() + "'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("the figure script failed: " + cmd);
+    // Run without a shell: no character of the folder's name is interpreted. The script
+    // writes the report before any figure, so a failed figure costs the figure only.
+    const ProgramResult fig = RunProgram({PythonInterpreter(), o.plot_script, dir.string()});
+    if (!fig.ok()) {
+      throw std::runtime_error("the figure script " + o.plot_script + " failed (" + fig.Describe() + "); the tables are in " +
+                               t.string() + (fs::exists(dir / "report.md") ? " and the report in " + (dir / "report.md").string() : ""));
+    }
   }
   log << "tables in " << t.string() << "; report " << (dir / "report.md").string() << "\n";
 }

@@ -436,6 +436,27 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
   }
 }
 
+// Tests that compare's figure script runs without a shell: an --out holding quotes and a
+// command is a folder name and nothing else (the command is not run), an ordinary
+// apostrophe works, and both get their figure and report.
+TEST(CliTest, CompareRunsItsFigureScriptWithoutAShell) {
+  const fs::path dir = Scratch();
+  const std::string src = FORMICA_SOURCE_DIR;
+  const fs::path copy = Write(dir, "paper-grid-copy.yaml", Slurp(src + "/worlds/paper-grid.yaml"));
+  const fs::path pwned = dir / "PWNED";
+  for (const std::string name : {"x';touch " + pwned.string() + ";echo '", std::string("bob's run")}) {
+    const fs::path out = dir / name;
+    // Double quotes carry the name through the test's own shell as it is.
+    const Outcome o = RunFormica("compare --params " + src + "/worlds/params/paper-evolved.yaml --worlds " + src +
+                                     "/worlds/paper-grid.yaml," + copy.string() + " --replicates 2 --out \"" + out.string() + "\"",
+                                 dir);
+    ASSERT_EQ(o.code, 0) << name << ": " << o.err;
+    EXPECT_FALSE(fs::exists(pwned)) << "the name's command ran";
+    EXPECT_TRUE(fs::exists(out / "compare.png")) << name;
+    EXPECT_NE(Slurp(out / "report.md").find("](compare.png)"), std::string::npos) << name;
+  }
+}
+
 TEST(CliTest, CompareRefusesOneWorldAndUnpairableWorlds) {
   const fs::path dir = Scratch();
   const std::string src = FORMICA_SOURCE_DIR;
