@@ -177,6 +177,23 @@ void CheckRates(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& probl
                                  ") must divide " + control_text + " into whole periods"));
   }
 }
+// See ReadPhysicsSpec: the tag detector decimates the image to 1 + (side - 1) / decimate
+// pixels and cannot work on fewer than 4 (apriltag reads past the image below 3: a crash).
+void CheckCameraSize(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& problems) {
+  if (s.detector != Detector::kCamera) return;
+  const int least = static_cast<int>(std::ceil(4 * s.camera_decimate));
+  for (auto [key, v] : {std::pair{"width", s.camera_width}, std::pair{"height", s.camera_height}}) {
+    if (v >= least) continue;
+    const auto at = FindKey(root, "sensing", std::string("camera.") + key);
+    const auto decimate = FindKey(root, "sensing", "camera.decimate");
+    problems.Add(ConfigError((at ? *at : decimate ? *decimate : root).Location(),
+                             at || !decimate ? std::string("sensing.camera.") + key : "sensing.camera.decimate",
+                             "a " + std::to_string(v) + " px " + key + " is too small for the tag detector at decimate " +
+                                 Fmt(s.camera_decimate) + ": it needs at least " + std::to_string(least) +
+                                 " px (4 x the decimation)"));
+  }
+}
+
 // Reads a key whose value names one of `choices` into `out`; any other value fails with
 // "unknown WHAT 'v' (known: ...)", listing the names in the order given.
 template <typename T>
@@ -316,7 +333,12 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
       sections[i]->ExpectKeys(allowed);
       for (const std::string& key : sections[i]->Keys()) {
         const ConfigNode sub = sections[i]->Child(key);
-        if (!sub.IsMap()) continue;
+        if (!sub.IsMap()) {
+          // A sub-section written as a scalar, a list or nothing would leave all its
+          // defaults in place without a word: refused.
+          if (!keys_of(names[i], key).empty()) attempt([&] { sub.RequireMap(); });
+          continue;
+        }
         attempt([&] {
           std::vector<std::string> sub_allowed = keys_of(names[i], key);
           if (i == 1 && key == "sweep") sub_allowed.push_back("steps");
@@ -510,6 +532,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   // on a key the file gives, the one of the pair it sets, so a default never points at
   // a section the file does not have.
   if (problems.empty()) CheckRates(root, s, problems);
+  if (problems.empty()) CheckCameraSize(root, s, problems);
 
   problems.ThrowIfAny();
   return s;

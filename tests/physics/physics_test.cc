@@ -469,6 +469,17 @@ TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
   ExpectWorldError({"sensing.camera.gating=maybe"}, "sensing.camera.gating", "");
   ExpectWorldError({"robot.collection=read", "robot.old_tags=skip"}, "robot.old_tags", "unknown old_tags 'skip' (known: decode, pass_over)");
   ExpectWorldError({"robot.old_tags=pass_over"}, "robot.old_tags", "needs robot.collection: read");
+  // A camera too small for the detector once decimated (it crashed apriltag) is refused.
+  ExpectWorldError({"sensing.detector=camera", "sensing.camera.height=7"}, "sensing.camera.height",
+                   "a 7 px height is too small for the tag detector at decimate 2: it needs at least 8 px");
+  ExpectWorldError({"sensing.detector=camera", "sensing.camera.decimate=8", "sensing.camera.width=31"},
+                   "sensing.camera.width", "at decimate 8: it needs at least 32 px (4 x the decimation)");
+  // A sub-section written as anything but a mapping is refused, not read as its defaults.
+  ExpectWorldError({"sensing.nest_fix=light_range"}, "sensing.nest_fix", "expected a mapping of keys");
+  ExpectWorldError({"robot.motor=[1, 2]"}, "robot.motor", "expected a mapping of keys");
+  ExpectWorldError({"sensing.camera=[]"}, "sensing.camera", "expected a mapping of keys");
+  ExpectWorldError({"physics.tag=5"}, "physics.tag", "expected a mapping of keys");
+  ExpectWorldError({"sensing.compass=~"}, "sensing.compass", "expected a mapping of keys");
   ExpectWorldError({"sensing.detector=sonar"}, "sensing.detector", "unknown detector");
   ExpectWorldError({"physics.time_step_s=0.03"}, "physics.time_step_s", "whole number");
   ExpectWorldError({"physics.time_step_s=-1"}, "physics.time_step_s", "must be >");
