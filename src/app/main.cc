@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   using namespace formica;
   const std::vector<std::string> args(argv, argv + argc);
   CLI::App app("formica: ant-inspired foraging swarms in a grid world and a physics world");
+  // Every option's --help shows its default (subcommands take the defaults made before them).
+  app.option_defaults()->always_capture_default();
   app.set_version_flag("--version", FormicaVersion());
   app.require_subcommand(1);
 

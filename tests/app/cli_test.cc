@@ -436,6 +436,17 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
   }
 }
 
+// Tests that --help shows each option's default (issue 35's CLI habits).
+TEST(CliTest, HelpShowsEachOptionsDefault) {
+  const fs::path dir = Scratch();
+  const Outcome evolve = RunFormica("evolve --help", dir);
+  EXPECT_EQ(evolve.code, 0);
+  EXPECT_NE(evolve.out.find("--population INT:INT in [2 - 1000000]=100"), std::string::npos) << evolve.out;
+  EXPECT_NE(evolve.out.find("--optimizer TEXT:{ga,cmaes}=ga"), std::string::npos) << evolve.out;
+  const Outcome render = RunFormica("render --help", dir);
+  EXPECT_NE(render.out.find("--fps INT:INT in [1 - 240]=30"), std::string::npos) << render.out;
+}
+
 // Tests that compare's figure script runs without a shell: an --out holding quotes and a
 // command is a folder name and nothing else (the command is not run), an ordinary
 // apostrophe works, and both get their figure and report.
