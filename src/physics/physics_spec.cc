@@ -194,6 +194,24 @@ void CheckCameraSize(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& 
   }
 }
 
+// See ReadPhysicsSpec: sensor settings that each pass their range but cannot work.
+void CheckSensors(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& problems) {
+  if (s.encoder_ticks_per_rev > 0 && s.encoder_ticks_per_rev < 1) {
+    const auto at = FindKey(root, "sensing", "encoder.ticks_per_rev");
+    problems.Add(ConfigError((at ? *at : root).Location(), "sensing.encoder.ticks_per_rev",
+                             "an encoder counts whole ticks: 0 (exact) or at least 1 per revolution (got " +
+                                 Fmt(s.encoder_ticks_per_rev) + ")"));
+  }
+  if (s.avoid_distance_m >= s.range_max_m) {
+    const auto avoid = FindKey(root, "sensing", "range.avoid_distance_m");
+    const auto max = FindKey(root, "sensing", "range.max_m");
+    problems.Add(ConfigError((avoid ? *avoid : max ? *max : root).Location(),
+                             avoid || !max ? "sensing.range.avoid_distance_m" : "sensing.range.max_m",
+                             "sensing.range.avoid_distance_m (" + Fmt(s.avoid_distance_m) + " m) must be below sensing.range.max_m (" +
+                                 Fmt(s.range_max_m) + " m): a ray with no echo reads max_m, so every robot would turn from an obstacle that is not there"));
+  }
+}
+
 // Reads a key whose value names one of `choices` into `out`; any other value fails with
 // "unknown WHAT 'v' (known: ...)", listing the names in the order given.
 template <typename T>
@@ -533,6 +551,7 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   // a section the file does not have.
   if (problems.empty()) CheckRates(root, s, problems);
   if (problems.empty()) CheckCameraSize(root, s, problems);
+  if (problems.empty()) CheckSensors(root, s, problems);
 
   problems.ThrowIfAny();
   return s;

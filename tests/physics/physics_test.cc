@@ -474,6 +474,11 @@ TEST(PhysicsWorldFile, BadValuesAreRefusedNamingTheField) {
                    "a 7 px height is too small for the tag detector at decimate 2: it needs at least 8 px");
   ExpectWorldError({"sensing.detector=camera", "sensing.camera.decimate=8", "sensing.camera.width=31"},
                    "sensing.camera.width", "at decimate 8: it needs at least 32 px (4 x the decimation)");
+  // Settings within their ranges that cannot work together.
+  ExpectWorldError({"sensing.range.avoid_distance_m=3", "sensing.range.max_m=3"}, "sensing.range.avoid_distance_m",
+                   "must be below sensing.range.max_m (3 m)");
+  ExpectWorldError({"sensing.range.max_m=0.2"}, "sensing.range.max_m", "must be below sensing.range.max_m (0.2 m)");
+  ExpectWorldError({"sensing.encoder.ticks_per_rev=1e-300"}, "sensing.encoder.ticks_per_rev", "at least 1 per revolution");
   // A sub-section written as anything but a mapping is refused, not read as its defaults.
   ExpectWorldError({"sensing.nest_fix=light_range"}, "sensing.nest_fix", "expected a mapping of keys");
   ExpectWorldError({"robot.motor=[1, 2]"}, "robot.motor", "expected a mapping of keys");
