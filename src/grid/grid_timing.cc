@@ -73,6 +73,12 @@ GridTiming ReadGridTiming(const WorldSpec& world, const ConfigNode& root) {
       problems.Add(world.duration_location, world.duration_key,
                    "the grid runs at least one tick of " + clock + "; " + FormatDouble(world.duration_s) + " s is " +
                        FormatDouble(ticks) + " ticks");
+    } else if (const double most = std::round(kMaxDurationS / kTickSeconds); std::round(ticks) > most) {
+      // No more ticks than evaluation.ticks allows (a fine clock over a long run would take
+      // minutes an evaluation, or hours).
+      problems.Add(tick_key ? tick_key->Location() : world.duration_location, tick_key ? "grid.tick_s" : world.duration_key,
+                   "the grid runs at most " + FormatDouble(most) + " ticks an evaluation; " + FormatDouble(world.duration_s) +
+                       " s of " + clock + " is " + FormatDouble(ticks) + " ticks");
     }
   }
   problems.ThrowIfAny();

@@ -137,8 +137,8 @@ void ExpectRefused(const std::string& yaml, const std::string& where, const std:
 
 // Tests what the grid refuses of its clock, each at file:line and field: ticks out of
 // range or not whole numbers, unknown keys, an evaluation that is not whole ticks of
-// grid.tick_s, evaluation.ticks (the study's ticks) beside a clock of its own, and a
-// grid section in a physics world.
+// grid.tick_s, evaluation.ticks (the study's ticks) beside a clock of its own, a grid
+// section in a physics world, and more ticks than evaluation.ticks allows.
 TEST(GridTiming, BadClocksAreRefused) {
   const std::string head = "engine: grid\nevaluation: {duration_s: 100}\n";
   ExpectRefused(head + "grid:\n  tick_s: 0\n", "w.yaml:4", "grid.tick_s", "[0.001, 3600]");
@@ -152,6 +152,9 @@ TEST(GridTiming, BadClocksAreRefused) {
   ExpectRefused("engine: grid\nevaluation: {ticks: 100}\ngrid:\n  tick_s: 0.5\n", "w.yaml:2", "evaluation.ticks",
                 "give evaluation.duration_s");
   ExpectRefused("engine: physics\ngrid:\n  tick_s: 0.5\n", "w.yaml:2", "grid", "unknown key");
+  // No more ticks than evaluation.ticks allows: 1e7 s of 1 ms ticks would be 1e10.
+  ExpectRefused("engine: grid\nevaluation: {duration_s: 10000000}\ngrid:\n  tick_s: 0.001\n", "w.yaml:4", "grid.tick_s",
+                "at most 37500000 ticks an evaluation; 1e+07 s of grid.tick_s = 0.001 s is 1e+10 ticks");
   // The study's tick given explicitly beside evaluation.ticks is the same clock.
   const WorldSpec same = ReadWorldSpec(
       ConfigNode::LoadString("engine: grid\nevaluation: {ticks: 100}\ngrid: {tick_s: 0.26666666666666666}\n", "w.yaml"),
