@@ -114,7 +114,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     j["n"] = s.n;
     j["failed"] = failed;
     j["mean"] = s.mean;
-    j["sd"] = s.sd;
+    j["sd"] = s.n > 1 ? nlohmann::json(s.sd) : nlohmann::json(nullptr);  // one evaluation has no spread to measure
     j["ci95"] = std::isfinite(s.ci95) ? nlohmann::json(s.ci95) : nlohmann::json(nullptr);
     j["min"] = *std::min_element(collected.begin(), collected.end());
     j["max"] = *std::max_element(collected.begin(), collected.end());
@@ -138,7 +138,8 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     std::cout << "world " << o.world << " (" << world.engine_id << ", " << world.robots
               << " robots, " << world.layout->resource_count() << " resources), params " << o.params
               << "\n";
-    std::cout << "collected per evaluation: mean " << s.mean << ", sd " << s.sd;
+    std::cout << "collected per evaluation: mean " << s.mean;
+    if (s.n > 1) std::cout << ", sd " << s.sd;
     if (std::isfinite(s.ci95)) std::cout << ", 95% CI +/- " << s.ci95;
     std::cout << " (n = " << s.n << (failed ? ", " + std::to_string(failed) + " failed" : "") << ", seed "
               << o.seed;

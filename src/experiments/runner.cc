@@ -388,7 +388,9 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
                                t.string() + (fs::exists(dir / "report.md") ? " and the report in " + (dir / "report.md").string() : ""));
     }
   }
-  log << "tables in " << t.string() << "; report " << (dir / "report.md").string() << "\n";
+  log << "tables in " << t.string();
+  if (!o.plot_script.empty()) log << "; report " << (dir / "report.md").string();  // none with --no-figures
+  log << "\n";
 }
 
 }  // namespace formica::experiments

@@ -148,12 +148,16 @@ std::vector<KeyDoc> PhysicsKeys() {
 
 namespace {
 // The node of `section`.`key` ("camera.rate_hz": one level down), if the file gives it.
+// (No node is assigned to another: a ConfigNode holds a YAML::Node, whose assignment
+// writes into the tree it refers to.)
 std::optional<ConfigNode> FindKey(const ConfigNode& root, const std::string& section, const std::string& key) {
-  auto n = root.Find(section);
-  const auto dot = key.find('.');
-  if (n && n->IsMap() && dot != std::string::npos) n = n->Find(key.substr(0, dot));
+  const auto n = root.Find(section);
   if (!n || !n->IsMap()) return std::nullopt;
-  return n->Find(dot == std::string::npos ? key : key.substr(dot + 1));
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) return n->Find(key);
+  const auto sub = n->Find(key.substr(0, dot));
+  if (!sub || !sub->IsMap()) return std::nullopt;
+  return sub->Find(key.substr(dot + 1));
 }
 
 // See ReadPhysicsSpec: a ratio of rates that must be a whole number >= 1.
@@ -203,10 +207,13 @@ void CheckSensors(const ConfigNode& root, const PhysicsSpec& s, Diagnostics& pro
                                  Fmt(s.encoder_ticks_per_rev) + ")"));
   }
   if (s.avoid_distance_m >= s.range_max_m) {
+    // Blamed on the key an override set, else the avoidance distance if the file gives it.
     const auto avoid = FindKey(root, "sensing", "range.avoid_distance_m");
     const auto max = FindKey(root, "sensing", "range.max_m");
-    problems.Add(ConfigError((avoid ? *avoid : max ? *max : root).Location(),
-                             avoid || !max ? "sensing.range.avoid_distance_m" : "sensing.range.max_m",
+    const auto set = [](const std::optional<ConfigNode>& n) { return n && n->Location().rfind("--set", 0) == 0; };
+    const bool blame_max = set(max) || (!set(avoid) && !avoid && max);
+    problems.Add(ConfigError((blame_max ? *max : avoid ? *avoid : root).Location(),
+                             blame_max ? "sensing.range.max_m" : "sensing.range.avoid_distance_m",
                              "sensing.range.avoid_distance_m (" + Fmt(s.avoid_distance_m) + " m) must be below sensing.range.max_m (" +
                                  Fmt(s.range_max_m) + " m): a ray with no echo reads max_m, so every robot would turn from an obstacle that is not there"));
   }

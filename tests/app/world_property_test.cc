@@ -65,11 +65,11 @@ const std::map<std::string, std::set<std::string>>& Legal() {
       {"sensing.camera.light_amplitude", {"0", "1e-300"}},
       {"sensing.camera.light_seed", {"0"}},
       {"sensing.footprint.miss_rate", {"0", "1e-300"}},
-      {"sensing.encoder.ticks_per_rev", {"0", "1e-300"}},
+      {"sensing.encoder.ticks_per_rev", {"0"}},  // 0: exact; else whole ticks, at least 1
       {"sensing.encoder.slip_sigma", {"0", "1e-300"}},
       {"sensing.compass.sigma_deg", {"0", "1e-300"}},
       {"sensing.compass.bias_sigma_deg", {"0", "1e-300"}},
-      {"sensing.range.max_m", {"1e-300"}},
+      {"sensing.range.max_m", {}},  // must exceed the avoidance distance (0.25 m here)
       {"sensing.range.sigma_m", {"0", "1e-300"}},
       {"sensing.range.fov_deg", {"0", "1e-300"}},
       {"sensing.range.avoid_distance_m", {"1e-300"}},
