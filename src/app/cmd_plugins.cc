@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <iostream>
 
 #include "app/commands.h"
@@ -41,35 +42,95 @@ void LoadCommandPlugins(const std::vector<std::string>& plugin_paths, const std:
   }
 }
 
-int RunPlugins(const Registry& registry) {
-  std::cout << "engines:\n";
-  for (const auto& e : registry.engines()) {
-    PrintEntry(registry, e.get());
-    for (const KeyDoc& k : e->keys()) PrintKey(k);
-  }
-  std::cout << "\ncontrollers (evolvable parameters: name [symbol], unit, initial distribution):\n";
-  for (const auto& c : registry.controllers()) {
-    PrintEntry(registry, c.get());
-    for (const ParameterSpec& p : c->parameters()) {
-      std::cout << "    " << p.name << " [" << p.symbol << "], " << p.unit << ", "
-                << p.initial.ToString() << ": " << p.description << "\n";
+void AddPluginsOptions(CLI::App& app, PluginsFilter& filter) {
+  app.add_option("--kind", filter.kinds, "list only these sections (repeatable)")
+      ->check(CLI::IsMember({"engines", "controllers", "layouts", "libraries", "keys"}))
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--match", filter.match,
+                 "list only the entries, parameters and keys whose names contain TEXT (an entry whose id does, whole)");
+}
+
+int RunPlugins(const Registry& registry, const PluginsFilter& filter) {
+  const auto shown = [&](const char* kind) {
+    return filter.kinds.empty() || std::find(filter.kinds.begin(), filter.kinds.end(), kind) != filter.kinds.end();
+  };
+  const auto has = [&](const std::string& name) { return filter.match.empty() || name.find(filter.match) != std::string::npos; };
+  // An entry and the names under it: all of it where its id matches, else the names that do.
+  const auto any = [&](const std::string& id, const std::vector<std::string>& names) {
+    return has(id) || std::any_of(names.begin(), names.end(), has);
+  };
+  const auto key_names = [](const std::vector<KeyDoc>& keys) {
+    std::vector<std::string> out;
+    for (const KeyDoc& k : keys) out.push_back(k.name);
+    return out;
+  };
+  bool first = true;
+  const auto heading = [&](const char* text) {
+    std::cout << (first ? "" : "\n") << text << "\n";
+    first = false;
+  };
+  if (shown("engines")) {
+    heading("engines:");
+    for (const auto& e : registry.engines()) {
+      const std::vector<KeyDoc> keys = e->keys();
+      if (!any(e->id(), key_names(keys))) continue;
+      PrintEntry(registry, e.get());
+      for (const KeyDoc& k : keys) {
+        if (has(e->id()) || has(k.name)) PrintKey(k);
+      }
     }
-    const std::vector<SettingSpec> settings = c->settings();
-    if (!settings.empty()) std::cout << "    fixed settings (under robots.settings:):\n";
-    for (const SettingSpec& s : settings) std::cout << "      " << DescribeSetting(s) << "\n";
   }
-  std::cout << "\nlayouts (keys under layout:):\n";
-  for (const auto& l : registry.layouts()) {
-    PrintEntry(registry, l.get());
-    for (const KeyDoc& k : l->keys()) PrintKey(k);
+  if (shown("controllers")) {
+    heading("controllers (evolvable parameters: name [symbol], unit, initial distribution):");
+    for (const auto& c : registry.controllers()) {
+      const std::vector<SettingSpec> settings = c->settings();
+      std::vector<std::string> names;
+      for (const ParameterSpec& p : c->parameters()) names.push_back(p.name);
+      for (const SettingSpec& s : settings) names.push_back(s.name);
+      if (!any(c->id(), names)) continue;
+      const bool whole = has(c->id());
+      PrintEntry(registry, c.get());
+      for (const ParameterSpec& p : c->parameters()) {
+        if (!whole && !has(p.name)) continue;
+        std::cout << "    " << p.name << " [" << p.symbol << "], " << p.unit << ", " << p.initial.ToString() << ": "
+                  << p.description << "\n";
+      }
+      bool said = false;
+      for (const SettingSpec& s : settings) {
+        if (!whole && !has(s.name)) continue;
+        if (!said) std::cout << "    fixed settings (under robots.settings:):\n";
+        said = true;
+        std::cout << "      " << DescribeSetting(s) << "\n";
+      }
+    }
   }
-  std::cout << "\nplug-in libraries loaded (--plugin, plugins:):\n";
-  if (registry.plugins().empty()) std::cout << "  none\n";
-  for (const LoadedPlugin& p : registry.plugins()) {
-    std::cout << "  " << p.name << ": " << p.path << " (fnv1a " << p.hash << ")\n";
+  if (shown("layouts")) {
+    heading("layouts (keys under layout:):");
+    for (const auto& l : registry.layouts()) {
+      const std::vector<KeyDoc> keys = l->keys();
+      if (!any(l->id(), key_names(keys))) continue;
+      PrintEntry(registry, l.get());
+      for (const KeyDoc& k : keys) {
+        if (has(l->id()) || has(k.name)) PrintKey(k);
+      }
+    }
   }
-  std::cout << "\nworld file keys:\n";
-  for (const KeyDoc& k : WorldKeys()) PrintKey(k);
+  if (shown("libraries")) {
+    heading("plug-in libraries loaded (--plugin, plugins:):");
+    bool none = true;
+    for (const LoadedPlugin& p : registry.plugins()) {
+      if (!has(p.name) && !has(p.path)) continue;
+      none = false;
+      std::cout << "  " << p.name << ": " << p.path << " (fnv1a " << p.hash << ")\n";
+    }
+    if (none) std::cout << "  none\n";
+  }
+  if (shown("keys")) {
+    heading("world file keys:");
+    for (const KeyDoc& k : WorldKeys()) {
+      if (has(k.name)) PrintKey(k);
+    }
+  }
   return 0;
 }
 

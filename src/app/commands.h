@@ -179,7 +179,14 @@ int RunValidate(const std::vector<std::string>& paths, const Registry& registry)
 
 /// `formica plugins`: lists the registered plug-ins with their keys and where
 /// each came from (built-in, or the plug-in library's path), and the libraries loaded.
-int RunPlugins(const Registry& registry);
+/// What `formica plugins` lists: the sections named (none: all) and, with `match`, only the
+/// entries, parameters and keys whose names contain it (an entry whose id matches, whole).
+struct PluginsFilter {
+  std::vector<std::string> kinds;  ///< engines, controllers, layouts, libraries, keys
+  std::string match;
+};
+void AddPluginsOptions(CLI::App& app, PluginsFilter& filter);
+int RunPlugins(const Registry& registry, const PluginsFilter& filter = {});
 
 /// Adds `--plugin PATH` (repeatable): a plug-in library to load (core/plugin_loader.h).
 void AddPluginOption(CLI::App& app, std::vector<std::string>& paths);

@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
 
   CLI::App* plugins = app.add_subcommand("plugins", "list plug-ins with their keys, units and defaults, "
                                          "and where each came from");
+  app::PluginsFilter plugins_filter;
+  app::AddPluginsOptions(*plugins, plugins_filter);
 
   // `--plugin PATH` (repeatable) on every command: plug-in libraries loaded before
   // any world is read, with those the command's world files name under `plugins:`.
@@ -146,7 +148,7 @@ int main(int argc, char** argv) {
     if (*calibrate) return app::RunCalibrate(cal, registry, args, mpi);
     if (*render) return app::RunRender(ren, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
-    if (*plugins) return app::RunPlugins(registry);
+    if (*plugins) return app::RunPlugins(registry, plugins_filter);
   } catch (const ConfigError& e) {  // one problem or several (ConfigErrors)
     std::cerr << e.what() << "\n";
     return 2;

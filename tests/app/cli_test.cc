@@ -447,6 +447,33 @@ TEST(CliTest, HelpShowsEachOptionsDefault) {
   EXPECT_NE(render.out.find("--fps INT:INT in [1 - 240]=30"), std::string::npos) << render.out;
 }
 
+// Tests that `formica plugins` lists only the sections asked for (--kind) and the names
+// that contain --match, and refuses an unknown kind with exit code 2.
+TEST(CliTest, PluginsCanBeFilteredByKindAndName) {
+  const fs::path dir = Scratch();
+  const Outcome all = RunFormica("plugins", dir);
+  ASSERT_EQ(all.code, 0) << all.err;
+  EXPECT_NE(all.out.find("world file keys:"), std::string::npos);
+  const Outcome give_up = RunFormica("plugins --kind controllers --match give_up", dir);
+  ASSERT_EQ(give_up.code, 0) << give_up.err;
+  EXPECT_NE(give_up.out.find("travel_give_up"), std::string::npos) << give_up.out;
+  EXPECT_NE(give_up.out.find("search_give_up"), std::string::npos) << give_up.out;
+  EXPECT_EQ(give_up.out.find("site_fidelity_rate"), std::string::npos) << give_up.out;  // a CPFA gene not matched
+  EXPECT_EQ(give_up.out.find("engines:"), std::string::npos) << give_up.out;
+  EXPECT_EQ(give_up.out.find("world file keys:"), std::string::npos) << give_up.out;
+  EXPECT_LT(give_up.out.size(), all.out.size() / 4);
+  const Outcome keys = RunFormica("plugins --kind keys --match arena.", dir);
+  ASSERT_EQ(keys.code, 0) << keys.err;
+  EXPECT_NE(keys.out.find("arena.cells"), std::string::npos) << keys.out;
+  EXPECT_EQ(keys.out.find("evaluation.ticks"), std::string::npos) << keys.out;
+  // An entry whose id matches is listed whole.
+  const Outcome cpfa = RunFormica("plugins --kind controllers --match cpfa", dir);
+  EXPECT_NE(cpfa.out.find("site_fidelity_rate"), std::string::npos) << cpfa.out;
+  const Outcome bad = RunFormica("plugins --kind widgets", dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--kind"), std::string::npos) << bad.err;
+}
+
 // Tests that compare's figure script runs without a shell: an --out holding quotes and a
 // command is a folder name and nothing else (the command is not run), an ordinary
 // apostrophe works, and both get their figure and report.
@@ -455,7 +482,7 @@ TEST(CliTest, CompareRunsItsFigureScriptWithoutAShell) {
   const std::string src = FORMICA_SOURCE_DIR;
   const fs::path copy = Write(dir, "paper-grid-copy.yaml", Slurp(src + "/worlds/paper-grid.yaml"));
   const fs::path pwned = dir / "PWNED";
-  for (const std::string name : {"x';touch " + pwned.string() + ";echo '", std::string("bob's run")}) {
+  for (const std::string& name : {"x';touch " + pwned.string() + ";echo '", std::string("bob's run")}) {
     const fs::path out = dir / name;
     // Double quotes carry the name through the test's own shell as it is.
     const Outcome o = RunFormica("compare --params " + src + "/worlds/params/paper-evolved.yaml --worlds " + src +
