@@ -69,9 +69,11 @@ int RunPlugins(const Registry& registry, const PluginsFilter& filter) {
     std::cout << (first ? "" : "\n") << text << "\n";
     first = false;
   };
-  if (shown("engines")) {
-    heading("engines:");
-    for (const auto& e : registry.engines()) {
+  // Engines and layouts: an entry and its keys.
+  const auto keyed = [&](const char* kind, const char* title, const auto& entries) {
+    if (!shown(kind)) return;
+    heading(title);
+    for (const auto& e : entries) {
       const std::vector<KeyDoc> keys = e->keys();
       if (!any(e->id(), key_names(keys))) continue;
       PrintEntry(registry, e.get());
@@ -79,7 +81,8 @@ int RunPlugins(const Registry& registry, const PluginsFilter& filter) {
         if (has(e->id()) || has(k.name)) PrintKey(k);
       }
     }
-  }
+  };
+  keyed("engines", "engines:", registry.engines());
   if (shown("controllers")) {
     heading("controllers (evolvable parameters: name [symbol], unit, initial distribution):");
     for (const auto& c : registry.controllers()) {
@@ -104,17 +107,7 @@ int RunPlugins(const Registry& registry, const PluginsFilter& filter) {
       }
     }
   }
-  if (shown("layouts")) {
-    heading("layouts (keys under layout:):");
-    for (const auto& l : registry.layouts()) {
-      const std::vector<KeyDoc> keys = l->keys();
-      if (!any(l->id(), key_names(keys))) continue;
-      PrintEntry(registry, l.get());
-      for (const KeyDoc& k : keys) {
-        if (has(l->id()) || has(k.name)) PrintKey(k);
-      }
-    }
-  }
+  keyed("layouts", "layouts (keys under layout:):", registry.layouts());
   if (shown("libraries")) {
     heading("plug-in libraries loaded (--plugin, plugins:):");
     bool none = true;
