@@ -71,18 +71,25 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   }
   const int failed = ga::CountFailures(results).failed;
 
+  const std::vector<std::string> metric_names = MetricNames(results);
+
   // Results and manifest.
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
+    // One column per metric any evaluation reported, the same for every row (a failed
+    // evaluation, or one without a metric, leaves its cell empty), whichever failed.
     std::ostringstream csv;
     csv << "replicate,layout_seed,behaviour_seed,ok,collected";
-    for (const Metric& m : results.front().metrics) csv << "," << m.name;
+    for (const std::string& name : metric_names) csv << "," << CsvCell(name);
     csv << ",failure\n";
     for (std::size_t i = 0; i < n; ++i) {
       const EvaluationSeeds s = SeedsForReplicate(o.seed, first + i);
       const EvaluationResult& r = results[i];
       csv << first + i << "," << s.layout << "," << s.behaviour << "," << (r.ok ? 1 : 0) << "," << r.collected;
-      for (const Metric& m : r.metrics) csv << "," << FormatDouble(m.value);
+      for (const std::string& name : metric_names) {
+        const double* v = r.FindMetric(name);
+        csv << "," << (v ? FormatDouble(*v) : "");
+      }
       csv << "," << CsvCell(r.failure) << "\n";
     }
     WriteFileAtomic(o.out + "/evaluations.csv", csv.str());
@@ -124,12 +131,15 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     j["first_replicate"] = o.first_replicate;
     j["wall_s"] = wall_s;
     nlohmann::json metrics;
-    for (std::size_t k = 0; k < results.front().metrics.size(); ++k) {
+    // Each metric's mean over the completed evaluations that report it, by name.
+    for (const std::string& name : metric_names) {
       double sum = 0;
+      int reported = 0;
       for (const EvaluationResult& r : results) {
-        if (r.ok) sum += r.metrics[k].value;
+        const double* v = r.ok ? r.FindMetric(name) : nullptr;
+        if (v) sum += *v, ++reported;
       }
-      metrics[results.front().metrics[k].name] = sum / static_cast<double>(collected.size());
+      metrics[name] = reported > 0 ? nlohmann::json(sum / reported) : nlohmann::json(nullptr);
     }
     j["metrics_mean"] = metrics;
     if (lab_terms) j["emergent"] = emergent;

@@ -1,5 +1,6 @@
 #include "core/engine.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "core/registry.h"
@@ -16,6 +17,26 @@ double EvaluationResult::metric(const std::string& name) const {
     if (m.name == name) return m.value;
   }
   throw std::out_of_range("no metric named " + name);
+}
+
+const double* EvaluationResult::FindMetric(const std::string& name) const {
+  for (const Metric& m : metrics) {
+    if (m.name == name) return &m.value;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> MetricNames(const std::vector<EvaluationResult>& results) {
+  std::vector<std::string> names;
+  for (const bool completed : {true, false}) {
+    for (const EvaluationResult& r : results) {
+      if (r.ok != completed) continue;
+      for (const Metric& m : r.metrics) {
+        if (std::find(names.begin(), names.end(), m.name) == names.end()) names.push_back(m.name);
+      }
+    }
+  }
+  return names;
 }
 
 EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,

@@ -35,7 +35,13 @@ struct EvaluationResult {
 
   /// The value of a named metric; throws std::out_of_range if absent.
   double metric(const std::string& name) const;
+  /// The value of a named metric, or nullptr where this evaluation has none.
+  const double* FindMetric(const std::string& name) const;
 };
+
+/// A batch's metric names, each once, in the order they first appear (completed
+/// evaluations first: a failed one may report fewer, or none).
+std::vector<std::string> MetricNames(const std::vector<EvaluationResult>& results);
 
 /// Data an engine derives from a world once, at load: immutable, shared by
 /// every evaluation of that world (e.g. the grid's move tables).

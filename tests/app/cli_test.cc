@@ -777,6 +777,32 @@ TEST(CliTest, FailedEvaluationsEndEveryCommand) {
   EXPECT_EQ(j["n"], 3);
   EXPECT_EQ(j["failed"], 1);
   EXPECT_NE(allowed.err.find("1 of 4 evaluations failed (within --max-failed 0.5)"), std::string::npos) << allowed.err;
+  // The failed evaluation's row has a cell for every column (its metrics empty), the
+  // header is the same whichever replicate failed, and metric means are by name.
+  const Outcome rows = RunFormica("evaluate --world " + physics + " --params " + params + " --replicates 4 --max-failed 0.5" + some +
+                                      " --out " + (dir / "rows").string(), dir);
+  ASSERT_EQ(rows.code, 0) << rows.err;
+  auto cells = [](const std::string& line) {  // CSV cells, quotes respected
+    int n = 1;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) ++n;
+    }
+    return n;
+  };
+  std::istringstream table(Slurp(dir / "rows" / "evaluations.csv"));
+  std::string header, line;
+  std::getline(table, header);
+  EXPECT_NE(header.find(",tag_passes,"), std::string::npos) << header;
+  int row_count = 0, failed_rows = 0;
+  while (std::getline(table, line)) {
+    ++row_count;
+    EXPECT_EQ(cells(line), cells(header)) << line;
+    failed_rows += line.find("flipped over") != std::string::npos;
+  }
+  EXPECT_EQ(row_count, 4);
+  EXPECT_EQ(failed_rows, 1);
   const Outcome beyond = RunFormica("evaluate --world " + physics + " --params " + params + " --replicates 4 --max-failed 0.2" + some, dir);
   EXPECT_EQ(beyond.code, 1) << beyond.err;
   EXPECT_NE(beyond.err.find("1 of 4 evaluations failed (more than --max-failed 0.2 allows); first: replicate "), std::string::npos)
