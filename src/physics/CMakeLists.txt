@@ -1,7 +1,7 @@
 # formica_physics: URDF loading and validation, the Bullet world, differential
 # drive, tag bodies, carrying, the sensors (sensors/), the executive and the metrics (docs/model.md §6).
 add_library(formica_physics
-  robot_model.cc physics_spec.cc robot_builder.cc render_scene.cc register.cc
+  robot_model.cc physics_spec.cc physics_spec_rules.cc robot_builder.cc render_scene.cc register.cc
   physics_engine.cc physics_world.cc metrics.cc executive.cc physics_sim.cc
   sensors/localiser.cc sensors/perfect_localiser.cc sensors/odometry_localiser.cc sensors/wheel_encoders.cc
   sensors/compass.cc sensors/range_sensor.cc sensors/footprint.cc sensors/footprint_detector.cc
