@@ -36,6 +36,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS serialization)
 find_package(Pagmo REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # traces' .csv.gz (app/trace_writer.cc)
 
 # Bullet in double precision. Debian ships both builds; `pkg-config bullet` and the
 # plain BulletConfig.cmake give the float one, and mixing the two corrupts memory,

@@ -25,7 +25,7 @@ install(TARGETS formica_core EXPORT formicaTargets
 # header they include (none of Bullet, OSMesa or the engines). settings.h joins
 # when it exists.
 set(FORMICA_PLUGIN_HEADERS config.h engine.h error.h geometry.h params.h plugin.h plugin_api.h
-    random.h registry.h world_spec.h)
+    random.h registry.h trace.h world_spec.h)
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/core/settings.h)
   list(APPEND FORMICA_PLUGIN_HEADERS settings.h)
 endif()

@@ -34,6 +34,11 @@ formica_add_test(world_property_test
   SOURCES app/world_property_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS integration CLI)
 
+# Traces (evaluate --trace): grid and physics runs recorded, results unchanged.
+formica_add_test(trace_test
+  SOURCES app/trace_test.cc
+  LIBS formica_app ZLIB::ZLIB LABELS integration CLI)
+
 # Bad input of every kind (issue 14): exit code 2 and where the problem is.
 formica_add_test(input_cli_test
   SOURCES app/input_cli_test.cc

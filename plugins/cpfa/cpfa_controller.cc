@@ -199,6 +199,13 @@ void CpfaTeam::PickedUp(int robot, const Observation&, int neighbours) {
   minds_[static_cast<std::size_t>(robot)].neighbours = neighbours;
 }
 
+std::vector<TraceMark> CpfaTeam::TraceMarks() const {
+  std::vector<TraceMark> out;
+  out.reserve(waypoints_.size());
+  for (const Waypoint& w : waypoints_) out.push_back(TraceMark{w.p_W, w.laid_s, w.weight});
+  return out;
+}
+
 void CpfaTeam::DecayAndPrune(double now_s) {
   for (Waypoint& w : waypoints_) w.weight = WaypointWeight(p_.pheromone_decay_rate, now_s - w.laid_s);
   std::erase_if(waypoints_, [](const Waypoint& w) { return w.weight < kPruneWeight; });

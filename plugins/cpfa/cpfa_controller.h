@@ -66,6 +66,10 @@ class CpfaTeam final : public TeamController {
   void PickedUp(int robot, const Observation& obs, int neighbours) override;
   Trip AtNest(int robot, const Observation& obs, const NestVisit& visit) override;
   void AppendMetrics(Metrics& metrics) const override;
+  /// "informed" (searching near a recorded find or a pheromone) or "uninformed".
+  std::string TraceState(int robot) const override { return informed(robot) ? "informed" : "uninformed"; }
+  /// The pheromone waypoints (weights as of their last decay).
+  std::vector<TraceMark> TraceMarks() const override;
 
   /// Decays every waypoint to time `now_s` and removes those below kPruneWeight.
   void DecayAndPrune(double now_s);

@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <charconv>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include "app/emergent.h"
 #include "app/manifest.h"
 #include "app/output.h"
+#include "app/trace_writer.h"
 #include "core/csv.h"
 #include "core/engine.h"
 #include "core/io.h"
@@ -36,16 +39,69 @@ void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o) {
   app.add_option("--out", o.out, "write evaluations.csv and manifest.json here");
   app.add_option("--format", o.format, "summary format")->check(CLI::IsMember({"text", "json"}));
   AddFailureOption(app, o.max_failed);
+  app.add_option("--trace", o.trace,
+                 "write a trace of each evaluation named by --trace-replicates into this folder, one folder "
+                 "replicate-K each (docs/traces.md); results are the same with or without it");
+  app.add_option("--trace-replicates", o.trace_replicates,
+                 "the replicates to trace: K, K,L,... or K-M (default: the first run)")
+      ->always_capture_default();
+}
+
+std::vector<std::int64_t> ParseReplicateList(const std::string& list, std::int64_t first, std::int64_t count) {
+  auto bad = [&](const std::string& why) {
+    return ConfigError("--trace-replicates", "trace-replicates", "'" + list + "': " + why);
+  };
+  auto number = [&](const std::string& text) {
+    std::int64_t v = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < 0) {
+      throw bad("'" + text + "' is not a replicate index (a whole number >= 0)");
+    }
+    if (v < first || v >= first + count) {
+      throw bad("replicate " + text + " is not among those run (" + std::to_string(first) + "-" +
+                std::to_string(first + count - 1) + ")");
+    }
+    return v;
+  };
+  std::vector<std::int64_t> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string item = list.substr(start, comma - start);
+    const std::size_t dash = item.find('-');
+    if (dash == std::string::npos) {
+      out.push_back(number(item));
+    } else {
+      const std::int64_t a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
+      if (b < a) throw bad("the range " + item + " runs backwards");
+      for (std::int64_t k = a; k <= b; ++k) out.push_back(k);
+    }
+    start = comma + 1;
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                 ga::BatchEvaluator* mpi) {
   if (!o.out.empty()) PrepareOut(o.out, OutKind::kFolder, "evaluate");
+  std::vector<std::int64_t> traced;
+  if (!o.trace.empty()) {
+    traced = o.trace_replicates.empty() ? std::vector<std::int64_t>{o.first_replicate}
+                                        : ParseReplicateList(o.trace_replicates, o.first_replicate, o.replicates);
+    PrepareOut(o.trace, OutKind::kFolder, "evaluate");
+  } else if (!o.trace_replicates.empty()) {
+    throw ConfigError("--trace-replicates", "trace-replicates", "given without --trace (the folder to write them in)");
+  }
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
   const Genome genome =
       LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry, world.file);
+  if (!traced.empty() && !world.engine->Traces()) {
+    throw ConfigError(o.world, "engine", "--trace: the engine '" + world.engine_id + "' writes no traces");
+  }
 
   // Run the replicates through the batch evaluator; results are keyed by task,
   // so the thread count never matters.
@@ -103,6 +159,39 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     const nlohmann::json manifest =
         MakeManifest(argv, o.seed, {{"world", o.world}, {"params", o.params}}, extra);
     WriteFileAtomic(o.out + "/manifest.json", manifest.dump(2) + "\n");
+  }
+
+  // Traces: each traced replicate run again, recorded; its result must be the batch's.
+  for (const std::int64_t k : traced) {
+    const std::size_t i = static_cast<std::size_t>(k - o.first_replicate);
+    const EvaluationSeeds seeds = SeedsForReplicate(o.seed, static_cast<std::uint64_t>(k));
+    TraceLog trace;
+    const EvaluationResult r = EvaluateTraced(world, genome, seeds, trace);
+    const EvaluationResult& batch = results[i];
+    bool same = r.ok == batch.ok && r.collected == batch.collected && r.metrics.size() == batch.metrics.size();
+    for (std::size_t m = 0; same && m < r.metrics.size(); ++m) {
+      same = r.metrics[m].name == batch.metrics[m].name &&
+             std::memcmp(&r.metrics[m].value, &batch.metrics[m].value, sizeof(double)) == 0;
+    }
+    if (!same) {
+      throw std::logic_error("the traced run of replicate " + std::to_string(k) +
+                             " differs from its untraced run (a bug: a trace must not change a result)");
+    }
+    nlohmann::json run;
+    run["subcommand"] = "evaluate";
+    run["world_file"] = o.world;
+    run["params_file"] = o.params;
+    run["overrides"] = o.sets;
+    run["seed"] = o.seed;
+    run["replicate"] = k;
+    run["layout_seed"] = seeds.layout;
+    run["behaviour_seed"] = seeds.behaviour;
+    run["ok"] = r.ok;
+    run["collected"] = r.collected;
+    run["failure"] = r.failure;
+    const std::string dir = o.trace + "/replicate-" + std::to_string(k);
+    WriteTrace(trace, dir, run);
+    if (o.format != "json") std::cerr << "formica evaluate: trace of replicate " << k << " in " << dir << "\n";
   }
 
   // The failure policy, once what is valid is written: beyond it, exit code 1.

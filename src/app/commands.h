@@ -67,7 +67,14 @@ struct EvaluateOptions {
   std::string format = "text";
   bool mpi = false;
   double max_failed = 0;  ///< --max-failed
+  std::string trace;      ///< --trace: a folder for the traces (app/trace_writer.h)
+  /// --trace-replicates: which replicates to trace ("K", "K,L", "K-M"); empty: the first run.
+  std::string trace_replicates;
 };
+
+/// The replicates a --trace-replicates list names ("3", "0,2,5", "0-4", mixed), each in
+/// [first, first + count); throws ConfigError("--trace-replicates", ...) otherwise.
+std::vector<std::int64_t> ParseReplicateList(const std::string& list, std::int64_t first, std::int64_t count);
 
 /// Adds the subcommand's options to `app`.
 void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o);

@@ -39,17 +39,20 @@ std::vector<std::string> MetricNames(const std::vector<EvaluationResult>& result
   return names;
 }
 
-EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
-                          const EvaluationSeeds& seeds, const ProgressFn& progress) {
+EvaluationResult Engine::EvaluateTraced(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+                                        TraceLog& trace) const {
+  (void)genome, (void)seeds, (void)trace;
+  throw ConfigError(world.file, "engine", "the engine '" + id() + "' writes no traces");
+}
+
+namespace {
+// Runs `run` for `world`'s controller: a plug-in controller's exception fails the
+// evaluation (the failure policy, --max-failed, decides the rest), named for the plug-in.
+template <typename Run>
+EvaluationResult Guarded(const WorldSpec& world, const Genome& genome, Run&& run) {
   FORMICA_THROW_UNLESS(world.engine != nullptr && world.controller != nullptr, world.file);
   ValidateGenome(world.controller->parameters(), genome);
-  const auto run = [&] {
-    if (progress) return world.engine->EvaluateWithProgress(world, genome, seeds, progress);
-    return world.engine->Evaluate(world, genome, seeds);
-  };
   if (world.controller_origin.empty() || world.controller_origin == kBuiltinOrigin) return run();
-  // A plug-in controller's exception fails this evaluation (the failure policy,
-  // --max-failed, decides the rest), named for the plug-in.
   try {
     return run();
   } catch (const std::exception& e) {
@@ -59,6 +62,20 @@ EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
                 "): the evaluation threw: " + e.what();
     return r;
   }
+}
+}  // namespace
+
+EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
+                          const EvaluationSeeds& seeds, const ProgressFn& progress) {
+  return Guarded(world, genome, [&] {
+    if (progress) return world.engine->EvaluateWithProgress(world, genome, seeds, progress);
+    return world.engine->Evaluate(world, genome, seeds);
+  });
+}
+
+EvaluationResult EvaluateTraced(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+                                TraceLog& trace) {
+  return Guarded(world, genome, [&] { return world.engine->EvaluateTraced(world, genome, seeds, trace); });
 }
 
 }  // namespace formica

@@ -10,6 +10,7 @@
 
 #include "core/params.h"
 #include "core/plugin.h"
+#include "core/trace.h"
 #include "core/world_spec.h"
 
 namespace formica {
@@ -86,7 +87,17 @@ class Engine {
     (void)progress;
     return Evaluate(world, genome, seeds);
   }
+  /// True if the engine writes traces (EvaluateTraced).
+  virtual bool Traces() const { return false; }
+  /// Evaluate, recording the run into `trace` (core/trace.h); the result is Evaluate's,
+  /// bit for bit. Engines that write no traces (Traces() false) throw ConfigError.
+  virtual EvaluationResult EvaluateTraced(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+                                          TraceLog& trace) const;
 };
+
+/// Runs one evaluation of `genome` in `world` as Evaluate does, recording it into `trace`.
+EvaluationResult EvaluateTraced(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+                                TraceLog& trace);
 
 /// Runs one evaluation of `genome` in `world` (validates the genome first),
 /// telling `progress` (if given) how far it has got.

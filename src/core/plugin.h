@@ -105,6 +105,13 @@ struct NestVisit {
   Vec2 found_W_est{0, 0}; ///< recorded location of the found resource (with the world's error)
 };
 
+/// A point the team shares (the CPFA's pheromone waypoints), for traces.
+struct TraceMark {
+  Vec2 p_W{0, 0};
+  double laid_s = 0;  ///< when it was laid (with p_W, its identity)
+  double weight = 1;  ///< its weight as of the controller's last update
+};
+
 /// What a team controller is told when it is made for one evaluation.
 struct TeamContext {
   int robots = 0;
@@ -160,6 +167,16 @@ class TeamController {
   virtual Trip AtNest(int robot, const Observation& obs, const NestVisit& visit) = 0;
   /// Adds the controller's own per-evaluation metrics (e.g. pheromones laid).
   virtual void AppendMetrics(Metrics& metrics) const { (void)metrics; }
+  /// For traces only (called between decisions, never in an untraced run; it must not
+  /// change anything): the robot's declared state in a few words (the CPFA: "informed"
+  /// or "uninformed"); empty if the controller declares none.
+  virtual std::string TraceState(int robot) const {
+    (void)robot;
+    return {};
+  }
+  /// For traces only, as TraceState: the points the team shares now (the CPFA's
+  /// pheromone waypoints); none by default.
+  virtual std::vector<TraceMark> TraceMarks() const { return {}; }
 };
 
 /// The world's give-up test before one travel step of a trip with rule `g`: asks the

@@ -5,7 +5,7 @@
 #include "core/registry.h"
 namespace formica {
 /// Bumped whenever a header a plug-in includes changes incompatibly.
-inline constexpr int kPluginApiVersion = 2;  // 2: Trip::give_up, TeamController::TravelGaveUp and PrivateSearch
+inline constexpr int kPluginApiVersion = 3;  // 2: Trip::give_up, TeamController::TravelGaveUp and PrivateSearch; 3: TraceState, TraceMarks
 /// What a plug-in library exports: the API version it was built against and its registration.
 struct PluginEntry {
   int api_version;                       // kPluginApiVersion at the plug-in's build

@@ -222,6 +222,7 @@ void GridSim::Depart(int i) {
   // Give-up test first: an uninformed search here, without moving.
   if (TravelGivesUp(*team_, r.give_up, i, [&] { return Observe(r); })) {
     r.mode = Mode::kSearching;
+    if (trace_) trace_->Event(Now(tick_), i, TraceEventKind::kTravelGiveUp, arena_.CellToWorld(r.pos));
     return;
   }
   grid::KennethMove(r.pos, r.target, arena_, motion_rng(i), kenneth_);
@@ -236,6 +237,7 @@ void GridSim::Arrive(int i, const Observation& o) {
     // The lab's travel profile: where the trip ended against its target, by the target's distance.
     const Vec2 aim = arena_.CellToWorld(r.intended);
     travel_[static_cast<std::size_t>(i)].Add((aim - nest_W_).norm(), arena_.CellToWorld(r.target) - aim);
+    if (trace_) trace_->Event(o.time_s, i, TraceEventKind::kArrival, arena_.CellToWorld(r.target), aim);
   }
   team_->Arrived(i, o);
 }
@@ -249,6 +251,7 @@ bool GridSim::SearchMove(int i, long s) {
   const SearchAction a = team_->SearchStep(i, ObserveAt(r, s));
   if (a.give_up) {
     r.mode = Mode::kReturning;
+    if (trace_) trace_->Event(Now(s), i, TraceEventKind::kSearchGiveUp, arena_.CellToWorld(r.pos));
     return false;
   }
   if (a.turn) SetHeadingInline(r, r.theta + a.turn_rad);
@@ -281,13 +284,24 @@ void GridSim::Look(int i) {
     ++pickups_;
     r.carrying = true;
     r.found = look;
+    const long present = neighbours_true_;
     r.neighbours = CountNeighbours(look, i);
+    if (trace_) {
+      const Vec2 p = arena_.CellToWorld(look);
+      trace_->Event(Now(tick_), i, TraceEventKind::kPickup, p, p, TagAt(look));
+      trace_->Event(Now(tick_), i, TraceEventKind::kNeighbours, p, p, TagAt(look), r.neighbours,
+                    static_cast<int>(neighbours_true_ - present));
+    }
     // Home from the next tick on, or after counting for grid.count_ticks ticks.
     r.mode = timing_.count_ticks > 0 ? Mode::kCounting : Mode::kReturning;
     r.count_end = tick_ + 1 + timing_.count_ticks;
     team_->PickedUp(i, Observe(r), r.neighbours);
   } else {
     ++misses_;
+    if (trace_) {
+      const Vec2 p = arena_.CellToWorld(look);
+      trace_->Event(Now(tick_), i, TraceEventKind::kMiss, p, p, TagAt(look));
+    }
   }
 }
 
@@ -314,6 +328,10 @@ void GridSim::AtNest(int i) {
     const Vec2 found_W = arena_.CellToWorld(r.found);
     localisation_[static_cast<std::size_t>(i)].Add((found_W - nest_W_).norm(), visit.found_W_est - found_W);
     r.carrying = false;
+    if (trace_) {
+      trace_->Event(Now(tick_), i, TraceEventKind::kDelivery, found_W, visit.found_W_est, TagAt(r.found));
+      trace_->Collected(TagAt(r.found), Now(tick_), i);
+    }
   }
   SetTrip(i, team_->AtNest(i, Observe(r), visit));
   r.mode = Mode::kDeparting;
@@ -489,6 +507,68 @@ void GridSim::Run() {
   }
 }
 
+namespace {
+const char* ModeName(Mode m) {
+  switch (m) {
+    case Mode::kDeparting: return "travel";
+    case Mode::kSearching: return "search";
+    case Mode::kReturning: return "return";
+    case Mode::kCounting: return "count";
+  }
+  return "?";
+}
+}  // namespace
+
+void GridSim::TraceSamples() {
+  const double t = Now(tick_);
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    const GridRobot& r = robots_[k];
+    TraceSample s;
+    s.t_s = t;
+    s.robot = static_cast<int>(k);
+    s.p_W = s.p_W_est = arena_.CellToWorld(r.pos);
+    s.yaw = s.yaw_est = r.theta;
+    s.mode = ModeName(r.mode);
+    s.carrying = r.carrying;
+    s.trip = r.trip;
+    s.target_W = arena_.CellToWorld(r.target);
+    s.state = team_->TraceState(s.robot);
+    trace_->samples.push_back(std::move(s));
+  }
+  trace_->Marks(t, team_->TraceMarks());
+}
+
+void GridSim::RunTraced(TraceLog& trace) {
+  trace_ = &trace;
+  TraceWorld& w = trace.world;
+  w.engine = "grid";
+  w.arena_m = arena_.size_m;
+  w.cells = arena_.cells;
+  w.nest_W = nest_W_;
+  w.nest_radius_m = 0.5 * cell_m_;
+  w.robots = static_cast<int>(robots_.size());
+  w.duration_s = Now(ticks_);
+  w.sample_period_s = timing_.tick_s;
+  // The resources now (tick 0 unless stepped before), numbered row by row.
+  tag_of_.assign(res_.size(), -1);
+  trace.tags.clear();
+  for (int y = 0; y < arena_.cells; ++y) {
+    for (int x = 0; x < arena_.cells; ++x) {
+      const Cell c{x, y};
+      if (!res_[Index(c)]) continue;
+      tag_of_[Index(c)] = static_cast<int>(trace.tags.size());
+      trace.tags.push_back(TraceTag{arena_.CellToWorld(c)});
+    }
+  }
+  trace.samples.reserve(trace.samples.size() + robots_.size() * static_cast<std::size_t>(ticks_ - tick_ + 1));
+  TraceSamples();
+  while (tick_ < ticks_) {
+    Step();
+    TraceSamples();
+  }
+  trace_ = nullptr;
+}
+
 EvaluationResult GridSim::Result() const {
   EvaluationResult res;
   res.collected = collected_;
@@ -542,6 +622,13 @@ EvaluationResult GridEngine::Evaluate(const WorldSpec& world, const Genome& geno
                                       const EvaluationSeeds& seeds) const {
   GridSim sim(world, genome, seeds);
   sim.Run();
+  return sim.Result();
+}
+
+EvaluationResult GridEngine::EvaluateTraced(const WorldSpec& world, const Genome& genome,
+                                            const EvaluationSeeds& seeds, TraceLog& trace) const {
+  GridSim sim(world, genome, seeds);
+  sim.RunTraced(trace);
   return sim.Result();
 }
 

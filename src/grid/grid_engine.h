@@ -63,6 +63,10 @@ class GridSim {
   /// Runs until the evaluation's last tick: bit-identical to calling Step() until
   /// then, but a robot's travel and return moves run through without the other robots.
   void Run();
+  /// Runs until the evaluation's last tick as Step() does, recording every robot after
+  /// each tick (and at tick 0) and the events into `trace` (core/trace.h): the result is
+  /// Run()'s, bit for bit. Resources are numbered in the row-major order of their cells.
+  void RunTraced(TraceLog& trace);
   /// The result so far (collected, metrics).
   EvaluationResult Result() const;
 
@@ -116,6 +120,10 @@ class GridSim {
     o.heading_est_rad = r.theta;
     return o;
   }
+  // Tracing (RunTraced): every robot now, and the team's waypoints.
+  void TraceSamples();
+  double Now(long tick) const { return static_cast<double>(tick) * timing_.tick_s; }
+  int TagAt(Cell c) const { return tag_of_.empty() ? -1 : tag_of_[Index(c)]; }
   void SetTrip(int i, const Trip& trip);
   void Depart(int i);
   // An arrival at the trip's target: the search begins (the travel profile records an
@@ -173,6 +181,8 @@ class GridSim {
   long neighbours_true_ = 0, neighbours_counted_ = 0;
   std::vector<ErrorProfile> localisation_, travel_;
   Vec2 nest_W_;
+  TraceLog* trace_ = nullptr;  // set by RunTraced only
+  std::vector<int> tag_of_;    // RunTraced: each cell's resource number (-1: none)
 };
 
 /// The grid engine, id "grid".
@@ -189,6 +199,9 @@ class GridEngine final : public Engine {
                                             const ConfigNode& root) const override;
   EvaluationResult Evaluate(const WorldSpec& world, const Genome& genome,
                             const EvaluationSeeds& seeds) const override;
+  bool Traces() const override { return true; }
+  EvaluationResult EvaluateTraced(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+                                  TraceLog& trace) const override;
 };
 
 

@@ -60,6 +60,11 @@ Executive::Executive(const WorldSpec& world, const PhysicsSpec& spec, const Robo
   metrics_.travel.bins.resize(static_cast<std::size_t>(bins));
 }
 
+Vec2 Executive::TruePlace(int i) const {
+  const Eigen::Vector3d p = physics_.RootPose(i).translation();
+  return Vec2(p.x(), p.y());
+}
+
 double Executive::time_s() const { return static_cast<double>(period_) / spec_.control_rate_hz; }
 
 double Executive::ArenaHalfInner() const {
@@ -182,6 +187,7 @@ void Executive::BeginSearchStep(int i) {
   if (a.give_up) {
     r.mode = PhysicsMode::kReturning;
     sensing_.Forget(i);
+    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kSearchGiveUp, TruePlace(i), localiser_.estimate(i).p_W);
     return;
   }
   if (a.turn) r.search_heading = WrapAngle(r.search_heading + a.turn_rad);
@@ -214,11 +220,13 @@ void Executive::Deliver(int i) {
   NestVisit visit;
   visit.carrying = physics_.robot(i).carrying || r.holding_read;
   if (visit.carrying) {
+    const int tag = r.holding_read ? r.read_tag : physics_.robot(i).tag;
     if (r.holding_read) {
       r.holding_read = false;  // read collection: counted at the read, the tag never moved
     } else {
       physics_.Release(i);
       ++metrics_.collected;
+      if (metrics_.trace) metrics_.trace->Collected(tag, time_s(), i);
     }
     // The lab's localisation profile: where the robot believes its find lies against where
     // it lay, binned by the find's distance from the nest (before any injected error).
@@ -236,7 +244,9 @@ void Executive::Deliver(int i) {
     }
     const double half = 0.5 * world_.arena.size_m;
     visit.found_W_est = Vec2(std::clamp(found.x(), -half, half), std::clamp(found.y(), -half, half));
+    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kDelivery, r.found_true, visit.found_W_est, tag);
   }
+  if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kNestFix, TruePlace(i), localiser_.estimate(i).p_W);
   localiser_.AtNest(i);
   Observation o = Observe(i);
   if (spec_.drop_radius_m > 0) o.at_nest = true;  // reporting at the drop point
@@ -263,6 +273,7 @@ void Executive::Control(int i) {
           // The lab's travel profile: true arrival point against the target driven to,
           // binned by the target's distance from the nest.
           metrics_.travel.Add((r.target_W - nest_W_).norm(), Vec2(p.x(), p.y()) - r.target_W);
+          if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kArrival, Vec2(p.x(), p.y()), r.target_W);
         }
         if (r.trip == TripKind::kSiteFidelity && r.has_find) {
           // The whole error of a return to one's own find, as the grid's σ models it (at the
@@ -282,6 +293,7 @@ void Executive::Control(int i) {
         gave_up = TravelGivesUp(team_, r.give_up, i, [&] { return Observe(i); });
       }
       if (gave_up) {
+        if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kTravelGiveUp, TruePlace(i), localiser_.estimate(i).p_W);
         BeginSearchStep(i);
         break;
       }
@@ -397,6 +409,7 @@ void Executive::Approach(int i) {
     r.found_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * carry_R;
     r.found_true = Vec2(c.x(), c.y());
     const int k = r.tag;
+    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kPickup, t.p_W, r.found_est, k);
     r.tag = -1;
     physics_.Attach(i, k);
     BeginCount(i);
@@ -405,6 +418,7 @@ void Executive::Approach(int i) {
   r.approach_s += 1.0 / spec_.control_rate_hz;
   if (!t.available || r.approach_s > spec_.approach_timeout_s) {
     ++metrics_.approach_failures;
+    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kApproachFailed, t.p_W, r.tag_est, r.tag);
     r.tag = -1;
     r.mode = PhysicsMode::kSearchMove;
     Drive(i, 0, 0);
@@ -454,6 +468,10 @@ bool Executive::Read(int i, const std::vector<Sighting>& seen) {
   r.found_true = tags[static_cast<std::size_t>(best->tag)].p_W;
   r.read_tag = best->tag;
   r.holding_read = true;
+  if (metrics_.trace) {
+    metrics_.trace->Event(time_s(), i, TraceEventKind::kPickup, r.found_true, r.found_est, best->tag);
+    metrics_.trace->Collected(best->tag, time_s(), i);
+  }
   BeginCount(i);
   return true;
 }
@@ -536,6 +554,11 @@ void Executive::EndCount(int i) {
   ++metrics_.neighbour_counts;
   metrics_.neighbours_true += static_cast<long>(r.counted_true.size());
   metrics_.neighbours_counted += r.neighbours;
+  if (metrics_.trace) {
+    metrics_.trace->Event(time_s(), i, TraceEventKind::kNeighbours, r.found_true, r.found_est,
+                          r.read_tag >= 0 && r.holding_read ? r.read_tag : physics_.robot(i).tag, r.neighbours,
+                          static_cast<int>(r.counted_true.size()));
+  }
   sensing_.Forget(i);
   team_.PickedUp(i, Observe(i), r.neighbours);
   r.mode = PhysicsMode::kReturning;

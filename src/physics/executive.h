@@ -104,6 +104,7 @@ class Executive {
 
  private:
   double time_s() const;
+  Vec2 TruePlace(int i) const;  // where robot i's root truly is (traces)
   double ArenaHalfInner() const;
   Observation Observe(int i) const;
   void Drive(int i, double v, double omega);

@@ -16,6 +16,7 @@
 
 #include "core/error_profile.h"
 #include "core/plugin.h"
+#include "core/trace.h"
 
 namespace formica::physics {
 
@@ -49,6 +50,9 @@ struct PhysicsMetrics {
   // error profiles.
   long count_tag_passes = 0, count_tag_detections = 0;
   ErrorProfile localisation, travel;
+  /// Where the parts that count events also record them, when the evaluation is traced
+  /// (PhysicsSim::RunTraced); nullptr otherwise. Recording never changes a tally.
+  TraceLog* trace = nullptr;
 
   /// Counts a control period of a robot in mode `m`.
   void CountMode(PhysicsMode m) { ++mode_periods[static_cast<std::size_t>(m)]; }

@@ -67,6 +67,13 @@ EvaluationResult PhysicsEngine::Evaluate(const WorldSpec& world, const Genome& g
   return sim.Result();
 }
 
+EvaluationResult PhysicsEngine::EvaluateTraced(const WorldSpec& world, const Genome& genome,
+                                               const EvaluationSeeds& seeds, TraceLog& trace) const {
+  PhysicsSim sim(world, genome, seeds);
+  sim.RunTraced(trace);
+  return sim.Result();
+}
+
 EvaluationResult PhysicsEngine::EvaluateWithProgress(const WorldSpec& world, const Genome& genome,
                                                      const EvaluationSeeds& seeds, const ProgressFn& progress) const {
   constexpr double kEveryS = 10;  // simulated seconds between reports

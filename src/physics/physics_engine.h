@@ -43,6 +43,9 @@ class PhysicsEngine final : public Engine {
   /// Tells `progress` every 10 simulated seconds.
   EvaluationResult EvaluateWithProgress(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
                                         const ProgressFn& progress) const override;
+  bool Traces() const override { return true; }
+  EvaluationResult EvaluateTraced(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
+                                  TraceLog& trace) const override;
 };
 
 }  // namespace formica::physics

@@ -160,6 +160,66 @@ void PhysicsSim::Run() {
   while (!failed() && period_ < periods_) Step();
 }
 
+namespace {
+const char* ModeName(PhysicsMode m) {
+  switch (m) {
+    case PhysicsMode::kDeparting: return "travel";
+    case PhysicsMode::kSearchTurn: return "search_turn";
+    case PhysicsMode::kSearchMove: return "search_move";
+    case PhysicsMode::kApproaching: return "approach";
+    case PhysicsMode::kCounting: return "count";
+    case PhysicsMode::kReturning: return "return";
+    case PhysicsMode::kScripted: return "scripted";
+  }
+  return "?";
+}
+}  // namespace
+
+void PhysicsSim::TraceSamples(TraceLog& trace) const {
+  const double t = time_s();
+  for (int i = 0; i < robot_count(); ++i) {
+    const Eigen::Isometry3d X = physics_->RootPose(i);
+    const PoseEstimate& est = localiser_->estimate(i);
+    const ExecutiveState& r = executive_->state(i);
+    TraceSample s;
+    s.t_s = t;
+    s.robot = i;
+    s.p_W = Vec2(X.translation().x(), X.translation().y());
+    s.yaw = Yaw(X);
+    s.p_W_est = est.p_W;
+    s.yaw_est = est.yaw;
+    s.mode = ModeName(r.mode);
+    s.carrying = physics_->robot(i).carrying || r.holding_read;
+    s.trip = r.trip;
+    s.target_W = r.target_W;
+    s.state = team_->TraceState(i);
+    trace.samples.push_back(std::move(s));
+  }
+  trace.Marks(t, team_->TraceMarks());
+}
+
+void PhysicsSim::RunTraced(TraceLog& trace) {
+  TraceWorld& w = trace.world;
+  w.engine = world_.engine_id;
+  w.arena_m = world_.arena.size_m;
+  w.cells = world_.arena.cells;
+  w.nest_W = physics_->nest_W();
+  w.nest_radius_m = spec_.nest_radius_m;
+  w.robots = robot_count();
+  w.duration_s = static_cast<double>(periods_) / spec_.control_rate_hz;
+  w.sample_period_s = 1.0 / spec_.control_rate_hz;
+  trace.tags.clear();
+  for (const PhysicsTag& t : physics_->tags()) trace.tags.push_back(TraceTag{t.p_W});
+  trace.samples.reserve(trace.samples.size() + static_cast<std::size_t>(robot_count() * (periods_ - period_ + 1)));
+  metrics_.trace = &trace;
+  TraceSamples(trace);
+  while (!failed() && period_ < periods_) {
+    Step();
+    TraceSamples(trace);
+  }
+  metrics_.trace = nullptr;
+}
+
 EvaluationResult PhysicsSim::Result() const {
   EvaluationResult res;
   res.collected = metrics_.collected;

@@ -62,6 +62,9 @@ class PhysicsSim {
   void Step();
   /// Runs to the end of the evaluation or its failure.
   void Run();
+  /// Run, recording every robot at t = 0 and after each control period, and the events,
+  /// into `trace` (core/trace.h): the result is Run()'s, bit for bit.
+  void RunTraced(TraceLog& trace);
   EvaluationResult Result() const;
 
   double time_s() const { return static_cast<double>(period_) / spec_.control_rate_hz; }
@@ -129,6 +132,7 @@ class PhysicsSim {
 
  private:
   void PhysicsSteps();
+  void TraceSamples(TraceLog& trace) const;
   void Sense(int i);
 
   const WorldSpec& world_;

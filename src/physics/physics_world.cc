@@ -292,7 +292,15 @@ void PhysicsWorld::Step() {
       continue;
     }
     if (step_ - last_touch_[slot] > steps_per_period_) {
-      (slot < static_cast<std::size_t>(n * n) ? metrics_.robot_collisions : metrics_.fence_collisions)++;
+      const bool robots = slot < static_cast<std::size_t>(n * n);
+      (robots ? metrics_.robot_collisions : metrics_.fence_collisions)++;
+      if (metrics_.trace) {
+        const int r = a >= 0 ? a : b;
+        const Eigen::Vector3d p = RootPose(r).translation();
+        metrics_.trace->Event(static_cast<double>(step_) * spec_.time_step_s, r,
+                              robots ? TraceEventKind::kRobotCollision : TraceEventKind::kFenceCollision,
+                              Vec2(p.x(), p.y()), Vec2(NAN, NAN), -1, NAN, robots ? (r == a ? b : a) : -1);
+      }
     }
     last_touch_[slot] = step_;
   }
