@@ -192,6 +192,16 @@ else()
   message(STATUS "python3 not found: iant_swap_report_test left out")
 endif()
 
+# The replay viewer in headless Chromium (formica view; docs/traces.md): Debian's python3
+# with python3-selenium and python3-pil, chromium and chromium-driver (scripts/setup).
+find_program(FORMICA_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FORMICA_SYSTEM_PYTHON)
+  set(FORMICA_SYSTEM_PYTHON python3)
+endif()
+add_test(NAME viewer_test
+  COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/viewer_test.py $<TARGET_FILE:formica>)
+set_tests_properties(viewer_test PROPERTIES LABELS "integration;browser" TIMEOUT 300)
+
 # The grid-then-iAnt route (scripts/evolve_grid_then_iant.sh) at a tiny size: both
 # stages, the seeding, a repeat call and a resume.
 add_test(NAME evolve_grid_then_iant_test

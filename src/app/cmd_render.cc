@@ -21,6 +21,7 @@
 #include "physics/physics_sim.h"
 #include "render/camera.h"
 #include "render/gl.h"
+#include "render/overlay.h"
 #include "render/renderer.h"
 #include "render/video_writer.h"
 
@@ -127,6 +128,43 @@ void PictureInPicture(render::Image& frame, const render::Image& inset, int scal
   }
 }
 
+// Robot i's colour in trails (the viewer's palette: docs/traces.md).
+render::Rgb RobotColour(int i) {
+  static const render::Rgb kPalette[] = {{230, 25, 75},  {60, 180, 75},   {67, 99, 216},  {245, 130, 49},
+                                         {66, 212, 244}, {240, 50, 230},  {191, 239, 69}, {250, 190, 212},
+                                         {220, 190, 255}, {255, 225, 25}, {70, 153, 144}, {154, 99, 36}};
+  return kPalette[static_cast<std::size_t>(i) % (sizeof kPalette / sizeof kPalette[0])];
+}
+
+// m:ss.s
+std::string Clock(double t) {
+  const int m = static_cast<int>(std::floor(t / 60 + 1e-9));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%d:%04.1f", m, std::max(0.0, t - 60.0 * m));
+  return buf;
+}
+
+// The tags in the robot's view this pass outlined in its camera's image: green where its
+// detector has reported the tag, orange where the detector saw it but the injected miss
+// dropped it, blue where it is in view and not (yet) detected.
+void OutlineSensed(render::Image& image, const render::CameraView& cam, const render::SceneState& state,
+                   const std::vector<physics::InView>& sensed, double tag_size_m, double tag_thickness_m) {
+  for (const physics::InView& e : sensed) {
+    if (e.tag < 0 || static_cast<std::size_t>(e.tag) >= state.tags.size()) continue;
+    const Eigen::Isometry3d& X = state.tags[static_cast<std::size_t>(e.tag)].X_WT;
+    const double h = 0.5 * tag_size_m;
+    std::vector<Eigen::Vector2d> corners;
+    for (const auto& [sx, sy] : {std::pair{-1, -1}, std::pair{1, -1}, std::pair{1, 1}, std::pair{-1, 1}}) {
+      const auto uv = render::ProjectToPixel(cam, X * Eigen::Vector3d(sx * h, sy * h, 0.5 * tag_thickness_m));
+      if (!uv) break;
+      corners.push_back(*uv);
+    }
+    if (corners.size() != 4) continue;
+    const render::Rgb colour = !e.detected ? render::Rgb{60, 140, 255} : e.keep ? render::Rgb{40, 220, 60} : render::Rgb{255, 150, 20};
+    render::DrawOutline(image, corners, colour, 2);
+  }
+}
+
 }  // namespace
 
 void AddRenderOptions(CLI::App& app, RenderCommandOptions& o) {
@@ -145,13 +183,19 @@ void AddRenderOptions(CLI::App& app, RenderCommandOptions& o) {
   app.add_option("--samples", o.samples, "multisampling of the view (1 = none)")->check(CLI::Range(1, 16));
   app.add_option("--set", o.sets, "override a world key, e.g. evaluation.duration_s=60");
   app.add_option("--out", o.out, "output .mp4 (H.264, yuv420p) or .png")->required();
+  app.add_option("--trails", o.trails_s,
+                 "seconds of each robot's true path (solid) and estimated path (dashed) drawn behind it; 0: none "
+                 "(default: 60 in the overview, none in the other views)")
+      ->check(CLI::Range(0.0, 1e7));
+  app.add_flag("--hud,!--no-hud", o.hud, "the clock and the collected count in the frame's corner (on by default)");
   auto own_camera = [&o] { return o.camera.rfind("robot:", 0) == 0; };
   auto png = [&o] { return std::filesystem::path(o.out).extension() == ".png"; };
   RefuseWhereInapplicable(
       app, {{"--pip", [own_camera] { return !own_camera(); }, "--camera robot:N already shows the robot's own camera"},
             {"--samples", [own_camera] { return !own_camera(); }, "--camera robot:N renders as the robot's camera sees (no multisampling)"},
             {"--fps", [png] { return !png(); }, "a .png is one still (--duration sets its time)"},
-            {"--start", [png] { return !png(); }, "a .png is one still (--duration sets its time)"}});
+            {"--start", [png] { return !png(); }, "a .png is one still (--duration sets its time)"},
+            {"--trails", [own_camera] { return !own_camera(); }, "--camera robot:N shows what the robot's camera sees"}});
 }
 
 int RunRender(const RenderCommandOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
@@ -274,6 +318,60 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
     return cam;
   };
 
+  // Trails: every robot's true and estimated position at every control period since t = 0
+  // (drawn: the last trails_s seconds before the frame's time).
+  const bool own = choice.kind == CameraChoice::Kind::kRobot;
+  const double trails_s = own ? 0 : o.trails_s >= 0 ? o.trails_s : choice.kind == CameraChoice::Kind::kOverview ? 60 : 0;
+  struct Mark {
+    double t;
+    Vec2 p, est;
+  };
+  std::vector<std::vector<Mark>> trail(static_cast<std::size_t>(world.robots));
+  auto record = [&] {
+    if (trails_s <= 0) return;
+    for (int i = 0; i < world.robots; ++i) {
+      const Eigen::Vector3d p = sim.RootPose(i).translation();
+      trail[static_cast<std::size_t>(i)].push_back({sim.time_s(), Vec2(p.x(), p.y()), sim.estimate(i).p_W});
+    }
+  };
+  record();
+  const int text_scale = std::max(1, K.width / 400);
+  auto overlay = [&](render::Image& frame, const render::CameraView& cam, double now) {
+    if (trails_s > 0) {
+      const double z = 0.004;  // just above the floor
+      auto px = [&](Vec2 p) { return render::ProjectToPixel(cam, Eigen::Vector3d(p.x(), p.y(), z)); };
+      const int width = std::max(1, K.width / 640);
+      for (int i = 0; i < world.robots; ++i) {
+        const render::Rgb c = RobotColour(i);
+        const std::vector<Mark>& m = trail[static_cast<std::size_t>(i)];
+        const auto first = std::lower_bound(m.begin(), m.end(), now - trails_s, [](const Mark& a, double t) { return a.t < t; });
+        double dashed = 0;
+        for (auto it = first; it != m.end() && it + 1 != m.end() && (it + 1)->t <= now + 1e-9; ++it) {
+          const auto a = px(it->p), b = px((it + 1)->p), ae = px(it->est), be = px((it + 1)->est);
+          if (a && b) render::DrawLine(frame, *a, *b, c, width);
+          if (ae && be) {
+            render::DrawLine(frame, *ae, *be, c, width, 4 * width, dashed);
+            dashed += (*be - *ae).norm();
+          }
+        }
+        // The estimate now, joined to the truth.
+        const Eigen::Vector3d p = sim.RootPose(i).translation();
+        const auto a = px(Vec2(p.x(), p.y())), e = px(sim.estimate(i).p_W);
+        if (a && e) {
+          render::DrawLine(frame, *a, *e, render::Rgb{255, 255, 255}, width);
+          render::DrawOutline(frame, {*e + Eigen::Vector2d(-3, -3) * width, *e + Eigen::Vector2d(3, -3) * width,
+                                      *e + Eigen::Vector2d(3, 3) * width, *e + Eigen::Vector2d(-3, 3) * width},
+                              c, width);
+        }
+      }
+    }
+    if (o.hud) {
+      const std::string text = "T " + Clock(now) + "   COLLECTED " + std::to_string(sim.collected()) + "/" +
+                               std::to_string(world.layout->resource_count());
+      render::DrawText(frame, 4 * text_scale, 4 * text_scale, text, text_scale, render::Rgb{255, 255, 255});
+    }
+  };
+
   const long frames = video ? std::max(1L, static_cast<long>(std::floor(duration * o.fps + 1e-9))) : 1;
   ProgressBar progress(frames);
   render::Image frame, inset;
@@ -282,9 +380,14 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   auto take = [&]() {
     const auto t0 = std::chrono::steady_clock::now();
     const render::SceneState state = sim.Snapshot();
-    renderer.Render(state, view(), frame, 3);
+    const render::CameraView cam = view();
+    renderer.Render(state, cam, frame, 3);
+    const double now = video ? start + static_cast<double>(taken) / o.fps : duration;
+    overlay(frame, cam, now);
     if (pip) {
-      pip_renderer->Render(state, render::CameraView{sim.CameraPose(o.pip), K_pip}, inset, 3);
+      const render::CameraView pip_cam{sim.CameraPose(o.pip), K_pip};
+      pip_renderer->Render(state, pip_cam, inset, 3);
+      OutlineSensed(inset, pip_cam, state, sim.SensedNow(o.pip), scene.tag_size_m, scene.tag_thickness_m);
       PictureInPicture(frame, inset, PipScale(K.width, K_pip.width));
     }
     const auto t1 = std::chrono::steady_clock::now();
@@ -306,6 +409,7 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   // The run goes on to the asked duration (the last frame lies within its last 1 / fps).
   while (!sim.failed() && (taken < frames || sim.time_s() < start + duration - 1e-9) && sim.time_s() < world.duration_s - 1e-9) {
     sim.Step();
+    record();
   }
   sim.set_step_observer(nullptr);
   progress.Done();

@@ -81,6 +81,16 @@ void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o);
 int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                 ga::BatchEvaluator* mpi = nullptr);
 
+/// Options of `formica view`.
+struct ViewOptions {
+  std::string trace;  ///< a trace folder
+  std::string out;    ///< the page; empty: trace/view.html
+};
+void AddViewOptions(CLI::App& app, ViewOptions& o);
+int RunView(const ViewOptions& o);
+/// Base64 (RFC 4648, padded) of `n` bytes.
+std::string Base64(const void* data, std::size_t n);
+
 /// Options of `formica evolve`.
 struct EvolveOptions {
   std::string world;
@@ -176,6 +186,10 @@ struct RenderCommandOptions {
   int samples = 1;  // 4 smooths edges at about 3.5x the render time (llvmpipe)
   std::vector<std::string> sets;
   std::string out;
+  /// --trails: seconds of each robot's true and estimated path drawn behind it (0: none);
+  /// negative: the default (60 s in the overview, none in the other views).
+  double trails_s = -1;
+  bool hud = true;  ///< --hud / --no-hud: the clock and the collected count on the frame
 };
 
 void AddRenderOptions(CLI::App& app, RenderCommandOptions& o);

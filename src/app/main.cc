@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "a headless video (MP4) or still (PNG) of a physics-world run");
   app::AddRenderOptions(*render, ren);
 
+  app::ViewOptions view_opts;
+  CLI::App* view = app.add_subcommand("view", "write one self-contained HTML page that replays a trace "
+                                      "(evaluate --trace) in a browser");
+  app::AddViewOptions(*view, view_opts);
+
   std::vector<std::string> validate_paths;
   CLI::App* validate = app.add_subcommand("validate", "check world, parameter or experiment files; list every problem");
   validate->add_option("paths", validate_paths, "files to check")->required();
@@ -148,6 +153,7 @@ int main(int argc, char** argv) {
     if (*calibrate) return app::RunCalibrate(cal, registry, args, mpi);
     if (*render) return app::RunRender(ren, registry, args);
     if (*validate) return app::RunValidate(validate_paths, registry);
+    if (*view) return app::RunView(view_opts);
     if (*plugins) return app::RunPlugins(registry, plugins_filter);
   } catch (const ConfigError& e) {  // one problem or several (ConfigErrors)
     std::cerr << e.what() << "\n";

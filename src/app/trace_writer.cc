@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "app/manifest.h"
 #include "core/config.h"
+#include "core/csv.h"
 #include "core/io.h"
 
 namespace formica::app {
@@ -60,20 +62,6 @@ const char* TripName(TripKind k) {
   return "?";
 }
 
-// A controller's state as a CSV cell: quoted where it holds a comma or a quote.
-void Cell(std::string& out, const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) {
-    out += s;
-    return;
-  }
-  out += '"';
-  for (const char c : s) {
-    if (c == '"') out += '"';
-    out += c == '\n' ? ' ' : c;
-  }
-  out += '"';
-}
-
 constexpr int kPos = 4, kYaw = 5;  // decimals: 0.1 mm, 10 µrad
 
 std::string RobotsCsv(const TraceLog& t) {
@@ -93,7 +81,11 @@ std::string RobotsCsv(const TraceLog& t) {
     out += TripName(s.trip), out += ',';
     Fixed(out, s.target_W.x(), kPos), out += ',';
     Fixed(out, s.target_W.y(), kPos), out += ',';
-    Cell(out, s.state);
+    // One line per row: a state's line breaks become spaces.
+    std::string state = s.state;
+    std::replace(state.begin(), state.end(), '\n', ' ');
+    std::replace(state.begin(), state.end(), '\r', ' ');
+    out += CsvCell(state);
     out += '\n';
   }
   return out;

@@ -100,6 +100,8 @@ class PhysicsSim {
   /// camera: the tags the rendered image's detector decoded. Consumes detector draws.
   std::vector<Sighting> Sightings(int i);
   std::vector<int> Detect(int i);  ///< the tags of Sightings(i)
+  /// The tags in robot i's view in its current pass, and whether its detector has sensed each.
+  const std::vector<InView>& SensedNow(int i) const { return sensing_->in_view(i); }
   /// The camera's last image of robot i (camera detector; empty before its first frame).
   const render::Image& last_frame() const;
   /// The range sensor's three readings (left, centre, right), metres, with noise.

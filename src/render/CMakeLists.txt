@@ -1,7 +1,7 @@
 # formica_render: the OSMesa context, the scene (meshes, primitives, tag textures),
 # cameras, PNG and MP4 writers (docs/model.md §7). Knows nothing of Bullet: the physics
 # world hands it value types (src/render/scene.h).
-add_library(formica_render image.cc video_writer.cc mesh.cc gl.cc camera.cc renderer.cc exposure.cc)
+add_library(formica_render image.cc video_writer.cc mesh.cc gl.cc camera.cc renderer.cc exposure.cc overlay.cc)
 target_link_libraries(formica_render
   PUBLIC formica_core Eigen3::Eigen
   PRIVATE formica_vision PkgConfig::PNG PkgConfig::ASSIMP ${CMAKE_DL_LIBS})

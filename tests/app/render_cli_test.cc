@@ -117,6 +117,53 @@ TEST(RenderCli, AVideoStartedMidRunIsTheSameRunFromThere) {
   EXPECT_FALSE(fs::exists(still));
 }
 
+// Pixels of exactly this colour.
+long CountColour(const formica::render::Image& im, int r, int g, int b) {
+  long n = 0;
+  for (std::size_t k = 0; k + 2 < im.pixels.size(); k += static_cast<std::size_t>(im.channels)) {
+    n += im.pixels[k] == r && im.pixels[k + 1] == g && im.pixels[k + 2] == b;
+  }
+  return n;
+}
+
+TEST(RenderCli, TheOverviewDrawsTrailsTheClockAndTheCount) {
+  REQUIRE_OFFSCREEN();
+  const fs::path dir = Scratch();
+  const std::string at = "--seed 3 --duration 90 --size 640x360 ";
+  const fs::path plain = dir / "plain.png", shown = dir / "shown.png", oblique = dir / "oblique.png";
+  ASSERT_EQ(RunFormica(Render(at + "--trails 0 --no-hud --out " + plain.string()), dir).code, 0);
+  const Outcome o = RunFormica(Render(at + "--out " + shown.string()), dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const formica::render::Image a = formica::render::ReadPng(plain.string()), b = formica::render::ReadPng(shown.string());
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  // The trails by default: robot 0's colour (the viewer's palette) drawn only with them.
+  EXPECT_EQ(CountColour(a, 230, 25, 75), 0);
+  EXPECT_GT(CountColour(b, 230, 25, 75), 100);
+  // The clock and count: white text on a dark box in the top-left corner only.
+  long changed_corner = 0, white_corner = 0;
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 300; ++x) {
+      const int k = (y * a.width + x) * 3;
+      changed_corner += a.pixels[k] != b.pixels[k];
+      white_corner += b.pixels[k] == 255 && b.pixels[k + 1] == 255 && b.pixels[k + 2] == 255;
+    }
+  }
+  EXPECT_GT(changed_corner, 500);
+  EXPECT_GT(white_corner, 100);
+  // The other views draw no trails unless asked; the oblique one does when asked.
+  const fs::path oblique_plain = dir / "oblique-plain.png";
+  ASSERT_EQ(RunFormica(Render(at + "--camera oblique --out " + oblique_plain.string()), dir).code, 0);
+  ASSERT_EQ(RunFormica(Render(at + "--camera oblique --trails 30 --out " + oblique.string()), dir).code, 0);
+  EXPECT_EQ(CountColour(formica::render::ReadPng(oblique_plain.string()), 230, 25, 75), 0);
+  EXPECT_GT(CountColour(formica::render::ReadPng(oblique.string()), 230, 25, 75), 20);
+  // A robot's own camera has no overlay to draw trails on.
+  const fs::path own = dir / "own.png";
+  const Outcome c = RunFormica(Render(at + "--camera robot:1 --trails 10 --out " + own.string()), dir);
+  EXPECT_EQ(c.code, 2) << c.err;
+  EXPECT_NE(c.err.find("--trails"), std::string::npos) << c.err;
+  EXPECT_FALSE(fs::exists(own));
+}
+
 // A copy of the iAnt whose chassis visual is `mesh` (relative to the copy).
 fs::path IantWithMesh(const fs::path& dir, const std::string& mesh) {
   std::string urdf = Slurp(kSrc + "/models/iant/iant.urdf");
