@@ -28,6 +28,17 @@ if(FORMICA_WERROR)
   add_compile_options(-Werror)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# No source-tree path in the binaries: __FILE__ (in internal-error messages) is relative to
+# the source tree, so an installed formica names nothing of its clone.
+add_compile_options(-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
+
+# The data an installed formica finds beside itself, <prefix>/share/formica (worlds, models,
+# docs, the figure scripts: src/core/data_dir.h); the build tree has the same folder,
+# linking to the source tree's, so build/bin/formica finds them the same way.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/formica)
+foreach(_formica_data worlds models scripts docs)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${_formica_data} ${PROJECT_BINARY_DIR}/share/formica/${_formica_data} SYMBOLIC)
+endforeach()
 
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

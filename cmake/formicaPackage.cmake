@@ -18,6 +18,11 @@ file(RELATIVE_PATH _formica_bin_to_lib ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_B
 set_target_properties(formica PROPERTIES INSTALL_RPATH "$ORIGIN/${_formica_bin_to_lib}")
 
 install(TARGETS formica RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# What the installed formica finds beside itself (src/core/data_dir.h): <prefix>/share/formica.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/worlds ${PROJECT_SOURCE_DIR}/models ${PROJECT_SOURCE_DIR}/docs
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/formica)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/formica/scripts
+        FILES_MATCHING PATTERN "*.py")
 install(TARGETS formica_core EXPORT formicaTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 

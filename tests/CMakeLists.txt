@@ -4,7 +4,7 @@ set(FORMICA_TEST_LIBS formica_builtins)
 
 formica_add_test(core_test
   SOURCES core/random_test.cc core/config_test.cc core/diagnostics_test.cc core/world_spec_test.cc core/params_test.cc
-          core/stats_test.cc core/parallel_test.cc core/settings_test.cc
+          core/stats_test.cc core/parallel_test.cc core/settings_test.cc core/data_dir_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
 
 formica_add_test(io_test

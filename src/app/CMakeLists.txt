@@ -19,8 +19,7 @@ add_library(formica_app batch_progress.cc emergent.cc output.cc cmd_calibrate.cc
 target_link_libraries(formica_app PUBLIC formica_builtins formica_ga formica_mpi formica_experiments CLI11::CLI11 nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_sources(formica_app PRIVATE ${FORMICA_VERSION_CC})
 add_dependencies(formica_app formica_version)
-target_compile_definitions(formica_app PRIVATE FORMICA_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
-                           FORMICA_THREE_JS="${FORMICA_THREE_JS}")
+target_compile_definitions(formica_app PRIVATE FORMICA_THREE_JS="${FORMICA_THREE_JS}")
 
 add_executable(formica main.cc)
 target_link_libraries(formica PRIVATE formica_app)

@@ -27,9 +27,6 @@
 #include "ga/evaluator.h"
 #include "ga/failures.h"
 
-#ifndef FORMICA_SCRIPTS_DIR
-#define FORMICA_SCRIPTS_DIR ""
-#endif
 
 namespace formica::app {
 namespace {
@@ -244,7 +241,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   // its failure costs the figure only: the tables, report and manifest are written.
   std::string figure_failure;
   if (!o.no_figures) {
-    const std::string script = std::string(FORMICA_SCRIPTS_DIR) + "/plot_compare.py";
+    const std::string script = ScriptPath("plot_compare.py");
     const ProgramResult fig = RunProgram({PythonInterpreter(), script, o.out});
     if (fig.ok()) {
       report << "![resources collected per world](compare.png)\n";

@@ -9,9 +9,6 @@
 #include "core/io.h"
 #include "experiments/runner.h"
 
-#ifndef FORMICA_SCRIPTS_DIR
-#define FORMICA_SCRIPTS_DIR ""
-#endif
 
 namespace formica::app {
 
@@ -39,7 +36,7 @@ int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, c
   ro.evaluator = mpi;
   ro.resume = o.resume;
   ro.failures.max_failed = o.max_failed;
-  if (!o.no_figures) ro.plot_script = std::string(FORMICA_SCRIPTS_DIR) + "/plot_experiment.py";
+  if (!o.no_figures) ro.plot_script = ScriptPath("plot_experiment.py");
   const auto t0 = std::chrono::steady_clock::now();
   experiments::RunExperiment(spec, ro, std::cout);
   nlohmann::json extra;

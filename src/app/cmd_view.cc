@@ -13,6 +13,7 @@
 #include "app/output.h"
 #include "app/trace_reader.h"
 #include "app/viewer_page.h"
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "core/io.h"
 
@@ -111,6 +112,11 @@ std::string ScriptSafe(const std::string& json) {
 }
 
 }  // namespace
+
+std::string ScriptPath(const std::string& name) {
+  const std::string data = DataDir();
+  return data.empty() ? name : data + "/scripts/" + name;
+}
 
 int RunView(const ViewOptions& o) {
   const std::string out = o.out.empty() ? o.trace + "/view.html" : o.out;

@@ -81,6 +81,9 @@ void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o);
 int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                 ga::BatchEvaluator* mpi = nullptr);
 
+/// A script formica runs (its figures): DataDir()/scripts/NAME (core/data_dir.h).
+std::string ScriptPath(const std::string& name);
+
 /// Options of `formica view`.
 struct ViewOptions {
   std::string trace;  ///< a trace folder
@@ -154,7 +157,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
 struct CalibrateOptions {
   std::string world;
   std::string params;
-  std::string grid = "worlds/paper-grid.yaml";
+  std::string grid = "paper-grid";  ///< a shipped world by name (core/data_dir.h) or a path
   int replicates = 30;
   std::uint64_t seed = 1;
   int threads = 0;

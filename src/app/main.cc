@@ -7,6 +7,7 @@
 #include "app/builtins.h"
 #include "app/commands.h"
 #include "app/manifest.h"
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "core/plugin_loader.h"
 #include "ga/mpi_evaluator.h"
@@ -106,6 +107,27 @@ int main(int argc, char** argv) {
   std::optional<ga::MpiSession> session;
   std::optional<ga::MpiEvaluator> farm;
   try {
+    // Shipped worlds and parameter files by name (`--world iant`, `--params example`):
+    // core/data_dir.h. A path is left as it is.
+    {
+      auto world = [](std::string& s, const char* option) { s = ResolveWorldArgument(s, option); };
+      auto params = [](std::string& s, const char* option) { s = ResolveParamsArgument(s, option); };
+      if (*evaluate) world(eval.world, "--world"), params(eval.params, "--params");
+      if (*evolve) {
+        world(evo.world, "--world");
+        for (std::string& p : evo.initial) params(p, "--initial");
+      }
+      if (*render) world(ren.world, "--world"), params(ren.params, "--params");
+      if (*compare) {
+        for (std::string& w : cmp.worlds) world(w, "--worlds");
+        for (std::string& p : cmp.params) params(p, "--params");
+      }
+      if (*calibrate) {
+        if (!cal.world.empty()) world(cal.world, "--world");
+        if (!cal.params.empty()) params(cal.params, "--params");
+        world(cal.grid, "--grid");
+      }
+    }
     Registry registry = BuiltinRegistry();
     // The files whose `plugins:` the command loads (an experiment file's world too).
     std::vector<std::string> files;

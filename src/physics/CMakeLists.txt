@@ -10,4 +10,3 @@ target_link_libraries(formica_physics
   PUBLIC formica_core formica_bullet formica_render
   PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2)
 # Where package:// URIs of a URDF are looked for after its own parent folder.
-target_compile_definitions(formica_physics PRIVATE FORMICA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <utility>
 
+#include "core/data_dir.h"
 #include "core/diagnostics.h"
 #include "core/world_spec.h"
 #include "physics/physics_spec_rules.h"
@@ -388,11 +389,31 @@ PhysicsSpec ReadPhysicsSpec(const ConfigNode& root) {
   } else if (sections[1]->IsMap()) {
     attempt([&] {
       const ConfigNode m = sections[1]->Child("model");
-      std::filesystem::path p = m.AsString();
-      if (p.is_relative()) p = std::filesystem::path(root.file()).parent_path() / p;
-      s.model_file = p.lexically_normal().string();
-      if (!std::filesystem::is_regular_file(s.model_file)) {
-        m.Fail("robot model '" + s.model_file + "' does not exist");
+      const std::string text = m.AsString();
+      const std::string package = "package://";
+      if (text.rfind(package, 0) == 0) {
+        // package://NAME/PATH: NAME/PATH in the model search path (core/data_dir.h).
+        const std::vector<std::string> path = ModelSearchPath();
+        std::string tried;
+        for (const std::string& d : path) {
+          const std::filesystem::path p = std::filesystem::path(d) / text.substr(package.size());
+          if (std::filesystem::is_regular_file(p)) {
+            s.model_file = p.lexically_normal().string();
+            break;
+          }
+          tried += (tried.empty() ? "" : ", ") + p.string();
+        }
+        if (s.model_file.empty()) {
+          m.Fail("robot model '" + text + "' is in no folder of the model search path (FORMICA_MODEL_PATH, then the "
+                 "shipped models)" + (tried.empty() ? std::string(": the path is empty") : ": tried " + tried));
+        }
+      } else {
+        std::filesystem::path p = text;
+        if (p.is_relative()) p = std::filesystem::path(root.file()).parent_path() / p;
+        s.model_file = p.lexically_normal().string();
+        if (!std::filesystem::is_regular_file(s.model_file)) {
+          m.Fail("robot model '" + s.model_file + "' does not exist");
+        }
       }
     });
     for (auto [key, field] : {std::pair{"left_wheel_joint", &s.left_wheel_joint},

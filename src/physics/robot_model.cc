@@ -1,5 +1,7 @@
 #include "physics/robot_model.h"
 
+#include "core/data_dir.h"
+
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
@@ -746,10 +748,7 @@ UrdfOptions DefaultUrdfOptions(const std::string& path) {
   UrdfOptions options;
   const fs::path dir = fs::absolute(fs::path(path)).parent_path();
   options.package_paths.push_back(dir.parent_path().string());
-#ifdef FORMICA_MODELS_DIR
-  std::error_code ec;
-  if (fs::is_directory(FORMICA_MODELS_DIR, ec)) options.package_paths.push_back(FORMICA_MODELS_DIR);
-#endif
+  for (const std::string& d : ModelSearchPath()) options.package_paths.push_back(d);
   return options;
 }
 
