@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <iomanip>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <iostream>
 #include <sstream>
 
@@ -44,6 +46,35 @@ std::vector<std::string> Labels(const std::vector<std::string>& files) {
   return out;
 }
 
+// Parameter files' labels: the file's name, with its folder where two share a name
+// ("runs/a/mean.yaml", "runs/b/mean.yaml": "a/mean", "b/mean"), and the controller
+// before it where the files are for several ("cpfa:example", "ddsa:ddsa-params").
+std::vector<std::string> ParamsLabels(const std::vector<std::string>& files, const std::vector<std::string>& controllers) {
+  std::vector<std::string> stems;
+  for (const std::string& f : files) stems.push_back(fs::path(f).stem().string());
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::string label = stems[i];
+    if (std::count(stems.begin(), stems.end(), stems[i]) > 1) {
+      const std::string folder = fs::path(files[i]).parent_path().filename().string();
+      if (!folder.empty()) label = folder + "/" + label;
+    }
+    if (std::adjacent_find(controllers.begin(), controllers.end(), std::not_equal_to<>()) != controllers.end()) {
+      std::string c = controllers[i];
+      if (c.rfind("formica.", 0) == 0) c = c.substr(8);
+      label = c + ":" + label;
+    }
+    out.push_back(label);
+  }
+  // Still the same (the same file twice, say): numbered.
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (std::find(out.begin(), out.begin() + static_cast<long>(i), out[i]) != out.begin() + static_cast<long>(i)) {
+      out[i] += "-" + std::to_string(i + 1);
+    }
+  }
+  return out;
+}
+
 std::string Num(double v) { return std::isfinite(v) ? FormatDouble(v) : ""; }
 std::string Num(const nlohmann::json& v) { return v.is_number() ? FormatDouble(v.get<double>()) : ""; }
 nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
@@ -51,8 +82,8 @@ nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 }  // namespace
 
 void AddCompareOptions(CLI::App& app, CompareOptions& o) {
-  app.add_option("--params", o.params, "parameter file(s) (YAML); repeat for several")->required();
-  app.add_option("--worlds", o.worlds, "world files, comma-separated; the first is the reference")
+  app.add_option("--params", o.params, "parameter file(s) (YAML, or shipped names); repeat for several, for one controller or several (each file runs the controller it is for; the first is the reference)")->required();
+  app.add_option("--worlds", o.worlds, "world files (or shipped names), comma-separated; the first is the reference")
       ->required()
       ->delimiter(',');
   app.add_option("--replicates", o.replicates, "paired layouts and seeds per world")->check(CLI::Range(2, 100000));
@@ -67,26 +98,61 @@ void AddCompareOptions(CLI::App& app, CompareOptions& o) {
 int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                ga::BatchEvaluator* mpi) {
   PrepareOut(o.out, OutKind::kFolder, "compare");
-  if (o.worlds.size() < 2) throw ConfigError("--worlds", "worlds", "compare needs at least two worlds (got " + std::to_string(o.worlds.size()) + ")");
+  if (o.worlds.size() < 2 && o.params.size() < 2) {
+    throw ConfigError("--worlds", "worlds", "compare needs two worlds or two parameter files (got one of each): name more worlds "
+                                            "(--worlds A,B) or more parameter files (--params A --params B)");
+  }
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
-  std::vector<WorldSpec> worlds;
-  for (const std::string& w : o.worlds) worlds.push_back(LoadWorldFile(w, overrides, registry));
-  for (const WorldSpec& w : worlds) {
-    if (w.controller_id != worlds.front().controller_id) {
+  std::vector<WorldSpec> loaded;
+  for (const std::string& w : o.worlds) loaded.push_back(LoadWorldFile(w, overrides, registry));
+  for (const WorldSpec& w : loaded) {
+    if (w.controller_id != loaded.front().controller_id) {
       throw ConfigError(w.file, "robots.controller", "every world must run the same controller ('" +
-                                                         worlds.front().controller_id + "' in " + worlds.front().file + ")");
+                                                         loaded.front().controller_id + "' in " + loaded.front().file +
+                                                         "); a parameter file for another controller runs it in every world");
     }
   }
   std::vector<const WorldSpec*> ptrs;
-  for (const WorldSpec& w : worlds) ptrs.push_back(&w);
+  for (const WorldSpec& w : loaded) ptrs.push_back(&w);
   experiments::CheckPaired(ptrs, o.seed, o.replicates);
+  // Each parameter file runs its own controller (its controller: key, or the controller
+  // its keys belong to): a file for another controller than the worlds' runs in copies of
+  // the worlds with robots.controller set to it, on the same layouts and seeds.
+  std::vector<std::string> controllers;
+  for (const std::string& p : o.params) controllers.push_back(ParameterFileController(p, loaded.front().controller_id, registry));
+  std::map<std::string, std::vector<WorldSpec>> worlds_of;  // by controller
+  worlds_of.emplace(loaded.front().controller_id, std::move(loaded));
+  const std::vector<WorldSpec>& base = worlds_of.begin()->second;
+  for (std::size_t p = 0; p < o.params.size(); ++p) {
+    if (worlds_of.count(controllers[p])) continue;
+    if (registry.FindController(controllers[p]) == nullptr) {
+      throw ConfigError(o.params[p], "controller", "is for controller '" + controllers[p] +
+                                                       "', which is not registered (load its plug-in with --plugin PATH)");
+    }
+    std::vector<ConfigOverride> with = overrides;
+    with.push_back(ConfigOverride::Parse("robots.controller=" + controllers[p]));
+    std::vector<WorldSpec> copies;
+    for (const std::string& w : o.worlds) {
+      try {
+        copies.push_back(LoadWorldFile(w, with, registry));
+      } catch (const ConfigError& e) {
+        throw ConfigError(o.params[p], "controller",
+                          "is for controller '" + controllers[p] + "', which cannot run in " + w +
+                              " (compare runs every parameter file in every world, on the same layouts): " + e.what());
+      }
+    }
+    worlds_of.emplace(controllers[p], std::move(copies));
+  }
   std::vector<Genome> genomes;
-  for (const std::string& p : o.params) {
-    genomes.push_back(LoadGenomeFile(p, worlds.front().controller->parameters(), worlds.front().controller_id, &registry, worlds.front().file));
+  std::vector<const std::vector<WorldSpec>*> worlds_for;
+  for (std::size_t p = 0; p < o.params.size(); ++p) {
+    const std::vector<WorldSpec>& ws = worlds_of.at(controllers[p]);
+    genomes.push_back(LoadGenomeFile(o.params[p], ws.front().controller->parameters(), controllers[p], &registry, ws.front().file));
+    worlds_for.push_back(&ws);
   }
   fs::create_directories(o.out);
-  const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = Labels(o.params);
+  const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = ParamsLabels(o.params, controllers);
 
   ga::ThreadEvaluator threads(o.threads);
   ga::BatchEvaluator& evaluator = Pick(threads, mpi);
@@ -100,6 +166,10 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
                  "neighbour_count_miss_rate,robot_collisions,fence_collisions,search_steps,finds_per_search_step,"
                  "time_travelling,time_searching,time_returning,time_approaching,time_counting\n";
   paired_csv << "params,world,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
+  // Between parameter sets, per world (each against the first set, on the same layouts).
+  std::ostringstream params_csv;
+  params_csv << "world,params,controller,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
+  std::vector<std::vector<experiments::WorldResults>> by_world(base.size());
   report << "# Grid versus physics: " << o.replicates << " paired replicates, seed " << o.seed << "\n\n"
          << "Replicate i uses the same layout and behaviour seeds in every world (the same resource cells; "
             "the physics world places tags at their centres). The first world is the reference.\n\n";
@@ -108,6 +178,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   const ga::FailurePolicy policy{o.max_failed};
 
   for (std::size_t p = 0; p < genomes.size(); ++p) {
+    const std::vector<WorldSpec>& worlds = *worlds_for[p];
     std::vector<experiments::WorldResults> per_world;
     std::vector<nlohmann::json> emergent(worlds.size());
     std::vector<double> wall(worlds.size());
@@ -159,11 +230,14 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
       std::cerr << "  " << params_labels[p] << " in " << world_labels[w] << ": " << n << " evaluations, " << FormatDouble(wall[w]) << " s\n";
       timing << "params " << params_labels[p] << " world " << world_labels[w] << " evaluations " << n << " wall_s "
              << FormatDouble(wall[w]) << " " << (mpi ? "mpi_ranks " : "threads ") << evaluator.parallelism() << "\n";
+      experiments::WorldResults as_params = wr;
+      as_params.world = params_labels[p];
+      by_world[w].push_back(std::move(as_params));
       per_world.push_back(std::move(wr));
     }
     const experiments::Comparison c = experiments::Compare(per_world);
 
-    report << "## " << params_labels[p] << " (" << o.params[p] << ")\n\n"
+    report << "## " << params_labels[p] << " (" << o.params[p] << ", controller " << controllers[p] << ")\n\n"
            << "| world | engine | n | failed | collected (mean ± 95% CI) | sd | gap to " << world_labels[0]
            << " | pickup error (m) | arrival error (m) | detection miss | neighbour-count miss | robot / fence collisions"
               " | search steps | finds per search step | robot-time % travel / search / return / approach / count |\n"
@@ -224,7 +298,40 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
     std::cout << report.str().substr(report.str().rfind("## " + params_labels[p]));
   }
 
+  // The parameter sets against the first, world by world.
+  if (genomes.size() > 1) {
+    report << "## Parameter sets against " << params_labels[0] << ", per world\n\n"
+           << "Each set against " << params_labels[0] << " (" << o.params[0]
+           << ") in the same world on the same layouts and seeds (replicates both completed).\n\n";
+    for (std::size_t w = 0; w < base.size(); ++w) {
+      const experiments::Comparison c = experiments::Compare(by_world[w]);
+      report << "### " << world_labels[w] << "\n\n| params | controller | n | collected (mean ± 95% CI) | difference ± 95% CI | gap | t | dof | p |\n"
+             << "|---|---|---|---|---|---|---|---|---|\n";
+      for (std::size_t p = 0; p < c.worlds.size(); ++p) {
+        const experiments::WorldSummary& s = c.worlds[p];
+        std::ostringstream row;
+        row.setf(std::ios::fixed);
+        row.precision(1);
+        row << "| " << params_labels[p] << " | " << controllers[p] << " | " << s.n << " | " << s.mean << " ± " << s.ci95 << " | ";
+        if (p == 0) {
+          row << "— | — | — | — | — |\n";
+        } else {
+          const experiments::PairedDifference& d = c.paired[p - 1];
+          row << std::setprecision(2) << d.mean << " ± " << d.ci95 << " | " << std::setprecision(1) << 100 * d.gap << "% | "
+              << std::setprecision(2) << d.t << " | " << d.dof << " | " << std::setprecision(4) << d.p << " |\n";
+          params_csv << CsvCell(world_labels[w]) << "," << CsvCell(d.world) << "," << CsvCell(controllers[p]) << ","
+                     << CsvCell(d.reference) << "," << d.n << "," << Num(d.mean) << "," << Num(d.sd) << "," << Num(d.ci95)
+                     << "," << Num(d.gap) << "," << Num(d.t) << "," << Num(d.dof) << "," << Num(d.p) << "\n";
+        }
+        report << row.str();
+      }
+      report << "\n";
+    }
+    std::cout << report.str().substr(report.str().rfind("## Parameter sets against"));
+  }
+
   WriteFileAtomic(o.out + "/results.csv", results_csv.str());
+  WriteFileAtomic(o.out + "/paired_params.csv", params_csv.str());
   WriteFileAtomic(o.out + "/summary.csv", summary_csv.str());
   WriteFileAtomic(o.out + "/paired.csv", paired_csv.str());
   WriteFileAtomic(o.out + "/emergent.json", emergent_all.dump(2) + "\n");

@@ -53,6 +53,15 @@ std::string ControllerOfFile(const ConfigNode& root, const std::vector<Parameter
 }
 }  // namespace
 
+std::string ParameterFileController(const std::string& path, const std::string& default_controller,
+                                    const Registry& registry) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  const ControllerPlugin* c = registry.FindController(default_controller);
+  static const std::vector<ParameterSpec> kNone;
+  if (!root.IsMap()) return default_controller;
+  return ControllerOfFile(root, c ? c->parameters() : kNone, default_controller, &registry);
+}
+
 std::string ControllerWithParameters(const std::vector<std::string>& keys, const Registry& registry) {
   if (keys.empty()) return "";
   for (const auto& plugin : registry.controllers()) {

@@ -64,6 +64,13 @@ Genome ReadGenome(const ConfigNode& root, const std::vector<ParameterSpec>& spec
                   const std::string& controller_id, const Registry* registry = nullptr,
                   const std::string& world_file = "");
 
+/// The controller the parameter file at `path` is for: the one its `controller:` key
+/// names, else the registered controller whose parameters its keys all are when they are
+/// not all `default_controller`'s, else `default_controller`. Throws ConfigError if the
+/// file cannot be read as YAML.
+std::string ParameterFileController(const std::string& path, const std::string& default_controller,
+                                    const Registry& registry);
+
 /// The id of the first registered controller whose parameters include every one of
 /// `keys` ("" when none does, or when `keys` is empty).
 std::string ControllerWithParameters(const std::vector<std::string>& keys, const Registry& registry);

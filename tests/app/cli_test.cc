@@ -18,6 +18,7 @@
 
 #include "app/builtins.h"
 #include "core/world_spec.h"
+#include "core/csv.h"
 #include "tests/app/cli_support.h"
 #include <nlohmann/json.hpp>
 
@@ -495,6 +496,44 @@ TEST(CliTest, CompareRunsItsFigureScriptWithoutAShell) {
   }
 }
 
+TEST(CliTest, CompareCanPairControllers) {
+  // The CPFA and the random walk on the same layouts, in one world: each file runs the
+  // controller it names, labelled by it, and the pairs are the evaluations evaluate makes.
+  const fs::path dir = Scratch();
+  const fs::path out = dir / "cmp";
+  const Outcome o = RunFormica("compare --params example --params random-walk --worlds paper-grid --replicates 5 --seed 4 "
+                               "--no-figures --out " + out.string(),
+                               dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::vector<std::string> paired = LinesOf(Slurp(out / "paired_params.csv"));
+  ASSERT_EQ(paired.size(), 2u);
+  EXPECT_EQ(paired[0], "world,params,controller,reference,n,mean_difference,sd,ci95,gap,t,dof,p");
+  EXPECT_EQ(paired[1].rfind("paper-grid,random_walk:random-walk,formica.random_walk,cpfa:example,5,", 0), 0u) << paired[1];
+  const std::string report = Slurp(out / "report.md");
+  EXPECT_NE(report.find("## Parameter sets against cpfa:example, per world"), std::string::npos) << report;
+  // The random walk's column is evaluate's, replicate by replicate.
+  const Outcome e = RunFormica("evaluate --world paper-grid --set robots.controller=formica.random_walk --params random-walk "
+                               "--replicates 5 --seed 4 --out " + (dir / "rw").string(),
+                               dir);
+  ASSERT_EQ(e.code, 0) << e.err;
+  std::vector<std::string> from_compare, from_evaluate;
+  for (const std::string& line : LinesOf(Slurp(out / "results.csv"))) {
+    if (line.rfind("random_walk:random-walk,", 0) == 0) from_compare.push_back(formica::CsvSplit(line)[6]);
+  }
+  const std::vector<std::string> rows = LinesOf(Slurp(dir / "rw" / "evaluations.csv"));
+  for (std::size_t i = 1; i < rows.size(); ++i) from_evaluate.push_back(formica::CsvSplit(rows[i])[4]);
+  EXPECT_EQ(from_compare, from_evaluate);
+  ASSERT_EQ(from_compare.size(), 5u);
+  // A file for a controller that is not registered: exit 2, naming it and what to do.
+  const fs::path alien = Write(dir, "alien.yaml", "controller: someone.else\nstep: 1\n");
+  const Outcome a = RunFormica("compare --params example --params " + alien.string() + " --worlds paper-grid --out " +
+                                   (dir / "alien").string(),
+                               dir);
+  EXPECT_EQ(a.code, 2) << a.err;
+  EXPECT_NE(a.err.find("someone.else"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("--plugin"), std::string::npos) << a.err;
+}
+
 TEST(CliTest, CompareRefusesOneWorldAndUnpairableWorlds) {
   const fs::path dir = Scratch();
   const std::string src = FORMICA_SOURCE_DIR;
@@ -502,7 +541,7 @@ TEST(CliTest, CompareRefusesOneWorldAndUnpairableWorlds) {
                                      "/worlds/paper-grid.yaml --out " + (dir / "x").string(),
                                  dir);
   EXPECT_EQ(one.code, 2);
-  EXPECT_NE(one.err.find("at least two worlds"), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("compare needs two worlds or two parameter files"), std::string::npos) << one.err;
   const fs::path other = Write(dir, "small.yaml", Slurp(src + "/worlds/paper-grid.yaml") + "\n");
   std::string text = Slurp(other);
   text.replace(text.find("cells: 90"), 9, "cells: 60");

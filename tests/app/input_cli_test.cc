@@ -289,8 +289,6 @@ TEST(InputCli, ParametersForAnotherControllerNameBothAndTheWorld) {
       "'formica.cpfa' (" + kGrid + ")"};
   for (const std::string& args :
        {"evaluate --world " + kGrid + " --params " + walk + " --replicates 1 --threads 1",
-        "compare --worlds " + kGrid + "," + Write(dir / "grid2.yaml", Slurp(kGrid)).string() + " --params " + walk +
-            " --replicates 2 --threads 1 --out " + (dir / "c").string(),
         "validate " + kGrid + " " + walk}) {
     const Outcome o = RunFormica(args, dir);
     ExpectRefused(o, words);
@@ -299,6 +297,13 @@ TEST(InputCli, ParametersForAnotherControllerNameBothAndTheWorld) {
   const Outcome render = RunFormica("render --world " + kPhysics + " --params " + walk + " --out " + (dir / "r.png").string(), dir);
   ExpectRefused(render, {"random-walk.yaml:2: controller: parameters are for controller 'formica.random_walk'",
                          "(" + kPhysics + ")"});
+  // compare is the exception: it runs each file with the controller the file is for
+  // (CliTest.CompareCanPairControllers).
+  const Outcome cmp = RunFormica("compare --worlds " + kGrid + "," + Write(dir / "grid2.yaml", Slurp(kGrid)).string() +
+                                     " --params " + walk + " --replicates 2 --threads 1 --no-figures --out " + (dir / "c").string(),
+                                 dir);
+  EXPECT_EQ(cmp.code, 0) << cmp.err;
+  EXPECT_NE(Slurp(dir / "c" / "report.md").find("controller formica.random_walk"), std::string::npos);
   // Naming a controller that is not registered says so (a plug-in not loaded).
   const fs::path other = Write(dir / "ddsa.yaml", "controller: x.ddsa\ngap: 1\n");
   ExpectRefused(RunFormica("validate " + kGrid + " " + other.string(), dir),

@@ -62,4 +62,16 @@ twice evolve "generations.csv best.yaml mean.yaml" "$FORMICA" evolve --plugin "$
 grep -q "^ring_spacing:" "$WORK/evolve-1/best.yaml" || fail "best.yaml has no ring_spacing"
 "$FORMICA" evaluate --plugin "$PLUGIN" --world "$src/worlds/paper-grid.yaml" --set robots.controller=ddsa \
   --params "$WORK/evolve-1/best.yaml" --replicates 2 --threads 2 >"$WORK/best.log" 2>&1 || { cat "$WORK/best.log" >&2; fail "evaluate best.yaml"; }
+
+# compare pairs the DDSA with the CPFA and the random walk on the same layouts in one
+# command (each parameter file runs its own controller); the DDSA's column is the grid
+# run's above, replicate by replicate.
+"$FORMICA" compare --plugin "$PLUGIN" --params "$params" --params "$src/worlds/params/paper-evolved.yaml" \
+  --params "$src/worlds/params/random-walk.yaml" --worlds "$src/worlds/paper-grid.yaml" --replicates 4 --seed 7 \
+  --no-figures --out "$WORK/compare" >"$WORK/compare.log" 2>&1 || { cat "$WORK/compare.log" >&2; fail "compare across controllers"; }
+for label in "cpfa:paper-evolved,formica.cpfa,ddsa:ddsa-params" "random_walk:random-walk,formica.random_walk,ddsa:ddsa-params"; do
+  grep -q "^paper-grid,$label,4," "$WORK/compare/paired_params.csv" || { cat "$WORK/compare/paired_params.csv" >&2; fail "compare: no pair $label"; }
+done
+diff <(awk -F, '$1 == "ddsa:ddsa-params" { print $7 }' "$WORK/compare/results.csv") \
+     <(awk -F, 'NR > 1 { print $5 }' "$WORK/grid-1/evaluations.csv") >/dev/null || fail "compare's DDSA runs are not evaluate's"
 echo "ddsa_check: ok with $FORMICA"
