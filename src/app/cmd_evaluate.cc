@@ -136,7 +136,13 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     // evaluation, or one without a metric, leaves its cell empty), whichever failed.
     std::ostringstream csv;
     csv << "replicate,layout_seed,behaviour_seed,ok,collected";
-    for (const std::string& name : metric_names) csv << "," << CsvCell(name);
+    // A metric named as a fixed column (a controller's "collected", say) is written as
+    // "metric.NAME", so that no header names two columns alike.
+    static const std::vector<std::string> kFixed = {"replicate", "layout_seed", "behaviour_seed", "ok", "collected", "failure"};
+    for (const std::string& name : metric_names) {
+      const bool fixed = std::find(kFixed.begin(), kFixed.end(), name) != kFixed.end();
+      csv << "," << CsvCell(fixed ? "metric." + name : name);
+    }
     csv << ",failure\n";
     for (std::size_t i = 0; i < n; ++i) {
       const EvaluationSeeds s = SeedsForReplicate(o.seed, first + i);

@@ -1,11 +1,13 @@
 #include "app/output.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -66,6 +68,59 @@ std::string RunIn(const fs::path& dir) {
 
 }  // namespace
 
+namespace {
+
+// The folders this process writes in, each locked (flock on the folder itself) for the
+// process's life, so that a second run naming one is refused rather than mixed with this
+// one. A folder made here that is still empty at the end (the command refused its input
+// after --out was checked) is removed again.
+class FolderLock {
+ public:
+  FolderLock(int fd, fs::path dir, bool made) : fd_(fd), dir_(std::move(dir)), made_(made) {}
+  ~FolderLock() {
+    std::error_code ec;
+    if (made_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+    ::close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  int fd_;
+  fs::path dir_;
+  bool made_;
+};
+
+std::vector<std::unique_ptr<FolderLock>>& Locks() {
+  static std::vector<std::unique_ptr<FolderLock>> locks;
+  return locks;
+}
+
+void LockFolder(const fs::path& path, const std::string& out) {
+  std::error_code ec;
+  const bool made = !fs::exists(path, ec);
+  if (made && !fs::create_directories(path, ec) && ec) Refuse(out, "cannot be made: " + ec.message());
+  const fs::path dir = fs::canonical(path, ec);
+  if (ec) Refuse(out, "cannot be resolved: " + ec.message());
+  for (const auto& l : Locks()) {
+    if (l->dir() == dir) return;  // already this process's
+  }
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) Refuse(out, std::string("cannot be opened: ") + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd);
+    if (err == EWOULDBLOCK) {
+      Refuse(out, "another formica run is writing in this folder now; wait for it to end, or choose another --out");
+    }
+    Refuse(out, std::string("cannot be locked: ") + std::strerror(err));
+  }
+  Locks().push_back(std::make_unique<FolderLock>(fd, dir, made));
+}
+
+}  // namespace
+
 void PrepareOut(const std::string& out, OutKind kind, const std::string& subcommand) {
   if (out.empty()) Refuse(out, "an empty path");
   std::error_code ec;
@@ -98,6 +153,7 @@ void PrepareOut(const std::string& out, OutKind kind, const std::string& subcomm
   }
   InstallSignalCleanup();
   if (kind == OutKind::kFolder) {
+    LockFolder(path, out);
     RemoveStaleTempFiles(folder.string());
   } else {
     RemoveStaleTempFiles(folder.string(), path.filename().string());

@@ -21,7 +21,9 @@ enum class OutKind {
 /// take a probe file. Throws ConfigError("--out", ...) (exit code 2) naming the
 /// path and the reason; nothing is created. Then installs the signal cleanup
 /// (core/io.h) and removes stale temporary files of formica's naming in the
-/// folder (of `out`'s name only, for a file).
+/// folder (of `out`'s name only, for a file). A folder is then made if absent and locked
+/// (flock) for the process's life: a second formica run naming it while this one runs is
+/// refused (exit 2); a folder made here and still empty at exit is removed.
 void PrepareOut(const std::string& out, OutKind kind, const std::string& subcommand);
 
 }  // namespace formica::app

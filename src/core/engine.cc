@@ -52,15 +52,29 @@ template <typename Run>
 EvaluationResult Guarded(const WorldSpec& world, const Genome& genome, Run&& run) {
   FORMICA_THROW_UNLESS(world.engine != nullptr && world.controller != nullptr, world.file);
   ValidateGenome(world.controller->parameters(), genome);
-  if (world.controller_origin.empty() || world.controller_origin == kBuiltinOrigin) return run();
-  try {
-    return run();
-  } catch (const std::exception& e) {
+  // What an engine reports is checked (a plug-in engine's is not trusted).
+  auto checked = [&](EvaluationResult r) {
+    const int most = world.layout ? world.layout->resource_count() : 0;
+    if (r.ok && (r.collected < 0 || r.collected > most)) {
+      r.ok = false;
+      r.failure = "engine '" + world.engine_id + "' reported " + std::to_string(r.collected) + " collected, outside 0.." +
+                  std::to_string(most) + " (the layout's resources)";
+    }
+    return r;
+  };
+  if (world.controller_origin.empty() || world.controller_origin == kBuiltinOrigin) return checked(run());
+  auto failed = [&](const std::string& what) {
     EvaluationResult r;
     r.ok = false;
-    r.failure = "controller '" + world.controller_id + "' (plug-in " + world.controller_origin +
-                "): the evaluation threw: " + e.what();
+    r.failure = "controller '" + world.controller_id + "' (plug-in " + world.controller_origin + "): the evaluation threw" + what;
     return r;
+  };
+  try {
+    return checked(run());
+  } catch (const std::exception& e) {
+    return failed(std::string(": ") + e.what());
+  } catch (...) {
+    return failed(" something that is not a std::exception");
   }
 }
 }  // namespace

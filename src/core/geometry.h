@@ -63,12 +63,16 @@ struct ArenaGeometry {
     return Vec2((c.x + 0.5) * cell_m() - h, (c.y + 0.5) * cell_m() - h);
   }
 
-  /// The cell containing a world point, clipped onto the lattice.
+  /// The cell containing a world point, clipped onto the lattice (clipped before it is
+  /// rounded, so a far point, however far, lands on the nearest edge; NaN on cell 0).
   Cell WorldToCell(const Vec2& p_W) const {
     const double h = 0.5 * size_m;
-    auto clip = [this](long v) { return static_cast<int>(v < 0 ? 0 : (v >= cells ? cells - 1 : v)); };
-    return Cell{clip(RoundHalfAwayAny((p_W.x() + h) / cell_m() - 0.5)),
-                clip(RoundHalfAwayAny((p_W.y() + h) / cell_m() - 0.5))};
+    auto clip = [this](double v) {
+      if (!(v > 0)) return 0;
+      if (v >= cells - 1) return cells - 1;
+      return static_cast<int>(RoundHalfAway(v));
+    };
+    return Cell{clip((p_W.x() + h) / cell_m() - 0.5), clip((p_W.y() + h) / cell_m() - 0.5)};
   }
 };
 

@@ -1,5 +1,6 @@
 #include "core/registry.h"
 
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -18,6 +19,15 @@ std::size_t IndexOf(const std::vector<std::unique_ptr<T>>& v, const std::string&
 
 std::string Quoted(const std::string& s) { return "'" + s + "'"; }
 
+// A name written into YAML and CSV as it is: letters, digits, '_' (and '.', '-' in ids).
+bool PlainName(const std::string& s, bool id) {
+  for (const unsigned char c : s) {
+    if (std::isalnum(c) || c == '_' || (id && (c == '.' || c == '-'))) continue;
+    return false;
+  }
+  return true;
+}
+
 // The refusal of `id` when it is already registered by `first` (an origin).
 ConfigError Duplicate(const std::string& origin, const char* what, const std::string& id, const std::string& first) {
   return ConfigError(origin, "", std::string(what) + " id '" + id + "'" + " is already registered (by " + first + ")");
@@ -29,6 +39,12 @@ void AddUnique(std::vector<std::unique_ptr<T>>& v, std::vector<std::string>& ori
   FORMICA_THROW_UNLESS(p != nullptr, what);
   const std::string id = p->id();
   if (id.empty()) throw ConfigError(origin, "", std::string("a ") + what + " with an empty id");
+  // An id is written into YAML and CSV files and read back (checkpoints, parameter
+  // files, tables): letters, digits and _ . - only.
+  if (!PlainName(id, true)) {
+    throw ConfigError(origin, "", std::string(what) + " id " + Quoted(id) +
+                                      ": only letters, digits, '_', '.' and '-' may be used (ids are written into YAML and CSV)");
+  }
   const std::size_t i = IndexOf(v, id);
   if (i < v.size()) throw Duplicate(origin, what, id, origins[i]);
   v.push_back(std::move(p));
@@ -86,6 +102,9 @@ std::string ParameterDeclarationProblem(const std::vector<ParameterSpec>& specs)
     std::string which = "parameter " + std::to_string(i + 1);
     if (!p.name.empty()) which.append(" '").append(p.name).append("'");
     if (p.name.empty()) return which + ": empty name";
+    if (!PlainName(p.name, false)) {
+      return which + ": only letters, digits and '_' may be used in a name (names are YAML keys and CSV columns)";
+    }
     if (!seen.insert(p.name).second) return which + ": declared twice";
     const InitialDistribution& d = p.initial;
     if (d.kind == InitialDistribution::Kind::kUniform) {

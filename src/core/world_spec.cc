@@ -349,6 +349,27 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   return w;
 }
 
+Layout DrawLayout(const WorldSpec& world, Rng& rng) {
+  Layout layout = world.layout->Generate(world.arena, rng);
+  const ArenaGeometry& a = world.arena;
+  auto fault = [&](const std::string& what) {
+    return std::runtime_error("layout '" + world.layout_id + "' returned " + what + " (" + std::to_string(a.cells) + "x" +
+                              std::to_string(a.cells) + " lattice, " + std::to_string(world.layout->resource_count()) +
+                              " resources declared)");
+  };
+  std::vector<char> taken(static_cast<std::size_t>(a.cells) * static_cast<std::size_t>(a.cells), 0);
+  for (const Cell& c : layout.resources) {
+    if (!a.InGrid(c)) throw fault("cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ") off the lattice");
+    char& t = taken[static_cast<std::size_t>(c.y) * static_cast<std::size_t>(a.cells) + static_cast<std::size_t>(c.x)];
+    if (t) throw fault("cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ") twice");
+    t = 1;
+  }
+  if (static_cast<long>(layout.resources.size()) != static_cast<long>(world.layout->resource_count())) {
+    throw fault(std::to_string(layout.resources.size()) + " cells");
+  }
+  return layout;
+}
+
 WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
                         const Registry& registry) {
   for (const ConfigOverride& o : overrides) {

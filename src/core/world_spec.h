@@ -77,6 +77,11 @@ struct WorldSpec {
   std::shared_ptr<const EngineData> engine_data;
 };
 
+/// Draws the layout of `world` from `rng` and checks what its generator returned (a
+/// plug-in's is not trusted): every cell on the lattice, none twice, as many as its
+/// resource_count(). Throws std::runtime_error naming the layout and the first fault.
+Layout DrawLayout(const WorldSpec& world, Rng& rng);
+
 /// Reads a world from YAML; reports every problem it finds at once (ConfigErrors)
 /// or a single one (ConfigError).
 WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry);

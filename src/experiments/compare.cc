@@ -68,7 +68,7 @@ void CheckPaired(const std::vector<const WorldSpec*>& worlds, std::uint64_t seed
     for (int r = 0; r < replicates; ++r) {
       const std::uint64_t layout_seed = SeedsForReplicate(seed, static_cast<std::uint64_t>(r)).layout;
       Rng ra(layout_seed), rb(layout_seed);
-      const Layout la = ref.layout->Generate(ref.arena, ra), lb = w.layout->Generate(w.arena, rb);
+      const Layout la = DrawLayout(ref, ra), lb = DrawLayout(w, rb);
       bool same = la.resources.size() == lb.resources.size();
       for (std::size_t i = 0; same && i < la.resources.size(); ++i) {
         same = la.resources[i].x == lb.resources[i].x && la.resources[i].y == lb.resources[i].y;

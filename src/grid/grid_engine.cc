@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace formica::grid {
 
@@ -57,7 +59,7 @@ const Layout& CachedLayout(const WorldSpec& world, std::uint64_t seed) {
     }
   }
   Rng layout_rng(seed);
-  Layout drawn = world.layout->Generate(a, layout_rng);
+  Layout drawn = DrawLayout(world, layout_rng);
   Entry& e = cache[next];
   next = (next + 1) % kEntries;
   e = Entry{world.layout, a, seed, std::move(drawn)};
@@ -100,6 +102,7 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
   ctx.search_edge_margin_m = 0.0;  // a step's destination cell must lie on the lattice
   ctx.settings = world.settings;
   team_ = world.controller->MakeTeam(genome, ctx);
+  if (!team_) throw std::runtime_error("controller '" + world.controller_id + "' made no team (MakeTeam returned null)");
   nest_W_ = arena_.CellToWorld(arena_.nest);
   const int bins = ProfileBins(arena_.size_m, nest_W_);
   ErrorProfile empty;
@@ -182,6 +185,11 @@ Cell GridSim::PerturbByDistance(Cell c, const DistanceError& e, const ArenaGeome
 
 void GridSim::SetTrip(int i, const Trip& trip) {
   GridRobot& r = robots_[static_cast<std::size_t>(i)];
+  if (!std::isfinite(trip.target_W.x()) || !std::isfinite(trip.target_W.y())) {
+    throw std::runtime_error("controller '" + world_.controller_id + "' sent robot " + std::to_string(i) +
+                             " to a point that is not finite (" + std::to_string(trip.target_W.x()) + ", " +
+                             std::to_string(trip.target_W.y()) + ")");
+  }
   r.trip = trip.kind;
   r.give_up = trip.give_up;
   r.target = arena_.WorldToCell(trip.target_W);

@@ -164,6 +164,11 @@ void Executive::Travel(int i, Vec2 goal_W, double speed) {
 
 void Executive::StartTrip(int i, const Trip& trip) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
+  if (!std::isfinite(trip.target_W.x()) || !std::isfinite(trip.target_W.y())) {
+    throw std::runtime_error("controller '" + world_.controller_id + "' sent robot " + std::to_string(i) +
+                             " to a point that is not finite (" + std::to_string(trip.target_W.x()) + ", " +
+                             std::to_string(trip.target_W.y()) + ")");
+  }
   r.trip = trip.kind;
   r.give_up = trip.give_up;
   Vec2 target = trip.target_W;

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "physics/frames.h"
 #include "physics/motors.h"
@@ -27,7 +28,7 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds)
     : PhysicsSim(world, genome, seeds, [&] {
         Rng layout_rng(seeds.layout);
-        return world.layout->Generate(world.arena, layout_rng);
+        return DrawLayout(world, layout_rng);
       }()) {}
 
 PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const EvaluationSeeds& seeds,
@@ -77,6 +78,7 @@ PhysicsSim::PhysicsSim(const WorldSpec& world, const Genome& genome, const Evalu
   ctx.search_edge_margin_m = Executive::EdgeMarginM(plan_);
   ctx.settings = world.settings;
   team_ = world.controller->MakeTeam(genome, ctx);
+  if (!team_) throw std::runtime_error("controller '" + world.controller_id + "' made no team (MakeTeam returned null)");
   executive_ = std::make_unique<Executive>(world, spec_, plan_, *physics_, *motors_, *localiser_, *range_, *sensing_,
                                            *team_, metrics_, period_, seed);
 }

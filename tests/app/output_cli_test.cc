@@ -152,6 +152,45 @@ std::vector<std::string> EvolveArgs(const fs::path& out) {
           "--set", "evaluation.duration_s=300", "--threads", "1", "--seed", "5", "--out", out.string()};
 }
 
+// Tests that while one run writes in a folder, every command naming that folder as
+// --out (the same command too) is refused with exit 2 and leaves the run's files alone,
+// and that the folder is free again once the run has ended (issue 33, class 9).
+TEST(OutputCli, TwoRunsCannotShareAnOut) {
+  const fs::path dir = Scratch();
+  const fs::path out = dir / "busy";
+  // An evaluation that lasts until it is stopped (its files are written at its end, so
+  // nothing in the folder says which command it is: only the lock keeps others out).
+  const std::vector<std::string> busy = {"evaluate", "--world", kGrid, "--params", kParams, "--replicates", "100000",
+                                         "--set", "evaluation.duration_s=100000", "--threads", "1", "--out", out.string()};
+  const pid_t first = SpawnFormica(busy, dir);
+  ASSERT_TRUE(WaitFor(out, first)) << Slurp(dir / "stderr.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // made, then locked
+  std::vector<std::string> lines;
+  for (const Command& c : Commands()) {
+    if (!c.file) lines.push_back(c.args + " --out " + out.string());
+  }
+  lines.push_back("evaluate --world " + kGrid + " --params " + kParams + " --replicates 1 --trace " + out.string());
+  for (const std::string& line : lines) {
+    SCOPED_TRACE(line);
+    const Outcome o = RunFormica(line, dir);
+    EXPECT_EQ(o.code, 2) << o.err;
+    EXPECT_NE(o.err.find("another formica run is writing in this folder now"), std::string::npos) << o.err;
+    EXPECT_TRUE(fs::is_empty(out)) << "a refused run wrote into the busy folder";
+  }
+  ::kill(first, SIGTERM);
+  EXPECT_EQ(formica::testing::ExitCode(first), 128 + SIGTERM);
+  // Ended: the folder is free again.
+  const Outcome after = RunFormica("evaluate --world " + kGrid + " --params " + kParams + " --replicates 2 --out " + out.string(), dir);
+  EXPECT_EQ(after.code, 0) << after.err;
+  EXPECT_TRUE(fs::exists(out / "evaluations.csv"));
+  // A folder a refused run made is not left behind.
+  const Outcome bad = RunFormica("evaluate --world " + (dir / "no-such.yaml").string() + " --params " + kParams +
+                                     " --out " + (dir / "fresh").string(),
+                                 dir);
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "fresh"));
+}
+
 // Tests that SIGINT ends evolve by that signal (exit status 130) leaving no temporary
 // file, that --resume removes a killed run's stale ones, and that the resumed run's
 // files are byte-identical to an uninterrupted run's.

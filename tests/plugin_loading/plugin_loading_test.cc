@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,21 @@ TEST(PluginLoadingTest, GoodPluginThroughOption) {
                                              (dir / "out").string());
   EXPECT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(formica::testing::Lines(dir / "out" / "evaluations.csv"), 3) << o.err;
+  // The controller's metrics named as fixed columns are written apart from them, and a
+  // name with a comma is quoted (issue 33, class 11): every header cell is distinct.
+  const std::string header = formica::testing::LinesOf(formica::testing::Slurp(dir / "out" / "evaluations.csv")).front();
+  EXPECT_NE(header.find(",collected,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",metric.collected,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",metric.failure,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",\"steps, turned\","), std::string::npos) << header;
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (const char c : header) {
+    if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) cells.emplace_back();
+    else cells.back() += c;
+  }
+  EXPECT_EQ(std::set<std::string>(cells.begin(), cells.end()).size(), cells.size()) << header;
   // The manifest names the library loaded, with its hash.
   const std::string manifest = Slurp(dir / "out" / "manifest.json");
   const std::string path = "\"path\": \"" + Canonical(Lib("good")) + "\"";
@@ -188,6 +204,39 @@ TEST(PluginLoadingTest, ControllerExceptionNamesThePlugin) {
                        "): the evaluation threw: the test controller's search step failed"),
             std::string::npos)
       << o.err;
+}
+
+// What a plug-in returns is not trusted (issue 33, class 2 and 3): a controller that
+// throws an int, makes no team or sends robots to NaN fails the evaluation naming it (exit 1
+// with no failures allowed); a layout whose cells are off the lattice, doubled or fewer than
+// it declares ends the run naming the layout and the fault (exit 1), never a write out of
+// bounds.
+TEST(PluginLoadingTest, WhatAPluginReturnsIsChecked) {
+  const fs::path dir = Scratch("plugin_loading");
+  struct Case {
+    std::string controller, lib, message;
+  };
+  for (const Case& c : {Case{"test.throws_int", "throws_int", "the evaluation threw something that is not a std::exception"},
+                        Case{"test.null_team", "null_team", "controller 'test.null_team' made no team (MakeTeam returned null)"},
+                        Case{"test.nan_target", "nan_target", "controller 'test.nan_target' sent robot 0 to a point that is not finite"}}) {
+    SCOPED_TRACE(c.controller);
+    const fs::path world = Write(dir, "world.yaml", World(c.controller));
+    const Outcome o = Evaluate(dir, world, "--plugin " + Lib(c.lib));
+    EXPECT_EQ(o.code, 1) << o.err;
+    EXPECT_NE(o.err.find(c.message), std::string::npos) << o.err;
+  }
+  for (const auto& [fault, message] : {std::pair<std::string, std::string>{"off", "returned cell (35, 0) off the lattice"},
+                                       {"twice", "returned cell (0, 0) twice"},
+                                       {"count", "returned 9 cells (30x30 lattice, 10 resources declared)"}}) {
+    SCOPED_TRACE(fault);
+    std::string text = World("test.straight");
+    const std::string from = "layout: {type: random, singles: 20}";
+    text.replace(text.find(from), from.size(), "layout: {type: test.bad_layout, fault: " + fault + "}");
+    const fs::path world = Write(dir, "world.yaml", text);
+    const Outcome o = Evaluate(dir, world, "--plugin " + Lib("bad_layout"));
+    EXPECT_EQ(o.code, 1) << o.err;
+    EXPECT_NE(o.err.find("layout 'test.bad_layout' " + message), std::string::npos) << o.err;
+  }
 }
 
 // Tests that a crash inside a plug-in's code says that plug-ins were loaded, names

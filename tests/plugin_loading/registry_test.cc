@@ -90,6 +90,24 @@ TEST(RegistryTest, InvalidParameterDeclarationsAreRefused) {
   for (const auto& c : builtins.controllers()) EXPECT_EQ(ParameterDeclarationProblem(c->parameters()), "");
 }
 
+// Tests that ids and parameter names that would break the YAML and CSV formica writes
+// (a comma, a colon, a hash, a quote, a space, a line break) are refused at Add, for every
+// such character (issue 33, class 13).
+TEST(RegistryTest, NamesThatBreakTheFilesAreRefused) {
+  for (const std::string bad : {",", ":", "#", "\"", "'", " ", "\n", "{", "["}) {
+    SCOPED_TRACE(bad);
+    Registry r;
+    const std::string id = Refusal([&] { r.Add(std::make_unique<Declared>("t" + bad + "c", std::vector<ParameterSpec>{Param("x")})); });
+    EXPECT_NE(id.find("only letters, digits, '_', '.' and '-' may be used"), std::string::npos) << id;
+    const std::string name = Refusal([&] { r.Add(std::make_unique<Declared>("t.c", std::vector<ParameterSpec>{Param("x" + bad + "y")})); });
+    EXPECT_NE(name.find("only letters, digits and '_' may be used in a name"), std::string::npos) << name;
+    EXPECT_EQ(r.FindController("t.c"), nullptr);
+  }
+  Registry r;
+  r.Add(std::make_unique<Declared>("my-lab.levy_walk2", std::vector<ParameterSpec>{Param("step_2")}));
+  EXPECT_NE(r.FindController("my-lab.levy_walk2"), nullptr);
+}
+
 // Tests that a merge with an id already present adds nothing at all.
 TEST(RegistryTest, MergeIsAllOrNothing) {
   Registry r = BuiltinRegistry();

@@ -9,10 +9,18 @@
 //   BAD_SETTING      an invalid setting declaration (a default outside its range)
 //   EVAL_THROWS      a controller that throws during an evaluation
 //   CRASH            a controller that crashes (SIGSEGV) during an evaluation
+//   THROWS_INT       a controller that throws something not a std::exception (an int)
+//   NULL_TEAM        a controller whose MakeTeam returns null
+//   NAN_TARGET       a controller that sends its robots to (NaN, NaN)
+//   BAD_LAYOUT       also a layout "test.bad_layout" whose `fault:` key picks what it
+//                    returns wrong: off (a cell off the lattice), twice (a cell twice),
+//                    count (fewer cells than its resource_count)
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "core/plugin_api.h"
 
@@ -21,6 +29,12 @@ using namespace formica;
 
 #if defined(FORMICA_TEST_PLUGIN_EVAL_THROWS)
 constexpr const char* kId = "test.eval_throws";
+#elif defined(FORMICA_TEST_PLUGIN_THROWS_INT)
+constexpr const char* kId = "test.throws_int";
+#elif defined(FORMICA_TEST_PLUGIN_NULL_TEAM)
+constexpr const char* kId = "test.null_team";
+#elif defined(FORMICA_TEST_PLUGIN_NAN_TARGET)
+constexpr const char* kId = "test.nan_target";
 #elif defined(FORMICA_TEST_PLUGIN_CRASH)
 constexpr const char* kId = "test.crash";
 #elif defined(FORMICA_TEST_PLUGIN_DUPLICATE_ID)
@@ -42,6 +56,8 @@ class StraightTeam final : public TeamController {
     throw std::runtime_error("the test controller's search step failed");
 #elif defined(FORMICA_TEST_PLUGIN_CRASH)
     std::raise(SIGSEGV);
+#elif defined(FORMICA_TEST_PLUGIN_THROWS_INT)
+    throw 42;
 #endif
     SearchAction a;
     a.turn = true;
@@ -50,9 +66,20 @@ class StraightTeam final : public TeamController {
   }
   void PickedUp(int, const Observation&, int) override {}
   Trip AtNest(int, const Observation&, const NestVisit&) override { return Out(); }
+  // Metrics named as evaluations.csv's fixed columns, and with a comma.
+  void AppendMetrics(Metrics& m) const override {
+    m.push_back({"collected", 7});
+    m.push_back({"failure", 8});
+    m.push_back({"steps, turned", 9});
+  }
 
  private:
-  Trip Out() const { return Trip{TripKind::kUninformed, arena_.CellToWorld(Cell{arena_.nest.x + 3, arena_.nest.y})}; }
+  Trip Out() const {
+#if defined(FORMICA_TEST_PLUGIN_NAN_TARGET)
+    return Trip{TripKind::kUninformed, Vec2(std::nan(""), std::nan(""))};
+#endif
+    return Trip{TripKind::kUninformed, arena_.CellToWorld(Cell{arena_.nest.x + 3, arena_.nest.y})};
+  }
   double turn_;
   ArenaGeometry arena_;
 };
@@ -83,15 +110,51 @@ class Straight final : public ControllerPlugin {
   }
 #endif
   std::unique_ptr<TeamController> MakeTeam(const Genome& genome, const TeamContext& context) const override {
+#if defined(FORMICA_TEST_PLUGIN_NULL_TEAM)
+    return nullptr;
+#endif
     return std::make_unique<StraightTeam>(genome.values[0], context);
   }
 };
+
+#if defined(FORMICA_TEST_PLUGIN_BAD_LAYOUT)
+// Ten resources in a row from the arena's corner, and one fault.
+class BadLayout final : public LayoutGenerator {
+ public:
+  explicit BadLayout(std::string fault) : fault_(std::move(fault)) {}
+  Layout Generate(const ArenaGeometry& arena, Rng&) const override {
+    Layout l;
+    for (int k = 0; k < 10; ++k) l.resources.push_back(Cell{k, 0});
+    if (fault_ == "off") l.resources.back() = Cell{arena.cells + 5, 0};
+    if (fault_ == "twice") l.resources.back() = Cell{0, 0};
+    if (fault_ == "count") l.resources.pop_back();
+    return l;
+  }
+  int resource_count() const override { return 10; }
+
+ private:
+  std::string fault_;
+};
+
+class BadLayoutPlugin final : public LayoutPlugin {
+ public:
+  std::string id() const override { return "test.bad_layout"; }
+  std::string description() const override { return "a layout that returns what it must not"; }
+  std::vector<KeyDoc> keys() const override { return {{"fault", "string", "", "required", "off, twice or count"}}; }
+  std::shared_ptr<const LayoutGenerator> Configure(const ConfigNode& layout) const override {
+    return std::make_shared<BadLayout>(layout.GetString("fault", "off"));
+  }
+};
+#endif
 
 [[maybe_unused]] void Register(Registry& registry) {
 #if defined(FORMICA_TEST_PLUGIN_THROWS)
   throw std::runtime_error("the test plug-in refuses to register");
 #endif
   registry.Add(std::make_unique<Straight>());
+#if defined(FORMICA_TEST_PLUGIN_BAD_LAYOUT)
+  registry.Add(std::make_unique<BadLayoutPlugin>());
+#endif
 }
 
 }  // namespace
