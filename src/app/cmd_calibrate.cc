@@ -260,7 +260,7 @@ int RunCalibrateDistance(const CalibrateOptions& o, const Registry& registry, co
   text << "\n" << out.c_str() << "\n";
   WriteFileAtomic(o.out, text.str());
   LoadWorldFile(o.out, {}, registry);  // the result must load as a grid world
-  std::cout << "measured: " << source << "\n" << lines.str() << "# detection: tag " << FormatDouble(p_tag)
+  Out() << "measured: " << source << "\n" << lines.str() << "# detection: tag " << FormatDouble(p_tag)
             << " -> detection_miss_rate " << FormatDouble(miss) << ", neighbour " << FormatDouble(p_nb)
             << " -> neighbour_miss_rate " << FormatDouble(nb_miss) << "\n"
             << "calibrated grid world: " << o.out << "\n";
@@ -368,7 +368,7 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
   WriteFileAtomic(o.out, text.str());
   // The result must load as a grid world.
   LoadWorldFile(o.out, {}, registry);
-  std::cout << "measured in " << o.world << ": " << ret["n"].get<double>() << " site-fidelity returns, RMS "
+  Out() << "measured in " << o.world << ": " << ret["n"].get<double>() << " site-fidelity returns, RMS "
             << FormatDouble(ret["rms_m"].get<double>()) << " m\n"
             << "detection: " << how.str() << "\n"
             << "grid errors: positional_sigma_cells " << FormatDouble(sigma_cells) << " (" << FormatDouble(sigma_m)

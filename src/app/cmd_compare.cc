@@ -295,7 +295,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
       report << row.str();
     }
     report << "\n";
-    std::cout << report.str().substr(report.str().rfind("## " + params_labels[p]));
+    Out() << report.str().substr(report.str().rfind("## " + params_labels[p]));
   }
 
   // The parameter sets against the first, world by world.
@@ -327,7 +327,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
       }
       report << "\n";
     }
-    std::cout << report.str().substr(report.str().rfind("## Parameter sets against"));
+    Out() << report.str().substr(report.str().rfind("## Parameter sets against"));
   }
 
   WriteFileAtomic(o.out + "/results.csv", results_csv.str());
@@ -363,7 +363,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   if (!figure_failure.empty()) {
     throw std::runtime_error(figure_failure + "; the tables, report and manifest are in " + o.out);
   }
-  std::cout << "tables, report and figures in " << o.out << "\n";
+  Out() << "tables, report and figures in " << o.out << "\n";
   return 0;
 }
 

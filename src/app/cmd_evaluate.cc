@@ -238,32 +238,32 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
     }
     j["metrics_mean"] = metrics;
     if (lab_terms) j["emergent"] = emergent;
-    std::cout << j.dump() << "\n";
+    Out() << j.dump() << "\n";
   } else {
-    std::cout << "world " << o.world << " (" << world.engine_id << ", " << world.robots
+    Out() << "world " << o.world << " (" << world.engine_id << ", " << world.robots
               << " robots, " << world.layout->resource_count() << " resources), params " << o.params
               << "\n";
-    std::cout << "collected per evaluation: mean " << s.mean;
-    if (s.n > 1) std::cout << ", sd " << s.sd;
-    if (std::isfinite(s.ci95)) std::cout << ", 95% CI +/- " << s.ci95;
-    std::cout << " (n = " << s.n << (failed ? ", " + std::to_string(failed) + " failed" : "") << ", seed "
+    Out() << "collected per evaluation: mean " << s.mean;
+    if (s.n > 1) Out() << ", sd " << s.sd;
+    if (std::isfinite(s.ci95)) Out() << ", 95% CI +/- " << s.ci95;
+    Out() << " (n = " << s.n << (failed ? ", " + std::to_string(failed) + " failed" : "") << ", seed "
               << o.seed;
-    if (first > 0) std::cout << ", replicates " << first << "-" << first + n - 1;
-    std::cout << ", " << wall_s << " s)\n";
+    if (first > 0) Out() << ", replicates " << first << "-" << first + n - 1;
+    Out() << ", " << wall_s << " s)\n";
     if (physics) {
       auto fmt = [](const nlohmann::json& v) { return v.is_null() ? std::string("-") : FormatDouble(v.get<double>()); };
       for (const char* k : {"pickup_error", "arrival_error"}) {
         const nlohmann::json& e = emergent[k];
-        std::cout << k << " (estimated vs true position): mean " << fmt(e["mean_m"]) << " m, sd " << fmt(e["sd_m"])
+        Out() << k << " (estimated vs true position): mean " << fmt(e["mean_m"]) << " m, sd " << fmt(e["sd_m"])
                   << " m over " << e["n"].get<double>() << " events\n";
       }
-      std::cout << "collisions per evaluation: robot-robot " << emergent["robot_collisions_per_evaluation"].get<double>()
+      Out() << "collisions per evaluation: robot-robot " << emergent["robot_collisions_per_evaluation"].get<double>()
                 << ", robot-fence " << emergent["fence_collisions_per_evaluation"].get<double>()
                 << "; detection miss rate " << fmt(emergent["detection_miss_rate"]) << ", neighbour-count miss rate "
                 << fmt(emergent["neighbour_count_miss_rate"]) << "\n";
-      for (const auto& reason : emergent["failures"]) std::cout << "failed: " << reason.get<std::string>() << "\n";
+      for (const auto& reason : emergent["failures"]) Out() << "failed: " << reason.get<std::string>() << "\n";
     }
-    if (!o.out.empty()) std::cout << "results in " << o.out << "/evaluations.csv\n";
+    if (!o.out.empty()) Out() << "results in " << o.out << "/evaluations.csv\n";
   }
   return 0;
 }

@@ -124,12 +124,12 @@ int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vecto
   WriteFileAtomic(o.out + "/manifest.json", MakeManifest(argv, o.seed, inputs, extra).dump(2) + "\n");
 
   if (last.generation == 0) {
-    std::cout << "run in " << o.out << " was already complete\n";
+    Out() << "run in " << o.out << " was already complete\n";
   } else {
-    std::cout << "generation " << last.generation << ": best " << last.best / o.evaluations << ", mean "
+    Out() << "generation " << last.generation << ": best " << last.best / o.evaluations << ", mean "
               << last.mean / o.evaluations << " resources per evaluation (" << wall_s << " s)\n";
   }
-  std::cout << "results in " << o.out << ": generations.csv, best.yaml, mean.yaml, manifest.json\n";
+  Out() << "results in " << o.out << ": generations.csv, best.yaml, mean.yaml, manifest.json\n";
   return 0;
 }
 

@@ -38,7 +38,7 @@ int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, c
   ro.failures.max_failed = o.max_failed;
   if (!o.no_figures) ro.plot_script = ScriptPath("plot_experiment.py");
   const auto t0 = std::chrono::steady_clock::now();
-  experiments::RunExperiment(spec, ro, std::cout);
+  experiments::RunExperiment(spec, ro, Out());
   nlohmann::json extra;
   extra["subcommand"] = "experiment";
   extra["quick"] = o.quick;

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "app/output.h"
 #include "app/commands.h"
 #include "core/plugin_loader.h"
 #include "core/world_spec.h"
@@ -9,14 +10,14 @@ namespace formica::app {
 
 namespace {
 void PrintKey(const KeyDoc& k) {
-  std::cout << "    " << k.name << " (" << k.type << (k.unit.empty() ? "" : ", " + k.unit)
+  Out() << "    " << k.name << " (" << k.type << (k.unit.empty() ? "" : ", " + k.unit)
             << "; default " << k.fallback << "): " << k.description << "\n";
 }
 
 // "  id (from ORIGIN): description"
 template <typename T>
 void PrintEntry(const Registry& registry, const T* p) {
-  std::cout << "  " << p->id() << " (" << registry.Origin(p) << "): " << p->description() << "\n";
+  Out() << "  " << p->id() << " (" << registry.Origin(p) << "): " << p->description() << "\n";
 }
 }  // namespace
 
@@ -66,7 +67,7 @@ int RunPlugins(const Registry& registry, const PluginsFilter& filter) {
   };
   bool first = true;
   const auto heading = [&](const char* text) {
-    std::cout << (first ? "" : "\n") << text << "\n";
+    Out() << (first ? "" : "\n") << text << "\n";
     first = false;
   };
   // Engines and layouts: an entry and its keys.
@@ -95,15 +96,15 @@ int RunPlugins(const Registry& registry, const PluginsFilter& filter) {
       PrintEntry(registry, c.get());
       for (const ParameterSpec& p : c->parameters()) {
         if (!whole && !has(p.name)) continue;
-        std::cout << "    " << p.name << " [" << p.symbol << "], " << p.unit << ", " << p.initial.ToString() << ": "
+        Out() << "    " << p.name << " [" << p.symbol << "], " << p.unit << ", " << p.initial.ToString() << ": "
                   << p.description << "\n";
       }
       bool said = false;
       for (const SettingSpec& s : settings) {
         if (!whole && !has(s.name)) continue;
-        if (!said) std::cout << "    fixed settings (under robots.settings:):\n";
+        if (!said) Out() << "    fixed settings (under robots.settings:):\n";
         said = true;
-        std::cout << "      " << DescribeSetting(s) << "\n";
+        Out() << "      " << DescribeSetting(s) << "\n";
       }
     }
   }
@@ -114,9 +115,9 @@ int RunPlugins(const Registry& registry, const PluginsFilter& filter) {
     for (const LoadedPlugin& p : registry.plugins()) {
       if (!has(p.name) && !has(p.path)) continue;
       none = false;
-      std::cout << "  " << p.name << ": " << p.path << " (fnv1a " << p.hash << ")\n";
+      Out() << "  " << p.name << ": " << p.path << " (fnv1a " << p.hash << ")\n";
     }
-    if (none) std::cout << "  none\n";
+    if (none) Out() << "  none\n";
   }
   if (shown("keys")) {
     heading("world file keys:");

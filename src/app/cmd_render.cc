@@ -437,10 +437,14 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
   const nlohmann::json manifest = MakeManifest(argv, o.seed, {{"world", o.world}, {"params", o.params}}, extra);
   WriteFileAtomic(o.out + ".json", manifest.dump(2) + "\n");
 
-  std::printf("%s: %ld frame%s of %dx%d, %.1f s simulated, collected %d%s\n", o.out.c_str(), taken, taken == 1 ? "" : "s",
-              K.width, K.height, sim.time_s(), sim.collected(), sim.failed() ? " (the run failed)" : "");
-  std::printf("  wall %.1f s (render %.1f s, encode %.1f s, physics and the rest %.1f s); manifest %s.json\n", wall_s,
-              render_s, encode_s, wall_s - render_s - encode_s, o.out.c_str());
+  // Through Out(): formica's stdout is its own (main.cc gives fd 1 to stderr).
+  char line[512];
+  std::snprintf(line, sizeof line, ": %ld frame%s of %dx%d, %.1f s simulated, collected %d%s\n", taken, taken == 1 ? "" : "s",
+                K.width, K.height, sim.time_s(), sim.collected(), sim.failed() ? " (the run failed)" : "");
+  Out() << o.out << line;
+  std::snprintf(line, sizeof line, "  wall %.1f s (render %.1f s, encode %.1f s, physics and the rest %.1f s); manifest ", wall_s,
+                render_s, encode_s, wall_s - render_s - encode_s);
+  Out() << line << o.out << ".json\n";
   if (sim.failed()) {
     std::cerr << "formica render: the run failed at t = " << sim.time_s() << " s: " << sim.Result().failure << "\n";
     return 1;

@@ -1,6 +1,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/output.h"
 #include "app/commands.h"
 #include "core/world_spec.h"
 #include "experiments/experiment.h"
@@ -93,7 +94,7 @@ int RunValidate(const std::vector<std::string>& paths, const Registry& registry)
     std::string said;
     try {
       Check(path, registry, said, world);
-      std::cout << path << ": ok, " << said << "\n";
+      Out() << path << ": ok, " << said << "\n";
     } catch (const ConfigError& e) {
       if (!said.empty()) std::cerr << path << ": " << said << "\n";
       const std::vector<ConfigError> list = e.problems();

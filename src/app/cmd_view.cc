@@ -157,7 +157,7 @@ int RunView(const ViewOptions& o) {
   }
   html.append(page, at, std::string::npos);
   WriteFileAtomic(out, html);
-  std::cout << "formica view: " << out << " (" << t.robots << " robots, " << t.samples << " samples, "
+  Out() << "formica view: " << out << " (" << t.robots << " robots, " << t.samples << " samples, "
             << t.events.size() << " events; open it in a browser)\n";
   return 0;
 }

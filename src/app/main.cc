@@ -7,13 +7,18 @@
 #include "app/builtins.h"
 #include "app/commands.h"
 #include "app/manifest.h"
+#include "app/output.h"
 #include "core/data_dir.h"
 #include "core/error.h"
+#include "core/io.h"
 #include "core/plugin_loader.h"
 #include "ga/mpi_evaluator.h"
 
 int main(int argc, char** argv) {
   using namespace formica;
+  // The numbers formica writes are in the C locale, and stay so whatever a plug-in sets
+  // (PinCLocale after loading them and after each evaluation of a plug-in controller).
+  PinCLocale();
   const std::vector<std::string> args(argv, argv + argc);
   CLI::App app("formica: ant-inspired foraging swarms in a grid world and a physics world");
   // Every option's --help shows its default (subcommands take the defaults made before them).
@@ -139,7 +144,11 @@ int main(int argc, char** argv) {
     if (*calibrate) files = cal.world.empty() ? std::vector<std::string>{cal.grid} : std::vector<std::string>{cal.world, cal.grid};
     if (*validate) files = validate_paths;
     const auto load_plugins = [&] {
+      // stdout is formica's alone from here (`--format json` must parse): app::Out() keeps
+      // it, and std::cout, printf and descriptor 1 go to stderr (app/output.h).
+      app::KeepStdoutForFormica();
       app::LoadCommandPlugins(plugin_paths, files, registry);
+      PinCLocale();
       InstallPluginCrashReport(registry);
       RecordPluginsInManifests(registry.plugins());
     };

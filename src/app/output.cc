@@ -5,6 +5,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <ext/stdio_filebuf.h>
+#include <iostream>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -158,6 +161,30 @@ void PrepareOut(const std::string& out, OutKind kind, const std::string& subcomm
   } else {
     RemoveStaleTempFiles(folder.string(), path.filename().string());
   }
+}
+
+std::ostream& Out() {
+  static std::ostream out(std::cout.rdbuf());
+  return out;
+}
+
+void KeepStdoutForFormica() {
+  static bool done = false;
+  if (done) return;
+  done = true;
+  const int real = ::fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 3);
+  if (real < 0) return;  // no stdout: nothing to keep
+  std::cout.flush();
+  std::fflush(stdout);
+  if (::dup2(STDERR_FILENO, STDOUT_FILENO) < 0) {
+    ::close(real);
+    return;
+  }
+  // The real stdout's buffer lives as long as the process; flushed after every write.
+  static auto* buf = new __gnu_cxx::stdio_filebuf<char>(real, std::ios::out);
+  Out().rdbuf(buf);
+  Out().setf(std::ios::unitbuf);
+  std::cout.rdbuf(std::cerr.rdbuf());
 }
 
 }  // namespace formica::app

@@ -2,9 +2,19 @@
 /// @file
 /// `--out` of every command, checked before any work (docs/errors.md).
 
+#include <ostream>
 #include <string>
 
 namespace formica::app {
+
+/// Where formica writes its results on stdout (what --format json prints, the summaries):
+/// the real stdout. After KeepStdoutForFormica, std::cout, C's stdout and file descriptor
+/// 1 (whatever a plug-in or a library writes there) go to stderr instead.
+std::ostream& Out();
+
+/// Makes stdout formica's alone (called once plug-ins may run, after the command line is
+/// parsed): Out() keeps the real stdout; std::cout and descriptor 1 go to stderr.
+void KeepStdoutForFormica();
 
 /// What a command's --out names.
 enum class OutKind {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/io.h"
 #include "core/registry.h"
 
 namespace formica {
@@ -69,6 +70,10 @@ EvaluationResult Guarded(const WorldSpec& world, const Genome& genome, Run&& run
     r.failure = "controller '" + world.controller_id + "' (plug-in " + world.controller_origin + "): the evaluation threw" + what;
     return r;
   };
+  // The locale is formica's again after a plug-in's code has run (core/io.h).
+  struct Pin {
+    ~Pin() { PinCLocale(); }
+  } pin;
   try {
     return checked(run());
   } catch (const std::exception& e) {

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <array>
+#include <clocale>
+#include <locale>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -155,6 +157,11 @@ std::string ReadFile(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+void PinCLocale() {
+  std::setlocale(LC_ALL, "C");
+  if (std::locale() != std::locale::classic()) std::locale::global(std::locale::classic());
 }
 
 }  // namespace formica

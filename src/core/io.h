@@ -30,6 +30,10 @@ int RegisterTempFile(const std::string& path);
 /// Forgets slot `slot` (from RegisterTempFile; -1 is ignored).
 void UnregisterTempFile(int slot);
 
+/// Sets the process's C and C++ locales to "C" (numbers as formica writes and reads them:
+/// no digit grouping, '.' for the decimal point), undoing whatever a plug-in set.
+void PinCLocale();
+
 /// Removes, in folder `dir` (not below it), the temporary files of a formica
 /// process that no longer runs: `NAME.tmp.PID` (WriteFileAtomic) and
 /// `NAME.tmp-PID.mp4` (the video writer), only those whose NAME starts with

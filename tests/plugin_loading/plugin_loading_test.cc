@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tests/app/cli_support.h"
 
@@ -237,6 +238,46 @@ TEST(PluginLoadingTest, WhatAPluginReturnsIsChecked) {
     EXPECT_EQ(o.code, 1) << o.err;
     EXPECT_NE(o.err.find("layout 'test.bad_layout' " + message), std::string::npos) << o.err;
   }
+}
+
+// stdout is formica's whatever a plug-in prints (issue 33, class 16): --format json still
+// parses, and the plug-in's words go to stderr.
+TEST(PluginLoadingTest, APluginPrintingLeavesStdoutToFormica) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.straight"));
+  const Outcome o = Evaluate(dir, world, "--plugin " + Lib("prints") + " --format json");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);  // throws if anything else is there
+  EXPECT_EQ(j["n"], 2);
+  for (const char* said : {"the plug-in registers, on stdout", "the plug-in makes a team, on stdout",
+                           "the plug-in's search step talks on stdout"}) {
+    EXPECT_NE(o.err.find(said), std::string::npos) << said << " in: " << o.err;
+  }
+}
+
+// The files formica writes are in the C locale whatever a plug-in sets (issue 33, class
+// 12): a plug-in that sets a grouping locale when it registers and at every team changes
+// no byte of evaluate's table nor of an evolve run, which resumes.
+TEST(PluginLoadingTest, APluginsLocaleChangesNoFile) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.straight"));
+  for (const char* lib : {"good", "locale"}) {
+    SCOPED_TRACE(lib);
+    const fs::path out = dir / lib;
+    ASSERT_EQ(Evaluate(dir, world, "--plugin " + Lib(lib) + " --seed 12345678901 --out " + (out / "ev").string()).code, 0);
+    const Outcome e = RunFormica("evolve --plugin " + Lib(lib) + " --world " + world.string() +
+                                     " --population 6 --generations 2 --evaluations 2 --threads 1 --out " + (out / "evo").string(),
+                                 dir);
+    ASSERT_EQ(e.code, 0) << e.err;
+  }
+  EXPECT_EQ(Slurp(dir / "good" / "ev" / "evaluations.csv"), Slurp(dir / "locale" / "ev" / "evaluations.csv"));
+  EXPECT_EQ(Slurp(dir / "good" / "evo" / "generations.csv"), Slurp(dir / "locale" / "evo" / "generations.csv"));
+  EXPECT_EQ(Slurp(dir / "good" / "evo" / "mean.yaml"), Slurp(dir / "locale" / "evo" / "mean.yaml"));
+  const Outcome r = RunFormica("evolve --plugin " + Lib("locale") + " --world " + world.string() +
+                                   " --population 6 --generations 2 --evaluations 2 --threads 1 --resume --out " +
+                                   (dir / "locale" / "evo").string(),
+                               dir);
+  EXPECT_EQ(r.code, 0) << r.err;
 }
 
 // Tests that a crash inside a plug-in's code says that plug-ins were loaded, names

@@ -12,11 +12,19 @@
 //   THROWS_INT       a controller that throws something not a std::exception (an int)
 //   NULL_TEAM        a controller whose MakeTeam returns null
 //   NAN_TARGET       a controller that sends its robots to (NaN, NaN)
+//   PRINTS           test.straight writing to stdout (printf and std::cout) when it registers,
+//                    makes a team and searches
+//   LOCALE           test.straight setting a global C++ locale that groups digits with '.'
+//                    (as a plug-in setting the user's locale would) when it registers and
+//                    makes a team
 //   BAD_LAYOUT       also a layout "test.bad_layout" whose `fault:` key picks what it
 //                    returns wrong: off (a cell off the lattice), twice (a cell twice),
 //                    count (fewer cells than its resource_count)
 #include <cmath>
 #include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <locale>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -26,6 +34,11 @@
 
 namespace {
 using namespace formica;
+
+#if defined(FORMICA_TEST_PLUGIN_LOCALE)
+struct Grouping;
+void SetGroupingLocale();
+#endif
 
 #if defined(FORMICA_TEST_PLUGIN_EVAL_THROWS)
 constexpr const char* kId = "test.eval_throws";
@@ -58,6 +71,8 @@ class StraightTeam final : public TeamController {
     std::raise(SIGSEGV);
 #elif defined(FORMICA_TEST_PLUGIN_THROWS_INT)
     throw 42;
+#elif defined(FORMICA_TEST_PLUGIN_PRINTS)
+    std::cout << "the plug-in's search step talks on stdout\n";
 #endif
     SearchAction a;
     a.turn = true;
@@ -112,6 +127,10 @@ class Straight final : public ControllerPlugin {
   std::unique_ptr<TeamController> MakeTeam(const Genome& genome, const TeamContext& context) const override {
 #if defined(FORMICA_TEST_PLUGIN_NULL_TEAM)
     return nullptr;
+#elif defined(FORMICA_TEST_PLUGIN_PRINTS)
+    std::printf("the plug-in makes a team, on stdout\n");
+#elif defined(FORMICA_TEST_PLUGIN_LOCALE)
+    SetGroupingLocale();
 #endif
     return std::make_unique<StraightTeam>(genome.values[0], context);
   }
@@ -147,7 +166,23 @@ class BadLayoutPlugin final : public LayoutPlugin {
 };
 #endif
 
+#if defined(FORMICA_TEST_PLUGIN_LOCALE)
+// Thousands grouped with '.', decimals with ',' (as de_DE), without needing the locale installed.
+struct Grouping : std::numpunct<char> {
+  char do_decimal_point() const override { return ','; }
+  char do_thousands_sep() const override { return '.'; }
+  std::string do_grouping() const override { return "\3"; }
+};
+void SetGroupingLocale() { std::locale::global(std::locale(std::locale::classic(), new Grouping)); }
+#endif
+
 [[maybe_unused]] void Register(Registry& registry) {
+#if defined(FORMICA_TEST_PLUGIN_PRINTS)
+  std::printf("the plug-in registers, on stdout\n");
+  std::fflush(stdout);
+#elif defined(FORMICA_TEST_PLUGIN_LOCALE)
+  SetGroupingLocale();
+#endif
 #if defined(FORMICA_TEST_PLUGIN_THROWS)
   throw std::runtime_error("the test plug-in refuses to register");
 #endif
