@@ -14,7 +14,7 @@ add_library(formica_builtins builtins.cc)
 target_link_libraries(formica_builtins PUBLIC formica_core formica_grid formica_physics formica_cpfa
                       formica_foraging formica_random_walk)
 
-add_library(formica_app batch_progress.cc emergent.cc output.cc cmd_calibrate.cc cmd_compare.cc cmd_evaluate.cc cmd_evolve.cc cmd_experiment.cc cmd_plugins.cc cmd_render.cc cmd_validate.cc manifest.cc parallel_options.cc trace_reader.cc trace_writer.cc cmd_view.cc
+add_library(formica_app batch_progress.cc emergent.cc output.cc cmd_calibrate.cc cmd_compare.cc cmd_evaluate.cc cmd_evolve.cc cmd_experiment.cc cmd_plugins.cc cmd_render.cc cmd_validate.cc manifest.cc parallel_options.cc trace_reader.cc trace_writer.cc cmd_view.cc support.cc
             ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cc)
 target_link_libraries(formica_app PUBLIC formica_builtins formica_ga formica_mpi formica_experiments CLI11::CLI11 nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_sources(formica_app PRIVATE ${FORMICA_VERSION_CC})

@@ -76,6 +76,7 @@ int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vecto
 
   ga::EvolutionOptions eo;
   eo.world_file = o.world;
+  eo.plugins = PluginIdentity(registry);
   eo.optimizer = o.optimizer;
   eo.generations = o.generations;
   eo.evaluations = o.evaluations;

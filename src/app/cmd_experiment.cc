@@ -32,6 +32,7 @@ int RunExperimentCommand(const ExperimentOptions& o, const Registry& registry, c
   }
   experiments::RunOptions ro;
   ro.out = o.out;
+  ro.plugins = PluginIdentity(registry);
   ro.threads = o.threads;
   ro.evaluator = mpi;
   ro.resume = o.resume;

@@ -13,7 +13,6 @@
 #include "app/output.h"
 #include "app/trace_reader.h"
 #include "app/viewer_page.h"
-#include "core/data_dir.h"
 #include "core/error.h"
 #include "core/io.h"
 
@@ -112,11 +111,6 @@ std::string ScriptSafe(const std::string& json) {
 }
 
 }  // namespace
-
-std::string ScriptPath(const std::string& name) {
-  const std::string data = DataDir();
-  return data.empty() ? name : data + "/scripts/" + name;
-}
 
 int RunView(const ViewOptions& o) {
   const std::string out = o.out.empty() ? o.trace + "/view.html" : o.out;

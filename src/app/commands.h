@@ -81,6 +81,9 @@ void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o);
 int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                 ga::BatchEvaluator* mpi = nullptr);
 
+/// The loaded plug-ins as a checkpoint's identity holds them: "name hash" each, ';'-separated.
+std::string PluginIdentity(const Registry& registry);
+
 /// A script formica runs (its figures): DataDir()/scripts/NAME (core/data_dir.h).
 std::string ScriptPath(const std::string& name);
 

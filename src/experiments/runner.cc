@@ -194,6 +194,7 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
       eo.resume = true;
       eo.failures = o.failures;
       eo.warnings = &log;
+      eo.plugins = o.plugins;
       const auto t0 = std::chrono::steady_clock::now();
       const ga::GenerationRecord last = ga::RunEvolution(eo, c.world, ev);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -21,6 +21,7 @@ struct RunOptions {
   bool resume = false;
   std::string plot_script;  ///< path of scripts/plot_experiment.py ("" = no figures)
   ga::FailurePolicy failures;  ///< for every batch: each GA generation, each re-evaluation
+  std::string plugins;         ///< the plug-ins loaded (ga::EvolutionOptions::plugins)
 };
 
 /// Runs (or resumes) the experiment into options.out; progress lines go to `log`.

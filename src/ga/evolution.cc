@@ -48,6 +48,8 @@ std::vector<std::pair<std::string, std::string>> Identity(const EvolutionOptions
     }
     id.emplace_back("initial", std::to_string(o.settings.initial.size()) + " " + Hex64(Fnv1a(values)));
   }
+  // The plug-ins loaded, by name and file hash (only where there are some, as above).
+  if (!o.plugins.empty()) id.emplace_back("plugins", o.plugins);
   return id;
 }
 

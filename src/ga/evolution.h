@@ -28,6 +28,9 @@ struct EvolutionOptions {
   bool resume = false;
   FailurePolicy failures;            ///< how many failed evaluations a generation may hold
   std::ostream* warnings = nullptr;  ///< where failures within the policy are reported (none if null)
+  /// The plug-in libraries loaded ("name hash" each, ';'-separated; empty: none): part of the
+  /// checkpoint's identity, so a run is never resumed with a rebuilt or another plug-in.
+  std::string plugins;
 };
 
 /// One generation's summary, measured before breeding.

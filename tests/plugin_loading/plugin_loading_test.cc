@@ -280,6 +280,23 @@ TEST(PluginLoadingTest, APluginsLocaleChangesNoFile) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// A run is never resumed with another build of its plug-in (issue 33, class 8): the
+// checkpoint holds every loaded library's name and hash; the same library resumes, another
+// file giving the same controller is refused naming both, and nothing is mixed.
+TEST(PluginLoadingTest, ResumeRefusesAnotherBuildOfThePlugin) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.straight"));
+  const std::string run = "evolve --world " + world.string() + " --population 6 --generations 2 --evaluations 2 --threads 1 --out " +
+                          (dir / "evo").string();
+  ASSERT_EQ(RunFormica(run + " --plugin " + Lib("good"), dir).code, 0);
+  const std::string generations = Slurp(dir / "evo" / "generations.csv");
+  EXPECT_EQ(RunFormica(run + " --resume --plugin " + Lib("good"), dir).code, 0);
+  const Outcome other = RunFormica(run + " --resume --plugin " + Lib("locale"), dir);
+  EXPECT_EQ(other.code, 2) << other.err;
+  EXPECT_NE(other.err.find("plugins"), std::string::npos) << other.err;
+  EXPECT_EQ(Slurp(dir / "evo" / "generations.csv"), generations);
+}
+
 // Tests that a crash inside a plug-in's code says that plug-ins were loaded, names
 // them, and still ends the process with the signal.
 TEST(PluginLoadingTest, CrashNamesThePlugins) {
