@@ -23,6 +23,7 @@
 // injected errors: the round trip the tests make), or a measurement made before
 // (--emergent: evaluate's JSON or compare's emergent.json#PARAMS/WORLD).
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -272,6 +273,21 @@ int RunCalibrateDistance(const CalibrateOptions& o, const Registry& registry, co
 int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                  ga::BatchEvaluator* mpi) {
   PrepareOut(o.out, OutKind::kFile, "calibrate");
+  // The world it writes must not replace one of its inputs.
+  {
+    std::error_code ec;
+    const auto out = std::filesystem::weakly_canonical(o.out, ec);
+    const std::string emergent_file = o.emergent.substr(0, o.emergent.find('#'));
+    for (const auto& [option, input] : {std::pair<const char*, std::string>{"--world", o.world}, {"--grid", o.grid},
+                                        {"--params", o.params}, {"--emergent", emergent_file}}) {
+      if (input.empty()) continue;
+      std::error_code e2;
+      if (std::filesystem::equivalent(out, input, e2)) {
+        throw ConfigError("--out", "out", "'" + o.out + "' is the " + option + " file (" + input +
+                                              "): calibrate would replace its own input; write the calibrated world elsewhere");
+      }
+    }
+  }
   if (o.emergent.empty() && (o.world.empty() || o.params.empty())) {
     throw ConfigError("formica calibrate", o.world.empty() ? "--world" : "--params",
                       "give --world and --params (the world to measure and what its robots run)" +

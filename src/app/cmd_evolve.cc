@@ -74,6 +74,10 @@ int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vecto
     throw ConfigError("--population", "population", "CMA-ES needs at least 5 (got " + std::to_string(o.population) + ")");
   }
 
+  if (world.controller->parameters().empty()) {
+    throw ConfigError(world.file, "robots.controller", "controller '" + world.controller_id +
+                                                           "' declares no evolvable parameters: nothing to evolve");
+  }
   ga::EvolutionOptions eo;
   eo.world_file = o.world;
   eo.plugins = PluginIdentity(registry);

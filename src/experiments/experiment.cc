@@ -4,6 +4,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <cstdlib>
 #include <set>
 
 #include "core/diagnostics.h"
@@ -161,6 +162,15 @@ ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registr
     // Without a world (its problem is reported) a condition cannot be loaded.
     if (!world_ok) return;
     Condition c{std::move(name), sets, ConditionWorld(s, at, sets, registry)};
+    // Every condition evolves the experiment's controller (the swap and the tables
+    // compare genomes of one controller), and that controller has something to evolve.
+    if (!s.conditions.empty() && c.world.controller_id != s.conditions.front().world.controller_id) {
+      at.Fail("this condition runs controller '" + c.world.controller_id + "', the first runs '" +
+              s.conditions.front().world.controller_id + "': every condition must evolve the same controller");
+    }
+    if (c.world.controller->parameters().empty()) {
+      at.Fail("controller '" + c.world.controller_id + "' declares no evolvable parameters: nothing to evolve");
+    }
     s.conditions.push_back(std::move(c));
   };
   problems.Try([&] {
@@ -181,8 +191,19 @@ ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registr
             for (const std::string& sk : set->Keys()) common.push_back({sk, set->Child(sk).AsString()});
           }
           const std::string short_key = k.substr(k.rfind('.') + 1);
+          std::vector<std::pair<double, std::string>> seen;  // numbers so far, and how they were written
           for (const ConfigNode& v : vs) {
             problems.Try([&] {
+              // Values written differently but equal as numbers (0.1, 0.10, 1e-1) are one condition.
+              const std::string text = ValueText(v);
+              char* end = nullptr;
+              const double x = std::strtod(text.c_str(), &end);
+              if (end != text.c_str() && *end == '\0') {
+                for (const auto& [y, written] : seen) {
+                  if (x == y) v.Fail("the value " + text + " equals " + written + ", given before in this sweep: each value once");
+                }
+                seen.emplace_back(x, text);
+              }
               std::vector<ConfigOverride> sets = common;
               sets.push_back({k, ValueText(v)});
               add(v, short_key + "=" + ValueText(v), sets);

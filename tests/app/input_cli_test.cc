@@ -364,4 +364,28 @@ TEST(InputCli, RatesThatDoNotDivideAreBlamedOnTheRate) {
                 {camera + ":", ": robot.control_rate_hz: sensing.camera.rate_hz (10 Hz, the default) must divide"});
 }
 
+
+// Settings that cannot work are refused before any run (issue 33, class 7 and 10): a
+// sweep's values equal as numbers however written, conditions that change the controller,
+// a controller with nothing to evolve, and calibrate writing over one of its inputs.
+TEST(InputCli, ImpossibleRunsAreRefusedBeforeTheyStart) {
+  const fs::path dir = Scratch();
+  const std::string head = "name: t\nworld: " + kGrid + "\nseed: 1\nreplicates: 1\nga: {population: 6, generations: 1, evaluations: 1}\n"
+                           "validation_layouts: 2\nswap_layouts: 2\n";
+  const fs::path equal = Write(dir / "equal.yaml", head + "conditions:\n  - sweep: errors.detection_miss_rate\n    values: [0.1, 0.10, 1e-1]\n");
+  const Outcome e = RunFormica("experiment " + equal.string() + " --out " + (dir / "e").string(), dir);
+  ExpectRefused(e, {"equal.yaml:10", "the value 0.10 equals 0.1, given before in this sweep"});
+  EXPECT_FALSE(fs::exists(dir / "e"));
+  const fs::path other = Write(dir / "other.yaml", head + "conditions:\n  - name: cpfa\n  - name: walk\n    set: {robots.controller: formica.random_walk}\n");
+  const Outcome c = RunFormica("experiment " + other.string() + " --out " + (dir / "c").string(), dir);
+  ExpectRefused(c, {"other.yaml:10", "this condition runs controller 'formica.random_walk', the first runs 'formica.cpfa'"});
+  // calibrate's --out is one of its inputs: refused, the input untouched.
+  const fs::path grid = Write(dir / "grid.yaml", Slurp(kGrid));
+  const std::string before = Slurp(grid);
+  const Outcome k = RunFormica("calibrate --world " + kPhysics + " --params " + kParams + " --grid " + grid.string() +
+                                   " --replicates 1 --out " + grid.string(),
+                               dir);
+  ExpectRefused(k, {"--out", "is the --grid file", "calibrate would replace its own input"});
+  EXPECT_EQ(Slurp(grid), before);
+}
 }  // namespace

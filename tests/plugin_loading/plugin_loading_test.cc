@@ -280,6 +280,27 @@ TEST(PluginLoadingTest, APluginsLocaleChangesNoFile) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// A controller with nothing to evolve is refused by evolve (issue 33, class 7), with the GA
+// and with CMA-ES, before any run; it can still be evaluated.
+TEST(PluginLoadingTest, NothingToEvolveIsRefused) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.straight"));
+  for (const char* optimizer : {"ga", "cmaes"}) {
+    SCOPED_TRACE(optimizer);
+    const Outcome o = RunFormica("evolve --plugin " + Lib("no_params") + " --world " + world.string() + " --optimizer " + optimizer +
+                                     " --population 6 --generations 1 --evaluations 1 --out " + (dir / optimizer).string(),
+                                 dir);
+    EXPECT_EQ(o.code, 2) << o.err;
+    EXPECT_NE(o.err.find("controller 'test.straight' declares no evolvable parameters: nothing to evolve"), std::string::npos) << o.err;
+    EXPECT_FALSE(fs::exists(dir / optimizer));
+  }
+  const fs::path params = Write(dir, "none.yaml", "controller: test.straight\n");
+  const Outcome e = RunFormica("evaluate --plugin " + Lib("no_params") + " --world " + world.string() + " --params " + params.string() +
+                                   " --replicates 1",
+                               dir);
+  EXPECT_EQ(e.code, 0) << e.err;
+}
+
 // A run is never resumed with another build of its plug-in (issue 33, class 8): the
 // checkpoint holds every loaded library's name and hash; the same library resumes, another
 // file giving the same controller is refused naming both, and nothing is mixed.

@@ -12,6 +12,7 @@
 //   THROWS_INT       a controller that throws something not a std::exception (an int)
 //   NULL_TEAM        a controller whose MakeTeam returns null
 //   NAN_TARGET       a controller that sends its robots to (NaN, NaN)
+//   NO_PARAMS        test.straight with no evolvable parameter (a fixed turn)
 //   PRINTS           test.straight writing to stdout (printf and std::cout) when it registers,
 //                    makes a team and searches
 //   LOCALE           test.straight setting a global C++ locale that groups digits with '.'
@@ -114,6 +115,8 @@ class Straight final : public ControllerPlugin {
 #elif defined(FORMICA_TEST_PLUGIN_NONFINITE_RANGE)
       s.push_back({"reach", "r", "m", "unbounded",
                    InitialDistribution::Uniform(0, std::numeric_limits<double>::infinity())});
+#elif defined(FORMICA_TEST_PLUGIN_NO_PARAMS)
+      s.clear();
 #endif
       return s;
     }();
@@ -132,7 +135,7 @@ class Straight final : public ControllerPlugin {
 #elif defined(FORMICA_TEST_PLUGIN_LOCALE)
     SetGroupingLocale();
 #endif
-    return std::make_unique<StraightTeam>(genome.values[0], context);
+    return std::make_unique<StraightTeam>(genome.values.empty() ? 0.3 : genome.values[0], context);
   }
 };
 
