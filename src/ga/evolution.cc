@@ -250,6 +250,14 @@ GenerationRecord Summarize(int g, long spent, const std::vector<Genome>& pop, co
     for (std::size_t j = 0; j < p.values.size(); ++j) r.mean_genome.values[j] += p.values[j];
   }
   for (double& v : r.mean_genome.values) v /= n;
+  // A gene so large that its sum overflows (accepted values reach 1.8e308): the mean of
+  // the values each divided by n instead (only there, so every other mean keeps its bits).
+  for (std::size_t j = 0; j < r.mean_genome.values.size(); ++j) {
+    if (std::isfinite(r.mean_genome.values[j])) continue;
+    double m = 0;
+    for (const Genome& p : pop) m += p.values[j] / n;
+    r.mean_genome.values[j] = m;
+  }
   return r;
 }
 

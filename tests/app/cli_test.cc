@@ -496,6 +496,25 @@ TEST(CliTest, CompareRunsItsFigureScriptWithoutAShell) {
   }
 }
 
+// A gene as large as accepted values go does not make the mean genome infinite (issue 33,
+// class 13): two such genomes in a population of six give their mean, and mean.yaml is a
+// parameter file evaluate takes.
+TEST(CliTest, HugeGenesKeepTheMeanGenomeFinite) {
+  const fs::path dir = Scratch();
+  std::string text = Slurp(std::string(FORMICA_SOURCE_DIR) + "/worlds/params/example.yaml");
+  const std::string from = "pheromone_decay_rate: 0.0005";
+  text.replace(text.find(from), from.size(), "pheromone_decay_rate: 1.5e308");
+  const fs::path huge = Write(dir, "huge.yaml", text);
+  const Outcome e = RunFormica("evolve --world paper-grid --population 6 --generations 1 --evaluations 1 --initial " +
+                                   huge.string() + " " + huge.string() + " --out " + (dir / "evo").string(),
+                               dir);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const std::string mean = Slurp(dir / "evo" / "mean.yaml");
+  EXPECT_NE(mean.find("pheromone_decay_rate: 5e+307"), std::string::npos) << mean;
+  const Outcome v = RunFormica("evaluate --world paper-grid --params " + (dir / "evo" / "mean.yaml").string() + " --replicates 1", dir);
+  EXPECT_EQ(v.code, 0) << v.err;
+}
+
 TEST(CliTest, CompareCanPairControllers) {
   // The CPFA and the random walk on the same layouts, in one world: each file runs the
   // controller it names, labelled by it, and the pairs are the evaluations evaluate makes.
