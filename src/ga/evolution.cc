@@ -275,7 +275,19 @@ EvaluationSeeds GenerationSeeds(std::uint64_t seed, int g, int team, int e) {
 GenerationRecord ParseGenerationRow(const std::string& line, std::size_t genes) {
   std::vector<double> v;
   std::istringstream ls(line);
-  for (std::string cell; std::getline(ls, cell, ',');) v.push_back(ParseDouble(cell).value_or(0.0));
+  // Every cell a number (an empty statistic, of one team, reads as NaN); every gene finite,
+  // so a damaged or hand-edited table is refused naming the column, never read as 0.
+  for (std::string cell; std::getline(ls, cell, ',');) {
+    const std::size_t k = v.size();
+    const std::optional<double> x = cell.empty() && k < 9 ? std::optional<double>(NAN) : ParseDouble(cell);
+    if (!x) throw std::runtime_error("generations.csv row: column " + std::to_string(k + 1) + " is not a number ('" + cell + "')");
+    if (k >= 9 && !std::isfinite(*x)) {
+      const std::size_t j = (k - 9) % std::max<std::size_t>(genes, 1);
+      throw std::runtime_error("generations.csv row: column " + std::to_string(k + 1) + " (" + (k - 9 < genes ? "best" : "mean") +
+                               " gene " + std::to_string(j + 1) + ") is not a finite number ('" + cell + "')");
+    }
+    v.push_back(*x);
+  }
   if (v.size() != 9 + 2 * genes) {
     throw std::runtime_error("generations.csv row has " + std::to_string(v.size()) + " columns, expected " +
                              std::to_string(9 + 2 * genes));

@@ -424,6 +424,31 @@ TEST(EvolutionTest, FailedEvaluationsFollowThePolicy) {
   EXPECT_THROW(RunEvolution(all, w, ev), EvaluationsFailed);
 }
 
+// Tests that a table row whose cells are not numbers, or whose genes are not finite, is
+// refused naming the column (issue 33, class 13), never read as 0; an empty statistic (one
+// team has no sd) reads as NaN.
+TEST(EvolutionTest, GenerationRowsAreReadWhole) {
+  const std::size_t genes = 2;
+  const std::string good = "1,8,10,5,,5,2.5,,0,0.1,0.2,0.3,0.4";
+  const GenerationRecord r = ParseGenerationRow(good, genes);
+  EXPECT_EQ(r.generation, 1);
+  EXPECT_TRUE(std::isnan(r.sd));
+  EXPECT_EQ(r.mean_genome.values[1], 0.4);
+  auto refusal = [&](const std::string& row) {
+    try {
+      ParseGenerationRow(row, genes);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refusal("1,8,ten,5,,5,2.5,,0,0.1,0.2,0.3,0.4").find("column 3 is not a number ('ten')"), std::string::npos);
+  EXPECT_NE(refusal("1,8,10,5,,5,2.5,,0,0.1,nan,0.3,0.4").find("column 11 (best gene 2) is not a finite number ('nan')"),
+            std::string::npos);
+  EXPECT_NE(refusal("1,8,10,5,,5,2.5,,0,0.1,0.2,inf,0.4").find("column 12 (mean gene 1) is not a finite number"), std::string::npos);
+  EXPECT_NE(refusal("1,8,10,5,,5,2.5,,0,0.1,0.2,,0.4").find("column 12 is not a number ('')"), std::string::npos);
+}
+
 // Re-seals a checkpoint's text after an edit (the seal is a hash of the rest).
 std::string Reseal(std::string ck) {
   ck.erase(ck.rfind("seal "));
