@@ -165,6 +165,15 @@ std::vector<experiments::ProfileBin> Bins(const nlohmann::json& e, const std::st
     p.mean_d_m = b.contains("mean_d_m") ? num(b["mean_d_m"]) : std::nan("");
     p.sd_m[0] = num(b["sd_x_m"]);
     p.sd_m[1] = num(b["sd_y_m"]);
+    // A measurement given with --emergent is input like any other: checked, not trusted.
+    const std::string bin = name + " bin " + std::to_string(bins.size());
+    if (!(p.n >= 0) || !std::isfinite(p.n)) throw ConfigError(source, bin, "n = " + FormatDouble(p.n) + " is not a count");
+    if (!(p.to_m > p.from_m)) throw ConfigError(source, bin, "from_m .. to_m is not a distance bin");
+    for (const double sd : p.sd_m) {
+      if (!std::isnan(sd) && !(sd >= 0 && std::isfinite(sd))) {
+        throw ConfigError(source, bin, "sd " + FormatDouble(sd) + " m is not a standard deviation (finite, >= 0)");
+      }
+    }
     bins.push_back(p);
   }
   return bins;
@@ -189,29 +198,42 @@ int RunCalibrateDistance(const CalibrateOptions& o, const Registry& registry, co
     e = EmergentErrors(Measure(o, measured, genome, Pick(threads, mpi)));
     source = "the " + measured.engine_id + " world " + o.world + " (params " + o.params + ", " +
              std::to_string(o.replicates) + " evaluations, seed " + std::to_string(o.seed) + ")";
+    // The measurement is kept before it is fitted: a fit that fails costs no rerun
+    // (calibrate --model distance --emergent OUT.emergent.json fits it again).
+    nlohmann::json kept;
+    kept["emergent"] = e;
+    WriteFileAtomic(o.out + ".emergent.json", kept.dump(2) + "\n");
   }
+  // A failure of the fit names where the measurement is kept.
+  const std::string kept_note = o.emergent.empty() ? " (the measurement is kept in " + o.out + ".emergent.json: fit it "
+                                                        "again with --emergent " + o.out + ".emergent.json)"
+                                                   : "";
   const std::string where = o.emergent.empty() ? o.world : o.emergent;
   const Vec2 nest = grid.arena.CellToWorld(grid.arena.nest);
   const double half = 0.5 * grid.arena.size_m;
   const double fence_m = std::min({half - nest.x(), half + nest.x(), half - nest.y(), half + nest.y()});
-  experiments::DistanceFit fits[2];
-  const char* names[2] = {"localisation_error", "travel_error"};
-  for (int k = 0; k < 2; ++k) {
-    const std::vector<experiments::ProfileBin> bins = Bins(e, names[k], where);
-    try {
-      fits[k] = experiments::FitDistanceError(bins, grid.arena.cell_m(), fence_m, names[k]);
-    } catch (const std::runtime_error& x) {
-      throw ConfigError(where, "", x.what());  // the message names the profile
-    }
-  }
   auto probability = [&](const char* key) {
     if (!e.contains(key) || !e[key].is_number()) {
-      throw ConfigError(where, key, std::string("not measured (no ") + key + " in the measurement: nothing passed or was counted)");
+      throw ConfigError(where, key, std::string("not measured (no ") + key + " in the measurement: nothing passed or was counted)" + kept_note);
     }
-    return e[key].get<double>();
+    const double v = e[key].get<double>();
+    if (!(v >= 0 && v <= 1)) throw ConfigError(where, key, FormatDouble(v) + " is not a probability (0 to 1)");
+    return v;
   };
   const double p_tag = probability("tag_detection_probability");
   const double p_nb = probability("neighbour_detection_probability");
+  experiments::DistanceFit fits[2];
+  const char* names[2] = {"localisation_error", "travel_error"};
+  for (int k = 0; k < 2; ++k) {
+    try {
+      const std::vector<experiments::ProfileBin> bins = Bins(e, names[k], where);
+      fits[k] = experiments::FitDistanceError(bins, grid.arena.cell_m(), fence_m, names[k]);
+    } catch (const ConfigError& x) {
+      throw ConfigError(x.location(), x.field(), x.message() + kept_note);
+    } catch (const std::runtime_error& x) {
+      throw ConfigError(where, "", x.what() + kept_note);  // the message names the profile
+    }
+  }
   const double miss = Six(std::clamp(1 - p_tag, 0.0, 0.999));
   const double nb_miss = Six(std::clamp(1 - p_nb, 0.0, 0.999));
 

@@ -388,4 +388,50 @@ TEST(InputCli, ImpossibleRunsAreRefusedBeforeTheyStart) {
   ExpectRefused(k, {"--out", "is the --grid file", "calibrate would replace its own input"});
   EXPECT_EQ(Slurp(grid), before);
 }
+
+// calibrate --model distance keeps what it measured before it fits (a failed fit costs no
+// rerun), and a measurement given back with --emergent is checked like any input
+// (issue 33, classes 10 and 15).
+TEST(InputCli, CalibrateKeepsItsMeasurementAndChecksOneGiven) {
+  const fs::path dir = Scratch();
+  const fs::path out = dir / "cal.yaml";
+  const Outcome o = RunFormica("calibrate --model distance --world iant --params example --grid iant-grid --replicates 1 "
+                               "--set evaluation.duration_s=60 --out " + out.string(),
+                               dir);
+  ExpectRefused(o, {"measure more evaluations", "the measurement is kept in " + out.string() + ".emergent.json"});
+  EXPECT_FALSE(fs::exists(out));
+  const std::string kept = Slurp(out.string() + ".emergent.json");
+  ASSERT_NE(kept.find("\"emergent\""), std::string::npos) << kept;
+  // Given back, edited to impossible values: refused naming the key.
+  auto edited = [&](const std::string& from, const std::string& to, const std::string& name) {
+    std::string text = kept;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return Write(dir / name, text);
+  };
+  const std::string p_key = "\"tag_detection_probability\": ";
+  const std::size_t at = kept.find(p_key);
+  ASSERT_NE(at, std::string::npos);
+  const std::string p_value = kept.substr(at, kept.find_first_of(",\n", at) - at);
+  const fs::path bad_p = edited(p_value, p_key + "1.5", "p.json");
+  const std::string sd_key = "\"sd_x_m\": ";
+  const std::size_t sd_at = kept.find(sd_key);
+  ASSERT_NE(sd_at, std::string::npos);
+  const fs::path bad_sd = edited(kept.substr(sd_at, kept.find_first_of(",\n", sd_at) - sd_at), sd_key + "-1", "sd.json");
+  for (const auto& [file, words] : {std::pair<fs::path, std::vector<std::string>>{bad_sd, {"localisation_error bin 0", "sd -1 m is not a standard deviation"}},
+                                    {bad_p, {"tag_detection_probability", "1.5 is not a probability"}}}) {
+    SCOPED_TRACE(file.string());
+    std::string text = Slurp(file);
+    // Enough events in every bin for the fit, so that the check, not the fit, refuses it.
+    for (std::size_t k = text.find("\"n\": "); k != std::string::npos; k = text.find("\"n\": ", k + 1)) {
+      text.replace(k, text.find_first_of(",\n", k) - k, "\"n\": 1000");
+    }
+    Write(file, text);
+    const Outcome g = RunFormica("calibrate --model distance --emergent " + file.string() + " --grid iant-grid --out " +
+                                     (dir / "g.yaml").string(),
+                                 dir);
+    ExpectRefused(g, words);
+  }
+}
 }  // namespace
