@@ -4,10 +4,13 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "core/config.h"
 #include "core/hash.h"
@@ -21,16 +24,34 @@ namespace {
 
 constexpr const char* kEntrySymbol = "formica_plugin_entry";
 
-// The library's bytes, for its content hash; throws when it cannot be read.
-std::string ReadLibrary(const std::string& path) {
+// No plug-in is this large: a file beyond it is refused before it is read.
+constexpr std::uintmax_t kLibraryMaxBytes = std::uintmax_t{1} << 30;
+
+// The library's content hash (FNV-1a of its bytes, read in pieces); throws when it is
+// not a regular file, is no ELF file (checked before anything else is read) or is beyond
+// kLibraryMaxBytes.
+std::uint64_t HashLibrary(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw ConfigError(path, "", "plug-in not found: no such file");
   if (!fs::is_regular_file(path, ec)) throw ConfigError(path, "", "plug-in is not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > kLibraryMaxBytes) {
+    throw ConfigError(path, "", "plug-in is " + std::to_string(size) + " bytes, more than any shared library formica loads (" +
+                                    std::to_string(kLibraryMaxBytes) + ")");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", std::string("cannot read the plug-in: ") + std::strerror(errno));
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<char> buf(std::size_t{1} << 20);
+  in.read(buf.data(), 4);
+  if (in.gcount() != 4 || std::string_view(buf.data(), 4) != "\x7f" "ELF") {
+    throw ConfigError(path, "", "not a loadable shared library: not an ELF file");
+  }
+  std::uint64_t h = Fnv1a(std::string_view(buf.data(), 4));
+  while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
+    h = Fnv1a(std::string_view(buf.data(), static_cast<std::size_t>(in.gcount())), h);
+  }
   if (in.bad()) throw ConfigError(path, "", std::string("cannot read the plug-in: ") + std::strerror(errno));
-  return bytes;
+  return h;
 }
 
 // The entry point, or a ConfigError saying why there is none.
@@ -105,7 +126,7 @@ std::string CanonicalPluginPath(const std::string& path) {
 }
 
 std::string LoadPlugin(const std::string& path, Registry& registry) {
-  const std::string bytes = ReadLibrary(path);
+  const std::uint64_t hash = HashLibrary(path);
   const std::string canonical = CanonicalPluginPath(path);
   if (registry.FindPlugin(canonical) != nullptr) return canonical;
   const PluginEntry& entry = OpenEntry(path, canonical);
@@ -130,7 +151,7 @@ std::string LoadPlugin(const std::string& path, Registry& registry) {
     throw ConfigError(path, "", e.message());
   }
   registry.AddLoadedPlugin({canonical, entry.name ? entry.name : fs::path(canonical).stem().string(),
-                            Hex64(Fnv1a(bytes))});
+                            Hex64(hash)});
   return canonical;
 }
 

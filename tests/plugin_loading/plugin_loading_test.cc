@@ -280,6 +280,22 @@ TEST(PluginLoadingTest, APluginsLocaleChangesNoFile) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// A file that is no shared library is refused from its first bytes, and one larger than any
+// plug-in from its size, before it is read (issue 33, class 4): a sparse 2 GiB file is refused
+// at once, without 2 GiB of memory.
+TEST(PluginLoadingTest, WhatIsNoLibraryIsRefusedBeforeItIsRead) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path text = Write(dir, "libtext.so", "this is not a library, only text that ends in .so\n");
+  ExpectRefused(RunFormica("plugins --plugin " + text.string(), dir), {"libtext.so", "not a loadable shared library: not an ELF file"});
+  const fs::path big = dir / "libbig.so";
+  {
+    std::ofstream(big) << "\x7f" "ELF";
+  }
+  fs::resize_file(big, std::uintmax_t{2} << 30);  // sparse: no disk, no memory
+  ExpectRefused(RunFormica("plugins --plugin " + big.string(), dir), {"libbig.so", "plug-in is 2147483648 bytes, more than any shared library"});
+  fs::remove(big);
+}
+
 // A controller with nothing to evolve is refused by evolve (issue 33, class 7), with the GA
 // and with CMA-ES, before any run; it can still be evaluated.
 TEST(PluginLoadingTest, NothingToEvolveIsRefused) {
