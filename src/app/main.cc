@@ -59,7 +59,9 @@ int main(int argc, char** argv) {
   app::AddViewOptions(*view, view_opts);
 
   std::vector<std::string> validate_paths;
-  CLI::App* validate = app.add_subcommand("validate", "check world, parameter or experiment files; list every problem");
+  CLI::App* validate = app.add_subcommand("validate", "check world, parameter or experiment files; list every problem "
+                                          "(a world's plugins: libraries are loaded, so their code runs: name only "
+                                          "worlds you trust)");
   validate->add_option("paths", validate_paths, "files to check")->required();
 
   CLI::App* plugins = app.add_subcommand("plugins", "list plug-ins with their keys, units and defaults, "
