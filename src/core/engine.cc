@@ -1,6 +1,7 @@
 #include "core/engine.h"
 
 #include <algorithm>
+#include <locale>
 #include <stdexcept>
 
 #include "core/io.h"
@@ -70,9 +71,13 @@ EvaluationResult Guarded(const WorldSpec& world, const Genome& genome, Run&& run
     r.failure = "controller '" + world.controller_id + "' (plug-in " + world.controller_origin + "): the evaluation threw" + what;
     return r;
   };
-  // The locale is formica's again after a plug-in's code has run (core/io.h).
+  // The locale is formica's again after a plug-in's code has run (core/io.h). Only when
+  // the plug-in changed it: setlocale is not safe beside other threads, so an evaluation
+  // thread calls it only to undo what the plug-in itself did.
   struct Pin {
-    ~Pin() { PinCLocale(); }
+    ~Pin() {
+      if (std::locale() != std::locale::classic()) PinCLocale();
+    }
   } pin;
   try {
     return checked(run());

@@ -31,7 +31,9 @@ int RegisterTempFile(const std::string& path);
 void UnregisterTempFile(int slot);
 
 /// Sets the process's C and C++ locales to "C" (numbers as formica writes and reads them:
-/// no digit grouping, '.' for the decimal point), undoing whatever a plug-in set.
+/// no digit grouping, '.' for the decimal point), undoing whatever a plug-in set. It calls
+/// setlocale, which is not safe beside threads that format text: call it where none do, or
+/// only to undo a change a plug-in made.
 void PinCLocale();
 
 /// Removes, in folder `dir` (not below it), the temporary files of a formica
