@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <tuple>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 

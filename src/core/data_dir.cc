@@ -40,9 +40,9 @@ std::vector<std::string> Names(const std::string& folder) {
 
 std::string Resolve(const std::string& arg, const std::string& option, const std::string& folder, const std::string& what) {
   std::error_code ec;
-  if (arg.empty() || fs::exists(arg, ec) || arg.find('/') != std::string::npos) return arg;
-  const std::string name = arg.size() > 5 && arg.ends_with(".yaml") ? arg.substr(0, arg.size() - 5) : arg;
-  if (name != arg) return arg;  // a file name: a path (that does not exist here)
+  // A file, a path or a file name (NAME.yaml): taken as it is.
+  if (arg.empty() || fs::exists(arg, ec) || arg.find('/') != std::string::npos || arg.ends_with(".yaml")) return arg;
+  const std::string& name = arg;
   const std::string data = DataDir();
   if (data.empty()) {
     throw ConfigError(option, "", "'" + arg + "' is not a file, and no shipped " + what +
