@@ -15,6 +15,7 @@ include(GNUInstallDirs)
 option(FORMICA_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(FORMICA_BUILD_TESTS "Build the tests" ON)
 option(FORMICA_BUILD_BENCH "Build the benchmarks" ON)
+option(FORMICA_BUILD_PYTHON "Build the Python module (src/python; pybind11 from Debian)" ON)
 
 # Floating-point flags are fixed for reproducibility: no -ffast-math, no FMA
 # contraction, no -march=native. The same seed must give the same bits on every
@@ -31,6 +32,12 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # No source-tree path in the binaries: __FILE__ (in internal-error messages) is relative to
 # the source tree, so an installed formica names nothing of its clone.
 add_compile_options(-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
+# Every library is position-independent, so that the Python module (src/python), a shared
+# object, can link the same static libraries the executable does; -fno-semantic-interposition
+# keeps calls inside them direct and inlinable, as in a non-PIC build (bench/grid_bench:
+# docs/python.md, "Cost").
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 # The data an installed formica finds beside itself, <prefix>/share/formica (worlds, models,
 # docs, the figure scripts: src/core/data_dir.h); the build tree has the same folder,
@@ -132,6 +139,9 @@ add_subdirectory(plugins)
 add_subdirectory(src/ga)
 add_subdirectory(src/experiments)
 add_subdirectory(src/app)
+if(FORMICA_BUILD_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 include(cmake/formicaPackage.cmake)
 

@@ -218,3 +218,33 @@ set_tests_properties(plot_experiment_test PROPERTIES LABELS "slow" TIMEOUT 300)
 add_test(NAME performance_script_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/performance_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(performance_script_test PROPERTIES LABELS "slow;render" TIMEOUT 600)
+
+# The Python module (src/python, docs/python.md) under Debian's pytest, one ctest entry per
+# file; they import the build tree's package and compare with the formica built here.
+if(FORMICA_BUILD_PYTHON)
+  foreach(_pyt evaluate evolve controller registry)
+    add_test(NAME python_${_pyt}
+      COMMAND ${FORMICA_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${_pyt}.py)
+    set_tests_properties(python_${_pyt} PROPERTIES LABELS "integration;python" TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORMICA_BIN=$<TARGET_FILE:formica>")
+  endforeach()
+endif()
+
+# The Python examples (examples/python, the tutorial docs/python.md walks through), run small.
+if(FORMICA_BUILD_PYTHON)
+  set(_pyex ${PROJECT_SOURCE_DIR}/examples/python)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/examples-out)
+  add_test(NAME python_example_random_walk COMMAND ${FORMICA_SYSTEM_PYTHON} ${_pyex}/random_walk.py)
+  add_test(NAME python_example_sweep
+    COMMAND ${FORMICA_SYSTEM_PYTHON} ${_pyex}/sweep.py --quick --out ${CMAKE_BINARY_DIR}/examples-out/sweep.png)
+  add_test(NAME python_example_evolve_controller
+    COMMAND ${FORMICA_SYSTEM_PYTHON} ${_pyex}/evolve_controller.py --quick)
+  set_tests_properties(python_example_random_walk python_example_sweep python_example_evolve_controller PROPERTIES
+    LABELS "integration;python" TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
+endif()
+if(FORMICA_BUILD_PYTHON)
+  add_test(NAME python_docs COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_doc.py
+                                    ${PROJECT_SOURCE_DIR}/docs/python.md)
+  set_tests_properties(python_docs PROPERTIES LABELS "integration;python" TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
+endif()

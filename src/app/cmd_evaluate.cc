@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -83,8 +84,52 @@ std::vector<std::int64_t> ParseReplicateList(const std::string& list, std::int64
   return out;
 }
 
-int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
-                ga::BatchEvaluator* mpi) {
+EvaluationTable TabulateEvaluations(const std::vector<EvaluationResult>& results, std::uint64_t seed,
+                                    std::uint64_t first) {
+  EvaluationTable t;
+  // A metric named as a fixed column (a controller's "collected", say) is written as
+  // "metric.NAME", so that no header names two columns alike.
+  static const std::vector<std::string> kFixed = {"replicate", "layout_seed", "behaviour_seed", "ok", "collected", "failure"};
+  t.metric_names = MetricNames(results);
+  for (const std::string& name : t.metric_names) {
+    const bool fixed = std::find(kFixed.begin(), kFixed.end(), name) != kFixed.end();
+    t.metric_columns.push_back(fixed ? "metric." + name : name);
+  }
+  t.metrics.assign(t.metric_names.size(), {});
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const EvaluationSeeds s = SeedsForReplicate(seed, first + i);
+    const EvaluationResult& r = results[i];
+    t.replicate.push_back(first + i);
+    t.layout_seed.push_back(s.layout);
+    t.behaviour_seed.push_back(s.behaviour);
+    t.ok.push_back(r.ok ? 1 : 0);
+    t.collected.push_back(r.collected);
+    for (std::size_t m = 0; m < t.metric_names.size(); ++m) {
+      const double* v = r.FindMetric(t.metric_names[m]);
+      t.metrics[m].push_back(v ? std::optional<double>(*v) : std::nullopt);
+    }
+    t.failure.push_back(r.failure);
+  }
+  return t;
+}
+
+std::string EvaluationTable::Csv() const {
+  // One column per metric any evaluation reported, the same for every row (a failed
+  // evaluation, or one without a metric, leaves its cell empty), whichever failed.
+  std::ostringstream csv;
+  csv << "replicate,layout_seed,behaviour_seed,ok,collected";
+  for (const std::string& column : metric_columns) csv << "," << CsvCell(column);
+  csv << ",failure\n";
+  for (std::size_t i = 0; i < replicate.size(); ++i) {
+    csv << replicate[i] << "," << layout_seed[i] << "," << behaviour_seed[i] << "," << ok[i] << "," << collected[i];
+    for (const auto& column : metrics) csv << "," << (column[i] ? FormatDouble(*column[i]) : "");
+    csv << "," << CsvCell(failure[i]) << "\n";
+  }
+  return csv.str();
+}
+
+EvaluateRun RunEvaluation(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                          ga::BatchEvaluator* mpi) {
   if (!o.out.empty()) PrepareOut(o.out, OutKind::kFolder, "evaluate");
   std::vector<std::int64_t> traced;
   if (!o.trace.empty()) {
@@ -96,9 +141,18 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   }
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
-  const WorldSpec world = LoadWorldFile(o.world, overrides, registry);
-  const Genome genome =
-      LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry, world.file);
+  EvaluateRun run{LoadWorldFile(o.world, overrides, registry), {}, {}, {}, 0};
+  const WorldSpec& world = run.world;
+  run.genome = o.genome ? *o.genome
+                        : LoadGenomeFile(o.params, world.controller->parameters(), world.controller_id, &registry, world.file);
+  if (o.genome) {
+    try {
+      ValidateGenome(world.controller->parameters(), run.genome);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(o.params, "params", std::string(e.what()) + " (controller '" + world.controller_id + "')");
+    }
+  }
+  const Genome& genome = run.genome;
   if (!traced.empty() && !world.engine->Traces()) {
     throw ConfigError(o.world, "engine", "--trace: the engine '" + world.engine_id + "' writes no traces");
   }
@@ -116,57 +170,27 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   TerminalBatchProgress progress("evaluate", world.duration_s);
   if (progress.on() && !mpi) threads.set_progress(&progress);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<EvaluationResult> results = evaluator.EvaluateAll(world, {genome}, tasks);
+  run.results = evaluator.EvaluateAll(world, {genome}, tasks);
   progress.Done();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  // Failed evaluations are counted and never scored (ga/failures.h).
-  std::vector<double> collected;
-  for (const EvaluationResult& r : results) {
-    if (r.ok) collected.push_back(r.collected);
-  }
-  const int failed = ga::CountFailures(results).failed;
-
-  const std::vector<std::string> metric_names = MetricNames(results);
+  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.table = TabulateEvaluations(run.results, o.seed, first);
+  const std::vector<EvaluationResult>& results = run.results;
 
   // Results and manifest.
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
-    // One column per metric any evaluation reported, the same for every row (a failed
-    // evaluation, or one without a metric, leaves its cell empty), whichever failed.
-    std::ostringstream csv;
-    csv << "replicate,layout_seed,behaviour_seed,ok,collected";
-    // A metric named as a fixed column (a controller's "collected", say) is written as
-    // "metric.NAME", so that no header names two columns alike.
-    static const std::vector<std::string> kFixed = {"replicate", "layout_seed", "behaviour_seed", "ok", "collected", "failure"};
-    for (const std::string& name : metric_names) {
-      const bool fixed = std::find(kFixed.begin(), kFixed.end(), name) != kFixed.end();
-      csv << "," << CsvCell(fixed ? "metric." + name : name);
-    }
-    csv << ",failure\n";
-    for (std::size_t i = 0; i < n; ++i) {
-      const EvaluationSeeds s = SeedsForReplicate(o.seed, first + i);
-      const EvaluationResult& r = results[i];
-      csv << first + i << "," << s.layout << "," << s.behaviour << "," << (r.ok ? 1 : 0) << "," << r.collected;
-      for (const std::string& name : metric_names) {
-        const double* v = r.FindMetric(name);
-        csv << "," << (v ? FormatDouble(*v) : "");
-      }
-      csv << "," << CsvCell(r.failure) << "\n";
-    }
-    WriteFileAtomic(o.out + "/evaluations.csv", csv.str());
+    WriteFileAtomic(o.out + "/evaluations.csv", run.table.Csv());
     nlohmann::json extra;
     extra["subcommand"] = "evaluate";
     extra["replicates"] = o.replicates;
     extra["first_replicate"] = o.first_replicate;
     extra[mpi ? "mpi_ranks" : "threads"] = evaluator.parallelism();
     extra["overrides"] = o.sets;
-    extra["wall_s"] = wall_s;
+    extra["wall_s"] = run.wall_s;
     const nlohmann::json manifest =
         MakeManifest(argv, o.seed, {{"world", o.world}, {"params", o.params}}, extra);
     WriteFileAtomic(o.out + "/manifest.json", manifest.dump(2) + "\n");
   }
-
   // Traces: each traced replicate run again, recorded; its result must be the batch's.
   for (const std::int64_t k : traced) {
     const std::size_t i = static_cast<std::size_t>(k - o.first_replicate);
@@ -183,22 +207,41 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
       throw std::logic_error("the traced run of replicate " + std::to_string(k) +
                              " differs from its untraced run (a bug: a trace must not change a result)");
     }
-    nlohmann::json run;
-    run["subcommand"] = "evaluate";
-    run["world_file"] = o.world;
-    run["params_file"] = o.params;
-    run["overrides"] = o.sets;
-    run["seed"] = o.seed;
-    run["replicate"] = k;
-    run["layout_seed"] = seeds.layout;
-    run["behaviour_seed"] = seeds.behaviour;
-    run["ok"] = r.ok;
-    run["collected"] = r.collected;
-    run["failure"] = r.failure;
+    nlohmann::json about;
+    about["subcommand"] = "evaluate";
+    about["world_file"] = o.world;
+    about["params_file"] = o.params;
+    about["overrides"] = o.sets;
+    about["seed"] = o.seed;
+    about["replicate"] = k;
+    about["layout_seed"] = seeds.layout;
+    about["behaviour_seed"] = seeds.behaviour;
+    about["ok"] = r.ok;
+    about["collected"] = r.collected;
+    about["failure"] = r.failure;
     const std::string dir = o.trace + "/replicate-" + std::to_string(k);
-    WriteTrace(trace, dir, run);
-    if (o.format != "json") std::cerr << "formica evaluate: trace of replicate " << k << " in " << dir << "\n";
+    WriteTrace(trace, dir, about);
+    if (o.format == "text") std::cerr << "formica evaluate: trace of replicate " << k << " in " << dir << "\n";
   }
+
+  return run;
+}
+
+int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                ga::BatchEvaluator* mpi) {
+  const EvaluateRun run = RunEvaluation(o, registry, argv, mpi);
+  const WorldSpec& world = run.world;
+  const std::vector<EvaluationResult>& results = run.results;
+  const std::vector<std::string>& metric_names = run.table.metric_names;
+  const double wall_s = run.wall_s;
+  const auto n = static_cast<std::size_t>(o.replicates);
+  const auto first = static_cast<std::uint64_t>(o.first_replicate);
+  // Failed evaluations are counted and never scored (ga/failures.h).
+  std::vector<double> collected;
+  for (const EvaluationResult& r : results) {
+    if (r.ok) collected.push_back(r.collected);
+  }
+  const int failed = ga::CountFailures(results).failed;
 
   // The failure policy, once what is valid is written: beyond it, exit code 1.
   const ga::FailurePolicy policy{o.max_failed};

@@ -64,8 +64,8 @@ void AddEvolveOptions(CLI::App& app, EvolveOptions& o) {
                                 {"--initial", ga, "the GA only; this run uses CMA-ES"}});
 }
 
-int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
-              ga::BatchEvaluator* mpi) {
+EvolveOutcome Evolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                     ga::BatchEvaluator* mpi, ga::EvolutionObserver* observer) {
   PrepareOut(o.out, OutKind::kFolder, "evolve");
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
@@ -111,7 +111,8 @@ int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vecto
   ga::BatchEvaluator& evaluator = Pick(threads, mpi);
   Progress progress(o.evaluations);
   const auto t0 = std::chrono::steady_clock::now();
-  const ga::GenerationRecord last = ga::RunEvolution(eo, world, evaluator, &progress);
+  EvolveOutcome outcome;
+  outcome.last = ga::RunEvolution(eo, world, evaluator, observer ? observer : &progress);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::json extra;
@@ -127,7 +128,15 @@ int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vecto
   std::vector<ManifestInput> inputs{{"world", o.world}};
   for (const std::string& f : o.initial) inputs.push_back({"initial", f});
   WriteFileAtomic(o.out + "/manifest.json", MakeManifest(argv, o.seed, inputs, extra).dump(2) + "\n");
+  outcome.wall_s = wall_s;
+  return outcome;
+}
 
+int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+              ga::BatchEvaluator* mpi) {
+  const EvolveOutcome outcome = Evolve(o, registry, argv, mpi);
+  const ga::GenerationRecord& last = outcome.last;
+  const double wall_s = outcome.wall_s;
   if (last.generation == 0) {
     Out() << "run in " << o.out << " was already complete\n";
   } else {

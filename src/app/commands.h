@@ -5,16 +5,16 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "core/engine.h"
 #include "core/registry.h"
 
-namespace formica::ga {
-class BatchEvaluator;
-}
+#include "ga/evolution.h"
 
 namespace formica::app {
 
@@ -70,6 +70,9 @@ struct EvaluateOptions {
   std::string trace;      ///< --trace: a folder for the traces (app/trace_writer.h)
   /// --trace-replicates: which replicates to trace ("K", "K,L", "K-M"); empty: the first run.
   std::string trace_replicates;
+  /// Given (by a program embedding formica): the genome to run, one value per parameter of
+  /// the world's controller, in place of reading `params` (then only a label).
+  std::optional<Genome> genome;
 };
 
 /// The replicates a --trace-replicates list names ("3", "0,2,5", "0-4", mixed), each in
@@ -78,6 +81,34 @@ std::vector<std::int64_t> ParseReplicateList(const std::string& list, std::int64
 
 /// Adds the subcommand's options to `app`.
 void AddEvaluateOptions(CLI::App& app, EvaluateOptions& o);
+
+/// The rows of evaluations.csv (docs/results.md), column by column.
+struct EvaluationTable {
+  std::vector<std::uint64_t> replicate, layout_seed, behaviour_seed;
+  std::vector<int> ok, collected;
+  std::vector<std::string> metric_names;    ///< as the evaluations report them (MetricNames)
+  std::vector<std::string> metric_columns;  ///< their column heads ("metric.NAME" where NAME is a fixed column's)
+  std::vector<std::vector<std::optional<double>>> metrics;  ///< [metric][row]; none where a row has none
+  std::vector<std::string> failure;
+  /// evaluations.csv's text.
+  std::string Csv() const;
+};
+/// The table of a batch of replicates first, first + 1, ... run with master seed `seed`.
+EvaluationTable TabulateEvaluations(const std::vector<EvaluationResult>& results, std::uint64_t seed, std::uint64_t first);
+
+/// What an evaluate run made, before its failure policy and summary.
+struct EvaluateRun {
+  WorldSpec world;
+  Genome genome;
+  std::vector<EvaluationResult> results;
+  EvaluationTable table;
+  double wall_s = 0;
+};
+/// formica evaluate but the summary: loads the world and parameters, runs the replicates,
+/// writes --out's files and --trace's traces (a note on stderr per trace where o.format is
+/// "text"). The failure policy is the caller's (RunEvaluate, the Python module).
+EvaluateRun RunEvaluation(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                          ga::BatchEvaluator* mpi = nullptr);
 int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::vector<std::string>& argv,
                 ga::BatchEvaluator* mpi = nullptr);
 
@@ -119,6 +150,17 @@ struct EvolveOptions {
 };
 
 void AddEvolveOptions(CLI::App& app, EvolveOptions& o);
+
+/// What an evolve run ended with.
+struct EvolveOutcome {
+  ga::GenerationRecord last;  ///< the last generation run (generation 0: the run was complete already)
+  double wall_s = 0;          ///< of this call
+};
+/// formica evolve but the closing lines: runs (or resumes) the evolution and writes its
+/// folder and manifest. `observer` (if given) is told of each generation in place of the
+/// terminal's progress line, and may stop the run (ga::EvolutionObserver::StopRequested).
+EvolveOutcome Evolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+                     ga::BatchEvaluator* mpi = nullptr, ga::EvolutionObserver* observer = nullptr);
 int RunEvolve(const EvolveOptions& o, const Registry& registry, const std::vector<std::string>& argv,
               ga::BatchEvaluator* mpi = nullptr);
 

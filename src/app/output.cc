@@ -124,6 +124,8 @@ void LockFolder(const fs::path& path, const std::string& out) {
 
 }  // namespace
 
+void ReleaseOutFolders() { Locks().clear(); }
+
 void PrepareOut(const std::string& out, OutKind kind, const std::string& subcommand) {
   if (out.empty()) Refuse(out, "an empty path");
   std::error_code ec;

@@ -36,4 +36,9 @@ enum class OutKind {
 /// refused (exit 2); a folder made here and still empty at exit is removed.
 void PrepareOut(const std::string& out, OutKind kind, const std::string& subcommand);
 
+/// Unlocks every folder PrepareOut locked (and removes those it made that are still
+/// empty), as the process's exit would: for a process that runs several commands in turn
+/// (the Python module), after each.
+void ReleaseOutFolders();
+
 }  // namespace formica::app

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
+#include <utility>
 
 #include "core/error.h"
 
@@ -13,8 +14,18 @@ namespace formica {
 
 namespace fs = std::filesystem;
 
+namespace {
+std::string& EmbeddedDataDir() {
+  static std::string dir;
+  return dir;
+}
+}  // namespace
+
+void SetEmbeddedDataDir(std::string dir) { EmbeddedDataDir() = std::move(dir); }
+
 std::string DataDir() {
   if (const char* env = std::getenv("FORMICA_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  if (!EmbeddedDataDir().empty()) return EmbeddedDataDir();
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) return "";

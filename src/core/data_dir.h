@@ -15,6 +15,11 @@ namespace formica {
 /// The data folder, or "" if there is none.
 std::string DataDir();
 
+/// Where a program that embeds formica found the data folder (the Python module: the
+/// `share/formica` above its own file), taken after `$FORMICA_DATA_DIR` and before the
+/// executable's (which is then python3's). Empty: none. Call it before any other thread runs.
+void SetEmbeddedDataDir(std::string dir);
+
 /// A world file argument: a file that exists, or anything with a '/' or ending in
 /// ".yaml", is a path and returned as it is; a bare name is a shipped world
 /// (DataDir()/worlds/NAME.yaml). An unknown name throws ConfigError(`option`, ...) with the

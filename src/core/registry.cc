@@ -150,6 +150,16 @@ std::string Registry::Origin(const ControllerPlugin* c) const {
 }
 std::string Registry::Origin(const LayoutPlugin* l) const { return OriginOf(layouts_, layout_origins_, l); }
 
+void Registry::SetOrigin(const ControllerPlugin* c, std::string origin) {
+  for (std::size_t i = 0; i < controllers_.size(); ++i) {
+    if (controllers_[i].get() == c) {
+      controller_origins_[i] = std::move(origin);
+      return;
+    }
+  }
+  FORMICA_THROW_UNLESS(false, "SetOrigin: not one of this registry's controllers");
+}
+
 void Registry::Merge(Registry&& other) {
   CheckMerge(engines_, engine_origins_, other.engines_, other.engine_origins_, "engine");
   CheckMerge(controllers_, controller_origins_, other.controllers_, other.controller_origins_, "controller");

@@ -49,6 +49,10 @@ class Registry {
   std::string Origin(const ControllerPlugin* controller) const;
   std::string Origin(const LayoutPlugin* layout) const;
 
+  /// Records a new origin for a registered controller (one whose code was replaced in
+  /// place: a Python class registered again); `c` must be one of this registry's.
+  void SetOrigin(const ControllerPlugin* c, std::string origin);
+
   /// The origin given to entries added from now on (the plug-in loader sets it
   /// while a library registers); kBuiltinOrigin at first.
   const std::string& origin() const { return origin_; }

@@ -272,6 +272,8 @@ EvaluationSeeds GenerationSeeds(std::uint64_t seed, int g, int team, int e) {
   return EvaluationSeeds{layout, behaviour};
 }
 
+std::string GenerationRow(const GenerationRecord& record, int evaluations) { return Row(record, evaluations); }
+
 GenerationRecord ParseGenerationRow(const std::string& line, std::size_t genes) {
   std::vector<double> v;
   std::istringstream ls(line);
@@ -409,6 +411,7 @@ GenerationRecord RunEvolution(const EvolutionOptions& o, const WorldSpec& world,
     if (observer) {
       const double left = (o.generations - g - 1) * static_cast<double>(tasks.size()) / std::max(rate, 1e-9);
       observer->OnGeneration(last, o.generations, rate, left);
+      if (observer->StopRequested()) break;
     }
   }
   if (first == o.generations) {

@@ -48,6 +48,9 @@ class EvolutionObserver {
   virtual ~EvolutionObserver() = default;
   virtual void OnGeneration(const GenerationRecord& record, int generations, double evaluations_per_s,
                             double seconds_left) = 0;
+  /// Asked after each OnGeneration: true ends the run there, its checkpoint written, as a
+  /// kill would (the run can be resumed); RunEvolution returns that generation's record.
+  virtual bool StopRequested() const { return false; }
 };
 
 /// The seeds of team `team`'s evaluation `e` in generation `g` (0-based): the
@@ -69,6 +72,9 @@ GenerationRecord RunEvolution(const EvolutionOptions& options, const WorldSpec& 
 /// Reads one data row of generations.csv back into its record (the inverse of
 /// how RunEvolution writes it); throws std::runtime_error if the row does not fit.
 GenerationRecord ParseGenerationRow(const std::string& line, std::size_t genes);
+
+/// One data row of generations.csv (with its line end), as RunEvolution writes it.
+std::string GenerationRow(const GenerationRecord& record, int evaluations);
 
 /// The CSV columns of generations.csv for a controller's parameters.
 std::string GenerationsHeader(const std::vector<ParameterSpec>& specs);

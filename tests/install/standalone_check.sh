@@ -16,7 +16,8 @@ trap 'rm -rf "$tmp"' EXIT
 fail() { echo "standalone_check: FAIL: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log" 2>&1 || { cat "$tmp/install.log" >&2; fail "cmake --install"; }
-for f in "$tmp/prefix/bin/formica" "$tmp/prefix"/lib*/libformica_core.so; do
+pymod=$(ls "$tmp/prefix"/lib/python3*/dist-packages/formica/_formica*.so 2>/dev/null || true)
+for f in "$tmp/prefix/bin/formica" "$tmp/prefix"/lib*/libformica_core.so $pymod; do
   if grep -a -q -F "$src" "$f"; then
     strings "$f" | grep -F "$src" | head -5 >&2
     fail "$f names the source tree ($src)"
@@ -63,10 +64,18 @@ set +e
 code=$?
 set -e
 [[ $code == 2 ]] && grep -q "iant-grid" unknown.log || { cat unknown.log >&2; fail "an unknown world name"; }
+# The Python module (docs/python.md), installed beside the rest: the same numbers as the CLI.
+if [[ -n $PYMOD ]]; then
+  export PYTHONPATH=$(dirname "$(dirname "$PYMOD")")
+  py=$(/usr/bin/python3 -c "import formica; print(repr(formica.evaluate('paper-grid', 'example', replicates=4, seed=1).mean))") ||
+    fail "import formica from the installed package"
+  cli=$("$F" evaluate --world paper-grid --params example --replicates 4 --seed 1 --format json | /usr/bin/python3 -c "import json, sys; print(repr(json.load(sys.stdin)['mean']))")
+  [[ $py == "$cli" ]] || fail "the installed Python module's mean ($py) is not the CLI's ($cli)"
+fi
 echo "standalone_check: the tour ran from $WORK/elsewhere with the installed formica"
 INNER
 
-export PREFIX=$tmp/prefix WORK=$tmp
+export PREFIX=$tmp/prefix WORK=$tmp PYMOD=$pymod
 if unshare -rm true 2>/dev/null; then
   unshare -rm bash -c "mount -t tmpfs tmpfs '$src' && [ -z \"\$(ls -A '$src')\" ] && bash '$tmp/inner.sh'" ||
     fail "the tour with the source tree hidden"

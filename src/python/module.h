@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// The Python module's parts (src/python): the registry every call uses, and the
+/// functions that bind each group of calls.
+
+#include <streambuf>
+
+#include <pybind11/pybind11.h>
+
+#include "core/registry.h"
+
+namespace formica::python {
+
+namespace py = pybind11;
+
+/// The module's registry: the built-ins, the plug-in libraries loaded (load_plugin) and
+/// the Python controllers registered (register_controller). It lives as long as the
+/// process (worlds loaded with it point into it).
+Registry& TheRegistry();
+
+/// formica.controllers(), engines(), layouts(), world_keys(), load_plugin(), register_controller().
+void BindRegistry(py::module_& m);
+
+/// load_world(), evaluate(), evolve(), compare(), run_trace(), read_trace().
+void BindRun(py::module_& m);
+
+/// While it lives, formica's own stdout (app::Out(), where the CLI prints its summaries)
+/// is silenced; when it ends, the --out folders the call locked are unlocked again (the CLI
+/// holds them until it exits, a Python session only for the call).
+class QuietCall {
+ public:
+  QuietCall();
+  ~QuietCall();
+  QuietCall(const QuietCall&) = delete;
+  QuietCall& operator=(const QuietCall&) = delete;
+
+ private:
+  std::streambuf* saved_;
+};
+
+}  // namespace formica::python
