@@ -232,6 +232,14 @@ class CallbackObserver final : public ga::EvolutionObserver {
 void BindRun(py::module_& m) {
   m.def("_world_info", &WorldInfo, py::arg("path"), py::arg("sets"));
   m.def("_evaluate", &Evaluate);
+  m.def("_load_params", [](const std::string& world, const std::vector<std::string>& sets, const std::string& params) {
+    const WorldSpec w = LoadWorld(ResolveWorldArgument(world, "world"), sets);
+    const std::vector<ParameterSpec>& specs = w.controller->parameters();
+    const Genome g = LoadGenomeFile(ResolveParamsArgument(params, "params"), specs, w.controller_id, &TheRegistry(), w.file);
+    py::dict d;
+    for (std::size_t i = 0; i < specs.size(); ++i) d[py::str(specs[i].name)] = g.values[i];
+    return d;
+  }, py::arg("world"), py::arg("sets"), py::arg("params"));
   m.def("_read_trace", [](const std::string& dir) {
     const app::TraceColumns t = app::ReadTraceFolder(dir);
     py::dict d;

@@ -55,14 +55,14 @@ def test_the_mean_is_the_one_the_cli_prints(cli):
 
 def test_a_dict_of_parameters_runs_what_the_file_runs():
     from_file = formica.evaluate(GRID, PARAMS, replicates=5, seed=3)
-    values = {}
-    for line in open(PARAMS):
-        line = line.split("#")[0].strip()
-        if ":" in line and not line.startswith("controller"):
-            k, v = line.split(":")
-            values[k.strip()] = float(v)
+    values = formica.load_params("paper-evolved", GRID)
+    assert list(values) == formica.load_world(GRID).parameters
     from_dict = formica.evaluate(GRID, values, replicates=5, seed=3)
     assert list(from_dict.collected) == list(from_file.collected)
+    from_list = formica.evaluate(GRID, list(values.values()), replicates=5, seed=3)
+    assert list(from_list.collected) == list(from_file.collected)
+    with pytest.raises(formica.ConfigError, match="formica.random_walk"):
+        formica.load_params("random-walk", GRID)
 
 
 def test_threads_do_not_change_results():
@@ -113,12 +113,7 @@ def test_bad_parameters_raise_naming_them(params, message):
 
 
 def test_nan_and_wrong_types_raise():
-    good = {}
-    for line in open(PARAMS):
-        line = line.split("#")[0].strip()
-        if ":" in line and not line.startswith("controller"):
-            k, v = line.split(":")
-            good[k.strip()] = float(v)
+    good = formica.load_params(PARAMS, GRID)
     name = next(iter(good))
     with pytest.raises(formica.ConfigError, match=name + ": must be finite and >= 0 \\(got nan\\)"):
         formica.evaluate(GRID, {**good, name: math.nan}, replicates=1)

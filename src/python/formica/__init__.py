@@ -22,7 +22,7 @@ from ._formica import (ConfigError, Context, EvaluationsFailed, NestVisit, Obser
                        controllers, engines, layouts, libraries, load_plugin, world_keys)
 
 __all__ = [
-    "ConfigError", "EvaluationsFailed", "Table", "World", "load_world", "evaluate", "Evaluation", "evolve",
+    "ConfigError", "EvaluationsFailed", "Table", "World", "load_world", "load_params", "evaluate", "Evaluation", "evolve",
     "Evolution", "compare", "Comparison", "read_trace", "Trace", "Controller", "Parameter", "Trip", "SearchAction",
     "register_controller", "controllers", "engines", "layouts", "world_keys", "libraries", "load_plugin", "Rng",
     "Observation", "NestVisit", "Context", "data_dir", "__version__",
@@ -220,6 +220,14 @@ def load_world(path, set=None):
     file, sets = _world_args(_path("world", path), set)
     info = _formica._world_info(file, sets)
     return World(info["file"], sets, info)
+
+
+def load_params(path, world, set=None):
+    """Reads a parameter file (a path or a shipped name such as "paper-evolved") for the
+    controller of ``world``, checked as evaluate checks it; returns {name: value} in the
+    controller's order. A file for another controller raises ConfigError naming both."""
+    file, sets = _world_args(world, set)
+    return _formica._load_params(file, sets, _path("params", path))
 
 
 # ---------------------------------------------------------------------------
