@@ -187,8 +187,17 @@ EvaluateRun RunEvaluation(const EvaluateOptions& o, const Registry& registry, co
     extra[mpi ? "mpi_ranks" : "threads"] = evaluator.parallelism();
     extra["overrides"] = o.sets;
     extra["wall_s"] = run.wall_s;
-    const nlohmann::json manifest =
-        MakeManifest(argv, o.seed, {{"world", o.world}, {"params", o.params}}, extra);
+    std::vector<ManifestInput> inputs{{"world", o.world}};
+    if (o.genome) {
+      // Given by the embedding program, not read from a file: the values themselves.
+      nlohmann::json values = nlohmann::json::object();
+      const std::vector<ParameterSpec>& specs = world.controller->parameters();
+      for (std::size_t i = 0; i < specs.size(); ++i) values[specs[i].name] = genome.values[i];
+      extra["params"] = values;
+    } else {
+      inputs.push_back({"params", o.params});
+    }
+    const nlohmann::json manifest = MakeManifest(argv, o.seed, inputs, extra);
     WriteFileAtomic(o.out + "/manifest.json", manifest.dump(2) + "\n");
   }
   // Traces: each traced replicate run again, recorded; its result must be the batch's.

@@ -124,7 +124,11 @@ void LockFolder(const fs::path& path, const std::string& out) {
 
 }  // namespace
 
-void ReleaseOutFolders() { Locks().clear(); }
+std::size_t LockedOutFolders() { return Locks().size(); }
+
+void ReleaseOutFolders(std::size_t keep) {
+  while (Locks().size() > keep) Locks().pop_back();
+}
 
 void PrepareOut(const std::string& out, OutKind kind, const std::string& subcommand) {
   if (out.empty()) Refuse(out, "an empty path");

@@ -2,6 +2,7 @@
 /// @file
 /// `--out` of every command, checked before any work (docs/errors.md).
 
+#include <cstddef>
 #include <ostream>
 #include <string>
 
@@ -36,9 +37,13 @@ enum class OutKind {
 /// refused (exit 2); a folder made here and still empty at exit is removed.
 void PrepareOut(const std::string& out, OutKind kind, const std::string& subcommand);
 
-/// Unlocks every folder PrepareOut locked (and removes those it made that are still
-/// empty), as the process's exit would: for a process that runs several commands in turn
-/// (the Python module), after each.
-void ReleaseOutFolders();
+/// How many folders PrepareOut holds locked now.
+std::size_t LockedOutFolders();
+
+/// Unlocks the folders PrepareOut locked after the first `keep` (and removes those it made
+/// that are still empty), as the process's exit would: for a process that runs several
+/// commands in turn (the Python module), after each, keeping those of a command still
+/// running around it.
+void ReleaseOutFolders(std::size_t keep = 0);
 
 }  // namespace formica::app

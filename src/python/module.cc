@@ -32,12 +32,19 @@ std::ostringstream& Discard() {
 }
 }  // namespace
 
-QuietCall::QuietCall() : saved_(app::Out().rdbuf(Discard().rdbuf())) {}
+QuietCall::QuietCall() {
+  if (InDecision()) {
+    throw std::runtime_error("a formica function was called from inside a Python controller's decision; "
+                             "call it before or after the evaluation");
+  }
+  saved_ = app::Out().rdbuf(Discard().rdbuf());
+  locked_ = app::LockedOutFolders();
+}
 
 QuietCall::~QuietCall() {
   app::Out().rdbuf(saved_);
   Discard().str("");
-  app::ReleaseOutFolders();
+  app::ReleaseOutFolders(locked_);
 }
 
 namespace {
@@ -131,6 +138,7 @@ PYBIND11_MODULE(_formica, m) {
       failed(e.what());
     }
   });
+  m.def("_in_decision", &InDecision, "True while this thread runs a Python controller's decision");
   m.attr("__version__") = FormicaVersion();
   m.attr("data_dir") = DataDir();
   BindTypes(m);

@@ -24,9 +24,12 @@ void BindRegistry(py::module_& m);
 /// load_world(), evaluate(), evolve(), compare(), run_trace(), read_trace().
 void BindRun(py::module_& m);
 
+/// One call of a formica function from Python. Made with the GIL held; it refuses a call
+/// from inside a Python controller's decision (its evaluation holds the engines' state).
 /// While it lives, formica's own stdout (app::Out(), where the CLI prints its summaries)
 /// is silenced; when it ends, the --out folders the call locked are unlocked again (the CLI
-/// holds them until it exits, a Python session only for the call).
+/// holds them until it exits, a Python session only for the call). Calls from several
+/// Python threads are run one at a time by the package (formica/__init__.py).
 class QuietCall {
  public:
   QuietCall();
@@ -36,6 +39,7 @@ class QuietCall {
 
  private:
   std::streambuf* saved_;
+  std::size_t locked_;
 };
 
 }  // namespace formica::python

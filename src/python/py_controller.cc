@@ -37,7 +37,20 @@ py::object Attr(py::handle r, const char* name, const std::string& where, const 
   return r.attr(name);
 }
 
+thread_local int decision_depth = 0;
+
+// Marks this thread as running a controller's Python code while it lives (with the GIL held).
+struct InPython {
+  py::gil_scoped_acquire gil;
+  InPython() { ++decision_depth; }
+  ~InPython() { --decision_depth; }
+  InPython(const InPython&) = delete;
+  InPython& operator=(const InPython&) = delete;
+};
+
 }  // namespace
+
+bool InDecision() { return decision_depth > 0; }
 
 Rng PyContext::MakeRng(int robot) const {
   if (robot < 0 || robot >= team.robots) {
@@ -86,7 +99,7 @@ class PyTeam final : public TeamController {
     return Call("at_nest", robot, obs, [&](const std::string& w) { return ToTrip(self_.attr("at_nest")(robot, obs, visit), robot, w, "at_nest"); });
   }
   void AppendMetrics(Metrics& metrics) const override {
-    py::gil_scoped_acquire gil;
+    InPython in;
     const std::string where = "controller '" + id_ + "': metrics(): ";
     try {
       const py::object r = self_.attr("metrics")();
@@ -102,7 +115,7 @@ class PyTeam final : public TeamController {
     }
   }
   std::string TraceState(int robot) const override {
-    py::gil_scoped_acquire gil;
+    InPython in;
     try {
       const py::object r = self_.attr("trace_state")(robot);
       if (r.is_none()) return {};
@@ -118,7 +131,7 @@ class PyTeam final : public TeamController {
   // and the method.
   template <typename F>
   std::invoke_result_t<F&, const std::string&> Call(const char* method, int robot, const Observation& obs, F&& f) const {
-    py::gil_scoped_acquire gil;
+    InPython in;
     const std::string where = "robot " + std::to_string(robot) + " at t = " + FormatDouble(obs.time_s) + " s: ";
     try {
       return f(where);
@@ -265,7 +278,7 @@ void PyControllerPlugin::Replace(PyControllerPlugin&& other) {
 }
 
 std::unique_ptr<TeamController> PyControllerPlugin::MakeTeam(const Genome& genome, const TeamContext& context) const {
-  py::gil_scoped_acquire gil;
+  InPython in;
   try {
     py::dict params;
     for (std::size_t i = 0; i < parameters_.size(); ++i) params[py::str(parameters_[i].name)] = genome.values.at(i);

@@ -24,6 +24,10 @@ namespace formica::python {
 
 namespace py = pybind11;
 
+/// True on a thread that is running a Python controller's code now (a decision, its
+/// constructor, its metrics).
+bool InDecision();
+
 /// What a Python controller's instance is made with besides its parameters.
 struct PyContext {
   TeamContext team;

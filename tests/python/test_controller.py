@@ -148,3 +148,19 @@ def test_registration_is_checked():
 
     with pytest.raises(formica.ConfigError, match="formica.cpfa"):
         formica.register_controller(Clash)
+
+
+def test_a_formica_call_from_inside_a_decision_is_refused():
+    def search_step(self, robot, obs):
+        formica.load_world(GRID)
+
+    message = failure_of(faulty("Nested", search_step=search_step))
+    assert "formica.load_world was called from inside a Python controller's decision" in message
+
+
+def test_calls_from_several_python_threads_wait_for_each_other():
+    import concurrent.futures
+    alone = [list(run("test.py_random_walk", replicates=3, seed=s).collected) for s in (1, 2, 3)]
+    with concurrent.futures.ThreadPoolExecutor(3) as pool:
+        together = list(pool.map(lambda s: list(run("test.py_random_walk", replicates=3, seed=s).collected), (1, 2, 3)))
+    assert together == alone

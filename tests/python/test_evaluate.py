@@ -53,12 +53,14 @@ def test_the_mean_is_the_one_the_cli_prints(cli):
     assert r.mean == json.loads(out)["mean"]
 
 
-def test_a_dict_of_parameters_runs_what_the_file_runs():
+def test_a_dict_of_parameters_runs_what_the_file_runs(tmp_path):
     from_file = formica.evaluate(GRID, PARAMS, replicates=5, seed=3)
     values = formica.load_params("paper-evolved", GRID)
     assert list(values) == formica.load_world(GRID).parameters
-    from_dict = formica.evaluate(GRID, values, replicates=5, seed=3)
+    from_dict = formica.evaluate(GRID, values, replicates=5, seed=3, out=tmp_path / "d")
     assert list(from_dict.collected) == list(from_file.collected)
+    manifest = json.load(open(tmp_path / "d" / "manifest.json"))
+    assert manifest["params"] == values  # the values themselves: no file to hash
     from_list = formica.evaluate(GRID, list(values.values()), replicates=5, seed=3)
     assert list(from_list.collected) == list(from_file.collected)
     with pytest.raises(formica.ConfigError, match="formica.random_walk"):

@@ -74,3 +74,20 @@ def test_compare_writes_the_cli_s_results(cli, tmp_path):
     assert len(c.results) == 12
     assert len(c.paired_params) == 1
     assert c.summary["mean"][0] == pytest.approx(c.results["collected"][:6].mean(), rel=0, abs=1e-9)
+
+
+def test_a_call_inside_the_callback_keeps_the_run_s_folder_locked(cli, tmp_path):
+    seen = []
+
+    def evaluate_best(g):
+        r = formica.evaluate(GRID, g["best_genome"], replicates=2, seed=99, out=tmp_path / ("inner%d" % g["generation"]))
+        # The evolve run still holds its folder: another formica is refused it.
+        code, _, err = cli("evolve", "--world", GRID, "--generations", 1, "--out", tmp_path / "outer", "--resume")
+        seen.append((r.mean, code, err))
+
+    formica.evolve(GRID, tmp_path / "outer", callback=evaluate_best, **SMALL)
+    assert len(seen) == 3
+    for mean, code, err in seen:
+        assert mean > 0
+        assert code == 2 and "another formica run is writing in this folder" in err
+    assert (tmp_path / "inner3" / "evaluations.csv").exists()

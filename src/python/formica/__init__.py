@@ -9,17 +9,42 @@ same seed gives the same numbers, bit for bit. Tutorial: docs/python.md.
 """
 
 import csv
+import functools
 import json
 import math
 import numbers
 import os
 import tempfile
+import threading
 
 import numpy as np
 
 from . import _formica
-from ._formica import (ConfigError, Context, EvaluationsFailed, NestVisit, Observation, Rng, __version__,
-                       controllers, engines, layouts, libraries, load_plugin, world_keys)
+from ._formica import ConfigError, Context, EvaluationsFailed, NestVisit, Observation, Rng, __version__
+
+# One formica call at a time: calls from several Python threads wait for each other (each call
+# runs its evaluations on its own threads). A call from inside a Python controller's decision is
+# refused: the evaluation it would wait for is the one running it.
+_calls = threading.RLock()
+
+
+def _exclusive(fn):
+    @functools.wraps(fn)
+    def call(*args, **kwargs):
+        if _formica._in_decision():
+            raise RuntimeError("formica.%s was called from inside a Python controller's decision; "
+                               "call it before or after the evaluation" % fn.__name__)
+        with _calls:
+            return fn(*args, **kwargs)
+    return call
+
+
+controllers = _exclusive(_formica.controllers)
+engines = _exclusive(_formica.engines)
+layouts = _exclusive(_formica.layouts)
+world_keys = _exclusive(_formica.world_keys)
+libraries = _exclusive(_formica.libraries)
+load_plugin = _exclusive(_formica.load_plugin)
 
 __all__ = [
     "ConfigError", "EvaluationsFailed", "Table", "World", "load_world", "load_params", "evaluate", "Evaluation", "evolve",
@@ -213,6 +238,7 @@ class World:
             self.file, i["engine"], i["controller"], i["robots"], i["resources"], i["duration_s"])
 
 
+@_exclusive
 def load_world(path, set=None):
     """Loads and checks a world file (a path, or a shipped world's name such as "iant"), with
     ``set`` overrides ({"errors.detection_miss_rate": 0.4}). Bad input raises ConfigError
@@ -222,6 +248,7 @@ def load_world(path, set=None):
     return World(info["file"], sets, info)
 
 
+@_exclusive
 def load_params(path, world, set=None):
     """Reads a parameter file (a path or a shipped name such as "paper-evolved") for the
     controller of ``world``, checked as evaluate checks it; returns {name: value} in the
@@ -255,6 +282,7 @@ class Evaluation(Table):
         return float(ok.mean()) if len(ok) else math.nan
 
 
+@_exclusive
 def evaluate(world, params, replicates=30, seed=1, threads=0, first_replicate=0, set=None, max_failed=0.0, out=None,
              trace=None, trace_replicates=None):
     """``formica evaluate``: one parameter set on ``replicates`` layouts.
@@ -327,6 +355,7 @@ def _genome_file(path):
     return values
 
 
+@_exclusive
 def evolve(world, out, population=100, generations=100, evaluations=8, optimizer="ga", seed=1, threads=0, set=None,
            crossover_rate=0.10, mutation_rate=0.10, mutation_sd=0.05, sigma0=0.3, initial=None, resume=False,
            max_failed=0.0, callback=None):
@@ -384,6 +413,7 @@ class Comparison:
         return "Comparison(%r: %d rows of results)" % (self.out, len(self.results))
 
 
+@_exclusive
 def compare(params, worlds, replicates=30, seed=1, threads=0, set=None, out=None, figures=False, max_failed=0.0):
     """``formica compare``: parameter sets in worlds on paired layouts. params and worlds are
     lists of paths or shipped names (a single one may be given bare). out: the folder for its
@@ -436,6 +466,7 @@ class Trace:
             self.robots, len(self.samples) // max(self.robots, 1), len(self.events), len(self.tags))
 
 
+@_exclusive
 def read_trace(path):
     """Reads a trace folder (one replicate-K folder of evaluate's trace=) into a Trace."""
     return Trace(_formica._read_trace(_path("trace", path)))
@@ -546,6 +577,7 @@ class Controller:
         return ""
 
 
+@_exclusive
 def register_controller(cls):
     """Registers a Controller subclass under its ``id`` (usable as a class decorator).
     Registering a class again under the same id replaces it, if its parameters are the same."""
