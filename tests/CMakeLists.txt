@@ -134,7 +134,7 @@ endif()
 include(${FORMICA_BUILD_PACKAGE_DIR}/formicaPlugin.cmake)
 set(FORMICA_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/plugin_loading)
 set(FORMICA_TEST_PLUGINS)
-foreach(variant good no_entry api_next duplicate_id throws empty_name duplicate_param nonfinite_range bad_setting eval_throws crash
+foreach(variant good no_entry api_next duplicate_id throws empty_name duplicate_param nonfinite_range bad_setting eval_throws crash crash_libc crash_raise
         throws_int null_team nan_target bad_layout prints locale no_params)
   string(TOUPPER ${variant} VARIANT)
   formica_add_plugin(formica_test_plugin_${variant} plugin_loading/test_plugin.cc)

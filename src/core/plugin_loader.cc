@@ -1,7 +1,9 @@
 #include "core/plugin_loader.h"
 
 #include <dlfcn.h>
+#include <link.h>
 #include <signal.h>
+#include <ucontext.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -81,10 +83,20 @@ const PluginEntry& OpenEntry(const std::string& path, const std::string& canonic
   return *entry;
 }
 
-// --- the crash report (async-signal-safe: a fixed buffer, write(2), raise) ---
+// --- the crash report (async-signal-safe: fixed buffers, write(2), raise) ---
 constexpr std::size_t kCrashTextMax = 8192;
 char g_crash_paths[kCrashTextMax];  // the loaded paths, ", "-separated, NUL-terminated
 volatile sig_atomic_t g_crash_paths_ready = 0;
+
+// Where each loaded plug-in's machine code lies (its executable PT_LOAD segments), so that
+// a fault is blamed on the plug-in whose instruction faulted, and on none otherwise.
+struct CodeRange {
+  std::uintptr_t lo = 0, hi = 0;     // [lo, hi)
+  std::size_t name_at = 0, name_n = 0;  // its path in g_crash_paths
+};
+constexpr std::size_t kCodeRangesMax = 256;
+CodeRange g_code[kCodeRangesMax];
+volatile sig_atomic_t g_code_n = 0;
 
 void WriteAll(const char* s, std::size_t n) {
   while (n > 0) {
@@ -96,7 +108,20 @@ void WriteAll(const char* s, std::size_t n) {
 }
 void WriteText(const char* s) { WriteAll(s, std::strlen(s)); }
 
-void CrashHandler(int sig) {
+// The faulting instruction's address, where this machine's context is known.
+std::uintptr_t FaultingInstruction(void* context) {
+  const auto* uc = static_cast<const ucontext_t*>(context);
+  if (uc == nullptr) return 0;
+#if defined(__x86_64__)
+  return static_cast<std::uintptr_t>(uc->uc_mcontext.gregs[REG_RIP]);
+#elif defined(__aarch64__)
+  return static_cast<std::uintptr_t>(uc->uc_mcontext.pc);
+#else
+  return 0;
+#endif
+}
+
+void CrashHandler(int sig, siginfo_t* info, void* context) {
   char num[16];
   int k = 0;
   char rev[16];
@@ -109,11 +134,53 @@ void CrashHandler(int sig) {
   num[k] = '\0';
   WriteText("formica: crashed (signal ");
   WriteText(num);
-  WriteText("); plug-ins loaded: ");
-  if (g_crash_paths_ready) WriteText(g_crash_paths);
-  WriteText(" \xe2\x80\x94 a crash inside a plug-in's code is the plug-in's\n");
+  // A signal sent (kill, raise) has no faulting instruction; a fault has one.
+  const bool sent = info != nullptr && info->si_code <= 0;
+  const std::uintptr_t pc = sent ? 0 : FaultingInstruction(context);
+  const CodeRange* in = nullptr;
+  for (sig_atomic_t i = 0; pc != 0 && i < g_code_n; ++i) {
+    if (pc >= g_code[i].lo && pc < g_code[i].hi) in = &g_code[i];
+  }
+  if (in != nullptr) {
+    WriteText(") in the code of the plug-in ");
+    WriteAll(g_crash_paths + in->name_at, in->name_n);
+    WriteText("\n");
+  } else if (pc != 0) {
+    WriteText(") outside every plug-in's own code (in formica or a library it uses, perhaps called from a plug-in); "
+              "plug-ins loaded: ");
+    if (g_crash_paths_ready) WriteText(g_crash_paths);
+    WriteText("\n");
+  } else {
+    WriteText(sent ? ", sent by kill or raise" : "");
+    WriteText("); plug-ins loaded: ");
+    if (g_crash_paths_ready) WriteText(g_crash_paths);
+    WriteText(" \xe2\x80\x94 a crash inside a plug-in's code is the plug-in's\n");
+  }
   // SA_RESETHAND restored the default action; SA_NODEFER lets it act now.
   raise(sig);
+}
+
+// Records the executable segments of each loaded object whose canonical path is `path`.
+struct RangeSearch {
+  std::string path;
+  std::size_t name_at, name_n;
+};
+int AddRanges(struct dl_phdr_info* info, std::size_t, void* data) {
+  const auto* want = static_cast<const RangeSearch*>(data);
+  if (info->dlpi_name == nullptr || info->dlpi_name[0] == '\0') return 0;
+  std::error_code ec;
+  if (fs::weakly_canonical(info->dlpi_name, ec).string() != want->path) return 0;
+  for (int i = 0; i < info->dlpi_phnum && g_code_n < static_cast<sig_atomic_t>(kCodeRangesMax); ++i) {
+    const ElfW(Phdr)& ph = info->dlpi_phdr[i];
+    if (ph.p_type != PT_LOAD || (ph.p_flags & PF_X) == 0) continue;
+    CodeRange& r = g_code[g_code_n];
+    r.lo = info->dlpi_addr + ph.p_vaddr;
+    r.hi = r.lo + ph.p_memsz;
+    r.name_at = want->name_at;
+    r.name_n = want->name_n;
+    g_code_n = g_code_n + 1;
+  }
+  return 0;
 }
 
 }  // namespace
@@ -193,18 +260,25 @@ std::vector<PluginReference> PluginReferencesOfFile(const std::string& file) { r
 
 void InstallPluginCrashReport(const Registry& registry) {
   if (registry.plugins().empty()) return;
-  std::string text;
-  for (const LoadedPlugin& p : registry.plugins()) text += (text.empty() ? "" : ", ") + p.path;
   g_crash_paths_ready = 0;
+  g_code_n = 0;
+  std::string text;
+  std::vector<RangeSearch> searches;
+  for (const LoadedPlugin& p : registry.plugins()) {
+    if (!text.empty()) text += ", ";
+    if (text.size() + p.path.size() < kCrashTextMax) searches.push_back({p.path, text.size(), p.path.size()});
+    text += p.path;
+  }
   const std::size_t n = std::min(text.size(), kCrashTextMax - 1);
   std::memcpy(g_crash_paths, text.data(), n);
   g_crash_paths[n] = '\0';
   g_crash_paths_ready = 1;
+  for (RangeSearch& r : searches) dl_iterate_phdr(AddRanges, &r);
   struct sigaction sa;
   std::memset(&sa, 0, sizeof sa);
-  sa.sa_handler = CrashHandler;
+  sa.sa_sigaction = CrashHandler;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+  sa.sa_flags = SA_SIGINFO | SA_RESETHAND | SA_NODEFER;
   for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) sigaction(sig, &sa, nullptr);
 }
 

@@ -46,11 +46,13 @@ std::string ResolvePluginEntry(const std::string& entry, const std::string& worl
 /// lexically normal absolute path when the file does not exist.
 std::string CanonicalPluginPath(const std::string& path);
 
-/// Makes a crash (SIGSEGV, SIGBUS, SIGFPE, SIGILL) write "formica: crashed
-/// (signal N); plug-ins loaded: PATHS — a crash inside a plug-in's code is the
-/// plug-in's" to stderr before the default action (core dump, the signal's exit
-/// status). Does nothing when `registry` has no plug-in loaded; call again after
-/// loading more. Process-wide: for programs, not for libraries.
+/// Makes a crash (SIGSEGV, SIGBUS, SIGFPE, SIGILL) write a line to stderr before the
+/// default action (core dump, the signal's exit status) that blames the plug-in whose own
+/// machine code holds the faulting instruction ("formica: crashed (signal N) in the code
+/// of the plug-in PATH"), or says that it is outside every plug-in's code, naming those
+/// loaded; a signal sent by kill or raise (no faulting instruction) names them only. Does
+/// nothing when `registry` has no plug-in loaded; call again after loading more.
+/// Process-wide: for programs, not for libraries.
 void InstallPluginCrashReport(const Registry& registry);
 
 }  // namespace formica

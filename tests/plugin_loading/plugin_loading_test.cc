@@ -334,20 +334,33 @@ TEST(PluginLoadingTest, ResumeRefusesAnotherBuildOfThePlugin) {
   EXPECT_EQ(Slurp(dir / "evo" / "generations.csv"), generations);
 }
 
-// Tests that a crash inside a plug-in's code says that plug-ins were loaded, names
-// them, and still ends the process with the signal.
-TEST(PluginLoadingTest, CrashNamesThePlugins) {
+// Tests that a crash is blamed on the plug-in whose own code faulted, and on none when
+// the faulting instruction lies elsewhere (the C library, called by a plug-in) or when the
+// signal was raised (no faulting instruction): then the line names the plug-ins loaded.
+// Each still ends the process with the signal.
+TEST(PluginLoadingTest, CrashIsBlamedOnlyWhereTheFaultingCodeIs) {
   const fs::path dir = Scratch("plugin_loading");
   const fs::path world = Write(dir, "world.yaml", World("test.crash"));
   const fs::path params = Write(dir, "params.yaml", "turn: 0.3\n");
-  const pid_t pid = formica::testing::Spawn({FORMICA_BIN, "evaluate", "--world", world.string(), "--params",
-                                             params.string(), "--replicates", "1", "--threads", "1", "--plugin",
-                                             Lib("crash")},
-                                            dir);
-  EXPECT_EQ(formica::testing::ExitCode(pid), 128 + SIGSEGV);
-  const std::string err = Slurp(dir / "stderr.txt");
-  EXPECT_NE(err.find("formica: crashed (signal " + std::to_string(SIGSEGV) + "); plug-ins loaded: " +
-                     Canonical(Lib("crash")) + " \u2014 a crash inside a plug-in's code is the plug-in's\n"),
+  auto crash = [&](const std::string& variant) {
+    const pid_t pid = formica::testing::Spawn({FORMICA_BIN, "evaluate", "--world", world.string(), "--params",
+                                               params.string(), "--replicates", "1", "--threads", "1", "--plugin",
+                                               Lib(variant)},
+                                              dir);
+    EXPECT_EQ(formica::testing::ExitCode(pid), 128 + SIGSEGV) << variant;
+    return Slurp(dir / "stderr.txt");
+  };
+  const std::string head = "formica: crashed (signal " + std::to_string(SIGSEGV) + ")";
+  std::string err = crash("crash");
+  EXPECT_NE(err.find(head + " in the code of the plug-in " + Canonical(Lib("crash")) + "\n"), std::string::npos) << err;
+  err = crash("crash_libc");
+  EXPECT_NE(err.find(head + " outside every plug-in's own code (in formica or a library it uses, perhaps called "
+                            "from a plug-in); plug-ins loaded: " + Canonical(Lib("crash_libc")) + "\n"),
+            std::string::npos)
+      << err;
+  err = crash("crash_raise");
+  EXPECT_NE(err.find("formica: crashed (signal " + std::to_string(SIGSEGV) + ", sent by kill or raise); plug-ins loaded: " +
+                     Canonical(Lib("crash_raise")) + " \u2014 a crash inside a plug-in's code is the plug-in's\n"),
             std::string::npos)
       << err;
 }

@@ -8,7 +8,9 @@
 //   EMPTY_NAME, DUPLICATE_PARAM, NONFINITE_RANGE   invalid parameter declarations
 //   BAD_SETTING      an invalid setting declaration (a default outside its range)
 //   EVAL_THROWS      a controller that throws during an evaluation
-//   CRASH            a controller that crashes (SIGSEGV) during an evaluation
+//   CRASH            a controller that crashes (SIGSEGV) in its own code during an evaluation
+//   CRASH_LIBC       a controller that makes the C library fault (memset on a null pointer)
+//   CRASH_RAISE      a controller that raises SIGSEGV itself (no faulting instruction)
 //   THROWS_INT       a controller that throws something not a std::exception (an int)
 //   NULL_TEAM        a controller whose MakeTeam returns null
 //   NAN_TARGET       a controller that sends its robots to (NaN, NaN)
@@ -27,6 +29,7 @@
 #include <iostream>
 #include <locale>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -49,7 +52,7 @@ constexpr const char* kId = "test.throws_int";
 constexpr const char* kId = "test.null_team";
 #elif defined(FORMICA_TEST_PLUGIN_NAN_TARGET)
 constexpr const char* kId = "test.nan_target";
-#elif defined(FORMICA_TEST_PLUGIN_CRASH)
+#elif defined(FORMICA_TEST_PLUGIN_CRASH) || defined(FORMICA_TEST_PLUGIN_CRASH_LIBC) || defined(FORMICA_TEST_PLUGIN_CRASH_RAISE)
 constexpr const char* kId = "test.crash";
 #elif defined(FORMICA_TEST_PLUGIN_DUPLICATE_ID)
 constexpr const char* kId = "formica.cpfa";
@@ -69,6 +72,15 @@ class StraightTeam final : public TeamController {
 #if defined(FORMICA_TEST_PLUGIN_EVAL_THROWS)
     throw std::runtime_error("the test controller's search step failed");
 #elif defined(FORMICA_TEST_PLUGIN_CRASH)
+    // A null pointer the compiler cannot see (an unset variable's value) written here.
+    *reinterpret_cast<volatile int*>(std::getenv("FORMICA_TEST_NO_SUCH_VARIABLE")) = 1;
+#elif defined(FORMICA_TEST_PLUGIN_CRASH_LIBC)
+    {
+      // Through a volatile pointer, so that the compiler cannot inline the call into this code.
+      void* (*volatile set)(void*, int, std::size_t) = &std::memset;
+      set(std::getenv("FORMICA_TEST_NO_SUCH_VARIABLE"), 0, 4096);
+    }
+#elif defined(FORMICA_TEST_PLUGIN_CRASH_RAISE)
     std::raise(SIGSEGV);
 #elif defined(FORMICA_TEST_PLUGIN_THROWS_INT)
     throw 42;
