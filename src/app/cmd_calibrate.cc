@@ -34,6 +34,7 @@
 #include "app/emergent.h"
 #include "app/output.h"
 #include "core/io.h"
+#include "core/plugin_loader.h"
 #include "core/world_spec.h"
 #include "experiments/calibration.h"
 #include "ga/evaluator.h"
@@ -83,6 +84,43 @@ void AddCalibrateOptions(CLI::App& app, CalibrateOptions& o) {
 }
 
 namespace {
+
+namespace fs = std::filesystem;
+
+// The grid world's `plugins:` entries made to name the same libraries from the calibrated
+// world's folder (a relative entry is relative to the file that holds it).
+void MovePluginEntries(YAML::Node& root, const std::string& from_file, const std::string& to_file) {
+  if (!root["plugins"] || !root["plugins"].IsSequence()) return;
+  const fs::path to_dir = fs::absolute(to_file).parent_path();
+  YAML::Node moved(YAML::NodeType::Sequence);
+  for (const YAML::Node& e : root["plugins"]) {
+    const std::string entry = e.as<std::string>();
+    if (fs::path(entry).is_absolute()) {
+      moved.push_back(entry);
+      continue;
+    }
+    const fs::path lib = fs::absolute(ResolvePluginEntry(entry, from_file)).lexically_normal();
+    moved.push_back(lib.lexically_relative(to_dir).string());
+  }
+  root["plugins"] = moved;
+}
+
+// Writes the calibrated world only once it loads as a world: into a file beside `path`,
+// loaded there (its relative paths mean there what they mean at `path`), then renamed; a
+// world that does not load leaves nothing behind.
+void WriteCalibratedWorld(const std::string& path, const std::string& text, const Registry& registry) {
+  const std::string checking = path + ".checking";
+  WriteFileAtomic(checking, text);
+  try {
+    LoadWorldFile(checking, {}, registry);
+  } catch (const ConfigError& e) {
+    std::error_code ec;
+    fs::remove(checking, ec);
+    throw ConfigError(path, e.field(), "the calibrated world would not load, so it was not written: " + std::string(e.what()));
+  }
+  fs::rename(checking, path);
+}
+
 
 // Six significant digits, as the file shows them.
 double Six(double v) {
@@ -238,6 +276,7 @@ int RunCalibrateDistance(const CalibrateOptions& o, const Registry& registry, co
   const double nb_miss = Six(std::clamp(1 - p_nb, 0.0, 0.999));
 
   YAML::Node root = YAML::LoadFile(o.grid);
+  MovePluginEntries(root, o.grid, o.out);
   root["name"] = root["name"] ? root["name"].as<std::string>() + "-calibrated" : std::string("calibrated");
   YAML::Node errors = root["errors"] ? root["errors"] : YAML::Node(YAML::NodeType::Map);
   errors.remove("positional_sigma_m");
@@ -281,8 +320,7 @@ int RunCalibrateDistance(const CalibrateOptions& o, const Registry& registry, co
        << "# Command: ";
   for (const std::string& a : argv) text << a << " ";
   text << "\n" << out.c_str() << "\n";
-  WriteFileAtomic(o.out, text.str());
-  LoadWorldFile(o.out, {}, registry);  // the result must load as a grid world
+  WriteCalibratedWorld(o.out, text.str(), registry);
   Out() << "measured: " << source << "\n" << lines.str() << "# detection: tag " << FormatDouble(p_tag)
             << " -> detection_miss_rate " << FormatDouble(miss) << ", neighbour " << FormatDouble(p_nb)
             << " -> neighbour_miss_rate " << FormatDouble(nb_miss) << "\n"
@@ -346,6 +384,7 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
   const double per_pass = e["detection_miss_rate"].get<double>();
 
   YAML::Node root = YAML::LoadFile(o.grid);
+  MovePluginEntries(root, o.grid, o.out);
   std::ostringstream how;  // how d_e was found, for the file and the terminal
   double miss = 0;
   if (o.detection == "per-pass") {
@@ -403,9 +442,7 @@ int RunCalibrate(const CalibrateOptions& o, const Registry& registry, const std:
        << "# Command: ";
   for (const std::string& a : argv) text << a << " ";
   text << "\n" << out.c_str() << "\n";
-  WriteFileAtomic(o.out, text.str());
-  // The result must load as a grid world.
-  LoadWorldFile(o.out, {}, registry);
+  WriteCalibratedWorld(o.out, text.str(), registry);
   Out() << "measured in " << o.world << ": " << ret["n"].get<double>() << " site-fidelity returns, RMS "
             << FormatDouble(ret["rms_m"].get<double>()) << " m\n"
             << "detection: " << how.str() << "\n"

@@ -152,6 +152,14 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
     worlds_for.push_back(&ws);
   }
   fs::create_directories(o.out);
+  // The files are one set: an older run's manifest (written last) and report go first, so
+  // that tables written before a failure (a full disk) never stand beside another run's
+  // manifest. A folder holding manifest.json holds a complete set.
+  for (const char* f : {"manifest.json", "report.md"}) {
+    std::error_code ec;
+    fs::remove(fs::path(o.out) / f, ec);
+    if (ec) throw ConfigError(o.out, "--out", std::string("cannot remove the older run's ") + f + ": " + ec.message());
+  }
   const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = ParamsLabels(o.params, controllers);
 
   ga::ThreadEvaluator threads(o.threads);

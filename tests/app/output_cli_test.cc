@@ -279,6 +279,24 @@ TEST(OutputCli, CompareResultsRepeatExactly) {
   EXPECT_NE(Slurp(dir / "a" / "timing.log").find("wall_s"), std::string::npos);
 }
 
+// Tests that compare's files are replaced as a set (issue 33, class 10): a second run into the
+// same folder that fails part-way (here its emergent.json cannot be written) leaves no
+// manifest or report of the first run beside its own tables, so no mixed set reads as whole.
+TEST(OutputCli, CompareReplacesItsFilesAsASet) {
+  const fs::path dir = Scratch();
+  const std::string args = "compare --params " + kParams + " --worlds " + kGrid + "," + kGrid +
+                           " --replicates 2 --set evaluation.duration_s=60 --no-figures --out " + (dir / "c").string();
+  ASSERT_EQ(RunFormica(args + " --seed 1", dir).code, 0);
+  ASSERT_TRUE(fs::exists(dir / "c" / "manifest.json"));
+  fs::remove(dir / "c" / "emergent.json");
+  fs::create_directories(dir / "c" / "emergent.json" / "in-the-way");
+  const Outcome second = RunFormica(args + " --seed 2", dir);
+  EXPECT_EQ(second.code, 1) << second.err;
+  EXPECT_FALSE(fs::exists(dir / "c" / "manifest.json"));
+  EXPECT_FALSE(fs::exists(dir / "c" / "report.md"));
+  EXPECT_NE(Slurp(dir / "c" / "results.csv").find("replicate"), std::string::npos);  // the second run's, unvouched for
+}
+
 // Tests that options that do not apply are refused (exit 2), each naming the option.
 TEST(OutputCli, InapplicableOptionsAreRefused) {
   const fs::path dir = Scratch();

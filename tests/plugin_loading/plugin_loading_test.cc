@@ -365,6 +365,30 @@ TEST(PluginLoadingTest, CrashIsBlamedOnlyWhereTheFaultingCodeIs) {
       << err;
 }
 
+// Tests that calibrate's world names the grid world's plug-ins from its own folder (issue 33,
+// class 10): a relative `plugins:` entry is relative to the file holding it, so copied as it
+// stands it would name another file; the written world loads (validate) and no half-checked
+// file is left.
+TEST(PluginLoadingTest, CalibrateMovesTheGridWorldsPluginPaths) {
+  const fs::path dir = Scratch("plugin_loading");
+  fs::create_directories(dir / "grid" / "lib");
+  fs::create_directories(dir / "out");
+  fs::copy_file(Lib("good"), dir / "grid" / "lib" / "libgood.so");
+  const std::string src = FORMICA_SOURCE_DIR;
+  const fs::path grid = Write(dir / "grid", "world.yaml", Slurp(src + "/worlds/paper-grid.yaml") + "plugins: [lib/libgood.so]\n");
+  const fs::path out = dir / "out" / "cal.yaml";
+  const Outcome o = RunFormica("calibrate --world " + src + "/worlds/paper-physics.yaml --params " + src +
+                                   "/worlds/params/paper-evolved.yaml --grid " + grid.string() +
+                                   " --replicates 1 --set evaluation.duration_s=600 --out " + out.string(),
+                               dir);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string text = Slurp(out);
+  EXPECT_NE(text.find("../grid/lib/libgood.so"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out.string() + ".checking"));
+  const Outcome v = RunFormica("validate " + out.string(), dir);
+  EXPECT_EQ(v.code, 0) << v.err;
+}
+
 #ifdef FORMICA_MPIEXEC
 // Tests that under MPI a worker rank that cannot load a plug-in refuses the job
 // naming its rank and the plug-in's error (exit 2), rather than exit alone: the
