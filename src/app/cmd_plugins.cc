@@ -30,15 +30,22 @@ void AddPluginOption(CLI::App& app, std::vector<std::string>& paths) {
 }
 
 void LoadCommandPlugins(const std::vector<std::string>& plugin_paths, const std::vector<std::string>& files,
-                        Registry& registry) {
+                        Registry& registry, PluginProblems* problems) {
   for (const std::string& p : plugin_paths) LoadPlugin(p, registry);
   for (const std::string& f : files) {
-    for (const PluginReference& r : PluginReferencesOfFile(f)) {
-      try {
-        LoadPlugin(r.path, registry);
-      } catch (const ConfigError& e) {
-        throw ConfigError(r.location, "plugins", "plug-in " + r.path + ": " + e.message());
+    try {
+      for (const PluginReference& r : PluginReferencesOfFile(f)) {
+        try {
+          LoadPlugin(r.path, registry);
+        } catch (const ConfigError& e) {
+          const ConfigError located(r.location, "plugins", "plug-in " + r.path + ": " + e.message());
+          if (!problems) throw located;
+          (*problems)[f].push_back(located);
+        }
       }
+    } catch (const ConfigError& e) {  // a plugins: key that is not a list of paths
+      if (!problems) throw;
+      (*problems)[f].push_back(e);
     }
   }
 }

@@ -87,20 +87,27 @@ void Check(const std::string& path, const Registry& registry, std::string& said,
 
 }  // namespace
 
-int RunValidate(const std::vector<std::string>& paths, const Registry& registry) {
+int RunValidate(const std::vector<std::string>& paths, const Registry& registry, const PluginProblems& plugin_problems) {
   int problems = 0;
   WorldContext world;
   for (const std::string& path : paths) {
     std::string said;
+    // The file's plug-in problems, then the rest of its problems (a controller or layout that
+    // a library not loaded would have registered is unknown among them).
+    std::vector<ConfigError> list;
+    if (auto it = plugin_problems.find(path); it != plugin_problems.end()) list = it->second;
     try {
       Check(path, registry, said, world);
-      Out() << path << ": ok, " << said << "\n";
     } catch (const ConfigError& e) {
-      if (!said.empty()) std::cerr << path << ": " << said << "\n";
-      const std::vector<ConfigError> list = e.problems();
-      for (const ConfigError& p : list) std::cerr << p.what() << "\n";
-      problems += static_cast<int>(list.size());
+      for (const ConfigError& p : e.problems()) list.push_back(p);
     }
+    if (list.empty()) {
+      Out() << path << ": ok, " << said << "\n";
+      continue;
+    }
+    if (!said.empty()) std::cerr << path << ": " << said << "\n";
+    for (const ConfigError& p : list) std::cerr << p.what() << "\n";
+    problems += static_cast<int>(list.size());
   }
   return problems == 0 ? 0 : 2;
 }

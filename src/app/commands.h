@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,10 @@
 #include "ga/evolution.h"
 
 namespace formica::app {
+
+/// What could not be loaded from each file's `plugins:`, by file (validate's).
+using PluginProblems = std::map<std::string, std::vector<ConfigError>>;
+
 
 // Every command that evaluates takes `--threads N` or `--mpi`. Under `--mpi`
 // (`mpirun -np N formica CMD --mpi ...`) main makes the MPI job's evaluator on
@@ -243,8 +248,10 @@ struct RenderCommandOptions {
 void AddRenderOptions(CLI::App& app, RenderCommandOptions& o);
 int RunRender(const RenderCommandOptions& o, const Registry& registry, const std::vector<std::string>& argv);
 
-/// `formica validate PATH...`: reports every problem of each file.
-int RunValidate(const std::vector<std::string>& paths, const Registry& registry);
+/// `formica validate PATH...`: reports every problem of each file, those of its plug-ins
+/// (`plugin_problems`, from LoadCommandPlugins) first.
+int RunValidate(const std::vector<std::string>& paths, const Registry& registry,
+                const PluginProblems& plugin_problems = {});
 
 /// `formica plugins`: lists the registered plug-ins with their keys and where
 /// each came from (built-in, or the plug-in library's path), and the libraries loaded.
@@ -262,8 +269,10 @@ void AddPluginOption(CLI::App& app, std::vector<std::string>& paths);
 
 /// Loads every `--plugin` path, then every `plugins:` entry of `files` (world files,
 /// or an experiment file's world), each path once, before any world is read.
-/// Throws ConfigError naming the library and the reason.
+/// Throws ConfigError naming the library and the reason; given `problems`, a file's
+/// entry that cannot be loaded is recorded there under the file instead, and the others
+/// are still loaded (validate lists them with the file's other problems).
 void LoadCommandPlugins(const std::vector<std::string>& plugin_paths, const std::vector<std::string>& files,
-                        Registry& registry);
+                        Registry& registry, PluginProblems* problems = nullptr);
 
 }  // namespace formica::app

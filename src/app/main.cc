@@ -145,11 +145,13 @@ int main(int argc, char** argv) {
     if (*compare) files = cmp.worlds;
     if (*calibrate) files = cal.world.empty() ? std::vector<std::string>{cal.grid} : std::vector<std::string>{cal.world, cal.grid};
     if (*validate) files = validate_paths;
+    app::PluginProblems plugin_problems;
     const auto load_plugins = [&] {
       // stdout is formica's alone from here (`--format json` must parse): app::Out() keeps
       // it, and std::cout, printf and descriptor 1 go to stderr (app/output.h).
       app::KeepStdoutForFormica();
-      app::LoadCommandPlugins(plugin_paths, files, registry);
+      // validate lists a file's plug-in problems with its other problems; the others stop at one.
+      app::LoadCommandPlugins(plugin_paths, files, registry, *validate ? &plugin_problems : nullptr);
       PinCLocale();
       InstallPluginCrashReport(registry);
       RecordPluginsInManifests(registry.plugins());
@@ -185,7 +187,7 @@ int main(int argc, char** argv) {
     if (*compare) return app::RunCompare(cmp, registry, args, mpi);
     if (*calibrate) return app::RunCalibrate(cal, registry, args, mpi);
     if (*render) return app::RunRender(ren, registry, args);
-    if (*validate) return app::RunValidate(validate_paths, registry);
+    if (*validate) return app::RunValidate(validate_paths, registry, plugin_problems);
     if (*view) return app::RunView(view_opts);
     if (*plugins) return app::RunPlugins(registry, plugins_filter);
   } catch (const ConfigError& e) {  // one problem or several (ConfigErrors)

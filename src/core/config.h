@@ -52,6 +52,8 @@ class ConfigNode {
   const std::string& path() const { return path_; }
   /// "file:line" (1-based) or "--set key=value" for an overridden node.
   std::string Location() const;
+  /// True if this node was given (or made) by a `--set` override.
+  bool FromOverride() const { return Location().rfind("--set ", 0) == 0; }
   const std::string& file() const { return source_->file; }
   const YAML::Node& yaml() const { return node_; }
 
@@ -102,6 +104,12 @@ class ConfigNode {
   std::string path_;
   int line_ = -1;  // 0-based line of the node, -1 if unknown
 };
+
+/// For a check that joins two keys: the node to blame for a breach. The one given by a
+/// `--set` when only one of them was (the change just made), else `first`.
+inline const ConfigNode& Blame(const ConfigNode& first, const ConfigNode& second) {
+  return second.FromOverride() && !first.FromOverride() ? second : first;
+}
 
 /// The largest input file formica reads (world, parameter, experiment, URDF files).
 inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{16} << 20;

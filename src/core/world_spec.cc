@@ -158,8 +158,14 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     if (auto c = nest->Find("cell")) {
       const Cell cell = ReadCell(*c);
       if (!w.arena.InGrid(cell)) {
-        c->Fail("must lie on the arena's lattice 0.." + std::to_string(w.arena.cells - 1) + " (got [" +
-                std::to_string(cell.x) + ", " + std::to_string(cell.y) + "])");
+        const std::string got = "[" + std::to_string(cell.x) + ", " + std::to_string(cell.y) + "]";
+        auto cells = root.Find("arena") ? root.Child("arena").Find("cells") : std::nullopt;
+        if (cells && &Blame(*c, *cells) == &*cells) {
+          throw ConfigError(cells->Location(), "arena.cells",
+                            std::to_string(w.arena.cells) + " cells leave the nest cell " + got + " (" + c->Location() +
+                                ") off the lattice 0.." + std::to_string(w.arena.cells - 1));
+        }
+        c->Fail("must lie on the arena's lattice 0.." + std::to_string(w.arena.cells - 1) + " (got " + got + ")");
       }
       w.arena.nest = cell;
     }
@@ -337,8 +343,9 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   if (const std::string why = w.layout->Misfit(w.arena); !why.empty()) {
     auto layout = root.Find("layout");
     auto arena = root.Find("arena");
-    const ConfigNode at = layout ? *layout : arena && arena->Has("cells") ? arena->Child("cells") : root;
-    problems.Add(ConfigError(at.Location(), "layout", why));
+    const std::optional<ConfigNode> cells = arena && arena->Has("cells") ? arena->Find("cells") : std::nullopt;
+    const ConfigNode at = layout ? (cells ? Blame(*layout, *cells) : *layout) : cells ? *cells : root;
+    problems.Add(ConfigError(at.Location(), at.path() == "arena.cells" ? "arena.cells" : "layout", why));
   }
   if (w.engine) {
     for (const ConfigError& e : w.engine->Validate(w)) problems.Add(e);

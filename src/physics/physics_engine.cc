@@ -53,7 +53,11 @@ std::shared_ptr<const EngineData> PhysicsEngine::Prepare(const WorldSpec& world,
   data->scene = MakeRenderScene(world, s, data->model, data->plan);
   const double need = std::max(s.travel_speed_m_s, s.search_speed_m_s) / data->plan.wheel_radius_m;
   if (need > std::min(data->plan.left_max_speed, data->plan.right_max_speed)) {
-    throw ConfigError(root.Child("robot").Location(), "robot.travel_speed_m_s",
+    // Blamed on the faster of the two speeds, where it was given (its line, or its --set).
+    const char* key = s.search_speed_m_s > s.travel_speed_m_s ? "search_speed_m_s" : "travel_speed_m_s";
+    const ConfigNode robot = root.Child("robot");
+    const auto given = robot.Find(key);
+    throw ConfigError(given ? given->Location() : robot.Location(), std::string("robot.") + key,
                       FormatDouble(std::max(s.travel_speed_m_s, s.search_speed_m_s)) + " m/s needs " + FormatDouble(need) +
                           " rad/s of the wheels, above the model's joint velocity limit");
   }

@@ -434,4 +434,34 @@ TEST(InputCli, CalibrateKeepsItsMeasurementAndChecksOneGiven) {
     ExpectRefused(g, words);
   }
 }
+// Tests that a check joining two keys blames the --set that broke it, not the key that the
+// file gives and the override made impossible (issue 33, class 15); with both in the file it
+// stays at the file's line.
+TEST(InputCli, CrossKeyChecksBlameTheSetThatBrokeThem) {
+  const fs::path dir = Scratch();
+  const std::string iant = kSrc + "/worlds/iant.yaml";
+  auto run = [&](const std::string& world, const std::string& sets) {
+    return RunFormica("evaluate --world " + world + " --params " + kParams + " --replicates 1 " + sets, dir);
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {kGrid + "|--set arena.cells=10", "--set arena.cells=10: arena.cells: 10 cells leave the nest cell [45, 45]"},
+      {kGrid + "|--set arena.cells=12 --set nest.cell=[5,5]", "--set arena.cells=12: arena.cells: a layout of 256"},
+      {iant + "|--set robot.search_speed_m_s=10", "--set robot.search_speed_m_s=10: robot.search_speed_m_s: 10 m/s"},
+      {iant + "|--set robot.travel_speed_m_s=10", "--set robot.travel_speed_m_s=10: robot.travel_speed_m_s: 10 m/s"},
+      {iant + "|--set sensing.range.max_m=0.1", "--set sensing.range.max_m=0.1: sensing.range.max_m:"},
+      {iant + "|--set sensing.range.avoid_distance_m=5", "--set sensing.range.avoid_distance_m=5: sensing.range.avoid_distance_m:"},
+  };
+  for (const auto& [what, words] : cases) {
+    SCOPED_TRACE(what);
+    const std::size_t bar = what.find('|');
+    ExpectRefused(run(what.substr(0, bar), what.substr(bar + 1)), {words});
+  }
+  // Both keys in the file: the file's line of the key the check reads.
+  std::string text = Slurp(kGrid);
+  text.replace(text.find("cells: 90"), 9, "cells: 10");
+  const fs::path small = Write(dir / "small.yaml", text);
+  ExpectRefused(RunFormica("evaluate --world " + small.string() + " --params " + kParams, dir),
+                {"small.yaml:", "nest.cell: must lie on the arena's lattice 0..9"});
+}
+
 }  // namespace

@@ -178,6 +178,16 @@ TEST(PluginLoadingTest, WorldPluginEntriesAreChecked) {
   ExpectRefused(Evaluate(dir, world, ""),
                 {"world.yaml:2: plugins: plug-in " + (dir / "libnothere.so").string(), "no such file"});
   ExpectRefused(RunFormica("validate " + world.string(), dir), {"world.yaml:2: plugins: "});
+  // validate lists the world's other problems after a plug-in it cannot load (issue 33,
+  // class 15), and goes on to the next file.
+  std::string text = World("test.straight", "plugins:\n  - libnothere.so\n");
+  text.replace(text.find("count: 2"), 8, "count: -1");
+  const fs::path both = Write(dir, "both.yaml", text);
+  const fs::path good = Write(dir, "good.yaml", World("formica.random_walk"));
+  const Outcome v = RunFormica("validate " + both.string() + " " + good.string(), dir);
+  ExpectRefused(v, {"both.yaml:2: plugins: plug-in " + (dir / "libnothere.so").string(), "robots.count",
+                    "unknown controller 'test.straight'"});
+  EXPECT_NE(v.out.find(good.string() + ": ok"), std::string::npos) << v.out;
   const fs::path plain = Write(dir, "plain.yaml", World("formica.random_walk"));
   ExpectRefused(Evaluate(dir, plain, "--set plugins=[" + Lib("good") + "]"),
                 {"--set plugins=", "cannot be set with --set", "--plugin"});
