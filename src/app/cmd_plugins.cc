@@ -40,14 +40,33 @@ void LoadCommandPlugins(const std::vector<std::string>& plugin_paths, const std:
         } catch (const ConfigError& e) {
           const ConfigError located(r.location, "plugins", "plug-in " + r.path + ": " + e.message());
           if (!problems) throw located;
-          (*problems)[f].push_back(located);
+          (*problems)[f].problems.push_back(located);
         }
       }
     } catch (const ConfigError& e) {  // a plugins: key that is not a list of paths
       if (!problems) throw;
-      (*problems)[f].push_back(e);
+      (*problems)[f].problems.push_back(e);
     }
   }
+}
+
+PluginProblems CheckCommandPlugins(const std::vector<std::string>& files) {
+  PluginProblems out;
+  for (const std::string& f : files) {
+    try {
+      for (const PluginReference& r : PluginReferencesOfFile(f)) {
+        try {
+          CheckPluginFile(r.path);
+          out[f].unloaded.push_back(r.path);
+        } catch (const ConfigError& e) {
+          out[f].problems.push_back(ConfigError(r.location, "plugins", "plug-in " + r.path + ": " + e.message()));
+        }
+      }
+    } catch (const ConfigError& e) {
+      out[f].problems.push_back(e);
+    }
+  }
+  return out;
 }
 
 void AddPluginsOptions(CLI::App& app, PluginsFilter& filter) {

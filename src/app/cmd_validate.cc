@@ -87,6 +87,15 @@ void Check(const std::string& path, const Registry& registry, std::string& said,
 
 }  // namespace
 
+namespace {
+// A problem that names an id a plug-in may register: an unknown engine, controller or layout.
+bool RegisteredByPlugin(const ConfigError& p) {
+  const std::string& f = p.field();
+  return (f == "engine" || f == "robots.controller" || f == "controller" || f == "layout.type") &&
+         p.message().rfind("unknown ", 0) == 0;
+}
+}  // namespace
+
 int RunValidate(const std::vector<std::string>& paths, const Registry& registry, const PluginProblems& plugin_problems) {
   int problems = 0;
   WorldContext world;
@@ -95,11 +104,34 @@ int RunValidate(const std::vector<std::string>& paths, const Registry& registry,
     // The file's plug-in problems, then the rest of its problems (a controller or layout that
     // a library not loaded would have registered is unknown among them).
     std::vector<ConfigError> list;
-    if (auto it = plugin_problems.find(path); it != plugin_problems.end()) list = it->second;
+    const auto it = plugin_problems.find(path);
+    const FilePlugins none;
+    const FilePlugins& plugins = it != plugin_problems.end() ? it->second : none;
+    list = plugins.problems;
+    std::vector<std::string> unchecked;  // what only the plug-ins not loaded could register
     try {
       Check(path, registry, said, world);
     } catch (const ConfigError& e) {
-      for (const ConfigError& p : e.problems()) list.push_back(p);
+      for (const ConfigError& p : e.problems()) {
+        // A plug-in entry not loaded: said above when it could not be, expected when unasked.
+        if (p.field().rfind("plugins[", 0) == 0 && p.message().find("is not loaded") != std::string::npos &&
+            (!plugins.problems.empty() || !plugins.unloaded.empty())) {
+          continue;
+        }
+        if (!plugins.unloaded.empty() && RegisteredByPlugin(p)) {
+          unchecked.push_back(p.field() + " " + p.message().substr(p.message().find('\'')));
+          continue;
+        }
+        list.push_back(p);
+      }
+    }
+    if (!unchecked.empty()) {
+      std::string what;
+      for (const std::string& u : unchecked) what += (what.empty() ? "" : "; ") + u.substr(0, u.find(" (known"));
+      said += "; its plug-ins were checked as files, not loaded, so what they register was not checked (" + what +
+              "): validate --load-plugins loads them (their code runs)";
+    } else if (!plugins.unloaded.empty()) {
+      said += "; its plug-ins were checked as files, not loaded";
     }
     if (list.empty()) {
       Out() << path << ": ok, " << said << "\n";

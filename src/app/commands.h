@@ -19,8 +19,14 @@
 
 namespace formica::app {
 
-/// What could not be loaded from each file's `plugins:`, by file (validate's).
-using PluginProblems = std::map<std::string, std::vector<ConfigError>>;
+/// A file's `plugins:` as validate found them: what is wrong with them, and those that
+/// were checked as files but not loaded (validate without --load-plugins).
+struct FilePlugins {
+  std::vector<ConfigError> problems;
+  std::vector<std::string> unloaded;
+};
+/// By file, as named on the command line.
+using PluginProblems = std::map<std::string, FilePlugins>;
 
 
 // Every command that evaluates takes `--threads N` or `--mpi`. Under `--mpi`
@@ -274,5 +280,9 @@ void AddPluginOption(CLI::App& app, std::vector<std::string>& paths);
 /// are still loaded (validate lists them with the file's other problems).
 void LoadCommandPlugins(const std::vector<std::string>& plugin_paths, const std::vector<std::string>& files,
                         Registry& registry, PluginProblems* problems = nullptr);
+
+/// validate's default: each `plugins:` entry of `files` checked as a file (CheckPluginFile)
+/// and not loaded, so none of its code runs; what is wrong, and what was left unloaded, by file.
+PluginProblems CheckCommandPlugins(const std::vector<std::string>& files);
 
 }  // namespace formica::app

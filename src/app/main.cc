@@ -60,9 +60,13 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> validate_paths;
   CLI::App* validate = app.add_subcommand("validate", "check world, parameter or experiment files; list every problem "
-                                          "(a world's plugins: libraries are loaded, so their code runs: name only "
-                                          "worlds you trust)");
+                                          "(a world's plugins: libraries are checked as files, not loaded, unless "
+                                          "--load-plugins: then their code runs, so name only worlds you trust)");
   validate->add_option("paths", validate_paths, "files to check")->required();
+  bool validate_load_plugins = false;
+  validate->add_flag("--load-plugins", validate_load_plugins,
+                     "load the worlds' plugins: libraries (their code runs) and check what they register too; "
+                     "without it each entry is checked as a file (exists, an ELF library of at most 1 GiB) and not loaded");
 
   CLI::App* plugins = app.add_subcommand("plugins", "list plug-ins with their keys, units and defaults, "
                                          "and where each came from");
@@ -150,8 +154,15 @@ int main(int argc, char** argv) {
       // stdout is formica's alone from here (`--format json` must parse): app::Out() keeps
       // it, and std::cout, printf and descriptor 1 go to stderr (app/output.h).
       app::KeepStdoutForFormica();
-      // validate lists a file's plug-in problems with its other problems; the others stop at one.
-      app::LoadCommandPlugins(plugin_paths, files, registry, *validate ? &plugin_problems : nullptr);
+      // validate checks a world's plug-in entries as files and loads them only when asked
+      // (--load-plugins), listing their problems with the file's others; the other
+      // commands load them and stop at the first problem.
+      if (*validate && !validate_load_plugins) {
+        app::LoadCommandPlugins(plugin_paths, {}, registry);
+        plugin_problems = app::CheckCommandPlugins(files);
+      } else {
+        app::LoadCommandPlugins(plugin_paths, files, registry, *validate ? &plugin_problems : nullptr);
+      }
       PinCLocale();
       InstallPluginCrashReport(registry);
       RecordPluginsInManifests(registry.plugins());

@@ -32,7 +32,9 @@ constexpr std::uintmax_t kLibraryMaxBytes = std::uintmax_t{1} << 30;
 // The library's content hash (FNV-1a of its bytes, read in pieces); throws when it is
 // not a regular file, is no ELF file (checked before anything else is read) or is beyond
 // kLibraryMaxBytes.
-std::uint64_t HashLibrary(const std::string& path) {
+// Refuses what is no plug-in library before reading it: absent, not a regular file, larger
+// than any library, unreadable, or not starting with the ELF magic.
+void CheckLibraryFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw ConfigError(path, "", "plug-in not found: no such file");
   if (!fs::is_regular_file(path, ec)) throw ConfigError(path, "", "plug-in is not a regular file");
@@ -43,12 +45,19 @@ std::uint64_t HashLibrary(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", std::string("cannot read the plug-in: ") + std::strerror(errno));
-  std::vector<char> buf(std::size_t{1} << 20);
-  in.read(buf.data(), 4);
-  if (in.gcount() != 4 || std::string_view(buf.data(), 4) != "\x7f" "ELF") {
+  char magic[4] = {};
+  in.read(magic, 4);
+  if (in.gcount() != 4 || std::string_view(magic, 4) != "\x7f" "ELF") {
     throw ConfigError(path, "", "not a loadable shared library: not an ELF file");
   }
-  std::uint64_t h = Fnv1a(std::string_view(buf.data(), 4));
+}
+
+std::uint64_t HashLibrary(const std::string& path) {
+  CheckLibraryFile(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", std::string("cannot read the plug-in: ") + std::strerror(errno));
+  std::vector<char> buf(std::size_t{1} << 20);
+  std::uint64_t h = Fnv1a(std::string_view());
   while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
     h = Fnv1a(std::string_view(buf.data(), static_cast<std::size_t>(in.gcount())), h);
   }
@@ -185,6 +194,8 @@ int AddRanges(struct dl_phdr_info* info, std::size_t, void* data) {
 
 }  // namespace
 
+void CheckPluginFile(const std::string& path) { CheckLibraryFile(path); }
+
 std::string CanonicalPluginPath(const std::string& path) {
   std::error_code ec;
   fs::path p = fs::canonical(path, ec);
@@ -241,7 +252,9 @@ std::vector<PluginReference> ReferencesOf(const std::string& file, bool follow_w
   }
   if (!root->IsMap()) return {};
   std::vector<PluginReference> refs;
-  if (auto list = root->Find("plugins")) {
+  // Only a world file has `plugins:` (one with an `engine` key): a key another file may not
+  // have is never loaded from (reading that file says it is unknown).
+  if (auto list = root->Has("engine") ? root->Find("plugins") : std::nullopt) {
     if (!list->IsSequence()) list->Fail(kPluginsListExpected);
     for (const ConfigNode& e : list->Elements()) refs.push_back({ResolvePluginEntry(e.AsString(), file), e.Location()});
   }

@@ -23,6 +23,11 @@ namespace formica {
 /// parameter declarations (which controller, which parameter, why).
 std::string LoadPlugin(const std::string& path, Registry& registry);
 
+/// The checks LoadPlugin makes before it opens a library, without opening it (no code of it
+/// runs): the file exists, is a regular file of at most 1 GiB, can be read and starts with the
+/// ELF magic. Throws ConfigError located at `path` otherwise.
+void CheckPluginFile(const std::string& path);
+
 /// What a world file's `plugins:` must be.
 inline constexpr const char* kPluginsListExpected =
     "expected a list of plug-in library paths (relative to the world file)";
@@ -33,8 +38,9 @@ struct PluginReference {
   std::string location;  ///< "file:line" of the entry
 };
 
-/// The plug-in libraries a world file names under `plugins:`. An experiment
-/// file's `world:` is followed (relative to the experiment file). Reads only those
+/// The plug-in libraries a world file (a mapping with an `engine` key) names under
+/// `plugins:`; no other file's `plugins:` is read. An experiment file's `world:` is
+/// followed (relative to the experiment file). Reads only those
 /// two keys: a file that cannot be read or parsed yields none (reading it later
 /// says why); a `plugins:` that is not a list of strings is a ConfigError (file:line).
 std::vector<PluginReference> PluginReferencesOfFile(const std::string& file);

@@ -90,9 +90,42 @@ TEST(PluginLoadingTest, GoodPluginThroughWorldKey) {
   EXPECT_EQ(Evaluate(dir, world, "").code, 0) << Slurp(dir / "stderr.txt");
   EXPECT_EQ(Evaluate(dir, world, "--plugin " + (dir / "lib" / "libgood.so").string()).code, 0)
       << Slurp(dir / "stderr.txt");
-  // validate loads them too.
+  // validate checks them as files without loading them, and loads them when asked.
   const Outcome v = RunFormica("validate " + world.string(), dir);
   EXPECT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.out.find("its plug-ins were checked as files, not loaded, so what they register was not checked "
+                       "(robots.controller 'test.straight')"),
+            std::string::npos)
+      << v.out;
+  const Outcome loaded = RunFormica("validate --load-plugins " + world.string(), dir);
+  EXPECT_EQ(loaded.code, 0) << loaded.err;
+  EXPECT_EQ(loaded.out.find("not loaded"), std::string::npos) << loaded.out;
+}
+
+// Tests that validate runs no plug-in code unless asked (issue 33, class 14): a world naming a
+// library that talks when it registers is checked silently, and with --load-plugins the
+// library runs; a parameter file's plugins: key (a key it may not have) is never loaded from.
+TEST(PluginLoadingTest, ValidateRunsNoPluginCodeUnlessAsked) {
+  const fs::path dir = Scratch("plugin_loading");
+  const fs::path world = Write(dir, "world.yaml", World("test.straight", "plugins: [" + Lib("prints") + "]\n"));
+  const Outcome quiet = RunFormica("validate " + world.string(), dir);
+  EXPECT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ((quiet.out + quiet.err).find("the plug-in registers"), std::string::npos) << quiet.out << quiet.err;
+  const Outcome loud = RunFormica("validate --load-plugins " + world.string(), dir);
+  EXPECT_EQ(loud.code, 0) << loud.err;
+  EXPECT_NE((loud.out + loud.err).find("the plug-in registers"), std::string::npos) << loud.out << loud.err;
+  const fs::path params = Write(dir, "params.yaml", "controller: formica.random_walk\nsearch_give_up: 0.01\n"
+                                                    "turn_sigma: 0.3\nplugins: [" + Lib("prints") + "]\n");
+  for (const char* flag : {"", "--load-plugins "}) {
+    const Outcome p = RunFormica(std::string("validate ") + flag + params.string(), dir);
+    EXPECT_EQ(p.code, 2) << p.err;
+    EXPECT_NE(p.err.find("plugins"), std::string::npos) << p.err;
+    EXPECT_EQ((p.out + p.err).find("the plug-in registers"), std::string::npos) << p.out << p.err;
+  }
+  // A library that is no library is refused as a file, unloaded.
+  const fs::path text = Write(dir, "libtext.so", "not a library\n");
+  const fs::path bad = Write(dir, "bad.yaml", World("formica.random_walk", "plugins: [libtext.so]\n"));
+  ExpectRefused(RunFormica("validate " + bad.string(), dir), {"bad.yaml:1: plugins: plug-in", "not an ELF file"});
 }
 
 // Tests that `formica plugins --plugin good.so` lists the plug-in's controller
