@@ -224,7 +224,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
       for (const EvaluationResult& r : results) {
         if (!r.ok) continue;
         ++ok, sum += r.metric("search_steps");
-        for (const Metric& m : r.metrics) {
+        for (const ResultMetrics::Ref m : r.metrics) {
           for (std::size_t k = 0; k < kModes.size(); ++k) {
             if (m.name.rfind("robot_s_", 0) == 0 && m.name.compare(8, std::string::npos, kModes[k]) == 0) t[k] += m.value;
           }

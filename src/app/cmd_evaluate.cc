@@ -96,6 +96,8 @@ EvaluationTable TabulateEvaluations(const std::vector<EvaluationResult>& results
     t.metric_columns.push_back(fixed ? "metric." + name : name);
   }
   t.metrics.assign(t.metric_names.size(), {});
+  t.has.assign(t.metric_names.size(), {});
+  for (std::size_t m = 0; m < t.metric_names.size(); ++m) t.metrics[m].reserve(results.size()), t.has[m].reserve(results.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
     const EvaluationSeeds s = SeedsForReplicate(seed, first + i);
     const EvaluationResult& r = results[i];
@@ -106,7 +108,8 @@ EvaluationTable TabulateEvaluations(const std::vector<EvaluationResult>& results
     t.collected.push_back(r.collected);
     for (std::size_t m = 0; m < t.metric_names.size(); ++m) {
       const double* v = r.FindMetric(t.metric_names[m]);
-      t.metrics[m].push_back(v ? std::optional<double>(*v) : std::nullopt);
+      t.metrics[m].push_back(v ? *v : std::nan(""));
+      t.has[m].push_back(v != nullptr);
     }
     t.failure.push_back(r.failure);
   }
@@ -122,7 +125,7 @@ std::string EvaluationTable::Csv() const {
   csv << ",failure\n";
   for (std::size_t i = 0; i < replicate.size(); ++i) {
     csv << replicate[i] << "," << layout_seed[i] << "," << behaviour_seed[i] << "," << ok[i] << "," << collected[i];
-    for (const auto& column : metrics) csv << "," << (column[i] ? FormatDouble(*column[i]) : "");
+    for (std::size_t m = 0; m < metrics.size(); ++m) csv << "," << (has[m][i] ? FormatDouble(metrics[m][i]) : "");
     csv << "," << CsvCell(failure[i]) << "\n";
   }
   return csv.str();

@@ -99,7 +99,8 @@ struct EvaluationTable {
   std::vector<int> ok, collected;
   std::vector<std::string> metric_names;    ///< as the evaluations report them (MetricNames)
   std::vector<std::string> metric_columns;  ///< their column heads ("metric.NAME" where NAME is a fixed column's)
-  std::vector<std::vector<std::optional<double>>> metrics;  ///< [metric][row]; none where a row has none
+  std::vector<std::vector<double>> metrics;  ///< [metric][row]; NaN where a row has none (see has)
+  std::vector<std::vector<bool>> has;       ///< [metric][row]: the row reports the metric
   std::vector<std::string> failure;
   /// evaluations.csv's text.
   std::string Csv() const;

@@ -11,7 +11,7 @@ namespace formica::app {
 namespace {
 
 bool HasMetric(const EvaluationResult& r, const std::string& name) {
-  return std::any_of(r.metrics.begin(), r.metrics.end(), [&](const Metric& m) { return m.name == name; });
+  return r.metrics.Find(name) != nullptr;
 }
 
 constexpr double kBinM = kProfileBinM;  // bin k is [k, k + 1) m
@@ -89,7 +89,7 @@ nlohmann::json PooledProfile(const std::vector<EvaluationResult>& results, const
 }
 
 bool IsPhysicsResult(const EvaluationResult& r) {
-  return std::any_of(r.metrics.begin(), r.metrics.end(), [](const Metric& m) { return m.name == "pickup_error_mean_m"; });
+  return r.metrics.Find("pickup_error_mean_m") != nullptr;
 }
 
 bool HasEmergent(const EvaluationResult& r) { return IsPhysicsResult(r) || HasMetric(r, "localisation_error_bin0_n"); }

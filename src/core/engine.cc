@@ -14,26 +14,59 @@ EvaluationSeeds SeedsForReplicate(std::uint64_t seed, std::uint64_t replicate) {
   return EvaluationSeeds{DeriveSeed(r, StreamTag::kLayout), DeriveSeed(r, StreamTag::kBehaviour)};
 }
 
-double EvaluationResult::metric(const std::string& name) const {
-  for (const Metric& m : metrics) {
-    if (m.name == name) return m.value;
+ResultMetrics::ResultMetrics(const Metrics& metrics) {
+  // The last names made on this thread: an engine reports the same names in the same order
+  // evaluation after evaluation, so nearly every result shares them.
+  thread_local std::shared_ptr<const std::vector<std::string>> last;
+  bool same = last && last->size() == metrics.size();
+  for (std::size_t i = 0; same && i < metrics.size(); ++i) same = (*last)[i] == metrics[i].name;
+  if (!same) {
+    auto names = std::make_shared<std::vector<std::string>>();
+    names->reserve(metrics.size());
+    for (const Metric& m : metrics) names->push_back(m.name);
+    last = std::move(names);
   }
-  throw std::out_of_range("no metric named " + name);
+  names_ = last;
+  values_.reserve(metrics.size());
+  for (const Metric& m : metrics) values_.push_back(m.value);
 }
 
-const double* EvaluationResult::FindMetric(const std::string& name) const {
-  for (const Metric& m : metrics) {
-    if (m.name == name) return &m.value;
+const double* ResultMetrics::Find(const std::string& name) const {
+  for (std::size_t i = 0; i < values_.size(); ++i) {
+    if ((*names_)[i] == name) return &values_[i];
   }
   return nullptr;
 }
 
+void ResultMetrics::push_back(const Metric& m) {
+  auto names = names_ ? std::make_shared<std::vector<std::string>>(*names_) : std::make_shared<std::vector<std::string>>();
+  names->push_back(m.name);
+  names_ = std::move(names);
+  values_.push_back(m.value);
+}
+
+Metrics ResultMetrics::ToMetrics() const {
+  Metrics out;
+  for (const Ref r : *this) out.push_back(r);
+  return out;
+}
+
+double EvaluationResult::metric(const std::string& name) const {
+  if (const double* v = metrics.Find(name)) return *v;
+  throw std::out_of_range("no metric named " + name);
+}
+
+const double* EvaluationResult::FindMetric(const std::string& name) const { return metrics.Find(name); }
+
 std::vector<std::string> MetricNames(const std::vector<EvaluationResult>& results) {
   std::vector<std::string> names;
+  std::vector<const void*> lists;  // name lists already read (results share them)
   for (const bool completed : {true, false}) {
     for (const EvaluationResult& r : results) {
       if (r.ok != completed) continue;
-      for (const Metric& m : r.metrics) {
+      if (std::find(lists.begin(), lists.end(), r.metrics.names_id()) != lists.end()) continue;
+      lists.push_back(r.metrics.names_id());
+      for (const ResultMetrics::Ref m : r.metrics) {
         if (std::find(names.begin(), names.end(), m.name) == names.end()) names.push_back(m.name);
       }
     }

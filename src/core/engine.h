@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,12 +28,64 @@ struct EvaluationSeeds {
 /// Seeds of replicate `i` of a batch run with master seed `seed`.
 EvaluationSeeds SeedsForReplicate(std::uint64_t seed, std::uint64_t replicate);
 
+/// One evaluation's metrics, kept compact: the names are shared by every result (of this
+/// thread's evaluations) that reports the same names in the same order, so a batch holds one
+/// copy of them (about 3 KB for the grid's 114) and each result only its values (8 bytes
+/// each), where a `Metrics` would hold every name again. Reads like a `Metrics`.
+class ResultMetrics {
+ public:
+  /// One metric as read: references into the list, valid while it is not changed.
+  struct Ref {
+    const std::string& name;
+    const double& value;
+    operator Metric() const { return {name, value}; }  // NOLINT: reads as a Metric
+  };
+  class const_iterator {
+   public:
+    const_iterator(const ResultMetrics* m, std::size_t i) : m_(m), i_(i) {}
+    Ref operator*() const { return (*m_)[i_]; }
+    const_iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    bool operator!=(const const_iterator& o) const { return i_ != o.i_; }
+    bool operator==(const const_iterator& o) const { return i_ == o.i_; }
+
+   private:
+    const ResultMetrics* m_;
+    std::size_t i_;
+  };
+
+  ResultMetrics() = default;
+  /// What an engine made (names shared with the last list of the same names made on this thread).
+  ResultMetrics(const Metrics& metrics);  // NOLINT: implicit, as `res.metrics = list`
+  ResultMetrics(std::initializer_list<Metric> metrics) : ResultMetrics(Metrics(metrics)) {}
+
+  std::size_t size() const { return values_.size(); }
+  bool empty() const { return values_.empty(); }
+  Ref operator[](std::size_t i) const { return {(*names_)[i], values_[i]}; }
+  const_iterator begin() const { return {this, 0}; }
+  const_iterator end() const { return {this, size()}; }
+  /// The value of the metric named `name`, or nullptr.
+  const double* Find(const std::string& name) const;
+  /// Appends one (its names copied first if they are shared).
+  void push_back(const Metric& m);
+  /// The list as a `Metrics` (a copy).
+  Metrics ToMetrics() const;
+  /// Which shared list of names it has (equal for lists that share theirs).
+  const void* names_id() const { return names_.get(); }
+
+ private:
+  std::shared_ptr<const std::vector<std::string>> names_;
+  std::vector<double> values_;
+};
+
 /// The outcome of one evaluation.
 struct EvaluationResult {
   int collected = 0;     ///< resources delivered to the nest
   bool ok = true;        ///< false if the evaluation failed (e.g. a physics blow-up)
   std::string failure;   ///< why it failed
-  Metrics metrics;       ///< per-evaluation figures, in a fixed order for a given world
+  ResultMetrics metrics;  ///< per-evaluation figures, in a fixed order for a given world
 
   /// The value of a named metric; throws std::out_of_range if absent.
   double metric(const std::string& name) const;

@@ -5,7 +5,7 @@
 #include "core/registry.h"
 namespace formica {
 /// Bumped whenever a header a plug-in includes changes incompatibly.
-inline constexpr int kPluginApiVersion = 3;  // 2: Trip::give_up, TeamController::TravelGaveUp and PrivateSearch; 3: TraceState, TraceMarks
+inline constexpr int kPluginApiVersion = 4;  // 2: Trip::give_up, TeamController::TravelGaveUp and PrivateSearch; 3: TraceState, TraceMarks; 4: EvaluationResult::metrics is a ResultMetrics
 /// What a plug-in library exports: the API version it was built against and its registration.
 struct PluginEntry {
   int api_version;                       // kPluginApiVersion at the plug-in's build

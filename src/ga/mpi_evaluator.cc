@@ -165,7 +165,7 @@ std::vector<char> EncodeResult(std::uint64_t id, const EvaluationResult& result)
   w.Put<std::uint8_t>(result.ok ? 1 : 0);
   w.PutString(result.failure);
   w.Put<std::uint64_t>(result.metrics.size());
-  for (const Metric& m : result.metrics) {
+  for (const ResultMetrics::Ref m : result.metrics) {
     w.PutString(m.name);
     w.Put(m.value);
   }
@@ -179,11 +179,12 @@ EvaluationResult DecodeResult(const std::vector<char>& bytes, std::uint64_t& id)
   result.collected = static_cast<int>(r.Get<std::int64_t>());
   result.ok = r.Get<std::uint8_t>() != 0;
   result.failure = r.GetString();
-  result.metrics.resize(r.GetCount(sizeof(std::uint64_t) + sizeof(double)));  // name length, value
-  for (Metric& m : result.metrics) {
+  Metrics metrics(r.GetCount(sizeof(std::uint64_t) + sizeof(double)));  // name length, value
+  for (Metric& m : metrics) {
     m.name = r.GetString();
     m.value = r.Get<double>();
   }
+  result.metrics = metrics;
   r.End();
   return result;
 }

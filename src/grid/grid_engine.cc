@@ -518,7 +518,7 @@ void GridSim::Run() {
 EvaluationResult GridSim::Result() const {
   EvaluationResult res;
   res.collected = collected_;
-  res.metrics = {
+  Metrics metrics = {
       {"pickups", static_cast<double>(pickups_)},
       {"detection_misses", static_cast<double>(misses_)},
       {"travel_steps", static_cast<double>(travel_steps_)},
@@ -530,18 +530,19 @@ EvaluationResult GridSim::Result() const {
       {"robot_s_searching", ModeSeconds(Mode::kSearching)},
       {"robot_s_returning", ModeSeconds(Mode::kReturning)},
   };
-  team_->AppendMetrics(res.metrics);
+  team_->AppendMetrics(metrics);
   // After the controller's, so that every earlier metric keeps its place: the counting
   // time (grid.count_ticks) and the lab's terms (app/emergent.h pools them).
-  res.metrics.push_back({"robot_s_counting", ModeSeconds(Mode::kCounting)});
-  res.metrics.push_back({"neighbours_true", static_cast<double>(neighbours_true_)});
-  res.metrics.push_back({"neighbours_counted", static_cast<double>(neighbours_counted_)});
+  metrics.push_back({"robot_s_counting", ModeSeconds(Mode::kCounting)});
+  metrics.push_back({"neighbours_true", static_cast<double>(neighbours_true_)});
+  metrics.push_back({"neighbours_counted", static_cast<double>(neighbours_counted_)});
   for (const auto& [name, per_robot] : {std::pair{"localisation_error", &localisation_}, std::pair{"travel_error", &travel_}}) {
     ErrorProfile all;
     all.bins.resize(static_cast<std::size_t>(ProfileBins(arena_.size_m, nest_W_)));
     for (const ErrorProfile& p : *per_robot) all.Merge(p);
-    all.Append(name, res.metrics);
+    all.Append(name, metrics);
   }
+  res.metrics = metrics;
   return res;
 }
 

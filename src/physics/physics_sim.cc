@@ -227,9 +227,10 @@ EvaluationResult PhysicsSim::Result() const {
   res.collected = metrics_.collected;
   res.ok = !failed();
   res.failure = failure_;
-  res.metrics = metrics_.List(spec_.control_rate_hz, time_s());
-  team_->AppendMetrics(res.metrics);
-  metrics_.AppendProfiles(res.metrics);  // after every earlier metric (issue 15)
+  Metrics metrics = metrics_.List(spec_.control_rate_hz, time_s());
+  team_->AppendMetrics(metrics);
+  metrics_.AppendProfiles(metrics);  // after every earlier metric (issue 15)
+  res.metrics = metrics;
   return res;
 }
 

@@ -121,9 +121,7 @@ py::dict Columns(const app::EvaluationTable& t) {
   c["ok"] = Array<bool>(t.ok);
   c["collected"] = Array<std::int64_t>(t.collected);
   for (std::size_t m = 0; m < t.metric_columns.size(); ++m) {
-    std::vector<double> v;
-    for (const auto& x : t.metrics[m]) v.push_back(x ? *x : std::nan(""));
-    c[py::str(t.metric_columns[m])] = Array<double>(v);
+    c[py::str(t.metric_columns[m])] = Array<double>(t.metrics[m]);  // NaN where a row has none
   }
   c["failure"] = Strings(t.failure);
   return c;

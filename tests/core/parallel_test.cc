@@ -59,4 +59,32 @@ TEST(MetricNames, AreTheUnionInOrderOfFirstAppearanceCompletedFirst) {
   EXPECT_EQ(a.FindMetric("extra"), nullptr);
 }
 
+// Tests that results reporting the same metric names share one copy of them (issue 33,
+// class 4: a batch of N results held N copies, about 12 KB each), that each keeps its own
+// values, and that changing one list (push_back) leaves the lists sharing its names as they
+// were; a result whose names differ gets its own.
+TEST(ResultMetrics, ShareTheirNamesAndKeepTheirValues) {
+  std::vector<formica::EvaluationResult> batch(100);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    batch[i].metrics = formica::Metrics{{"steps", double(i)}, {"finds", 2.0 * double(i)}};
+  }
+  for (const auto& r : batch) EXPECT_EQ(r.metrics.names_id(), batch[0].metrics.names_id());
+  EXPECT_EQ(*batch[7].FindMetric("finds"), 14.0);
+  EXPECT_EQ(batch[7].metrics[0].name, "steps");
+  EXPECT_EQ(batch[7].metrics[0].value, 7.0);
+  batch[3].metrics.push_back({"extra", 1.0});
+  EXPECT_NE(batch[3].metrics.names_id(), batch[0].metrics.names_id());
+  EXPECT_EQ(batch[0].metrics.size(), 2u);
+  EXPECT_EQ(batch[3].metrics.size(), 3u);
+  EXPECT_EQ(batch[0].FindMetric("extra"), nullptr);
+  formica::EvaluationResult other;
+  other.metrics = {{"finds", 1.0}, {"steps", 2.0}};  // the same names, another order
+  EXPECT_NE(other.metrics.names_id(), batch[0].metrics.names_id());
+  EXPECT_EQ(formica::MetricNames(batch), (std::vector<std::string>{"steps", "finds", "extra"}));
+  const formica::Metrics back = batch[3].metrics.ToMetrics();
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[2].name, "extra");
+  EXPECT_EQ(back[1].value, 6.0);
+}
+
 }  // namespace

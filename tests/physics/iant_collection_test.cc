@@ -312,9 +312,10 @@ EvaluationResult ResultOf(const PhysicsMetrics& m, bool ok = true) {
   EvaluationResult r;
   r.ok = ok;
   r.collected = m.collected;
-  r.metrics = m.List(10.0, 60.0);
-  r.metrics.push_back({"cpfa_something", 1.0});
-  m.AppendProfiles(r.metrics);
+  Metrics metrics = m.List(10.0, 60.0);
+  metrics.push_back({"cpfa_something", 1.0});
+  m.AppendProfiles(metrics);
+  r.metrics = metrics;
   return r;
 }
 

@@ -158,7 +158,7 @@ TEST(PluginLoadingTest, BadPluginsAreRefused) {
       {(dir / "libdir.so").string(), {"libdir.so: plug-in is not a regular file"}},
       {text.string(), {"libtext.so: not a loadable shared library: ", "libtext.so"}},
       {Lib("no_entry"), {Lib("no_entry") + ": no entry point formica_plugin_entry"}},
-      {Lib("api_next"), {Lib("api_next") + ": built against plug-in API version 4, this formica has version 3"}},
+      {Lib("api_next"), {Lib("api_next") + ": built against plug-in API version 5, this formica has version 4"}},
       {Lib("duplicate_id"), {Lib("duplicate_id") + ": controller id 'formica.cpfa' is already registered (by built-in)"}},
       {Lib("throws"), {Lib("throws") + ": its registration threw: the test plug-in refuses to register"}},
       {Lib("empty_name"),
