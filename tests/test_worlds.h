@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "app/builtins.h"
 #include "core/registry.h"
 #include "core/world_spec.h"
@@ -23,6 +25,15 @@ layout: {type: power_law}
 evaluation: {ticks: 6750}
 errors: {positional_sigma_cells: 0, detection_miss_rate: 0}
 )";
+
+/// The dotted paths of every mapping in a YAML tree ("" for the top).
+inline void MappingPaths(const YAML::Node& n, const std::string& path, std::vector<std::string>& out) {
+  if (!n.IsMap()) return;
+  out.push_back(path);
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    MappingPaths(it->second, path.empty() ? it->first.Scalar() : path + "." + it->first.Scalar(), out);
+  }
+}
 
 /// A registry with the built-ins (and whatever a test adds).
 inline Registry& TestRegistry() {

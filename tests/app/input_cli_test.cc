@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "tests/app/cli_support.h"
+#include "tests/test_worlds.h"
 
 namespace {
 
@@ -41,15 +42,6 @@ void ExpectRefused(const Outcome& o, const std::vector<std::string>& words) {
 // A short evaluation of `world` (refused input never gets to run it).
 std::string Evaluate(const std::string& world, const std::string& extra = "") {
   return "evaluate --world " + world + " --params " + kParams + " --replicates 2 --threads 1 " + extra;
-}
-
-// The dotted paths of every mapping in a YAML file ("" for the top).
-void MappingPaths(const YAML::Node& n, const std::string& path, std::vector<std::string>& out) {
-  if (!n.IsMap()) return;
-  out.push_back(path);
-  for (auto it = n.begin(); it != n.end(); ++it) {
-    MappingPaths(it->second, path.empty() ? it->first.Scalar() : path + "." + it->first.Scalar(), out);
-  }
 }
 
 // Tests that a key given twice is refused at its second occurrence, for every key
@@ -99,7 +91,7 @@ TEST(InputCli, EverySetOfAnUnknownKeyNamesTheOverride) {
   const fs::path dir = Scratch();
   for (const std::string& world : {kGrid, kPhysics}) {
     std::vector<std::string> paths;
-    MappingPaths(YAML::LoadFile(world), "", paths);
+    formica::testing::MappingPaths(YAML::LoadFile(world), "", paths);
     ASSERT_GE(paths.size(), 5u);
     for (const std::string& p : paths) {
       for (const std::string& key : {std::string("bogus"), std::string("bogus.key")}) {

@@ -1,6 +1,7 @@
 #include "core/world_spec.h"
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -235,6 +236,38 @@ TEST(WorldBounds, StartPositionsOutsideTheFenceAreRefused) {
   // The same team in a large enough arena loads, and the engine puts each robot where the check did.
   const WorldSpec w = LoadWorldFile(kPhysics, {ConfigOverride::Parse("robots.count=200")}, TestRegistry());
   EXPECT_EQ(w.robots, 200);
+}
+
+// Tests that every section of every shipped world, given a scalar, a list or nothing in place
+// of its keys, is refused at that key (issue 33, class 6: a physics sub-section written so was
+// ignored and its defaults used). Every mapping of every world file in worlds/ is tried.
+TEST(WorldSpecTest, EverySectionOfEveryShippedWorldMustBeWhatItIs) {
+  namespace fs = std::filesystem;
+  int sections = 0;
+  for (const auto& e : fs::directory_iterator(std::string(FORMICA_SOURCE_DIR) + "/worlds")) {
+    if (e.path().extension() != ".yaml") continue;
+    std::vector<std::string> paths;
+    testing::MappingPaths(YAML::LoadFile(e.path().string()), "", paths);
+    for (const std::string& p : paths) {
+      if (p.empty()) continue;
+      ++sections;
+      for (const char* value : {"5", "[1, 2]", "~"}) {
+        const std::string set = p + "=" + value;
+        SCOPED_TRACE(e.path().filename().string() + " --set " + set);
+        try {
+          LoadWorldFile(e.path().string(), {ConfigOverride::Parse(set)}, TestRegistry());
+          ADD_FAILURE() << "accepted";
+        } catch (const ConfigError& err) {
+          bool at_key = false;
+          for (const ConfigError& q : err.problems()) {
+            at_key = at_key || (q.location() == "--set " + set && q.field().rfind(p, 0) == 0);
+          }
+          EXPECT_TRUE(at_key) << err.what();
+        }
+      }
+    }
+  }
+  EXPECT_GE(sections, 40);
 }
 
 }  // namespace

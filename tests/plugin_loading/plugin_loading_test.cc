@@ -312,6 +312,17 @@ TEST(PluginLoadingTest, APluginsLocaleChangesNoFile) {
                                      " --population 6 --generations 2 --evaluations 2 --threads 1 --out " + (out / "evo").string(),
                                  dir);
     ASSERT_EQ(e.code, 0) << e.err;
+    // Every other writer too: compare's tables and a trace's tables.
+    const Outcome c = RunFormica("compare --plugin " + Lib(lib) + " --params " + (dir / "params.yaml").string() +
+                                     " --worlds " + world.string() + "," + world.string() +
+                                     " --replicates 3 --threads 1 --no-figures --out " + (out / "cmp").string(),
+                                 dir);
+    ASSERT_EQ(c.code, 0) << c.err;
+    ASSERT_EQ(Evaluate(dir, world, "--plugin " + Lib(lib) + " --trace " + (out / "tr").string()).code, 0);
+  }
+  for (const char* f : {"cmp/results.csv", "cmp/summary.csv", "cmp/paired.csv", "cmp/emergent.json",
+                        "tr/replicate-0/robots.csv.gz", "tr/replicate-0/events.csv.gz", "tr/replicate-0/tags.csv"}) {
+    EXPECT_EQ(Slurp(dir / "good" / f), Slurp(dir / "locale" / f)) << f;
   }
   EXPECT_EQ(Slurp(dir / "good" / "ev" / "evaluations.csv"), Slurp(dir / "locale" / "ev" / "evaluations.csv"));
   EXPECT_EQ(Slurp(dir / "good" / "evo" / "generations.csv"), Slurp(dir / "locale" / "evo" / "generations.csv"));
