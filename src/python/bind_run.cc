@@ -49,6 +49,7 @@ WorldSpec LoadWorld(const std::string& world, const std::vector<std::string>& se
 }
 
 py::dict WorldInfo(const std::string& path, const std::vector<std::string>& sets) {
+  QuietCall quiet;
   const std::string file = ResolveWorldArgument(path, "world");
   const WorldSpec w = LoadWorld(file, sets);
   py::dict d;
@@ -183,7 +184,8 @@ class CallbackObserver final : public ga::EvolutionObserver {
       std::istringstream head(header_), cells(ga::GenerationRow(r, evaluations_));
       for (std::string h, c; std::getline(head, h, ',') && std::getline(cells, c, ',');) {
         while (!h.empty() && (h.back() == '\n' || h.back() == '\r')) h.pop_back();
-        row[py::str(h)] = std::stod(c);
+        const std::optional<double> v = ParseDouble(c);  // an empty cell (one team's sd) is NaN
+        row[py::str(h)] = v ? *v : std::nan("");
       }
       py::dict best, mean;
       for (std::size_t i = 0; i < genes_.size(); ++i) {
@@ -231,6 +233,7 @@ void BindRun(py::module_& m) {
   m.def("_world_info", &WorldInfo, py::arg("path"), py::arg("sets"));
   m.def("_evaluate", &Evaluate);
   m.def("_load_params", [](const std::string& world, const std::vector<std::string>& sets, const std::string& params) {
+    QuietCall quiet;
     const WorldSpec w = LoadWorld(ResolveWorldArgument(world, "world"), sets);
     const std::vector<ParameterSpec>& specs = w.controller->parameters();
     const Genome g = LoadGenomeFile(ResolveParamsArgument(params, "params"), specs, w.controller_id, &TheRegistry(), w.file);
@@ -239,6 +242,7 @@ void BindRun(py::module_& m) {
     return d;
   }, py::arg("world"), py::arg("sets"), py::arg("params"));
   m.def("_read_trace", [](const std::string& dir) {
+    QuietCall quiet;
     const app::TraceColumns t = app::ReadTraceFolder(dir);
     py::dict d;
     d["header_json"] = t.header.dump();

@@ -39,9 +39,13 @@ QuietCall::QuietCall() {
   }
   saved_ = app::Out().rdbuf(Discard().rdbuf());
   locked_ = app::LockedOutFolders();
+  const char* numeric = std::setlocale(LC_NUMERIC, nullptr);
+  numeric_ = numeric ? numeric : "C";
+  if (numeric_ != "C") std::setlocale(LC_NUMERIC, "C");
 }
 
 QuietCall::~QuietCall() {
+  if (numeric_ != "C") std::setlocale(LC_NUMERIC, numeric_.c_str());
   app::Out().rdbuf(saved_);
   Discard().str("");
   app::ReleaseOutFolders(locked_);

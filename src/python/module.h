@@ -4,6 +4,7 @@
 /// functions that bind each group of calls.
 
 #include <streambuf>
+#include <string>
 
 #include <pybind11/pybind11.h>
 
@@ -28,7 +29,9 @@ void BindRun(py::module_& m);
 /// from inside a Python controller's decision (its evaluation holds the engines' state).
 /// While it lives, formica's own stdout (app::Out(), where the CLI prints its summaries)
 /// is silenced; when it ends, the --out folders the call locked are unlocked again (the CLI
-/// holds them until it exits, a Python session only for the call). Calls from several
+/// holds them until it exits, a Python session only for the call). For the call, numbers are
+/// read and written in the C locale whatever Python's `locale.setlocale` set (LC_NUMERIC is
+/// restored after). Calls from several
 /// Python threads are run one at a time by the package (formica/__init__.py).
 class QuietCall {
  public:
@@ -40,6 +43,7 @@ class QuietCall {
  private:
   std::streambuf* saved_;
   std::size_t locked_;
+  std::string numeric_;  // LC_NUMERIC before the call
 };
 
 }  // namespace formica::python

@@ -155,3 +155,15 @@ def test_a_trace_is_the_cli_s_and_reads_as_tables(cli, tmp_path):
     assert picks.sum() >= collected
     with pytest.raises(formica.ConfigError, match="trace.json"):
         formica.read_trace(tmp_path)
+
+
+def test_a_call_leaves_python_s_numeric_locale_as_it_found_it():
+    import locale
+    before = locale.setlocale(locale.LC_NUMERIC)
+    try:
+        locale.setlocale(locale.LC_NUMERIC, "C.UTF-8")
+        r = formica.evaluate(GRID, PARAMS, replicates=2, seed=1)
+        assert locale.setlocale(locale.LC_NUMERIC) == "C.UTF-8"  # restored after the call
+        assert list(r.collected) == list(formica.evaluate(GRID, PARAMS, replicates=2, seed=1).collected)
+    finally:
+        locale.setlocale(locale.LC_NUMERIC, before)
