@@ -121,7 +121,6 @@ void WriteCalibratedWorld(const std::string& path, const std::string& text, cons
   fs::rename(checking, path);
 }
 
-
 // Six significant digits, as the file shows them.
 double Six(double v) {
   std::ostringstream t;

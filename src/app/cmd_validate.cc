@@ -119,7 +119,8 @@ int RunValidate(const std::vector<std::string>& paths, const Registry& registry,
           continue;
         }
         if (!plugins.unloaded.empty() && RegisteredByPlugin(p)) {
-          unchecked.push_back(p.field() + " " + p.message().substr(p.message().find('\'')));
+          const std::size_t quote = p.message().find('\'');  // "unknown controller 'x' (known: ...)"
+          unchecked.push_back(p.field() + " " + (quote == std::string::npos ? p.message() : p.message().substr(quote)));
           continue;
         }
         list.push_back(p);

@@ -29,11 +29,8 @@ constexpr const char* kEntrySymbol = "formica_plugin_entry";
 // No plug-in is this large: a file beyond it is refused before it is read.
 constexpr std::uintmax_t kLibraryMaxBytes = std::uintmax_t{1} << 30;
 
-// The library's content hash (FNV-1a of its bytes, read in pieces); throws when it is
-// not a regular file, is no ELF file (checked before anything else is read) or is beyond
-// kLibraryMaxBytes.
 // Refuses what is no plug-in library before reading it: absent, not a regular file, larger
-// than any library, unreadable, or not starting with the ELF magic.
+// than any library (kLibraryMaxBytes), unreadable, or not starting with the ELF magic.
 void CheckLibraryFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw ConfigError(path, "", "plug-in not found: no such file");
@@ -52,6 +49,8 @@ void CheckLibraryFile(const std::string& path) {
   }
 }
 
+// The library's content hash: FNV-1a of its bytes, read in 1 MiB pieces once the file
+// passed CheckLibraryFile.
 std::uint64_t HashLibrary(const std::string& path) {
   CheckLibraryFile(path);
   std::ifstream in(path, std::ios::binary);
