@@ -146,8 +146,7 @@ std::vector<EvaluationResult> Measure(const CalibrateOptions& o, const WorldSpec
   std::vector<EvaluationResult> results = evaluator.EvaluateAll(measured, {genome}, tasks);
   const ga::FailurePolicy policy{o.max_failed};
   auto label = [](std::size_t i) { return "replicate " + std::to_string(i); };
-  const ga::FailureCount count = ga::ApplyFailurePolicy(results, policy, "calibrate: " + o.world, label);
-  if (count.failed > 0) std::cerr << ga::DescribeFailures(results, count, policy, "calibrate: " + o.world, label) << "\n";
+  ga::PoliceBatch(results, policy, "calibrate: " + o.world, label, &std::cerr);
   return results;
 }
 

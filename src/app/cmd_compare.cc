@@ -204,8 +204,7 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
       // The failure policy, per world (failed replicates are left out of its pairs).
       const std::string what = params_labels[p] + " in " + world_labels[w];
       auto label = [](std::size_t i) { return "replicate " + std::to_string(i); };
-      const ga::FailureCount count = ga::ApplyFailurePolicy(results, policy, what, label);
-      if (count.failed > 0) std::cerr << "  " << ga::DescribeFailures(results, count, policy, what, label) << "\n";
+      ga::PoliceBatch(results, policy, what, label, &std::cerr, "  ");
       experiments::WorldResults wr;
       wr.world = world_labels[w];
       for (std::size_t i = 0; i < n; ++i) {

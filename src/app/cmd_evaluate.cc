@@ -258,8 +258,7 @@ int RunEvaluate(const EvaluateOptions& o, const Registry& registry, const std::v
   // The failure policy, once what is valid is written: beyond it, exit code 1.
   const ga::FailurePolicy policy{o.max_failed};
   auto label = [first](std::size_t i) { return "replicate " + std::to_string(first + i); };
-  const ga::FailureCount count = ga::ApplyFailurePolicy(results, policy, "evaluate", label);
-  if (count.failed > 0) std::cerr << "formica " << ga::DescribeFailures(results, count, policy, "evaluate", label) << "\n";
+  ga::PoliceBatch(results, policy, "evaluate", label, &std::cerr, "formica ");
 
   // Summary.
   const Summary s = Summarize(collected);

@@ -54,8 +54,7 @@ std::vector<EvaluationResult> Collect(const WorldSpec& w, const Genome& g,
   for (int i = 0; i < n; ++i) tasks.push_back({0, seeds(spec, i)});
   std::vector<EvaluationResult> results = ev.EvaluateAll(w, {g}, tasks);
   auto label = [](std::size_t i) { return "layout " + std::to_string(i); };
-  const ga::FailureCount c = ga::ApplyFailurePolicy(results, o.failures, what, label);
-  if (c.failed > 0) log << ga::DescribeFailures(results, c, o.failures, what, label) << "\n";
+  ga::PoliceBatch(results, o.failures, what, label, &log);
   return results;
 }
 
@@ -93,8 +92,7 @@ SwapRuns RunSwap(const Condition& c, const std::vector<Replicate>& own, const st
     return (g < own.size() ? "own replicate " + std::to_string(g) : "baseline replicate " + std::to_string(g - own.size())) +
            " layout " + std::to_string(k % n);
   };
-  const ga::FailureCount count = ga::ApplyFailurePolicy(results, o.failures, what, label);
-  if (count.failed > 0) log << ga::DescribeFailures(results, count, o.failures, what, label) << "\n";
+  ga::PoliceBatch(results, o.failures, what, label, &log);
   SwapRuns runs;
   for (std::size_t g = 0; g < genomes.size(); ++g) {
     (g < own.size() ? runs.own : runs.base).emplace_back(results.begin() + static_cast<std::ptrdiff_t>(g * n),

@@ -373,8 +373,7 @@ GenerationRecord RunEvolution(const EvolutionOptions& o, const WorldSpec& world,
     auto label = [&](std::size_t k) {
       return "team " + std::to_string(tasks[k].genome) + ", evaluation " + std::to_string(k % static_cast<std::size_t>(o.evaluations));
     };
-    const FailureCount failures = ApplyFailurePolicy(results, o.failures, what, label);
-    if (failures.failed > 0 && o.warnings) *o.warnings << DescribeFailures(results, failures, o.failures, what, label) << "\n";
+    const FailureCount failures = PoliceBatch(results, o.failures, what, label, o.warnings);
     // Fitness: the sum over a team's completed evaluations, scaled to all E when some failed.
     std::vector<double> fitness(pop.size(), 0.0);
     std::vector<int> completed(pop.size(), 0);

@@ -49,12 +49,19 @@ std::string DescribeFailures(const std::vector<EvaluationResult>& results, const
          First(results, c, label);
 }
 
+FailureCount PoliceBatch(const std::vector<EvaluationResult>& results, const FailurePolicy& policy,
+                         const std::string& what, const std::function<std::string(std::size_t)>& label,
+                         std::ostream* warnings, const std::string& prefix) {
+  const FailureCount c = ApplyFailurePolicy(results, policy, what, label);
+  if (c.failed > 0 && warnings) *warnings << prefix << DescribeFailures(results, c, policy, what, label) << "\n";
+  return c;
+}
+
 std::vector<EvaluationResult> PolicedEvaluator::EvaluateAll(const WorldSpec& world, const std::vector<Genome>& genomes,
                                                             const std::vector<EvaluationTask>& tasks) {
   std::vector<EvaluationResult> results = inner_.EvaluateAll(world, genomes, tasks);
   const std::string what = what_ + " " + std::to_string(++batches_);
-  const FailureCount c = ApplyFailurePolicy(results, policy_, what);
-  if (c.failed > 0 && warnings_) *warnings_ << DescribeFailures(results, c, policy_, what) << "\n";
+  PoliceBatch(results, policy_, what, {}, warnings_);
   return results;
 }
 

@@ -59,6 +59,13 @@ std::string DescribeFailures(const std::vector<EvaluationResult>& results, const
                              const FailurePolicy& policy, const std::string& what,
                              const std::function<std::string(std::size_t)>& label = {});
 
+/// The one way a batch's failures are handled: ApplyFailurePolicy (beyond the policy:
+/// EvaluationsFailed), then, for failures within it, DescribeFailures's line written to
+/// `warnings` after `prefix` (nothing where `warnings` is null). Returns the count.
+FailureCount PoliceBatch(const std::vector<EvaluationResult>& results, const FailurePolicy& policy,
+                         const std::string& what, const std::function<std::string(std::size_t)>& label,
+                         std::ostream* warnings, const std::string& prefix = "");
+
 /// An evaluator that applies the policy to every batch it runs (for code that
 /// evaluates through a BatchEvaluator without looking at failures itself, e.g.
 /// calibrate's fit): each batch is named `what` and a numbered trial.

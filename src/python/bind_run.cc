@@ -159,11 +159,14 @@ py::dict Evaluate(const std::string& world, const std::vector<std::string>& sets
   const ga::FailurePolicy policy{o.max_failed};
   const auto first = static_cast<std::uint64_t>(o.first_replicate);
   auto label = [first](std::size_t i) { return "replicate " + std::to_string(first + i); };
-  const ga::FailureCount count = ga::ApplyFailurePolicy(run->results, policy, "evaluate", label);
+  std::ostringstream failures;
+  const ga::FailureCount count = ga::PoliceBatch(run->results, policy, "evaluate", label, &failures);
   py::dict r;
   r["columns"] = Columns(run->table);
   r["failed"] = count.failed;
-  r["failures"] = count.failed > 0 ? ga::DescribeFailures(run->results, count, policy, "evaluate", label) : std::string();
+  std::string described = failures.str();
+  if (!described.empty()) described.pop_back();  // its line end
+  r["failures"] = described;
   r["wall_s"] = run->wall_s;
   r["engine"] = run->world.engine_id;
   r["controller"] = run->world.controller_id;
