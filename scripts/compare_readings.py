@@ -19,6 +19,8 @@ import csv
 import math
 import os
 
+import scipy.stats
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -84,48 +86,14 @@ def num(x):
 
 
 def welch(m1, s1, n1, m2, s2, n2):
-    """t, dof, two-sided p (normal approximation of p for dof >= 30, else a t-tail by series)."""
+    """Welch's t of the second mean against the first, its Welch-Satterthwaite dof and two-sided
+    p (SciPy's ttest_ind_from_stats); NaN where there is no spread."""
     v = s1 * s1 / n1 + s2 * s2 / n2
-    if v <= 0:
+    if not v > 0:
         return float("nan"), float("nan"), float("nan")
-    t = (m2 - m1) / math.sqrt(v)
     dof = v * v / ((s1 ** 4) / (n1 * n1 * (n1 - 1)) + (s2 ** 4) / (n2 * n2 * (n2 - 1)))
-    return t, dof, student_p(t, dof)
-
-
-def student_p(t, dof):
-    # Two-sided p of Student's t through the regularised incomplete beta (continued fraction).
-    x = dof / (dof + t * t)
-    return betainc(dof / 2.0, 0.5, x)
-
-
-def betainc(a, b, x):
-    if x <= 0:
-        return 0.0
-    if x >= 1:
-        return 1.0
-    lbeta = math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b)
-    front = math.exp(math.log(x) * a + math.log(1 - x) * b + lbeta)
-    if x > (a + 1) / (a + b + 2):
-        return 1.0 - betainc(b, a, 1 - x)
-    f, c, d = 1.0, 1.0, 0.0
-    for i in range(200):
-        m = i // 2
-        if i == 0:
-            num_ = 1.0
-        elif i % 2 == 0:
-            num_ = (m * (b - m) * x) / ((a + 2 * m - 1) * (a + 2 * m))
-        else:
-            num_ = -((a + m) * (a + b + m) * x) / ((a + 2 * m) * (a + 2 * m + 1))
-        d = 1.0 + num_ * d
-        d = 1e-30 if abs(d) < 1e-30 else d
-        d = 1.0 / d
-        c = 1.0 + num_ / c
-        c = 1e-30 if abs(c) < 1e-30 else c
-        f *= c * d
-        if abs(1.0 - c * d) < 1e-12:
-            break
-    return front * (f - 1.0) / a
+    r = scipy.stats.ttest_ind_from_stats(m2, s2, n2, m1, s1, n1, equal_var=False)
+    return float(r.statistic), dof, float(r.pvalue)
 
 
 class Run:

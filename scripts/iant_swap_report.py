@@ -23,106 +23,63 @@ import glob
 import json
 import math
 import os
+import statistics
 import sys
 
-def betacf(a, b, x):
-    """The continued fraction of the regularized incomplete beta (Numerical Recipes' betacf)."""
-    tiny = 1e-300
-    qab, qap, qam = a + b, a + 1, a - 1
-    c, d = 1.0, 1 - qab * x / qap
-    d = 1 / (d if abs(d) > tiny else tiny)
-    h = d
-    for m in range(1, 300):
-        m2 = 2 * m
-        aa = m * (b - m) * x / ((qam + m2) * (a + m2))
-        d = 1 + aa * d
-        d = 1 / (d if abs(d) > tiny else tiny)
-        c = 1 + aa / c if abs(1 + aa / c) > tiny else tiny
-        h *= d * c
-        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))
-        d = 1 + aa * d
-        d = 1 / (d if abs(d) > tiny else tiny)
-        c = 1 + aa / c if abs(1 + aa / c) > tiny else tiny
-        delta = d * c
-        h *= delta
-        if abs(delta - 1) < 1e-15:
-            break
-    return h
+import scipy.stats
 
-
-def betainc(a, b, x):
-    """I_x(a, b), the regularized incomplete beta function."""
-    if x <= 0 or x >= 1:
-        return 0.0 if x <= 0 else 1.0
-    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x))
-    if x < (a + 1) / (a + b + 2):
-        return front * betacf(a, b, x) / a
-    return 1 - front * betacf(b, a, 1 - x) / b
+# Student's t and Spearman's rho are SciPy's (Debian's python3-scipy); the functions below only
+# give them the shapes this report uses, and the answers for no spread at all.
 
 
 def t_two_sided_p(t, dof):
     """Two-sided p of Student's t with dof degrees of freedom."""
     if not math.isfinite(t):
         return 0.0
-    return betainc(dof / 2, 0.5, dof / (dof + t * t))
+    return float(2 * scipy.stats.t.sf(abs(t), dof))
 
 
 def t_quantile_975(dof):
-    """The 0.975 quantile of Student's t, by bisection on t_two_sided_p."""
-    lo, hi = 0.0, 100.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if t_two_sided_p(mid, dof) > 0.05 else (lo, mid)
-    return 0.5 * (lo + hi)
+    """The 0.975 quantile of Student's t."""
+    return float(scipy.stats.t.ppf(0.975, dof))
+
+
+def _no_spread(difference):
+    """t where the spread is zero: 0 for no difference, else an infinite t."""
+    return 0.0 if difference == 0 else math.copysign(math.inf, difference)
 
 
 def ttest_ind(x, y):
-    """Two-sample t with pooled variance: (t, dof, p)."""
-    nx, ny = len(x), len(y)
-    mx, my = sum(x) / nx, sum(y) / ny
-    ss = sum((v - mx) ** 2 for v in x) + sum((v - my) ** 2 for v in y)
-    dof = nx + ny - 2
-    se = math.sqrt(ss / dof * (1 / nx + 1 / ny))
-    t = (mx - my) / se if se > 0 else (0.0 if mx == my else math.copysign(math.inf, mx - my))
-    return t, dof, t_two_sided_p(t, dof)
+    """Two-sample t with pooled variance (as the study reported its swap): (t, dof, p)."""
+    dof = len(x) + len(y) - 2
+    if statistics.pvariance(x) == 0 and statistics.pvariance(y) == 0:
+        t = _no_spread(statistics.fmean(x) - statistics.fmean(y))
+        return t, dof, t_two_sided_p(t, dof)
+    r = scipy.stats.ttest_ind(x, y, equal_var=True)
+    return float(r.statistic), dof, float(r.pvalue)
 
 
 def ttest_rel(x, y):
     """Paired t: (t, dof, p)."""
     d = [a - b for a, b in zip(x, y)]
-    n = len(d)
-    m = sum(d) / n
-    sd = math.sqrt(sum((v - m) ** 2 for v in d) / (n - 1))
-    t = m / (sd / math.sqrt(n)) if sd > 0 else (0.0 if m == 0 else math.copysign(math.inf, m))
-    return t, n - 1, t_two_sided_p(t, n - 1)
+    if statistics.pvariance(d) == 0:
+        t = _no_spread(statistics.fmean(d))
+        return t, len(d) - 1, t_two_sided_p(t, len(d) - 1)
+    r = scipy.stats.ttest_rel(x, y)
+    return float(r.statistic), len(d) - 1, float(r.pvalue)
 
 
 def ranks(xs):
     """Ranks 1..n, ties given their mean rank."""
-    order = sorted(range(len(xs)), key=lambda i: xs[i])
-    r = [0.0] * len(xs)
-    i = 0
-    while i < len(order):
-        j = i
-        while j + 1 < len(order) and xs[order[j + 1]] == xs[order[i]]:
-            j += 1
-        for k in range(i, j + 1):
-            r[order[k]] = (i + j) / 2 + 1
-        i = j + 1
-    return r
+    return [float(r) for r in scipy.stats.rankdata(xs)]
 
 
 def spearman(x, y):
-    """Spearman's rho (Pearson's r of the ranks) and its two-sided p by the t approximation."""
-    rx, ry = ranks(x), ranks(y)
-    n = len(x)
-    mx, my = sum(rx) / n, sum(ry) / n
-    sxy = sum((a - mx) * (b - my) for a, b in zip(rx, ry))
-    sxx = sum((a - mx) ** 2 for a in rx)
-    syy = sum((b - my) ** 2 for b in ry)
-    rho = sxy / math.sqrt(sxx * syy) if sxx > 0 and syy > 0 else float("nan")
-    t = rho * math.sqrt((n - 2) / max(1e-300, 1 - rho * rho))
-    return rho, t_two_sided_p(t, n - 2)
+    """Spearman's rho and its two-sided p (SciPy's: the t approximation); NaN where a side is constant."""
+    if len(set(x)) < 2 or len(set(y)) < 2:
+        return float("nan"), float("nan")
+    r = scipy.stats.spearmanr(x, y)
+    return float(r.correlation), float(r.pvalue)
 
 
 NAMES = {"a": "(a) error-free grid", "b": "(b) grid, the lab's measured errors",

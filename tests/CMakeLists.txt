@@ -179,26 +179,23 @@ formica_add_test(iant_motion_cli_test
   SOURCES physics/iant_motion_cli_test.cc
   LIBS GTest::gtest LABELS integration CLI)
 
-# The swap's and rank test's statistics and reading (scripts/iant_swap_report.py, issue
-# 17): Python's standard library only (scripts/setup installs python3).
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
-  add_test(NAME iant_swap_report_test
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/iant_swap_report_test.py)
-  set_tests_properties(iant_swap_report_test PROPERTIES LABELS unit)
-  # The main job's summary page (scripts/story.py).
-  add_test(NAME story_test COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/story_test.py)
-  set_tests_properties(story_test PROPERTIES LABELS unit)
-else()
-  message(STATUS "python3 not found: iant_swap_report_test left out")
-endif()
-
-# The replay viewer in headless Chromium (formica view; docs/traces.md): Debian's python3
-# with python3-selenium and python3-pil, chromium and chromium-driver (scripts/setup).
+# The scripts' statistics and reading (scripts/iant_swap_report.py, issue 17;
+# scripts/compare_readings.py): Debian's python3 with python3-scipy (scripts/setup), whatever
+# python3 is first on PATH.
 find_program(FORMICA_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT FORMICA_SYSTEM_PYTHON)
   set(FORMICA_SYSTEM_PYTHON python3)
 endif()
+add_test(NAME iant_swap_report_test
+  COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/iant_swap_report_test.py)
+add_test(NAME compare_readings_test
+  COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/compare_readings_test.py)
+# The main job's summary page (scripts/story.py).
+add_test(NAME story_test COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/story_test.py)
+set_tests_properties(iant_swap_report_test compare_readings_test story_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg)
+
+# The replay viewer in headless Chromium (formica view; docs/traces.md): Debian's python3
+# with python3-selenium and python3-pil, chromium and chromium-driver (scripts/setup).
 add_test(NAME viewer_test
   COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/viewer_test.py $<TARGET_FILE:formica>)
 set_tests_properties(viewer_test PROPERTIES LABELS "integration;browser" TIMEOUT 300)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Tests of scripts/iant_swap_report.py: its statistics against reference values (SciPy
-1.10's, recorded here so that the test needs only the standard library), its reading of
-a swap run in parts, and its rank test's groups."""
+"""Tests of scripts/iant_swap_report.py: its statistics (SciPy's, through the script's
+wrappers) against values recorded from SciPy 1.10, its reading of a swap run in parts, and
+its rank test's groups."""
 import importlib.util
 import json
 import os
@@ -20,8 +20,7 @@ Y = [2.9, 4.0, 2.5, 5.1, 3.6, 3.9, 4.2]
 
 
 class Statistics(unittest.TestCase):
-    # The incomplete beta's continued fraction converges to far below 1e-9 at these
-    # arguments; 1e-9 leaves room for the order of the sums.
+    # 1e-9 leaves room for another SciPy's order of the sums; the values are SciPy 1.10's.
     def test_t_distribution(self):
         self.assertAlmostEqual(report.t_two_sided_p(2.0, 10), 0.07338803477074039, delta=1e-9)
         self.assertAlmostEqual(report.t_quantile_975(99), 1.9842169515086827, delta=1e-9)
