@@ -15,6 +15,8 @@ void RegisterBuiltins(Registry& registry) {
   RegisterCpfa(registry);
   RegisterForaging(registry);
   RegisterRandomWalk(registry);
+  // What a world runs when it names no controller or layout: the study's.
+  registry.SetDefaults("formica.cpfa", "power_law");
 }
 
 Registry BuiltinRegistry() {

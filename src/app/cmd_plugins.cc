@@ -147,7 +147,7 @@ int RunPlugins(const Registry& registry, const PluginsFilter& filter) {
   }
   if (shown("keys")) {
     heading("world file keys:");
-    for (const KeyDoc& k : WorldKeys()) {
+    for (const KeyDoc& k : WorldKeys(&registry)) {
       if (has(k.name)) PrintKey(k);
     }
   }

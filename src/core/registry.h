@@ -69,6 +69,17 @@ class Registry {
   /// The loaded library with this canonical path; nullptr if none.
   const LoadedPlugin* FindPlugin(const std::string& canonical_path) const;
 
+  /// The controller and layout a world runs when it names none (`robots.controller`,
+  /// `layout.type`), as the program that made the registry declared them (formica's
+  /// built-ins: app/builtins.cc); empty: none, and such a world is refused. Merge keeps
+  /// this registry's.
+  void SetDefaults(std::string controller, std::string layout) {
+    default_controller_ = std::move(controller);
+    default_layout_ = std::move(layout);
+  }
+  const std::string& default_controller() const { return default_controller_; }
+  const std::string& default_layout() const { return default_layout_; }
+
   /// Comma-separated ids, for error messages.
   std::string EngineIds() const;
   std::string ControllerIds() const;
@@ -82,6 +93,7 @@ class Registry {
   std::vector<std::string> engine_origins_;
   std::vector<std::string> controller_origins_;
   std::vector<std::string> layout_origins_;
+  std::string default_controller_, default_layout_;
   std::string origin_ = kBuiltinOrigin;
   std::vector<LoadedPlugin> plugins_;
 };

@@ -23,7 +23,10 @@ Cell ReadCell(const ConfigNode& n) {
 
 }  // namespace
 
-std::vector<KeyDoc> WorldKeys() {
+std::vector<KeyDoc> WorldKeys(const Registry* registry) {
+  auto or_declared = [](const std::string& id) { return id.empty() ? std::string("required (no default declared)") : id; };
+  const std::string controller = registry ? or_declared(registry->default_controller()) : "the registry's default";
+  const std::string layout = registry ? or_declared(registry->default_layout()) : "the registry's default";
   return {
       {"name", "string", "", "\"\"", "a short name for the world"},
       {"description", "string", "", "\"\"", "free text"},
@@ -34,10 +37,10 @@ std::vector<KeyDoc> WorldKeys() {
       {"arena.size_m", "number", "m", "10.0", "side length of the square arena"},
       {"nest.cell", "[x, y]", "cells", "[45, 45]", "the nest cell"},
       {"robots.count", "integer", "", "6", "robots in the team"},
-      {"robots.controller", "string", "", "formica.cpfa", "controller plug-in id"},
+      {"robots.controller", "string", "", controller, "controller plug-in id"},
       {"robots.settings", "mapping", "", "{}",
        "the controller's fixed settings (its own keys, listed under it by `formica plugins`)"},
-      {"layout.type", "string", "", "power_law", "layout plug-in id (see its keys)"},
+      {"layout.type", "string", "", layout, "layout plug-in id (see its keys)"},
       {"evaluation.ticks", "integer", "ticks", "6750", "evaluation length in ticks of 1800/6750 s"},
       {"evaluation.duration_s", "number", "s", "1800", "evaluation length (instead of ticks)"},
       {"errors.positional_sigma_cells", "number", "cells", "0",
@@ -172,7 +175,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   });
 
   // Robots and controller.
-  w.controller_id = "formica.cpfa";
+  w.controller_id = registry.default_controller();
   problems.Try([&] {
     auto robots = root.Find("robots");
     if (robots) {
@@ -193,8 +196,9 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
       }
     }
     if (!w.controller) {
+      if (w.controller_id.empty()) root.Fail("robots.controller: missing, and no default controller is declared");
       w.controller = registry.FindController(w.controller_id);
-      if (!w.controller) root.Fail("robots.controller: default controller formica.cpfa is not registered");
+      if (!w.controller) root.Fail("robots.controller: the default controller '" + w.controller_id + "' is not registered");
     }
   });
 
@@ -209,7 +213,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
   });
 
   // Layout.
-  w.layout_id = "power_law";
+  w.layout_id = registry.default_layout();
   problems.Try([&] {
     auto layout = root.Find("layout");
     ConfigNode node = layout ? *layout : ConfigNode::LoadString("{}", root.file());
@@ -217,6 +221,7 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
       layout->RequireMap();
       if (auto t = layout->Find("type")) w.layout_id = t->AsString();
     }
+    if (w.layout_id.empty()) (layout ? *layout : root).Fail("layout.type: missing, and no default layout is declared");
     const LayoutPlugin* plugin = registry.FindLayout(w.layout_id);
     if (!plugin) {
       (layout && layout->Has("type") ? layout->Child("type") : root)

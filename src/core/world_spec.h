@@ -90,8 +90,9 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry);
 WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
                         const Registry& registry);
 
-/// The keys of the world file itself, for `formica plugins` and docs.
-std::vector<KeyDoc> WorldKeys();
+/// The keys of the world file itself, for `formica plugins` and docs; the defaults of
+/// robots.controller and layout.type are `registry`'s (Registry::SetDefaults) where given.
+std::vector<KeyDoc> WorldKeys(const Registry* registry = nullptr);
 
 /// Bounds of the world file's numbers (docs/model.md §2): an evaluation lasts at most
 /// kMaxDurationS seconds (116 days: tick and step counters cannot overflow), an

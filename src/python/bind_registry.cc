@@ -88,7 +88,7 @@ py::list Keyed(const std::vector<std::unique_ptr<T>>& entries, const char* kind)
 
 py::list WorldKeyList() {
   const Registry& r = TheRegistry();
-  py::list out = Keys(WorldKeys(), "world");
+  py::list out = Keys(WorldKeys(&r), "world");
   for (const auto& e : r.engines()) {
     for (const KeyDoc& k : e->keys()) out.append(KeyDict(k, "engine " + e->id()));
   }

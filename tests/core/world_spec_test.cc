@@ -270,5 +270,28 @@ TEST(WorldSpecTest, EverySectionOfEveryShippedWorldMustBeWhatItIs) {
   EXPECT_GE(sections, 40);
 }
 
+// Tests that a world naming no controller or layout runs the registry's declared defaults
+// (formica's built-ins declare the study's: the CPFA, the power-law layout), and that with none
+// declared it is refused at the key, so that no id is hard-wired in the world reader.
+TEST(WorldSpecTest, DefaultsAreTheRegistrysDeclaredOnes) {
+  const std::string bare = "engine: grid\nrobots: {count: 2}\n";
+  Registry r = BuiltinRegistry();
+  EXPECT_EQ(ReadWorldSpec(ConfigNode::LoadString(bare, "w.yaml"), r).controller_id, "formica.cpfa");
+  EXPECT_EQ(ReadWorldSpec(ConfigNode::LoadString(bare, "w.yaml"), r).layout_id, "power_law");
+  r.SetDefaults("formica.random_walk", "random");
+  const WorldSpec w = ReadWorldSpec(ConfigNode::LoadString(bare + "layout: {singles: 10}\n", "w.yaml"), r);
+  EXPECT_EQ(w.controller_id, "formica.random_walk");
+  EXPECT_EQ(w.layout_id, "random");
+  r.SetDefaults("", "");
+  try {
+    ReadWorldSpec(ConfigNode::LoadString(bare, "w.yaml"), r);
+    ADD_FAILURE() << "a world with no controller and no default was accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("robots.controller: missing, and no default controller is declared"), std::string::npos) << what;
+    EXPECT_NE(what.find("layout.type: missing, and no default layout is declared"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace formica
