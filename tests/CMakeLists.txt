@@ -245,3 +245,8 @@ if(FORMICA_BUILD_PYTHON)
   set_tests_properties(python_docs PROPERTIES LABELS "integration;python" TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
 endif()
+
+# Every generation's genomes as parameter files (scripts/generation_genomes.py).
+add_test(NAME generation_genomes_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/generation_genomes_test.sh $<TARGET_FILE:formica> ${FORMICA_SYSTEM_PYTHON})
+set_tests_properties(generation_genomes_test PROPERTIES LABELS integration TIMEOUT 120)
