@@ -190,9 +190,11 @@ add_test(NAME iant_swap_report_test
   COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/iant_swap_report_test.py)
 add_test(NAME compare_readings_test
   COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/compare_readings_test.py)
+add_test(NAME plot_profiles_test
+  COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_profiles_test.py)
 # The main job's summary page (scripts/story.py).
 add_test(NAME story_test COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/story_test.py)
-set_tests_properties(iant_swap_report_test compare_readings_test story_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg)
+set_tests_properties(iant_swap_report_test compare_readings_test plot_profiles_test story_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg)
 
 # The replay viewer in headless Chromium (formica view; docs/traces.md): Debian's python3
 # with python3-selenium and python3-pil, chromium and chromium-driver (scripts/setup).
