@@ -215,7 +215,6 @@ class CallbackObserver final : public ga::EvolutionObserver {
     }
   }
   bool StopRequested() const override { return stop_; }
-  bool stopped() const { return stop_; }
   /// Raises what the callback raised, if it did (call with the GIL held).
   void Rethrow() {
     if (error_) throw std::move(*error_);
@@ -321,7 +320,7 @@ void BindRun(py::module_& m) {
     if (observer) observer->Rethrow();
     py::dict r;
     r["generation"] = outcome.last.generation;
-    r["stopped"] = observer && observer->stopped();
+    r["stopped"] = observer && observer->StopRequested();
     r["wall_s"] = outcome.wall_s;
     return r;
   });
