@@ -26,11 +26,12 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION ${CMAKE_INSTALL_DAT
 install(TARGETS formica_core EXPORT formicaTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
-# The headers a plug-in includes: the plug-in interfaces of src/core and every core
+# The headers a plug-in includes: the plug-in interfaces of src/core (the key schema too,
+# for a plug-in that declares its keys with it) and every core
 # header they include (none of Bullet, OSMesa or the engines). settings.h joins
 # when it exists.
 set(FORMICA_PLUGIN_HEADERS config.h engine.h error.h geometry.h params.h plugin.h plugin_api.h
-    random.h registry.h trace.h world_spec.h)
+    random.h registry.h trace.h world_spec.h diagnostics.h schema.h)
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/core/settings.h)
   list(APPEND FORMICA_PLUGIN_HEADERS settings.h)
 endif()

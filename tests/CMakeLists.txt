@@ -248,6 +248,10 @@ if(FORMICA_BUILD_PYTHON)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
 endif()
 
+# The key reference docs/world-keys.md is what the declarations print (src/core/schema.h).
+add_test(NAME world_keys_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/world_keys_test.sh $<TARGET_FILE:formica>)
+set_tests_properties(world_keys_test PROPERTIES LABELS unit TIMEOUT 60)
+
 # Every generation's genomes as parameter files (scripts/generation_genomes.py).
 add_test(NAME generation_genomes_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/generation_genomes_test.sh $<TARGET_FILE:formica> ${FORMICA_SYSTEM_PYTHON})

@@ -267,6 +267,9 @@ int RunValidate(const std::vector<std::string>& paths, const Registry& registry,
 struct PluginsFilter {
   std::vector<std::string> kinds;  ///< engines, controllers, layouts, libraries, keys
   std::string match;
+  /// "text" (the list) or "markdown": the key reference, one table per section, as
+  /// docs/world-keys.md holds it for formica's built-ins.
+  std::string format = "text";
 };
 void AddPluginsOptions(CLI::App& app, PluginsFilter& filter);
 int RunPlugins(const Registry& registry, const PluginsFilter& filter = {});

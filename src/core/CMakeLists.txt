@@ -7,7 +7,7 @@
 # inlinable), as they were when it was static.
 add_library(formica_core SHARED
   config.cc data_dir.cc diagnostics.cc engine.cc error.cc error_profile.cc io.cc parallel.cc params.cc plugin_loader.cc process.cc random.cc trace.cc
-  registry.cc settings.cc stats.cc world_spec.cc)
+  registry.cc schema.cc settings.cc stats.cc world_spec.cc)
 add_library(formica::core ALIAS formica_core)
 set_target_properties(formica_core PROPERTIES
   POSITION_INDEPENDENT_CODE ON

@@ -9,56 +9,10 @@
 #include "core/hash.h"
 #include "core/plugin_loader.h"
 #include "core/registry.h"
+#include "core/schema.h"
 
 namespace formica {
 
-namespace {
-
-// Reads a `[x, y]` cell.
-Cell ReadCell(const ConfigNode& n) {
-  const std::vector<ConfigNode> e = n.Elements();
-  if (e.size() != 2) n.Fail("expected [x, y], got a list of " + std::to_string(e.size()));
-  return Cell{static_cast<int>(e[0].AsInt()), static_cast<int>(e[1].AsInt())};
-}
-
-}  // namespace
-
-std::vector<KeyDoc> WorldKeys(const Registry* registry) {
-  auto or_declared = [](const std::string& id) { return id.empty() ? std::string("required (no default declared)") : id; };
-  const std::string controller = registry ? or_declared(registry->default_controller()) : "the registry's default";
-  const std::string layout = registry ? or_declared(registry->default_layout()) : "the registry's default";
-  return {
-      {"name", "string", "", "\"\"", "a short name for the world"},
-      {"description", "string", "", "\"\"", "free text"},
-      {"plugins", "list", "", "[]",
-       "plug-in libraries (paths relative to the world file) loaded before the world is read"},
-      {"engine", "string", "", "required", "engine id: grid or physics (whose own keys are listed under it)"},
-      {"arena.cells", "integer", "cells", "90", "lattice cells per side"},
-      {"arena.size_m", "number", "m", "10.0", "side length of the square arena"},
-      {"nest.cell", "[x, y]", "cells", "[45, 45]", "the nest cell"},
-      {"robots.count", "integer", "", "6", "robots in the team"},
-      {"robots.controller", "string", "", controller, "controller plug-in id"},
-      {"robots.settings", "mapping", "", "{}",
-       "the controller's fixed settings (its own keys, listed under it by `formica plugins`)"},
-      {"layout.type", "string", "", layout, "layout plug-in id (see its keys)"},
-      {"evaluation.ticks", "integer", "ticks", "6750", "evaluation length in ticks of 1800/6750 s"},
-      {"evaluation.duration_s", "number", "s", "1800", "evaluation length (instead of ticks)"},
-      {"errors.positional_sigma_cells", "number", "cells", "0",
-       "positional error: Gaussian sigma per axis, in cells"},
-      {"errors.positional_sigma_m", "number", "m", "0",
-       "positional error sigma in metres (converted with the cell size); not with _cells"},
-      {"errors.detection_miss_rate", "number", "probability", "0",
-       "chance to miss a resource, per search step and per neighbour (unless errors.neighbour_miss_rate), in [0, 1)"},
-      {"errors.neighbour_miss_rate", "number", "probability", "errors.detection_miss_rate",
-       "chance to miss each neighbour in a count, in [0, 1) (grid)"},
-      {"errors.localisation.slope", "[x, y]", "m/m", "[0, 0]",
-       "measured model: where a find is recorded, sd per axis max(slope d + intercept_m, 0), d its distance from the nest (grid; not with a sigma)"},
-      {"errors.localisation.intercept_m", "[x, y]", "m", "[0, 0]", "the localisation model's intercepts"},
-      {"errors.travel.slope", "[x, y]", "m/m", "[0, 0]",
-       "measured model: where a trip to a remembered place ends, sd per axis as errors.localisation, d the target's distance (grid; not with a sigma)"},
-      {"errors.travel.intercept_m", "[x, y]", "m", "[0, 0]", "the travel model's intercepts"},
-  };
-}
 
 namespace {
 
@@ -74,145 +28,197 @@ void ReadPair(const ConfigNode& n, bool non_negative, const char* why_negative, 
   }
 }
 
-// Reads errors.localisation or errors.travel: {slope: [x, y], intercept_m: [x, y]}.
-void ReadDistanceError(const ConfigNode& m, DistanceError& out, Diagnostics& problems) {
-  m.RequireMap();
-  m.ExpectKeys({"slope", "intercept_m"});
-  problems.Try([&] {
-    ReadPair(m.Child("slope"), true, "an error that shrinks with distance from the nest is not a model of drift", out.slope);
-  });
-  problems.Try([&] { ReadPair(m.Child("intercept_m"), false, "", out.intercept_m); });
-  out.on = true;
-}
+const char* const kGridErrorModel =
+    " is the grid's measured error model; the physics engine's errors emerge from its sensors (docs/iant-world.md)";
 
 }  // namespace
 
-WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
-  WorldSpec w;
-  w.file = root.file();
-  w.duration_location = root.file();
-  Diagnostics problems;
-  root.RequireMap();
-  // Engine (first: it names the extra sections the file may hold).
-  problems.Try([&] {
-    const ConfigNode n = root.Child("engine");
-    w.engine_id = n.AsString();
-    w.engine = registry.FindEngine(w.engine_id);
-    if (!w.engine) n.Fail("unknown engine '" + w.engine_id + "' (known: " + registry.EngineIds() + ")");
-  });
-  problems.Try([&] {
-    std::vector<std::string> keys = {"name",   "description", "engine",     "arena", "nest",
-                                      "robots", "layout",      "evaluation", "errors", "plugins"};
-    if (w.engine) {
-      for (const std::string& k : w.engine->WorldSections()) keys.push_back(k);
-    }
-    root.ExpectKeys(keys);
-  });
-  for (const char* k : {"name", "description"}) {
-    problems.Try([&] { root.GetString(k, ""); });
+Schema<WorldSpec> WorldKeySchema(const Registry* registry) {
+  auto or_declared = [](const std::string& id) { return id.empty() ? std::string("required (no default declared)") : id; };
+  const std::string controller = registry ? or_declared(registry->default_controller()) : "the registry's default";
+  const std::string layout = registry ? or_declared(registry->default_layout()) : "the registry's default";
+  Schema<WorldSpec> s;
+  s.Custom({"name", KeyType::kString, "", {}, {}, "\"\"", {}, "a short name for the world"},
+           [](const ConfigNode& n, WorldSpec&) { n.AsString(); });
+  s.Custom({"description", KeyType::kString, "", {}, {}, "\"\"", {}, "free text"},
+           [](const ConfigNode& n, WorldSpec&) { n.AsString(); });
+  // Plug-in libraries: loaded before the world is read (formica does it; a program reading
+  // worlds itself calls LoadPlugin, core/plugin_loader.h).
+  s.Custom({"plugins", KeyType::kList, "", {}, {}, "[]", {},
+            "plug-in libraries (paths relative to the world file) loaded before the world is read"},
+           [registry](const ConfigNode& list, WorldSpec&) {
+             if (!list.IsSequence()) list.Fail(kPluginsListExpected);
+             Diagnostics problems;
+             for (const ConfigNode& e : list.Elements()) {
+               problems.Try([&] {
+                 const std::string path = CanonicalPluginPath(ResolvePluginEntry(e.AsString(), list.file()));
+                 if (registry->FindPlugin(path) == nullptr) {
+                   e.Fail("plug-in " + path + " is not loaded (load a world's plugins: before reading it: LoadPlugin, "
+                          "core/plugin_loader.h)");
+                 }
+               });
+             }
+             problems.ThrowIfAny();
+           });
+  s.Joined({"engine", KeyType::kString, "", {}, {}, "", {},
+            "engine id: grid or physics (whose own keys are listed under it)"})
+      .Required();
+  s.Integer("arena.cells", [](WorldSpec& w) -> int& { return w.arena.cells; }, "cells", 3, 10000,
+            "lattice cells per side")
+      .Then([](WorldSpec& w) { w.arena.nest = Cell{w.arena.cells / 2, w.arena.cells / 2}; });
+  s.Number("arena.size_m", [](WorldSpec& w) -> double& { return w.arena.size_m; }, "m",
+           Interval::Closed(kMinArenaM, kMaxArenaM), "side length of the square arena; one cell is size_m / cells");
+  s.Custom({"nest.cell", KeyType::kPair, "cells", {}, {}, "[cells/2, cells/2]", {},
+            "the nest cell, on the lattice 0..cells-1"},
+           [](const ConfigNode& n, WorldSpec& w) {
+             const std::vector<ConfigNode> e = n.Elements();
+             if (e.size() != 2) n.Fail("expected [x, y], got a list of " + std::to_string(e.size()));
+             w.arena.nest = Cell{static_cast<int>(e[0].AsInt()), static_cast<int>(e[1].AsInt())};
+           });
+  s.Integer("robots.count", &WorldSpec::robots, "", 1, 100000, "robots in the team");
+  s.Custom({"robots.controller", KeyType::kString, "", {}, {}, controller, {}, "controller plug-in id"},
+           [registry](const ConfigNode& n, WorldSpec& w) {
+             w.controller_id = n.AsString();
+             w.controller = registry->FindController(w.controller_id);
+             if (!w.controller) {
+               n.Fail("unknown controller '" + w.controller_id + "' (known: " + registry->ControllerIds() + ")");
+             }
+           });
+  s.Joined({"robots.settings", KeyType::kMapping, "", {}, {}, "{}", {},
+            "the controller's fixed settings (its own keys, listed under it by `formica plugins`)"});
+  s.Joined({"layout.type", KeyType::kString, "", {}, {}, layout, {},
+            "layout plug-in id; the layout's own keys (listed under it) sit beside it"});
+  s.OpenSection("layout");
+  s.Custom({"evaluation.ticks", KeyType::kInteger, "ticks", Interval::Closed(1, std::llround(SecondsToTicks(kMaxDurationS))),
+            {}, "6750", {}, "evaluation length in ticks of 1800/6750 s"},
+           [](const ConfigNode& t, WorldSpec& w) {
+             const long long v = t.AsInt();
+             const long long max_ticks = std::llround(SecondsToTicks(kMaxDurationS));
+             if (v < 1 || v > max_ticks) {
+               t.Fail("must be in [1, " + std::to_string(max_ticks) + "] ticks (at most " + FormatDouble(kMaxDurationS) +
+                      " s; got " + std::to_string(v) + ")");
+             }
+             w.duration_s = TicksToSeconds(static_cast<double>(v));
+             w.duration_location = t.Location();
+             w.duration_key = "evaluation.ticks";
+           });
+  s.Custom({"evaluation.duration_s", KeyType::kNumber, "s", Interval::OpenClosed(0, kMaxDurationS), {}, "1800", {},
+            "evaluation length (instead of ticks)"},
+           [](const ConfigNode& d, WorldSpec& w) {
+             const double v = d.AsDouble();
+             if (!(v > 0 && v <= kMaxDurationS)) {
+               d.Fail("must be > 0 and <= " + FormatDouble(kMaxDurationS) + " s (got " + FormatDouble(v) + ")");
+             }
+             w.duration_s = v;
+             w.duration_location = d.Location();
+             w.duration_key = "evaluation.duration_s";
+           })
+      .Either("evaluation.ticks", "set either evaluation.ticks or evaluation.duration_s, not both");
+  s.Custom({"errors.positional_sigma_cells", KeyType::kNumber, "cells", Interval::Closed(0, kMaxSigmaCells), {}, "0", {},
+            "positional error: Gaussian sigma per axis, in cells"},
+           [](const ConfigNode& n, WorldSpec& w) {
+             const double v = n.AsDouble();
+             if (v < 0) n.Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+             if (v > kMaxSigmaCells) n.Fail("must be at most " + FormatDouble(kMaxSigmaCells) + " cells (got " + FormatDouble(v) + ")");
+             w.errors.positional_sigma_cells = v;
+             w.errors.sigma_reading = ErrorSpec::SigmaReading::kCells;
+           });
+  s.Custom({"errors.positional_sigma_m", KeyType::kNumber, "m", Interval::AtLeast(0), {}, "0", {},
+            "positional error sigma in metres (converted with the cell size; at most 10000 cells); not with _cells"},
+           [](const ConfigNode& n, WorldSpec& w) {
+             const double v = n.AsDouble();
+             if (v < 0) n.Fail("must be >= 0 (got " + FormatDouble(v) + ")");
+             if (!(v / w.arena.cell_m() <= kMaxSigmaCells)) {
+               n.Fail(FormatDouble(v) + " m is " + FormatDouble(v / w.arena.cell_m()) + " cells of " +
+                      FormatDouble(w.arena.cell_m()) + " m; at most " + FormatDouble(kMaxSigmaCells) + " cells");
+             }
+             w.errors.positional_sigma_cells = v / w.arena.cell_m();
+             w.errors.sigma_reading = ErrorSpec::SigmaReading::kMetres;
+           })
+      .Either("errors.positional_sigma_cells",
+              "set exactly one of errors.positional_sigma_cells and errors.positional_sigma_m, not both");
+  s.Custom({"errors.detection_miss_rate", KeyType::kNumber, "probability", Interval::ClosedOpen(0, 1), {}, "0", {},
+            "chance to miss a resource, per search step and per neighbour (unless errors.neighbour_miss_rate)"},
+           [](const ConfigNode& n, WorldSpec& w) {
+             const double v = n.AsDouble();
+             if (v < 0 || v >= 1) n.Fail("must be in [0, 1) (got " + FormatDouble(v) + ")");
+             w.errors.detection_miss_rate = v;
+           });
+  s.Custom({"errors.neighbour_miss_rate", KeyType::kNumber, "probability", Interval::ClosedOpen(0, 1), {},
+            "errors.detection_miss_rate", {}, "chance to miss each neighbour in a count"},
+           [](const ConfigNode& n, WorldSpec& w) {
+             const double v = n.AsDouble();
+             if (v < 0 || v >= 1) n.Fail("must be in [0, 1) (got " + FormatDouble(v) + ")");
+             w.errors.neighbour_miss_rate = v;
+             w.errors.neighbour_miss_given = true;
+           })
+      .Only("grid", std::string("errors.neighbour_miss_rate") + kGridErrorModel);
+  // The lab's measured model (grid only): errors.localisation and errors.travel, each
+  // {slope: [x, y], intercept_m: [x, y]}, both given.
+  for (const auto& [model, what] : {std::pair{"localisation", "where a find is recorded, sd per axis max(slope d + "
+                                                             "intercept_m, 0) m, d its distance from the nest"},
+                                    std::pair{"travel", "where a trip to a remembered place ends, sd per axis as "
+                                                        "errors.localisation, d the target's distance"}}) {
+    const std::string key = std::string("errors.") + model;
+    DistanceError ErrorSpec::*field = std::string(model) == "localisation" ? &ErrorSpec::localisation : &ErrorSpec::travel;
+    s.Custom({key + ".slope", KeyType::kPair, "m/m", Interval::Closed(0, 1e3), {}, "[0, 0]", {},
+              std::string("the lab's measured model: ") + what + "; not with a sigma above 0", true},
+             [field](const ConfigNode& n, WorldSpec& w) {
+               ReadPair(n, true, "an error that shrinks with distance from the nest is not a model of drift",
+                        (w.errors.*field).slope);
+               (w.errors.*field).on = true;
+             })
+        .Only("grid", key + kGridErrorModel)
+        .Fallback("off");
+    s.Custom({key + ".intercept_m", KeyType::kPair, "m", Interval::Closed(-1e3, 1e3), {}, "[0, 0]", {},
+              "the " + std::string(model) + " model's intercepts (negative: no error below the root)", true},
+             [field](const ConfigNode& n, WorldSpec& w) { ReadPair(n, false, "", (w.errors.*field).intercept_m); })
+        .Only("grid", key + kGridErrorModel)
+        .Fallback("off");
   }
-  // Plug-in libraries: loaded before the world is read (formica does it; a
-  // program reading worlds itself calls LoadPlugin, core/plugin_loader.h).
-  problems.Try([&] {
-    auto list = root.Find("plugins");
-    if (!list) return;
-    if (!list->IsSequence()) list->Fail(kPluginsListExpected);
-    for (const ConfigNode& e : list->Elements()) {
-      problems.Try([&] {
-        const std::string path = CanonicalPluginPath(ResolvePluginEntry(e.AsString(), root.file()));
-        if (registry.FindPlugin(path) == nullptr) {
-          e.Fail("plug-in " + path + " is not loaded (load a world's plugins: before reading it: LoadPlugin, "
-                 "core/plugin_loader.h)");
-        }
-      });
-    }
-  });
+  return s;
+}
 
-  // Arena.
-  problems.Try([&] {
-    auto arena = root.Find("arena");
-    if (!arena) return;
-    arena->ExpectKeys({"cells", "size_m"});
+std::vector<KeyDoc> WorldKeys(const Registry* registry) { return WorldKeySchema(registry).Docs(); }
+
+namespace {
+
+// The nest cell on the lattice (nest.cell against arena.cells), blamed on the one a --set gave.
+void CheckNest(const ConfigNode& root, const WorldSpec& w, Diagnostics& problems) {
+  const std::optional<ConfigNode> c = Schema<WorldSpec>::At(root, "nest.cell");
+  if (!c || w.arena.InGrid(w.arena.nest)) return;
+  const std::string got = "[" + std::to_string(w.arena.nest.x) + ", " + std::to_string(w.arena.nest.y) + "]";
+  const std::optional<ConfigNode> cells = Schema<WorldSpec>::At(root, "arena.cells");
+  if (cells && &Blame(*c, *cells) == &*cells) {
+    problems.Add(ConfigError(cells->Location(), "arena.cells",
+                             std::to_string(w.arena.cells) + " cells leave the nest cell " + got + " (" + c->Location() +
+                                 ") off the lattice 0.." + std::to_string(w.arena.cells - 1)));
+    return;
+  }
+  problems.Add(c->Error("must lie on the arena's lattice 0.." + std::to_string(w.arena.cells - 1) + " (got " + got + ")"));
+}
+
+// The controller (the registry's default where the world names none) and its fixed settings.
+void ReadController(const ConfigNode& root, const Registry& registry, WorldSpec& w, Diagnostics& problems) {
+  if (!w.controller && !Schema<WorldSpec>::At(root, "robots.controller")) {
     problems.Try([&] {
-      if (auto c = arena->Find("cells")) {
-        const long long v = c->AsInt();
-        if (v < 3 || v > 10000) c->Fail("must be in [3, 10000] (got " + std::to_string(v) + ")");
-        w.arena.cells = static_cast<int>(v);
-      }
-    });
-    problems.Try([&] {
-      if (auto s = arena->Find("size_m")) {
-        const double v = s->AsDouble();
-        if (!(v >= kMinArenaM && v <= kMaxArenaM)) {
-          s->Fail("must be in [" + FormatDouble(kMinArenaM) + ", " + FormatDouble(kMaxArenaM) + "] m (got " +
-                  FormatDouble(v) + ")");
-        }
-        w.arena.size_m = v;
-      }
-    });
-  });
-  w.arena.nest = Cell{w.arena.cells / 2, w.arena.cells / 2};
-
-  // Nest.
-  problems.Try([&] {
-    auto nest = root.Find("nest");
-    if (!nest) return;
-    nest->ExpectKeys({"cell"});
-    if (auto c = nest->Find("cell")) {
-      const Cell cell = ReadCell(*c);
-      if (!w.arena.InGrid(cell)) {
-        const std::string got = "[" + std::to_string(cell.x) + ", " + std::to_string(cell.y) + "]";
-        auto cells = root.Find("arena") ? root.Child("arena").Find("cells") : std::nullopt;
-        if (cells && &Blame(*c, *cells) == &*cells) {
-          throw ConfigError(cells->Location(), "arena.cells",
-                            std::to_string(w.arena.cells) + " cells leave the nest cell " + got + " (" + c->Location() +
-                                ") off the lattice 0.." + std::to_string(w.arena.cells - 1));
-        }
-        c->Fail("must lie on the arena's lattice 0.." + std::to_string(w.arena.cells - 1) + " (got " + got + ")");
-      }
-      w.arena.nest = cell;
-    }
-  });
-
-  // Robots and controller.
-  w.controller_id = registry.default_controller();
-  problems.Try([&] {
-    auto robots = root.Find("robots");
-    if (robots) {
-      robots->ExpectKeys({"count", "controller", "settings"});
-      problems.Try([&] {
-        if (auto c = robots->Find("count")) {
-          const long long v = c->AsInt();
-          if (v < 1 || v > 100000) c->Fail("must be in [1, 100000] (got " + std::to_string(v) + ")");
-          w.robots = static_cast<int>(v);
-        }
-      });
-      if (auto c = robots->Find("controller")) {
-        w.controller_id = c->AsString();
-        w.controller = registry.FindController(w.controller_id);
-        if (!w.controller) {
-          c->Fail("unknown controller '" + w.controller_id + "' (known: " + registry.ControllerIds() + ")");
-        }
-      }
-    }
-    if (!w.controller) {
       if (w.controller_id.empty()) root.Fail("robots.controller: missing, and no default controller is declared");
       w.controller = registry.FindController(w.controller_id);
       if (!w.controller) root.Fail("robots.controller: the default controller '" + w.controller_id + "' is not registered");
-    }
-  });
-
-  // The controller's fixed settings (robots.settings), against its declarations.
+    });
+  }
   problems.Try([&] {
     if (!w.controller) return;
-    auto robots = root.Find("robots");
+    const std::optional<ConfigNode> robots = root.Find("robots");
     std::optional<ConfigNode> node;
     if (robots && robots->IsMap()) node = robots->Find("settings");
     w.settings = ReadSettings(node ? &*node : nullptr, w.controller->settings(), w.controller_id,
                               robots ? robots->Location() : root.file());
   });
+}
 
-  // Layout.
+// The layout plug-in (layout.type, else the registry's default) configured from its section.
+void ReadLayout(const ConfigNode& root, const Registry& registry, WorldSpec& w, Diagnostics& problems) {
   w.layout_id = registry.default_layout();
   problems.Try([&] {
     auto layout = root.Find("layout");
@@ -229,119 +235,45 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     }
     w.layout = plugin->Configure(node);
   });
+}
 
-  // Evaluation length.
+// The measured model replaces the sigma: both at once would perturb twice.
+void CheckSigmaAgainstModel(const ConfigNode& root, const WorldSpec& w, Diagnostics& problems) {
+  if (!w.errors.localisation.on && !w.errors.travel.on) return;
+  if (w.errors.positional_sigma_cells <= 0) return;
+  for (const char* key : {"errors.positional_sigma_cells", "errors.positional_sigma_m"}) {
+    if (auto n = Schema<WorldSpec>::At(root, key)) {
+      problems.Add(n->Error("a positional sigma above 0 cannot be combined with errors.localisation or errors.travel "
+                            "(the measured model replaces it); set it to 0 or remove the models"));
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
+  WorldSpec w;
+  w.file = root.file();
+  w.duration_location = root.file();
+  Diagnostics problems;
+  root.RequireMap();
+  // The engine first: it names the extra sections the file may hold.
   problems.Try([&] {
-    auto ev = root.Find("evaluation");
-    if (!ev) return;
-    ev->ExpectKeys({"ticks", "duration_s"});
-    // Both written: an override (--set) of one replaces the file's other; both in the
-    // file (or both overridden) is an error.
-    bool use_ticks = true, use_duration = true;
-    if (ev->Has("ticks") && ev->Has("duration_s")) {
-      const bool t_set = ev->Child("ticks").Location().rfind("--set", 0) == 0;
-      const bool d_set = ev->Child("duration_s").Location().rfind("--set", 0) == 0;
-      if (t_set == d_set) ev->Child("duration_s").Fail("set either evaluation.ticks or evaluation.duration_s, not both");
-      use_ticks = t_set;
-      use_duration = d_set;
-    }
-    if (auto t = ev->Find("ticks"); t && use_ticks) {
-      const long long v = t->AsInt();
-      const long long max_ticks = std::llround(SecondsToTicks(kMaxDurationS));
-      if (v < 1 || v > max_ticks) {
-        t->Fail("must be in [1, " + std::to_string(max_ticks) + "] ticks (at most " + FormatDouble(kMaxDurationS) +
-                " s; got " + std::to_string(v) + ")");
-      }
-      w.duration_s = TicksToSeconds(static_cast<double>(v));
-      w.duration_location = t->Location();
-      w.duration_key = "evaluation.ticks";
-    }
-    if (auto d = ev->Find("duration_s"); d && use_duration) {
-      const double v = d->AsDouble();
-      if (!(v > 0 && v <= kMaxDurationS)) {
-        d->Fail("must be > 0 and <= " + FormatDouble(kMaxDurationS) + " s (got " + FormatDouble(v) + ")");
-      }
-      w.duration_s = v;
-      w.duration_location = d->Location();
-      w.duration_key = "evaluation.duration_s";
+    if (auto n = root.Find("engine")) {
+      w.engine_id = n->AsString();
+      w.engine = registry.FindEngine(w.engine_id);
+      if (!w.engine) n->Fail("unknown engine '" + w.engine_id + "' (known: " + registry.EngineIds() + ")");
     }
   });
-
-  // Error models.
-  problems.Try([&] {
-    auto er = root.Find("errors");
-    if (!er) return;
-    er->ExpectKeys({"positional_sigma_cells", "positional_sigma_m", "detection_miss_rate", "neighbour_miss_rate",
-                    "localisation", "travel"});
-    // Both readings written: an override of one replaces the file's other (as for the
-    // evaluation length); both in the file (or both overridden) is an error.
-    bool use_cells = true, use_metres = true;
-    if (er->Has("positional_sigma_cells") && er->Has("positional_sigma_m")) {
-      const bool c_set = er->Child("positional_sigma_cells").Location().rfind("--set", 0) == 0;
-      const bool m_set = er->Child("positional_sigma_m").Location().rfind("--set", 0) == 0;
-      if (c_set == m_set) {
-        problems.Add(er->Child("positional_sigma_m")
-                         .Error("set exactly one of errors.positional_sigma_cells and "
-                                "errors.positional_sigma_m, not both"));
-      } else {
-        use_cells = c_set;
-        use_metres = m_set;
-      }
-    }
-    problems.Try([&] {
-      if (auto s = er->Find("positional_sigma_cells"); s && use_cells) {
-        const double v = s->AsDouble();
-        if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
-        if (v > kMaxSigmaCells) s->Fail("must be at most " + FormatDouble(kMaxSigmaCells) + " cells (got " + FormatDouble(v) + ")");
-        w.errors.positional_sigma_cells = v;
-        w.errors.sigma_reading = ErrorSpec::SigmaReading::kCells;
-      }
-    });
-    problems.Try([&] {
-      if (auto s = er->Find("positional_sigma_m"); s && use_metres) {
-        const double v = s->AsDouble();
-        if (v < 0) s->Fail("must be >= 0 (got " + FormatDouble(v) + ")");
-        if (!(v / w.arena.cell_m() <= kMaxSigmaCells)) {
-          s->Fail(FormatDouble(v) + " m is " + FormatDouble(v / w.arena.cell_m()) + " cells of " +
-                  FormatDouble(w.arena.cell_m()) + " m; at most " + FormatDouble(kMaxSigmaCells) + " cells");
-        }
-        w.errors.positional_sigma_cells = v / w.arena.cell_m();
-        w.errors.sigma_reading = ErrorSpec::SigmaReading::kMetres;
-      }
-    });
-    problems.Try([&] {
-      if (auto d = er->Find("detection_miss_rate")) {
-        const double v = d->AsDouble();
-        if (v < 0 || v >= 1) d->Fail("must be in [0, 1) (got " + FormatDouble(v) + ")");
-        w.errors.detection_miss_rate = v;
-      }
-    });
-    problems.Try([&] {
-      if (auto d = er->Find("neighbour_miss_rate")) {
-        const double v = d->AsDouble();
-        if (v < 0 || v >= 1) d->Fail("must be in [0, 1) (got " + FormatDouble(v) + ")");
-        w.errors.neighbour_miss_rate = v;
-        w.errors.neighbour_miss_given = true;
-      }
-    });
-    for (const auto& [model, out] : {std::pair{"localisation", &w.errors.localisation}, std::pair{"travel", &w.errors.travel}}) {
-      problems.Try([&] {
-        if (auto m = er->Find(model)) ReadDistanceError(*m, *out, problems);
-      });
-    }
-    // The measured model replaces the σ: both at once would perturb twice.
-    problems.Try([&] {
-      if (!w.errors.localisation.on && !w.errors.travel.on) return;
-      if (w.errors.positional_sigma_cells <= 0) return;
-      for (const char* key : {"positional_sigma_cells", "positional_sigma_m"}) {
-        if (auto s = er->Find(key)) {
-          s->Fail("a positional sigma above 0 cannot be combined with errors.localisation or errors.travel (the "
-                  "measured model replaces it); set it to 0 or remove the models");
-        }
-      }
-    });
-  });
-
+  w.controller_id = registry.default_controller();
+  WorldKeySchema(&registry).Read(root, w, problems, w.engine_id,
+                                 w.engine ? w.engine->WorldSections() : std::vector<std::string>{});
+  // The rules that join keys, or keys and the registry.
+  CheckNest(root, w, problems);
+  ReadController(root, registry, w, problems);
+  ReadLayout(root, registry, w, problems);
+  CheckSigmaAgainstModel(root, w, problems);
   problems.ThrowIfAny();
   w.controller_origin = registry.Origin(w.controller);
   // The layout must fit the arena (so that drawing one never fails in a run).

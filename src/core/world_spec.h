@@ -11,6 +11,7 @@
 #include "core/config.h"
 #include "core/geometry.h"
 #include "core/plugin.h"
+#include "core/schema.h"
 
 namespace formica {
 
@@ -90,8 +91,12 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry);
 WorldSpec LoadWorldFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
                         const Registry& registry);
 
-/// The keys of the world file itself, for `formica plugins` and docs; the defaults of
-/// robots.controller and layout.type are `registry`'s (Registry::SetDefaults) where given.
+/// The keys of the world file itself (core/schema.h), read against `registry` (which
+/// must outlive the schema; null for the reference alone): the defaults of
+/// robots.controller and layout.type are its declared ones (Registry::SetDefaults).
+Schema<WorldSpec> WorldKeySchema(const Registry* registry);
+
+/// The keys of the world file itself, for `formica plugins` and docs.
 std::vector<KeyDoc> WorldKeys(const Registry* registry = nullptr);
 
 /// Bounds of the world file's numbers (docs/model.md §2): an evaluation lasts at most

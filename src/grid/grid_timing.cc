@@ -6,55 +6,37 @@
 #include <string>
 
 #include "core/diagnostics.h"
+#include "core/schema.h"
 
 namespace formica::grid {
 
-std::vector<KeyDoc> GridTimingKeys() {
-  const GridTiming d;
-  return {
-      {"grid.tick_s", "number", "s", FormatDouble(d.tick_s),
-       "length of a tick: one travel or return move of one cell (or a diagonal); the evaluation must be whole "
-       "ticks; the genome's per-tick pheromone decay stays per tick of 1800/6750 s, as in the physics world"},
-      {"grid.search_step_ticks", "integer", "ticks", std::to_string(d.search_step_ticks),
-       "ticks from one search step (one cell) to the next; turns come every third step"},
-      {"grid.count_ticks", "integer", "ticks", std::to_string(d.count_ticks),
-       "ticks a robot spends where it found a resource before its return's first move (the iAnt's neighbour "
-       "sweep); the count itself is made at the find"},
-  };
+namespace {
+
+const Schema<GridTiming>& GridTimingSchema() {
+  static const Schema<GridTiming> schema = [] {
+    Schema<GridTiming> s;
+    s.Number("grid.tick_s", &GridTiming::tick_s, "s", Interval::Closed(1e-3, 3600),
+             "length of a tick: one travel or return move of one cell (or a diagonal); the evaluation must be whole "
+             "ticks; the genome's per-tick pheromone decay stays per tick of 1800/6750 s, as in the physics world");
+    s.Integer("grid.search_step_ticks", &GridTiming::search_step_ticks, "ticks", 1, 1000000,
+              "ticks from one search step (one cell) to the next; turns come every third step");
+    s.Integer("grid.count_ticks", &GridTiming::count_ticks, "ticks", 0, 1000000,
+              "ticks a robot spends where it found a resource before its return's first move (the iAnt's neighbour "
+              "sweep); the count itself is made at the find");
+    return s;
+  }();
+  return schema;
 }
+
+}  // namespace
+
+std::vector<KeyDoc> GridTimingKeys() { return GridTimingSchema().Docs(); }
 
 GridTiming ReadGridTiming(const WorldSpec& world, const ConfigNode& root) {
   GridTiming t;
   Diagnostics problems;
-  std::optional<ConfigNode> tick_key;
-  problems.Try([&] {
-    auto g = root.Find("grid");
-    if (!g) return;
-    g->RequireMap();
-    g->ExpectKeys({"tick_s", "search_step_ticks", "count_ticks"});
-    problems.Try([&] {
-      if (auto v = g->Find("tick_s")) {
-        tick_key = v;
-        const double x = v->AsDouble();
-        if (!(x >= 1e-3 && x <= 3600)) v->Fail("must be in [0.001, 3600] s (got " + FormatDouble(x) + ")");
-        t.tick_s = x;
-      }
-    });
-    auto integer = [&](const char* key, long lo, long hi, long& out) {
-      problems.Try([&] {
-        if (auto v = g->Find(key)) {
-          const long long x = v->AsInt();
-          if (x < lo || x > hi) {
-            v->Fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
-                    std::to_string(x) + ")");
-          }
-          out = static_cast<long>(x);
-        }
-      });
-    };
-    integer("search_step_ticks", 1, 1000000, t.search_step_ticks);
-    integer("count_ticks", 0, 1000000, t.count_ticks);
-  });
+  GridTimingSchema().Read(root, t, problems);
+  const std::optional<ConfigNode> tick_key = Schema<GridTiming>::At(root, "grid.tick_s");
   problems.ThrowIfAny();
   // The evaluation in whole ticks of the clock. evaluation.ticks counts the study's ticks,
   // which a clock of its own would not run.

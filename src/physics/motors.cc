@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "physics/physics_world.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -79,6 +80,19 @@ void Motors::Command(int i, double left_rad_s, double right_rad_s, double time_s
 double Motors::CommandedDistance(int i) const {
   const MotorState& m = state_[static_cast<std::size_t>(i)];
   return 0.5 * (m.cmd_left + m.cmd_right) * plan_.wheel_radius_m / spec_.control_rate_hz;
+}
+
+void DeclareMotorKeys(PhysicsSchema& s) {
+  s.Number("robot.motor.speed_sd", &PhysicsSpec::motor_speed_sd, "", Interval::Closed(0, 0.5),
+           "sd of each robot's true over commanded speed, drawn once (relative)");
+  s.Number("robot.motor.imbalance_sd", &PhysicsSpec::motor_imbalance_sd, "", Interval::Closed(0, 0.5),
+           "sd of each robot's right-left speed difference over their mean, drawn once: a straight drive curves");
+  s.Number("robot.motor.sag_per_h", &PhysicsSpec::motor_sag_per_h, "1/h", Interval::Closed(0, 0.9),
+           "battery sag: share of the speed lost per hour, linear in time");
+  s.Number("robot.motor.turn_efficiency", &PhysicsSpec::motor_turn_efficiency, "", Interval::Closed(0.05, 1),
+           "tread slip: share of the commanded turn (half the sides' difference) each side achieves");
+  s.Number("robot.motor.turn_sd", &PhysicsSpec::motor_turn_sd, "", Interval::Closed(0, 0.5),
+           "relative sd of each side's turn efficiency, drawn afresh for every turn in place");
 }
 
 }  // namespace formica::physics

@@ -12,6 +12,7 @@
 #include "physics/frames.h"
 #include "physics/metrics.h"
 #include "physics/render_scene.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -477,6 +478,47 @@ std::string PhysicsWorld::Health(double time_s) const {
     }
   }
   return "";
+}
+
+void DeclareSimulationKeys(PhysicsSchema& s) {
+  s.Choice("physics.profile", &PhysicsSpec::profile,
+           {{"reference", PhysicsProfile::kReference}, {"fast", PhysicsProfile::kFast}},
+           "the simulation's defaults: reference (physics.wheels: hinged, physics.robot_floor: box, physics.time_step_s: "
+           "1/60) or fast (surface, plane, 1/30: 4-5x faster, paired fidelity in docs/physics-world.md); keys given "
+           "beside it override it")
+      .Then(ApplyProfile);
+  s.Number("physics.time_step_s", &PhysicsSpec::time_step_s, "s", Interval::Closed(kMinTimeStepS, kMaxTimeStepS),
+           "fixed physics time step");
+  s.Integer("physics.solver_iterations", &PhysicsSpec::solver_iterations, "", 1, 1000,
+            "sequential-impulse solver iterations");
+  s.Choice("physics.wheels", &PhysicsSpec::wheels, {{"hinged", WheelModel::kHinged}, {"surface", WheelModel::kSurface}},
+           "hinged: each driven wheel a rigid body on a motorised hinge (the reference); surface: the wheels are part "
+           "of the chassis' rigid body and each wheel's floor contact drives it at the wheel's surface speed, slipping "
+           "beyond its friction");
+  s.Choice("physics.robot_floor", &PhysicsSpec::robot_floor, {{"box", RobotFloor::kBox}, {"plane", RobotFloor::kPlane}},
+           "what the robots' wheels and casters meet: box (the floor's box, the reference) or plane (a plane at the "
+           "box's top, a cheaper contact; tags keep the box)");
+  s.Number("physics.joint_erp", &PhysicsSpec::joint_erp, "", Interval::OpenClosed(0, 1),
+           "share of a joint's error corrected per step");
+  s.Number("physics.contact_erp", &PhysicsSpec::contact_erp, "", Interval::OpenClosed(0, 1),
+           "share of a contact's penetration corrected per step");
+  s.Number("physics.gravity_m_s2", &PhysicsSpec::gravity_m_s2, "m/s^2", Interval::OpenClosed(0, 100), "gravity");
+  s.Number("physics.nest_radius_m", &PhysicsSpec::nest_radius_m, "m", Interval::OpenClosed(0, 100),
+           "radius of the nest disc at the nest cell's centre");
+  s.Number("physics.fence_height_m", &PhysicsSpec::fence_height_m, "m", Interval::Closed(0.01, 10),
+           "height of the arena fence");
+  s.Number("physics.floor_friction", &PhysicsSpec::floor_friction, "", Interval::Closed(0, 10),
+           "Coulomb friction of the floor");
+  s.Number("physics.tag.size_m", [](PhysicsSpec& p) -> double& { return p.tag.size_m; }, "m", Interval::Closed(0.01, 1),
+           "side of a square tag");
+  s.Number("physics.tag.thickness_m", [](PhysicsSpec& p) -> double& { return p.tag.thickness_m; }, "m",
+           Interval::Closed(0.001, 0.1), "thickness of a tag");
+  s.Number("physics.tag.mass_kg", [](PhysicsSpec& p) -> double& { return p.tag.mass_kg; }, "kg",
+           Interval::Closed(kMinMassKg, 10), "mass of a tag");
+  s.Number("physics.tag.friction", [](PhysicsSpec& p) -> double& { return p.tag.friction; }, "", Interval::Closed(0, 10),
+           "Coulomb friction of a tag");
+  s.Number("physics.tag.margin_m", [](PhysicsSpec& p) -> double& { return p.tag.margin_m; }, "m",
+           Interval::OpenClosed(0, 0.01), "Bullet collision margin of a tag (inside the box); below half its thickness");
 }
 
 }  // namespace formica::physics

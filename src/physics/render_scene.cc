@@ -1,5 +1,6 @@
 #include "physics/render_scene.h"
 
+#include <filesystem>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -7,6 +8,7 @@
 #include "core/error.h"
 #include "render/image.h"
 #include "render/mesh.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 namespace {
@@ -137,6 +139,26 @@ std::shared_ptr<const render::SceneDesc> MakeRenderScene(const WorldSpec& world,
   }
   scene->robot_bound_radius_m = bound + 0.05;  // margin for wheel and caster motion
   return scene;
+}
+
+void DeclareRenderKeys(PhysicsSchema& s) {
+  s.Choice("render.floor", &PhysicsSpec::textured_floor, {{"plain", false}, {"textured", true}},
+           "plain (one colour) or textured (much costlier to render and to detect on)");
+  s.Custom({"render.floor_texture", KeyType::kPath, "", {}, {}, "built-in", {},
+            "PNG tiled over a textured floor, relative to the world file (default: a generated concrete-like texture); "
+            "sets render.floor: textured"},
+           [](const ConfigNode& n, PhysicsSpec& p) {
+             std::filesystem::path path = n.AsString();
+             if (path.is_relative()) path = std::filesystem::path(n.file()).parent_path() / path;
+             p.floor_texture = path.lexically_normal().string();
+             p.floor_texture_location = n.Location();
+             if (!std::filesystem::is_regular_file(p.floor_texture)) {
+               n.Fail("floor texture '" + p.floor_texture + "' does not exist");
+             }
+             p.textured_floor = true;
+           });
+  s.Number("render.floor_tile_m", &PhysicsSpec::floor_tile_m, "m", Interval::Closed(0.01, 1000),
+           "floor length one copy of the floor texture covers");
 }
 
 }  // namespace formica::physics

@@ -1,5 +1,6 @@
 #include "physics/robot_builder.h"
 
+#include <filesystem>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -10,6 +11,8 @@
 
 #include "core/diagnostics.h"
 #include "physics/frames.h"
+#include "physics/physics_keys.h"
+#include "core/data_dir.h"
 
 namespace formica::physics {
 
@@ -443,6 +446,46 @@ void CheckStart(const WorldSpec& world, const ConfigNode& root, const PhysicsSpe
     }
   }
   problems.ThrowIfAny();
+}
+
+namespace {
+// robot.model: a path relative to the world file, or package://NAME/PATH, NAME/PATH in the
+// model search path (core/data_dir.h). The file must exist.
+std::string ResolveModelFile(const ConfigNode& m) {
+  const std::string text = m.AsString();
+  const std::string package = "package://";
+  if (text.rfind(package, 0) == 0) {
+    std::string tried;
+    for (const std::string& d : ModelSearchPath()) {
+      const std::filesystem::path p = std::filesystem::path(d) / text.substr(package.size());
+      if (std::filesystem::is_regular_file(p)) return p.lexically_normal().string();
+      tried += (tried.empty() ? "" : ", ") + p.string();
+    }
+    m.Fail("robot model '" + text + "' is in no folder of the model search path (FORMICA_MODEL_PATH, then the "
+           "shipped models)" + (tried.empty() ? std::string(": the path is empty") : ": tried " + tried));
+  }
+  std::filesystem::path p = text;
+  if (p.is_relative()) p = std::filesystem::path(m.file()).parent_path() / p;
+  const std::string file = p.lexically_normal().string();
+  if (!std::filesystem::is_regular_file(file)) m.Fail("robot model '" + file + "' does not exist");
+  return file;
+}
+}  // namespace
+
+void DeclareRobotModelKeys(PhysicsSchema& s) {
+  s.Custom({"robot.model", KeyType::kPath, "", {}, {}, "required", {},
+            "the robot's URDF, relative to the world file, or package://NAME/PATH in the model search path "
+            "(FORMICA_MODEL_PATH, then the shipped models)",
+            true},
+           [](const ConfigNode& n, PhysicsSpec& p) { p.model_file = ResolveModelFile(n); });
+  s.String("robot.left_wheel_joint", &PhysicsSpec::left_wheel_joint, "the left driven wheel's continuous joint");
+  s.String("robot.right_wheel_joint", &PhysicsSpec::right_wheel_joint, "the right driven wheel's continuous joint");
+  s.String("robot.camera_link", &PhysicsSpec::camera_link, "the down camera's link (+x is the optical axis)");
+  s.String("robot.carry_link", &PhysicsSpec::carry_link, "where a carried tag is held");
+  s.Number("robot.wheel_friction", &PhysicsSpec::wheel_friction, "", Interval::OpenClosed(0, 10),
+           "Coulomb friction of the wheels");
+  s.Number("robot.body_friction", &PhysicsSpec::body_friction, "", Interval::Closed(0, 10),
+           "friction of the chassis and its passive caster");
 }
 
 }  // namespace formica::physics

@@ -106,7 +106,8 @@ std::vector<Probe> NumericKeys(const Engine& engine, const LayoutPlugin& layout)
   for (const KeyDoc& k : layout.keys()) docs.push_back(k);
   std::vector<Probe> out;
   for (const KeyDoc& k : docs) {
-    if (k.type == "number" || k.type == "integer" || k.type == "[x, y]") {
+    // (A declared range follows the type: "number in [0, 1)".)
+    if (k.type.rfind("number", 0) == 0 || k.type.rfind("integer", 0) == 0 || k.type.rfind("[x, y]", 0) == 0) {
       out.push_back({k.name, k.name});
     } else if (k.type.rfind("list of {", 0) == 0) {
       // Each numeric field of the list's items ("list of {count, size}").

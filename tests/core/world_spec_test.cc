@@ -221,7 +221,7 @@ TEST(WorldBounds, LayoutsThatCannotBePlacedAreRefusedAtLoad) {
 // Tests that a physics arena is bounded (a 1e6 m arena allocated its tag buckets per
 // evaluation: bad_alloc), with the bound in the error (defect 5).
 TEST(WorldBounds, PhysicsArenaAndTeamAreBounded) {
-  ExpectRefused(kPhysics, {"arena.size_m=1e6"}, "arena.size_m", "[0.01, 10000] m");
+  ExpectRefused(kPhysics, {"arena.size_m=1e6"}, "arena.size_m", ">= 0.01 and <= 10000 m");
   ExpectRefused(kPhysics, {"arena.size_m=1000"}, "arena.size_m", "at most 200 m a side");
   ExpectRefused(kPhysics, {"robots.count=5000", "arena.size_m=200"}, "robots.count", "at most 1000 robots");
 }

@@ -141,8 +141,8 @@ void ExpectRefused(const std::string& yaml, const std::string& where, const std:
 // section in a physics world, and more ticks than evaluation.ticks allows.
 TEST(GridTiming, BadClocksAreRefused) {
   const std::string head = "engine: grid\nevaluation: {duration_s: 100}\n";
-  ExpectRefused(head + "grid:\n  tick_s: 0\n", "w.yaml:4", "grid.tick_s", "[0.001, 3600]");
-  ExpectRefused(head + "grid:\n  tick_s: -1\n", "w.yaml:4", "grid.tick_s", "[0.001, 3600]");
+  ExpectRefused(head + "grid:\n  tick_s: 0\n", "w.yaml:4", "grid.tick_s", ">= 0.001 and <= 3600 s");
+  ExpectRefused(head + "grid:\n  tick_s: -1\n", "w.yaml:4", "grid.tick_s", ">= 0.001 and <= 3600 s");
   ExpectRefused(head + "grid:\n  search_step_ticks: 0\n", "w.yaml:4", "grid.search_step_ticks", "[1, 1000000]");
   ExpectRefused(head + "grid:\n  search_step_ticks: 1.5\n", "w.yaml:4", "grid.search_step_ticks", "integer");
   ExpectRefused(head + "grid:\n  count_ticks: -1\n", "w.yaml:4", "grid.count_ticks", "[0, 1000000]");

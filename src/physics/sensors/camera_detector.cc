@@ -1,6 +1,7 @@
 // The camera detector: render, image noise, decode, match (see camera_detector.h).
 #include "physics/sensors/camera_detector.h"
 
+#include <limits>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "render/exposure.h"
 #include "render/renderer.h"
 #include "vision/tag_detector.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -225,6 +227,41 @@ void CameraDetector::TakeFrame(int i, long period, const std::vector<int>& known
     times_->render_s += std::chrono::duration<double>(t1 - t0).count();
     times_->detect_s += std::chrono::duration<double>(t2 - t1).count();
   }
+}
+
+void DeclareCameraKeys(PhysicsSchema& s) {
+  s.Integer("sensing.camera.width", &PhysicsSpec::camera_width, "px", 2, 8192, "down camera image width");
+  s.Integer("sensing.camera.height", &PhysicsSpec::camera_height, "px", 2, 8192, "down camera image height");
+  s.Number("sensing.camera.hfov_deg", &PhysicsSpec::camera_hfov_rad, "deg", Interval::Closed(1, 170),
+           "horizontal field of view of the down camera", kDegree);
+  s.Number("sensing.camera.rate_hz", &PhysicsSpec::camera_rate_hz, "Hz", Interval::Closed(0.1, 1000),
+           "camera frames per second (camera detector); must divide robot.control_rate_hz");
+  s.Number("sensing.camera.decimate", &PhysicsSpec::camera_decimate, "", Interval::Closed(1, 8),
+           "the tag detector's quad decimation (1 finds smaller tags, 2 is faster)");
+  s.Number("sensing.camera.noise_sigma", &PhysicsSpec::camera_noise_sigma, "grey levels", Interval::Closed(0, 255),
+           "sd of Gaussian noise added to each pixel of each frame");
+  s.Number("sensing.camera.exposure_s", &PhysicsSpec::camera_exposure_s, "s", Interval::Closed(0, 0.5),
+           "exposure time, ending at the frame's instant: the frame is blurred along the floor's image motion from the "
+           "robot's true velocity (0: no blur)");
+  s.Number("sensing.camera.defocus_px", &PhysicsSpec::camera_defocus_px, "px", Interval::Closed(0, 20),
+           "defocus: the lens's Gaussian point spread (its sd) where tags lie in the image (0: sharp)");
+  s.Number("sensing.camera.shot_sigma", &PhysicsSpec::camera_shot_sigma, "grey levels", Interval::Closed(0, 255),
+           "shot noise: sd at white (255), growing as the square root of the grey level, with "
+           "sensing.camera.noise_sigma added in quadrature");
+  s.Number("sensing.camera.light_amplitude", &PhysicsSpec::camera_light_amplitude, "", Interval::Closed(0, 1),
+           "sd of the relative gain of a smooth seeded brightness field over the floor (light falloff, exposure and "
+           "gain; 0: uniform)");
+  s.Number("sensing.camera.light_scale_m", &PhysicsSpec::camera_light_scale_m, "m", Interval::Closed(0.01, 1000),
+           "length scale of the brightness field");
+  s.Integer("sensing.camera.light_seed", &PhysicsSpec::camera_light_seed, "", 0, std::numeric_limits<long long>::max(),
+            "seed of the brightness field (one field per world)");
+  s.Boolean("sensing.camera.gating", &PhysicsSpec::camera_gating,
+            "skip rendering and detection of frames in which no tag can be in view, or no tag not already sensed in its "
+            "pass (results are identical but for the frame and decode counts)");
+  s.Boolean("sensing.camera.whole_tags", &PhysicsSpec::camera_whole_tags,
+            "decode a tag only when its black square lies wholly inside the image: frames with no such tag are skipped "
+            "and the decoder reads only those tags' pixels (false: a decode of a tag the image's edge cuts counts too, "
+            "the reference); needs sensing.detector: camera");
 }
 
 }  // namespace formica::physics

@@ -6,6 +6,7 @@
 
 #include "physics/frames.h"
 #include "physics/physics_world.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -43,6 +44,19 @@ double Compass::Reading(int i) {
     reading = std::round(reading / spec_.compass_resolution_rad) * spec_.compass_resolution_rad;
   }
   return WrapAngle(reading);
+}
+
+void DeclareCompassKeys(PhysicsSchema& s) {
+  s.Number("sensing.compass.sigma_deg", &PhysicsSpec::compass_sigma_rad, "deg", Interval::Closed(0, 180),
+           "compass white noise per reading", kDegree);
+  s.Number("sensing.compass.bias_sigma_deg", &PhysicsSpec::compass_bias_sigma_rad, "deg", Interval::Closed(0, 180),
+           "sd of each robot's constant compass bias", kDegree);
+  s.Number("sensing.compass.deviation1_sd_deg", &PhysicsSpec::compass_deviation1_sd_rad, "deg", Interval::Closed(0, 45),
+           "sd of each robot's one-cycle deviation amplitude a1 (a1 sin(h + phi1), phase uniform)", kDegree);
+  s.Number("sensing.compass.deviation2_sd_deg", &PhysicsSpec::compass_deviation2_sd_rad, "deg", Interval::Closed(0, 45),
+           "sd of each robot's two-cycle deviation amplitude a2 (a2 sin(2h + phi2), phase uniform)", kDegree);
+  s.Number("sensing.compass.resolution_deg", &PhysicsSpec::compass_resolution_rad, "deg", Interval::Closed(0, 10),
+           "the reading's resolution (0: exact)", kDegree);
 }
 
 }  // namespace formica::physics

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include "physics/physics_world.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -50,6 +51,11 @@ class FootprintDetector final : public ResourceDetector {
 
 std::unique_ptr<ResourceDetector> MakeFootprintDetector(const PhysicsSpec& spec, const PhysicsWorld& world) {
   return std::make_unique<FootprintDetector>(spec, world);
+}
+
+void DeclareFootprintKeys(PhysicsSchema& s) {
+  s.Number("sensing.footprint.miss_rate", &PhysicsSpec::footprint_miss_rate, "probability", Interval::ClosedOpen(0, 1),
+           "chance to miss a tag each time it enters the footprint");
 }
 
 }  // namespace formica::physics

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include "physics/frames.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -17,6 +18,15 @@ std::unique_ptr<Localiser> MakeLocaliser(const PhysicsSpec& spec, const PhysicsW
   if (spec.localisation == Localisation::kPerfect) return MakePerfectLocaliser(world, robots);
   if (spec.localisation == Localisation::kDeadReckoning) return MakeDeadReckoningLocaliser(compass, nest_fix, robots);
   return MakeOdometryLocaliser(compass, nest_fix, robots);
+}
+
+void DeclareLocaliserKeys(PhysicsSchema& s) {
+  s.Choice("sensing.localisation", &PhysicsSpec::localisation,
+           {{"odometry", Localisation::kOdometry},
+            {"dead_reckoning", Localisation::kDeadReckoning},
+            {"perfect", Localisation::kPerfect}},
+           "odometry (wheels + compass, reset at the nest), dead_reckoning (commanded speed x drive time along the "
+           "compass, no encoders) or perfect");
 }
 
 }  // namespace formica::physics

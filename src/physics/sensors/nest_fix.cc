@@ -7,6 +7,7 @@
 #include "physics/frames.h"
 #include "physics/physics_world.h"
 #include "physics/sensors/localiser.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -33,6 +34,20 @@ Vec2 NestFix::Fix(int i, const PoseEstimate& est) {
   range = std::max(0.0, range);
   const double bearing = est.yaw + off_axis;  // in the compass's frame
   return world_.nest_W() - range * Vec2(std::cos(bearing), std::sin(bearing));
+}
+
+void DeclareNestFixKeys(PhysicsSchema& s) {
+  s.Choice("sensing.nest_fix.method", &PhysicsSpec::nest_fix,
+           {{"beacon", NestFixMethod::kBeacon}, {"light_range", NestFixMethod::kLightRange}},
+           "how the estimate is reset at the nest: beacon (the true position) or light_range (the nest light's bearing "
+           "by the compass and an ultrasonic range)",
+           "nest fix method");
+  s.Number("sensing.nest_fix.range_sigma_m", &PhysicsSpec::nest_fix_range_sigma_m, "m", Interval::Closed(0, 1),
+           "light_range: sd of the ultrasonic range to the nest");
+  s.Number("sensing.nest_fix.range_max_m", &PhysicsSpec::nest_fix_range_max_m, "m", Interval::OpenClosed(0, 10),
+           "light_range: the ultrasound's range; beyond it the estimate is kept");
+  s.Number("sensing.nest_fix.bearing_sigma_deg", &PhysicsSpec::nest_fix_bearing_sigma_rad, "deg", Interval::Closed(0, 45),
+           "light_range: sd of the nest light's bearing off the robot's axis", kDegree);
 }
 
 }  // namespace formica::physics

@@ -6,6 +6,7 @@
 
 #include "physics/frames.h"
 #include "physics/physics_world.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -38,6 +39,16 @@ std::array<double, 3> RangeSensor::Readings(int i) {
     if (spec_.range_sigma_m > 0) reading[static_cast<std::size_t>(k)] += rng_[static_cast<std::size_t>(i)].Normal(0.0, spec_.range_sigma_m);
   }
   return reading;
+}
+
+void DeclareRangeKeys(PhysicsSchema& s) {
+  s.Number("sensing.range.max_m", &PhysicsSpec::range_max_m, "m", Interval::OpenClosed(0, 10),
+           "range of the obstacle sensor's rays");
+  s.Number("sensing.range.sigma_m", &PhysicsSpec::range_sigma_m, "m", Interval::Closed(0, 1), "sd of each range reading");
+  s.Number("sensing.range.fov_deg", &PhysicsSpec::range_fov_rad, "deg", Interval::Closed(0, 180),
+           "angle between the outer rays (3 rays)", kDegree);
+  s.Number("sensing.range.avoid_distance_m", &PhysicsSpec::avoid_distance_m, "m", Interval::OpenClosed(0, 10),
+           "a robot turns away from an obstacle nearer than this");
 }
 
 }  // namespace formica::physics

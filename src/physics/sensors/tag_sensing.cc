@@ -6,6 +6,7 @@
 #include "physics/metrics.h"
 #include "physics/physics_world.h"
 #include "physics/sensors/footprint.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -80,6 +81,12 @@ std::vector<Sighting> TagSensing::Sightings(int i, long period, Wanted wanted) {
   }
   in_view = std::move(now);
   return seen;
+}
+
+void DeclareDetectorKeys(PhysicsSchema& s) {
+  s.Choice("sensing.detector", &PhysicsSpec::detector, {{"footprint", Detector::kFootprint}, {"camera", Detector::kCamera}},
+           "footprint: a tag whose centre lies in the camera's ground footprint is seen; camera: the rendered image goes "
+           "through the tag detector and only a decoded tag is seen");
 }
 
 }  // namespace formica::physics

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "physics/physics_world.h"
+#include "physics/physics_keys.h"
 
 namespace formica::physics {
 
@@ -38,6 +39,13 @@ double WheelEncoders::Read(int i) {
 void WheelEncoders::Reset(int i) {
   const WorldRobot& r = world_.robot(i);
   angle_[static_cast<std::size_t>(i)] = {r.wheel_angle[0], r.wheel_angle[1]};
+}
+
+void DeclareEncoderKeys(PhysicsSchema& s) {
+  s.Number("sensing.encoder.ticks_per_rev", &PhysicsSpec::encoder_ticks_per_rev, "", Interval::Closed(0, 1e9),
+           "encoder resolution (0: exact)");
+  s.Number("sensing.encoder.slip_sigma", &PhysicsSpec::encoder_slip_sigma, "", Interval::Closed(0, 1),
+           "relative sd of each wheel's measured distance per update");
 }
 
 }  // namespace formica::physics
