@@ -16,7 +16,8 @@
 #      overrides its keys, e.g. "sensing.detector=footprint");
 #   5. the tables (scripts/iant_swap_report.py).
 # Every step skips what its output already holds, so a killed run goes on where it stopped.
-#   scripts/iant_swap.sh [OUT]     (default runs/iant-swap; FORMICA_BIN names another binary)
+#   scripts/iant_swap.sh [OUT]     (default runs/iant-swap; FORMICA_BIN names another binary;
+#   QUICK=1 runs step 1 at the experiment file's quick: budget, as tests/scripts/iant_swap_test.sh does)
 # The study's size for (d) and the swap, on a cluster (a 100 x 100 x 8 GA is 80,000 hour-long
 # evaluations of 20-150 s CPU each, about 76 s with grid-evolved genomes: some 1,700 CPU-hours):
 #   mpirun -np 512 formica evolve --world worlds/iant.yaml --population 100 --generations 100 \
@@ -36,6 +37,8 @@ d_pop=${D_POP:-0}
 d_gen=${D_GEN:-0}
 d_evals=${D_EVALS:-1}
 d_seeded=${D_SEEDED:-0}
+quick=()
+[ "${QUICK:-0}" = 1 ] && quick=(--quick)
 # Debian's python3 (with python3-matplotlib) where it exists, for the figures.
 python=python3
 [ -x /usr/bin/python3 ] && python=/usr/bin/python3
@@ -46,7 +49,7 @@ stamp() { echo "$(date -u +%FT%TZ) $*" | tee -a "$log"; }
 # 1. The GAs in the grid stand-ins and the grid's swap.
 if [ ! -f "$out/grid/tables/swap_all.csv" ]; then
   stamp "grid GAs: start"
-  $bin experiment worlds/experiments/iant-swap.yaml --threads "$threads" --out "$out/grid" --resume
+  $bin experiment worlds/experiments/iant-swap.yaml "${quick[@]}" --threads "$threads" --out "$out/grid" --resume
   stamp "grid GAs: done"
 fi
 

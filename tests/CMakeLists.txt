@@ -4,7 +4,7 @@ set(FORMICA_TEST_LIBS formica_builtins)
 
 formica_add_test(core_test
   SOURCES core/random_test.cc core/config_test.cc core/diagnostics_test.cc core/world_spec_test.cc core/params_test.cc
-          core/stats_test.cc core/parallel_test.cc core/settings_test.cc core/data_dir_test.cc
+          core/stats_test.cc core/parallel_test.cc core/settings_test.cc core/data_dir_test.cc core/schema_test.cc
   LIBS ${FORMICA_TEST_LIBS} LABELS unit)
 
 formica_add_test(io_test
@@ -194,7 +194,11 @@ add_test(NAME plot_profiles_test
   COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_profiles_test.py)
 # The main job's summary page (scripts/story.py).
 add_test(NAME story_test COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/story_test.py)
-set_tests_properties(iant_swap_report_test compare_readings_test plot_profiles_test story_test PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg)
+# The iAnt's chassis mesh is the script's output, closed and wound outward (scripts/make_iant_mesh.py).
+add_test(NAME make_iant_mesh_test
+  COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/make_iant_mesh_test.py)
+set_tests_properties(iant_swap_report_test compare_readings_test plot_profiles_test story_test make_iant_mesh_test
+  PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg)
 
 # The replay viewer in headless Chromium (formica view; docs/traces.md): Debian's python3
 # with python3-selenium and python3-pil, chromium and chromium-driver (scripts/setup).
@@ -247,6 +251,14 @@ if(FORMICA_BUILD_PYTHON)
   set_tests_properties(python_docs PROPERTIES LABELS "integration;python" TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
 endif()
+
+# The reality-gap study's script end to end at a toy size (scripts/reality_gap.sh).
+add_test(NAME reality_gap_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/reality_gap_test.sh $<TARGET_FILE:formica>)
+set_tests_properties(reality_gap_test PROPERTIES LABELS integration TIMEOUT 600 ENVIRONMENT MPLBACKEND=Agg)
+
+# The iAnt swap study's script end to end at a toy size (scripts/iant_swap.sh).
+add_test(NAME iant_swap_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/iant_swap_test.sh $<TARGET_FILE:formica>)
+set_tests_properties(iant_swap_test PROPERTIES LABELS integration TIMEOUT 900 ENVIRONMENT MPLBACKEND=Agg)
 
 # The key reference docs/world-keys.md is what the declarations print (src/core/schema.h).
 add_test(NAME world_keys_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/world_keys_test.sh $<TARGET_FILE:formica>)

@@ -5,6 +5,9 @@
 #include <utility>
 #include <stdexcept>
 
+#include "core/diagnostics.h"
+#include "core/schema.h"
+
 namespace formica::foraging {
 
 PilesLayout::PilesLayout(int singles, std::vector<PileGroup> piles)
@@ -158,47 +161,68 @@ PilesLayoutPlugin::PilesLayoutPlugin(std::string id, std::string description, in
                                      std::vector<PileGroup> piles)
     : id_(std::move(id)), description_(std::move(description)), singles_(singles), piles_(std::move(piles)) {}
 
-std::vector<KeyDoc> PilesLayoutPlugin::keys() const {
+namespace {
+
+// What a piles layout's section gives: the singles and the pile groups.
+struct PilesConfig {
+  int singles = 0;
+  std::vector<PileGroup> piles;
+};
+
+std::string PilesText(const std::vector<PileGroup>& piles) {
   std::string pl;
-  for (const PileGroup& g : piles_) {
+  for (const PileGroup& g : piles) {
     pl += (pl.empty() ? "" : ", ") + std::string("{count: ") + std::to_string(g.count) +
           ", size: " + std::to_string(g.size) + "}";
   }
-  return {
-      {"layout.singles", "integer", "resources", std::to_string(singles_),
-       "single resources, each at a uniform random free cell"},
-      {"layout.piles", "list of {count, size}", "resources", "[" + pl + "]",
-       "pile groups, placed in order after the singles"},
-  };
+  return "[" + pl + "]";
 }
 
+// The keys of a piles layout's section (layout:, beside its type), declared once for the
+// reader and the reference (core/schema.h).
+const Schema<PilesConfig>& PilesKeys() {
+  static const Schema<PilesConfig> schema = [] {
+    Schema<PilesConfig> s;
+    s.Integer("singles", &PilesConfig::singles, "resources", 0, 1000000,
+              "single resources, each at a uniform random free cell");
+    KeyInfo piles{"piles", KeyType::kList, "resources", {}, {}, "", {},
+                  "pile groups, placed in order after the singles (count in [0, 100000], size in [1, 100000])"};
+    piles.shape = "{count, size}";
+    s.Custom(
+        piles,
+        [](const ConfigNode& p, PilesConfig& c) {
+          c.piles.clear();
+          long long total = c.singles;
+          for (const ConfigNode& e : p.Elements()) {
+            e.ExpectKeys({"count", "size"});
+            const long long count = e.Child("count").AsInt();
+            const long long size = e.Child("size").AsInt();
+            if (count < 0 || count > 100000) e.Child("count").Fail("must be in [0, 100000] (got " + std::to_string(count) + ")");
+            if (size < 1 || size > 100000) e.Child("size").Fail("must be in [1, 100000] (got " + std::to_string(size) + ")");
+            total += count * size;  // at most 1e10 a group: no overflow before the check below
+            if (total > kMaxResources) {
+              e.Fail("the layout holds " + std::to_string(total) + " resources so far; at most " +
+                     std::to_string(kMaxResources) + " (half the largest lattice's cells)");
+            }
+            c.piles.push_back(PileGroup{static_cast<int>(count), static_cast<int>(size)});
+          }
+        },
+        [](const PilesConfig& c) { return PilesText(c.piles); });
+    return s;
+  }();
+  return schema;
+}
+
+}  // namespace
+
+std::vector<KeyDoc> PilesLayoutPlugin::keys() const { return PilesKeys().Docs({singles_, piles_}, "layout."); }
+
 std::shared_ptr<const LayoutGenerator> PilesLayoutPlugin::Configure(const ConfigNode& layout) const {
-  layout.ExpectKeys({"type", "singles", "piles"});
-  int singles = singles_;
-  std::vector<PileGroup> piles = piles_;
-  if (auto s = layout.Find("singles")) {
-    const long long v = s->AsInt();
-    if (v < 0 || v > 1000000) s->Fail("must be in [0, 1000000] (got " + std::to_string(v) + ")");
-    singles = static_cast<int>(v);
-  }
-  long long total = singles;
-  if (auto p = layout.Find("piles")) {
-    piles.clear();
-    for (const ConfigNode& e : p->Elements()) {
-      e.ExpectKeys({"count", "size"});
-      const long long count = e.Child("count").AsInt();
-      const long long size = e.Child("size").AsInt();
-      if (count < 0 || count > 100000) e.Child("count").Fail("must be in [0, 100000] (got " + std::to_string(count) + ")");
-      if (size < 1 || size > 100000) e.Child("size").Fail("must be in [1, 100000] (got " + std::to_string(size) + ")");
-      total += count * size;  // at most 1e10 a group: no overflow before the check below
-      if (total > kMaxResources) {
-        e.Fail("the layout holds " + std::to_string(total) + " resources so far; at most " +
-               std::to_string(kMaxResources) + " (half the largest lattice's cells)");
-      }
-      piles.push_back(PileGroup{static_cast<int>(count), static_cast<int>(size)});
-    }
-  }
-  return std::make_shared<PilesLayout>(singles, piles);
+  PilesConfig c{singles_, piles_};
+  Diagnostics problems;
+  PilesKeys().Read(layout, c, problems, "", {"type"});  // (layout.type chose this plug-in)
+  problems.ThrowIfAny();
+  return std::make_shared<PilesLayout>(c.singles, c.piles);
 }
 
 PilesLayout PowerLawLayout() { return PilesLayout(64, {{16, 4}, {4, 16}, {1, 64}}); }

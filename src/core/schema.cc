@@ -62,6 +62,8 @@ KeyDoc KeyInfo::Doc() const {
     const std::string r = range.Text(type == KeyType::kInteger);
     if (!r.empty()) t += (r[0] == '[' || r[0] == '(' ? " in " : " ") + r;
   }
+  if (type == KeyType::kList && !shape.empty()) t = "list of " + shape;
+  if (type == KeyType::kMapping && !shape.empty()) t = "mapping " + shape;
   if (type == KeyType::kChoice) {
     t = "one of";
     for (std::size_t i = 0; i < choices.size(); ++i) t += (i ? ", " : " ") + choices[i];

@@ -68,6 +68,7 @@ struct KeyInfo {
   std::vector<std::string> engines;  ///< the engines the key applies to (empty: every one)
   std::string doc;                   ///< one sentence
   bool required = false;             ///< its section, when given, must give it
+  std::string shape = "";            ///< a list's items, a mapping's keys: "{count, size}" ("" none)
 
   /// As `formica plugins` lists it (the range and choices joined to the doc line).
   KeyDoc Doc() const;
@@ -218,11 +219,13 @@ class Schema {
                });
   }
 
-  /// A key read by code of its own (a path that must exist, a pair, a plug-in's subtree):
-  /// `info` documents it, `read` reads and checks it.
-  Key Custom(KeyInfo info, Reader read) {
-    const std::string fallback = info.fallback;
-    return Add(std::move(info), std::move(read), [fallback](const T&) { return fallback; });
+  /// A key read by code of its own (a path that must exist, a pair, a list of items):
+  /// `info` documents it, `read` reads and checks it; its default is info.fallback, or
+  /// what `show` makes of a default T.
+  Key Custom(KeyInfo info, Reader read, Shower show = nullptr) {
+    if (!show) show = [fallback = info.fallback](const T&) { return fallback; };
+    if (!info.fallback.empty() && show) info.fallback.clear();
+    return Add(std::move(info), std::move(read), std::move(show));
   }
 
   /// A key the reader's own rules read, because its value joins others or the registry
@@ -285,13 +288,13 @@ class Schema {
   /// The declarations, in order.
   const std::deque<Entry>& entries() const { return entries_; }
 
-  /// The keys as `formica plugins` lists them, the defaults those of `defaults`.
-  std::vector<KeyDoc> Docs(const T& defaults = T{}) const {
+  /// The keys as `formica plugins` lists them, the defaults those of `defaults`, each
+  /// name after `prefix` (a plug-in's keys, read from its section: "layout.").
+  std::vector<KeyDoc> Docs(const T& defaults = T{}, const std::string& prefix = "") const {
     std::vector<KeyDoc> out;
-    for (const Entry& e : entries_) {
-      KeyInfo info = e.info;
-      if (info.fallback.empty()) info.fallback = e.show(defaults);
+    for (const KeyInfo& info : Infos(defaults)) {
       out.push_back(info.Doc());
+      out.back().name = prefix + out.back().name;
     }
     return out;
   }
@@ -302,6 +305,7 @@ class Schema {
     for (const Entry& e : entries_) {
       out.push_back(e.info);
       if (out.back().fallback.empty()) out.back().fallback = e.show(defaults);
+      if (out.back().required) out.back().fallback = e.info.fallback.empty() ? "required" : e.info.fallback;
     }
     return out;
   }

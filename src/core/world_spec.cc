@@ -31,13 +31,8 @@ void ReadPair(const ConfigNode& n, bool non_negative, const char* why_negative, 
 const char* const kGridErrorModel =
     " is the grid's measured error model; the physics engine's errors emerge from its sensors (docs/iant-world.md)";
 
-}  // namespace
-
-Schema<WorldSpec> WorldKeySchema(const Registry* registry) {
-  auto or_declared = [](const std::string& id) { return id.empty() ? std::string("required (no default declared)") : id; };
-  const std::string controller = registry ? or_declared(registry->default_controller()) : "the registry's default";
-  const std::string layout = registry ? or_declared(registry->default_layout()) : "the registry's default";
-  Schema<WorldSpec> s;
+// The file's own keys: its name, the plug-in libraries it loads and its engine.
+void DeclareFileKeys(Schema<WorldSpec>& s, const Registry* registry) {
   s.Custom({"name", KeyType::kString, "", {}, {}, "\"\"", {}, "a short name for the world"},
            [](const ConfigNode& n, WorldSpec&) { n.AsString(); });
   s.Custom({"description", KeyType::kString, "", {}, {}, "\"\"", {}, "free text"},
@@ -63,6 +58,10 @@ Schema<WorldSpec> WorldKeySchema(const Registry* registry) {
   s.Joined({"engine", KeyType::kString, "", {}, {}, "", {},
             "engine id: grid or physics (whose own keys are listed under it)"})
       .Required();
+}
+
+// The arena and the nest.
+void DeclareArenaKeys(Schema<WorldSpec>& s) {
   s.Integer("arena.cells", [](WorldSpec& w) -> int& { return w.arena.cells; }, "cells", 3, 10000,
             "lattice cells per side")
       .Then([](WorldSpec& w) { w.arena.nest = Cell{w.arena.cells / 2, w.arena.cells / 2}; });
@@ -75,6 +74,13 @@ Schema<WorldSpec> WorldKeySchema(const Registry* registry) {
              if (e.size() != 2) n.Fail("expected [x, y], got a list of " + std::to_string(e.size()));
              w.arena.nest = Cell{static_cast<int>(e[0].AsInt()), static_cast<int>(e[1].AsInt())};
            });
+}
+
+// The team: its size, its controller and the controller's settings, and the layout it forages.
+void DeclareTeamKeys(Schema<WorldSpec>& s, const Registry* registry) {
+  auto or_declared = [](const std::string& id) { return id.empty() ? std::string("required (no default declared)") : id; };
+  const std::string controller = registry ? or_declared(registry->default_controller()) : "the registry's default";
+  const std::string layout = registry ? or_declared(registry->default_layout()) : "the registry's default";
   s.Integer("robots.count", &WorldSpec::robots, "", 1, 100000, "robots in the team");
   s.Custom({"robots.controller", KeyType::kString, "", {}, {}, controller, {}, "controller plug-in id"},
            [registry](const ConfigNode& n, WorldSpec& w) {
@@ -89,6 +95,10 @@ Schema<WorldSpec> WorldKeySchema(const Registry* registry) {
   s.Joined({"layout.type", KeyType::kString, "", {}, {}, layout, {},
             "layout plug-in id; the layout's own keys (listed under it) sit beside it"});
   s.OpenSection("layout");
+}
+
+// The evaluation's length, in the study's ticks or in seconds.
+void DeclareLengthKeys(Schema<WorldSpec>& s) {
   s.Custom({"evaluation.ticks", KeyType::kInteger, "ticks", Interval::Closed(1, std::llround(SecondsToTicks(kMaxDurationS))),
             {}, "6750", {}, "evaluation length in ticks of 1800/6750 s"},
            [](const ConfigNode& t, WorldSpec& w) {
@@ -114,6 +124,10 @@ Schema<WorldSpec> WorldKeySchema(const Registry* registry) {
              w.duration_key = "evaluation.duration_s";
            })
       .Either("evaluation.ticks", "set either evaluation.ticks or evaluation.duration_s, not both");
+}
+
+// The injected error models (docs/model.md, section 3).
+void DeclareErrorKeys(Schema<WorldSpec>& s) {
   s.Custom({"errors.positional_sigma_cells", KeyType::kNumber, "cells", Interval::Closed(0, kMaxSigmaCells), {}, "0", {},
             "positional error: Gaussian sigma per axis, in cells"},
            [](const ConfigNode& n, WorldSpec& w) {
@@ -176,6 +190,17 @@ Schema<WorldSpec> WorldKeySchema(const Registry* registry) {
         .Only("grid", key + kGridErrorModel)
         .Fallback("off");
   }
+}
+
+}  // namespace
+
+Schema<WorldSpec> WorldKeySchema(const Registry* registry) {
+  Schema<WorldSpec> s;
+  DeclareFileKeys(s, registry);
+  DeclareArenaKeys(s);
+  DeclareTeamKeys(s, registry);
+  DeclareLengthKeys(s);
+  DeclareErrorKeys(s);
   return s;
 }
 
