@@ -138,7 +138,7 @@ bool CameraDetector::NothingNew(int i, const std::vector<int>& known) const {
   return std::all_of(in_view.begin(), in_view.end(), is_known);
 }
 
-void CameraDetector::TakeFrame(int i, long period, const std::vector<int>& known) {
+void CameraDetector::Take(int i, long period, const std::vector<int>& known) {
   decoded_.clear();
   measured_.clear();
   if (spec_.camera_gating && !view_.MayBeInView(i)) {

@@ -58,14 +58,16 @@ class CameraDetector final : public ResourceDetector {
 
   // The camera takes a frame every camera_every_ control periods.
   bool FrameDue(long period) const override { return period % camera_every_ == 0; }
-  void TakeFrame(int i, long period, const std::vector<int>& known) override;
+
+ private:
+  // The frame's questions (ResourceDetector, asked through DetectorFrame).
+  void Take(int i, long period, const std::vector<int>& known) override;
   // Decided per frame, by the decoder: no per-pass draw.
   bool SeesPass(Rng& draws) override;
   bool Senses(int k, bool pass_sees) const override;
   bool WholeInView(int i, int k) const override;
   void Measure(int i, int k, std::vector<Sighting>& seen) const override;
 
- private:
   int MatchTag(int id, Vec2 p_W) const;
   /// Whether robot i's frame could sense no tag not in `known` (gating skips it).
   bool NothingNew(int i, const std::vector<int>& known) const;

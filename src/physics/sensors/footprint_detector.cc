@@ -18,7 +18,9 @@ class FootprintDetector final : public ResourceDetector {
     (void)period;
     return true;
   }
-  void TakeFrame(int i, long period, const std::vector<int>& known) override {
+
+ private:
+  void Take(int i, long period, const std::vector<int>& known) override {
     (void)period, (void)known;
     X_RW_ = world_.RootPose(i).inverse();
   }
@@ -41,7 +43,6 @@ class FootprintDetector final : public ResourceDetector {
     seen.push_back({k, Vec2(p_R.x(), p_R.y())});
   }
 
- private:
   const PhysicsSpec& spec_;
   const PhysicsWorld& world_;
   Eigen::Isometry3d X_RW_ = Eigen::Isometry3d::Identity();  // the robot's pose at this frame, inverted

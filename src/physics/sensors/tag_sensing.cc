@@ -36,7 +36,7 @@ std::vector<Sighting> TagSensing::Sightings(int i, long period, Wanted wanted) {
     const bool ignored = it != in_view.end() ? it->ignored : wanted == Wanted::kUnread && tags[static_cast<std::size_t>(k)].read;
     if (ignored || (it != in_view.end() && it->detected)) known_.push_back(k);
   }
-  detector_.TakeFrame(i, period, known_);
+  const DetectorFrame frame = detector_.TakeFrame(i, period, known_);
 
   // Passes through the view by geometry. Per pass, a detector that decides per pass draws
   // its own miss (sensing.footprint.miss_rate: part of the measured detection miss rate)
@@ -55,18 +55,18 @@ std::vector<Sighting> TagSensing::Sightings(int i, long period, Wanted wanted) {
     } else {
       e.ignored = wanted == Wanted::kUnread && tags[static_cast<std::size_t>(k)].read;
       if (!e.ignored) ++metrics_.tag_passes;
-      pass_sees = detector_.SeesPass(draws);
+      pass_sees = frame.SeesPass(draws);
       e.keep = !(injected > 0) || draws.Uniform() >= injected;
     }
     if (e.ignored) {
       now.push_back(e);
       continue;
     }
-    if (!e.whole && detector_.WholeInView(i, k)) {
+    if (!e.whole && frame.WholeInView(k)) {
       e.whole = true;
       ++metrics_.tag_passes_whole;
     }
-    const bool sensed = detector_.Senses(k, pass_sees);
+    const bool sensed = frame.Senses(k, pass_sees);
     if (sensed && !e.detected) {
       e.detected = true;
       if (e.keep) ++metrics_.tag_detections;  // passes reported to the controller (detector and injected miss)
@@ -77,7 +77,7 @@ std::vector<Sighting> TagSensing::Sightings(int i, long period, Wanted wanted) {
     }
     now.push_back(e);
     if (!e.keep || !sensed) continue;
-    detector_.Measure(i, k, seen);
+    frame.Measure(k, seen);
   }
   in_view = std::move(now);
   return seen;
