@@ -55,7 +55,7 @@ Executive::Executive(const WorldSpec& world, const PhysicsSpec& spec, const Robo
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     motion_.emplace_back(DeriveSeed(behaviour_seed, StreamTag::kMotion, i));
     noise_.emplace_back(DeriveSeed(behaviour_seed, StreamTag::kSensorNoise, i));
-    robots_[i].search_heading = WrapAngle(motion_[i].Uniform(0.0, kTwoPi));
+    robots_[i].search.heading = WrapAngle(motion_[i].Uniform(0.0, kTwoPi));
   }
   const int bins = ProfileBins(world.arena.size_m, nest_W_);
   metrics_.localisation.bins.resize(static_cast<std::size_t>(bins));
@@ -85,14 +85,14 @@ Observation Executive::Observe(int i) const {
   o.time_s = time_s();
   o.p_WR_est = localiser_.estimate(i).p_W;
   o.at_nest = physics_.InNest(i) || !r.began;
-  o.heading_est_rad = r.search_heading;
+  o.heading_est_rad = r.search.heading;
   return o;
 }
 
 void Executive::AddTravelled(int i, double wheel_distance_m) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
-  r.travelled += std::fabs(wheel_distance_m);
-  r.step_travelled += wheel_distance_m;
+  r.travel.travelled += std::fabs(wheel_distance_m);
+  r.search.step_travelled += wheel_distance_m;
 }
 
 void Executive::Script(int i, double left_rad_s, double right_rad_s) {
@@ -171,8 +171,8 @@ void Executive::StartTrip(int i, const Trip& trip) {
                              " to a point that is not finite (" + std::to_string(trip.target_W.x()) + ", " +
                              std::to_string(trip.target_W.y()) + ")");
   }
-  r.trip = trip.kind;
-  r.give_up = trip.give_up;
+  r.travel.kind = trip.kind;
+  r.travel.give_up = trip.give_up;
   Vec2 target = trip.target_W;
   // Injected positional error on the way out: pheromone and site-fidelity targets only.
   const double sigma_m = world_.errors.positional_sigma_cells * cell_m_;
@@ -183,9 +183,9 @@ void Executive::StartTrip(int i, const Trip& trip) {
     target += Vec2(dx, dy);
   }
   const double lim = ArenaHalfInner();
-  r.target_W = Vec2(std::clamp(target.x(), -lim, lim), std::clamp(target.y(), -lim, lim));
+  r.travel.target_W = Vec2(std::clamp(target.x(), -lim, lim), std::clamp(target.y(), -lim, lim));
   r.mode = PhysicsMode::kDeparting;
-  r.travelled = 0;
+  r.travel.travelled = 0;
 }
 
 void Executive::BeginSearchStep(int i) {
@@ -197,8 +197,8 @@ void Executive::BeginSearchStep(int i) {
     if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kSearchGiveUp, TruePlace(i), localiser_.estimate(i).p_W);
     return;
   }
-  if (a.turn) r.search_heading = WrapAngle(r.search_heading + a.turn_rad);
-  r.step_moves = a.move;
+  if (a.turn) r.search.heading = WrapAngle(r.search.heading + a.turn_rad);
+  r.search.step_moves = a.move;
   if (!a.move) {
     // A turn alone: turn in place to the new heading (the camera sees what it sees on
     // the way); the next step is due when the turn is done, no redraw, no step counted.
@@ -209,15 +209,15 @@ void Executive::BeginSearchStep(int i) {
   const double lim = ArenaHalfInner();
   const Vec2 p_est = localiser_.estimate(i).p_W;
   for (int tries = 0; tries < 64; ++tries) {
-    const Vec2 dest = p_est + step_m_ * Vec2(std::cos(r.search_heading), std::sin(r.search_heading));
+    const Vec2 dest = p_est + step_m_ * Vec2(std::cos(r.search.heading), std::sin(r.search.heading));
     if (std::fabs(dest.x()) <= lim && std::fabs(dest.y()) <= lim) break;
-    r.search_heading = WrapAngle(motion_[static_cast<std::size_t>(i)].Uniform(0.0, kTwoPi));
+    r.search.heading = WrapAngle(motion_[static_cast<std::size_t>(i)].Uniform(0.0, kTwoPi));
     ++metrics_.redraws;
   }
-  r.step_travelled = 0;
-  r.search_avoided = false;
+  r.search.step_travelled = 0;
+  r.search.avoided = false;
   ++metrics_.search_steps;
-  r.mode = std::fabs(WrapAngle(r.search_heading - localiser_.estimate(i).yaw)) > spec_.turn_tolerance_rad
+  r.mode = std::fabs(WrapAngle(r.search.heading - localiser_.estimate(i).yaw)) > spec_.turn_tolerance_rad
                ? PhysicsMode::kSearchTurn
                : PhysicsMode::kSearchMove;
 }
@@ -225,11 +225,11 @@ void Executive::BeginSearchStep(int i) {
 void Executive::Deliver(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
   NestVisit visit;
-  visit.carrying = physics_.robot(i).carrying || r.holding_read;
+  visit.carrying = physics_.robot(i).carrying || r.find.holding_read;
   if (visit.carrying) {
-    const int tag = r.holding_read ? r.read_tag : physics_.robot(i).tag;
-    if (r.holding_read) {
-      r.holding_read = false;  // read collection: counted at the read, the tag never moved
+    const int tag = r.find.holding_read ? r.find.read_tag : physics_.robot(i).tag;
+    if (r.find.holding_read) {
+      r.find.holding_read = false;  // read collection: counted at the read, the tag never moved
     } else {
       physics_.Release(i);
       ++metrics_.collected;
@@ -237,11 +237,11 @@ void Executive::Deliver(int i) {
     }
     // The lab's localisation profile: where the robot believes its find lies against where
     // it lay, binned by the find's distance from the nest (before any injected error).
-    metrics_.localisation.Add((r.found_true - nest_W_).norm(), r.found_est - r.found_true);
-    r.last_find_true = r.found_true;
-    r.has_find = true;
-    visit.neighbours = r.neighbours;
-    Vec2 found = r.found_est;
+    metrics_.localisation.Add((r.find.found_true - nest_W_).norm(), r.find.found_est - r.find.found_true);
+    r.find.last_find_true = r.find.found_true;
+    r.find.has_find = true;
+    visit.neighbours = r.count.neighbours;
+    Vec2 found = r.find.found_est;
     const double sigma_m = world_.errors.positional_sigma_cells * cell_m_;
     if (sigma_m > 0) {
       Rng& rng = noise_[static_cast<std::size_t>(i)];
@@ -251,7 +251,7 @@ void Executive::Deliver(int i) {
     }
     const double half = 0.5 * world_.arena.size_m;
     visit.found_W_est = Vec2(std::clamp(found.x(), -half, half), std::clamp(found.y(), -half, half));
-    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kDelivery, r.found_true, visit.found_W_est, tag);
+    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kDelivery, r.find.found_true, visit.found_W_est, tag);
   }
   if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kNestFix, TruePlace(i), localiser_.estimate(i).p_W);
   localiser_.AtNest(i);
@@ -270,8 +270,8 @@ void Executive::Control(int i) {
     case PhysicsMode::kScripted: Drive(i, 0, 0); return;
     case PhysicsMode::kDeparting: {
       const Vec2 p_est = localiser_.estimate(i).p_W;
-      if ((r.target_W - p_est).norm() <= 0.5 * cell_m_) {
-        if (r.trip != TripKind::kUninformed) {
+      if ((r.travel.target_W - p_est).norm() <= 0.5 * cell_m_) {
+        if (r.travel.kind != TripKind::kUninformed) {
           const Eigen::Vector3d p = physics_.RootPose(i).translation();
           const double e = (Vec2(p.x(), p.y()) - p_est).norm();
           metrics_.arrival_err_sum += e;
@@ -279,14 +279,14 @@ void Executive::Control(int i) {
           ++metrics_.arrivals;
           // The lab's travel profile: true arrival point against the target driven to,
           // binned by the target's distance from the nest.
-          metrics_.travel.Add((r.target_W - nest_W_).norm(), Vec2(p.x(), p.y()) - r.target_W);
-          if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kArrival, Vec2(p.x(), p.y()), r.target_W);
+          metrics_.travel.Add((r.travel.target_W - nest_W_).norm(), Vec2(p.x(), p.y()) - r.travel.target_W);
+          if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kArrival, Vec2(p.x(), p.y()), r.travel.target_W);
         }
-        if (r.trip == TripKind::kSiteFidelity && r.has_find) {
+        if (r.travel.kind == TripKind::kSiteFidelity && r.find.has_find) {
           // The whole error of a return to one's own find, as the grid's σ models it (at the
           // recording and again on the way out): where the robot is against where it found.
           const Eigen::Vector3d p = physics_.RootPose(i).translation();
-          metrics_.return_err_sq += (Vec2(p.x(), p.y()) - r.last_find_true).squaredNorm();
+          metrics_.return_err_sq += (Vec2(p.x(), p.y()) - r.find.last_find_true).squaredNorm();
           ++metrics_.returns;
         }
         team_.Arrived(i, Observe(i));
@@ -294,17 +294,17 @@ void Executive::Control(int i) {
         break;
       }
       bool gave_up = false;
-      while (r.travelled >= cell_m_ && !gave_up) {
-        r.travelled -= cell_m_;
+      while (r.travel.travelled >= cell_m_ && !gave_up) {
+        r.travel.travelled -= cell_m_;
         ++metrics_.travel_steps;
-        gave_up = TravelGivesUp(team_, r.give_up, i, [&] { return Observe(i); });
+        gave_up = TravelGivesUp(team_, r.travel.give_up, i, [&] { return Observe(i); });
       }
       if (gave_up) {
         if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kTravelGiveUp, TruePlace(i), localiser_.estimate(i).p_W);
         BeginSearchStep(i);
         break;
       }
-      Travel(i, r.target_W, spec_.travel_speed_m_s);
+      Travel(i, r.travel.target_W, spec_.travel_speed_m_s);
       return;
     }
     case PhysicsMode::kReturning: {
@@ -343,7 +343,7 @@ void Executive::Control(int i) {
 
 void Executive::Search(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
-  if (r.mode == PhysicsMode::kSearchMove && (r.step_travelled >= step_done_m_ || !r.step_moves)) {
+  if (r.mode == PhysicsMode::kSearchMove && (r.search.step_travelled >= step_done_m_ || !r.search.step_moves)) {
     BeginSearchStep(i);
     if (r.mode == PhysicsMode::kReturning) {
       Control(i);
@@ -365,19 +365,19 @@ void Executive::Search(int i) {
       if (dk < best_d) best_d = dk, best = k;
     }
     const PoseEstimate& est = localiser_.estimate(i);
-    r.tag = best.tag;
-    r.tag_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * best.p_R;
-    r.approach_s = 0;
+    r.approach.tag = best.tag;
+    r.approach.tag_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * best.p_R;
+    r.approach.elapsed_s = 0;
     r.mode = PhysicsMode::kApproaching;
     sensing_.Forget(i);
     Control(i);
     return;
   }
   if (r.mode == PhysicsMode::kSearchTurn) {
-    const double err = WrapAngle(r.search_heading - localiser_.estimate(i).yaw);
+    const double err = WrapAngle(r.search.heading - localiser_.estimate(i).yaw);
     if (std::fabs(err) <= spec_.turn_tolerance_rad) {
       r.mode = PhysicsMode::kSearchMove;
-      if (!r.step_moves) {
+      if (!r.search.step_moves) {
         // A turn alone is done: the next step is due at the next control period.
         Drive(i, 0, 0);
         return;
@@ -387,22 +387,22 @@ void Executive::Search(int i) {
       return;
     }
   }
-  if (Avoid(i, step_m_ - r.step_travelled)) {
-    r.search_avoided = true;
+  if (Avoid(i, step_m_ - r.search.step_travelled)) {
+    r.search.avoided = true;
     return;
   }
-  if (r.search_avoided) {
-    r.search_avoided = false;
+  if (r.search.avoided) {
+    r.search.avoided = false;
     // The turn cleared the way: search on along the heading it left (adopt), or steer back.
-    if (spec_.search_after_avoid == SearchAfterAvoid::kAdopt) r.search_heading = localiser_.estimate(i).yaw;
+    if (spec_.search_after_avoid == SearchAfterAvoid::kAdopt) r.search.heading = localiser_.estimate(i).yaw;
   }
-  const double err = WrapAngle(r.search_heading - localiser_.estimate(i).yaw);
+  const double err = WrapAngle(r.search.heading - localiser_.estimate(i).yaw);
   Drive(i, spec_.search_speed_m_s, std::clamp(spec_.heading_gain * err, -spec_.turn_speed_rad_s, spec_.turn_speed_rad_s));
 }
 
 void Executive::Approach(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
-  const PhysicsTag& t = physics_.tags()[static_cast<std::size_t>(r.tag)];
+  const PhysicsTag& t = physics_.tags()[static_cast<std::size_t>(r.approach.tag)];
   const PoseEstimate& est = localiser_.estimate(i);
   const Eigen::Vector3d c = physics_.CarryPose(i).translation();
   if (t.available && (t.p_W - Vec2(c.x(), c.y())).norm() <= spec_.gripper_reach_m) {
@@ -413,25 +413,25 @@ void Executive::Approach(int i) {
     metrics_.pickup_err_sq += e * e;
     ++metrics_.pickups;
     const Vec2 carry_R(plan_.X_RCarry.translation().x(), plan_.X_RCarry.translation().y());
-    r.found_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * carry_R;
-    r.found_true = Vec2(c.x(), c.y());
-    const int k = r.tag;
-    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kPickup, t.p_W, r.found_est, k);
-    r.tag = -1;
+    r.find.found_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * carry_R;
+    r.find.found_true = Vec2(c.x(), c.y());
+    const int k = r.approach.tag;
+    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kPickup, t.p_W, r.find.found_est, k);
+    r.approach.tag = -1;
     physics_.Attach(i, k);
     BeginCount(i);
     return;
   }
-  r.approach_s += 1.0 / spec_.control_rate_hz;
-  if (!t.available || r.approach_s > spec_.approach_timeout_s) {
+  r.approach.elapsed_s += 1.0 / spec_.control_rate_hz;
+  if (!t.available || r.approach.elapsed_s > spec_.approach_timeout_s) {
     ++metrics_.approach_failures;
-    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kApproachFailed, t.p_W, r.tag_est, r.tag);
-    r.tag = -1;
+    if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kApproachFailed, t.p_W, r.approach.tag_est, r.approach.tag);
+    r.approach.tag = -1;
     r.mode = PhysicsMode::kSearchMove;
     Drive(i, 0, 0);
     return;
   }
-  const Vec2 rel = r.tag_est - est.p_W;
+  const Vec2 rel = r.approach.tag_est - est.p_W;
   const double reach_x = plan_.X_RCarry.translation().x();
   if (rel.norm() < reach_x - 0.5 * spec_.gripper_reach_m) {
     // The tag is between the wheels and the gripper: back off first.
@@ -471,12 +471,12 @@ bool Executive::Read(int i, const std::vector<Sighting>& seen) {
   metrics_.pickup_err_sum += e;
   metrics_.pickup_err_sq += e * e;
   ++metrics_.pickups;
-  r.found_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * best->p_R;
-  r.found_true = tags[static_cast<std::size_t>(best->tag)].p_W;
-  r.read_tag = best->tag;
-  r.holding_read = true;
+  r.find.found_est = est.p_W + Eigen::Rotation2Dd(est.yaw) * best->p_R;
+  r.find.found_true = tags[static_cast<std::size_t>(best->tag)].p_W;
+  r.find.read_tag = best->tag;
+  r.find.holding_read = true;
   if (metrics_.trace) {
-    metrics_.trace->Event(time_s(), i, TraceEventKind::kPickup, r.found_true, r.found_est, best->tag);
+    metrics_.trace->Event(time_s(), i, TraceEventKind::kPickup, r.find.found_true, r.find.found_est, best->tag);
     metrics_.trace->Collected(best->tag, time_s(), i);
   }
   BeginCount(i);
@@ -486,12 +486,12 @@ bool Executive::Read(int i, const std::vector<Sighting>& seen) {
 void Executive::BeginCount(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
   r.mode = PhysicsMode::kCounting;
-  r.counted_turn = 0;
-  r.counted.clear();
-  r.counted_true.clear();
-  r.sweep_start_yaw = localiser_.estimate(i).yaw;
-  r.sweep_stops = 0;
-  r.sweep_stopped = false;
+  r.count.turned = 0;
+  r.count.counted.clear();
+  r.count.counted_true.clear();
+  r.count.sweep_start_yaw = localiser_.estimate(i).yaw;
+  r.count.sweep_stops = 0;
+  r.count.sweep_stopped = false;
   sensing_.Forget(i);
   Control(i);
 }
@@ -502,12 +502,12 @@ void Executive::Look(int i) {
   // tag just read left out of both; the passes of a count are tallied apart from the search's.
   const long passes = metrics_.tag_passes, detections = metrics_.tag_detections;
   for (const Sighting& s : sensing_.Sightings(i, period_, Wanted::kAny)) {
-    if (s.tag == r.read_tag) continue;
-    if (std::find(r.counted.begin(), r.counted.end(), s.tag) == r.counted.end()) r.counted.push_back(s.tag);
+    if (s.tag == r.find.read_tag) continue;
+    if (std::find(r.count.counted.begin(), r.count.counted.end(), s.tag) == r.count.counted.end()) r.count.counted.push_back(s.tag);
   }
   for (const InView& e : sensing_.in_view(i)) {
-    if (e.tag == r.read_tag) continue;
-    if (std::find(r.counted_true.begin(), r.counted_true.end(), e.tag) == r.counted_true.end()) r.counted_true.push_back(e.tag);
+    if (e.tag == r.find.read_tag) continue;
+    if (std::find(r.count.counted_true.begin(), r.count.counted_true.end(), e.tag) == r.count.counted_true.end()) r.count.counted_true.push_back(e.tag);
   }
   metrics_.count_tag_passes += metrics_.tag_passes - passes;
   metrics_.count_tag_detections += metrics_.tag_detections - detections;
@@ -520,8 +520,8 @@ void Executive::Count(int i) {
     return;
   }
   Look(i);
-  r.counted_turn += std::fabs(localiser_.estimate(i).dyaw);
-  if (r.counted_turn >= kTwoPi) {
+  r.count.turned += std::fabs(localiser_.estimate(i).dyaw);
+  if (r.count.turned >= kTwoPi) {
     EndCount(i);
     return;
   }
@@ -530,25 +530,25 @@ void Executive::Count(int i) {
 
 void Executive::Sweep(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
-  if (r.sweep_stopped) {
+  if (r.count.sweep_stopped) {
     // At a stop: the detector looks once its frame is due, then the next turn begins.
     if (!sensing_.FrameDue(period_)) {
       Drive(i, 0, 0);
       return;
     }
     Look(i);
-    r.sweep_stopped = false;
-    if (++r.sweep_stops >= spec_.sweep_steps) {
+    r.count.sweep_stopped = false;
+    if (++r.count.sweep_stops >= spec_.sweep_steps) {
       EndCount(i);
       return;
     }
   }
   // Turn to the next stop's heading, counted from where the sweep began (by the compass
   // estimate, so the stops' errors do not add up), slowing as it nears it.
-  const double goal = r.sweep_start_yaw + static_cast<double>(r.sweep_stops + 1) * spec_.sweep_step_rad;
+  const double goal = r.count.sweep_start_yaw + static_cast<double>(r.count.sweep_stops + 1) * spec_.sweep_step_rad;
   const double err = WrapAngle(goal - localiser_.estimate(i).yaw);
   if (std::fabs(err) <= spec_.turn_tolerance_rad) {
-    r.sweep_stopped = true;  // stop here; look in the next period, at rest
+    r.count.sweep_stopped = true;  // stop here; look in the next period, at rest
     Drive(i, 0, 0);
     return;
   }
@@ -557,17 +557,17 @@ void Executive::Sweep(int i) {
 
 void Executive::EndCount(int i) {
   ExecutiveState& r = robots_[static_cast<std::size_t>(i)];
-  r.neighbours = static_cast<int>(r.counted.size());
+  r.count.neighbours = static_cast<int>(r.count.counted.size());
   ++metrics_.neighbour_counts;
-  metrics_.neighbours_true += static_cast<long>(r.counted_true.size());
-  metrics_.neighbours_counted += r.neighbours;
+  metrics_.neighbours_true += static_cast<long>(r.count.counted_true.size());
+  metrics_.neighbours_counted += r.count.neighbours;
   if (metrics_.trace) {
-    metrics_.trace->Event(time_s(), i, TraceEventKind::kNeighbours, r.found_true, r.found_est,
-                          r.read_tag >= 0 && r.holding_read ? r.read_tag : physics_.robot(i).tag, r.neighbours,
-                          static_cast<int>(r.counted_true.size()));
+    metrics_.trace->Event(time_s(), i, TraceEventKind::kNeighbours, r.find.found_true, r.find.found_est,
+                          r.find.read_tag >= 0 && r.find.holding_read ? r.find.read_tag : physics_.robot(i).tag, r.count.neighbours,
+                          static_cast<int>(r.count.counted_true.size()));
   }
   sensing_.Forget(i);
-  team_.PickedUp(i, Observe(i), r.neighbours);
+  team_.PickedUp(i, Observe(i), r.count.neighbours);
   r.mode = PhysicsMode::kReturning;
   Control(i);
 }

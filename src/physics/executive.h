@@ -16,6 +16,7 @@
 #include "core/plugin.h"
 #include "core/random.h"
 #include "core/world_spec.h"
+#include "physics/mode.h"
 #include "physics/physics_spec.h"
 #include "physics/robot_builder.h"
 
@@ -29,50 +30,61 @@ class RangeSensor;
 class TagSensing;
 struct PhysicsMetrics;
 
-/// What a physics robot is doing.
-enum class PhysicsMode : std::uint8_t {
-  kDeparting,    ///< travelling to the trip's target
-  kSearchTurn,   ///< turning in place to the search heading
-  kSearchMove,   ///< driving one search step
-  kApproaching,  ///< driving to a seen tag
-  kCounting,     ///< turning once in place (or sweeping), counting tags around a find
-  kReturning,    ///< travelling to the nest
-  kScripted,     ///< under a test's direct wheel commands
-};
-
-/// One robot's task state.
-struct ExecutiveState {
-  PhysicsMode mode = PhysicsMode::kDeparting;
-  TripKind trip = TripKind::kUninformed;
+/// A trip's travel (kDeparting, kReturning).
+struct TravelState {
+  TripKind kind = TripKind::kUninformed;
   TravelGiveUp give_up;      ///< the trip's give-up rule
   Vec2 target_W{0, 0};       ///< travel target, estimated frame
-  double avoid_hold_s = 0;   ///< time left driving straight after an avoidance turn
-  bool search_avoided = false;  ///< the last search period was an avoidance turn
-  bool began = false;        ///< the first trip has been asked for
   double travelled = 0;      ///< metres since the last travel step decision
-  double step_travelled = 0; ///< metres of the current search step
-  double search_heading = 0; ///< rad, estimated frame (Observation::heading_est_rad)
-  bool step_moves = true;    ///< the current search step moves (false: a turn alone)
-  // Approach and pickup.
-  int tag = -1;              ///< tag being approached
+};
+
+/// The search (kSearchTurn, kSearchMove).
+struct SearchState {
+  double heading = 0;         ///< rad, estimated frame (Observation::heading_est_rad)
+  double step_travelled = 0;  ///< metres of the current search step
+  bool step_moves = true;     ///< the current search step moves (false: a turn alone)
+  bool avoided = false;       ///< the last search period was an avoidance turn
+};
+
+/// The approach to a seen tag (kApproaching).
+struct ApproachState {
+  int tag = -1;               ///< tag being approached
   Vec2 tag_est{0, 0};
-  double approach_s = 0;
+  double elapsed_s = 0;
+};
+
+/// The find being carried (or read) home, and the last one delivered.
+struct FindState {
   Vec2 found_est{0, 0};
   Vec2 found_true{0, 0};       ///< where the carried tag truly was taken (calibration)
   Vec2 last_find_true{0, 0};   ///< the last delivered find's true place
   bool has_find = false;
-  // Neighbour count.
-  double counted_turn = 0;
+  bool holding_read = false;   ///< a read find not yet reported (robot.collection: read): it returns "carrying" it
+  int read_tag = -1;           ///< the tag last read (left out of its own neighbour count)
+};
+
+/// The neighbour count around a find (kCounting): one turn, or the sweep (robot.sweep.steps > 0).
+struct CountState {
+  double turned = 0;              ///< rad turned so far
   std::vector<int> counted;       ///< tags the detector reported while turning
   std::vector<int> counted_true;  ///< tags that passed through the view while turning (by geometry)
   int neighbours = 0;
-  // Read collection (robot.collection: read) and the sweep (robot.sweep.steps > 0).
-  bool holding_read = false;   ///< a read find not yet reported: it returns "carrying" it
-  int read_tag = -1;           ///< the tag last read (left out of its own neighbour count)
-  double sweep_start_yaw = 0;  ///< estimated heading where the sweep began, rad
-  int sweep_stops = 0;         ///< stops reached in the current (or last) sweep
-  bool sweep_stopped = false;  ///< stopped at a stop, waiting for the detector's frame
-  // Scripted wheel speeds (tests), rad/s.
+  double sweep_start_yaw = 0;     ///< estimated heading where the sweep began, rad
+  int sweep_stops = 0;            ///< stops reached in the current (or last) sweep
+  bool sweep_stopped = false;     ///< stopped at a stop, waiting for the detector's frame
+};
+
+/// One robot's task state: its mode, and the state of each mode's task.
+struct ExecutiveState {
+  PhysicsMode mode = PhysicsMode::kDeparting;
+  bool began = false;        ///< the first trip has been asked for
+  double avoid_hold_s = 0;   ///< time left driving straight after an avoidance turn (travel or search)
+  TravelState travel;
+  SearchState search;
+  ApproachState approach;
+  FindState find;
+  CountState count;
+  // Scripted wheel speeds (kScripted, tests), rad/s.
   double script_left = 0, script_right = 0;
 };
 

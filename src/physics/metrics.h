@@ -17,10 +17,10 @@
 #include "core/error_profile.h"
 #include "core/plugin.h"
 #include "core/trace.h"
+#include "physics/mode.h"
 
 namespace formica::physics {
 
-enum class PhysicsMode : std::uint8_t;
 
 /// CPU time spent in each phase of an evaluation (for benchmarks; never part of results).
 struct PhaseTimes {
@@ -33,7 +33,7 @@ struct PhysicsMetrics {
   int collected = 0;
   // Executive.
   long pickups = 0, approach_failures = 0, travel_steps = 0, search_steps = 0, redraws = 0, avoid_periods = 0;
-  std::array<long, 7> mode_periods{};  // robot control periods spent in each PhysicsMode
+  std::array<long, kPhysicsModeCount> mode_periods{};  // robot control periods spent in each PhysicsMode
   // Emergent positional errors (estimate against truth).
   double pickup_err_sum = 0, pickup_err_sq = 0, arrival_err_sum = 0, arrival_err_sq = 0;
   long arrivals = 0, returns = 0;

@@ -191,9 +191,9 @@ void PhysicsSim::TraceSamples(TraceLog& trace) const {
     s.p_W_est = est.p_W;
     s.yaw_est = est.yaw;
     s.mode = ModeName(r.mode);
-    s.carrying = physics_->robot(i).carrying || r.holding_read;
-    s.trip = r.trip;
-    s.target_W = r.target_W;
+    s.carrying = physics_->robot(i).carrying || r.find.holding_read;
+    s.trip = r.travel.kind;
+    s.target_W = r.travel.target_W;
     s.state = team_->TraceState(i);
     trace.samples.push_back(std::move(s));
   }

@@ -145,7 +145,7 @@ TEST(Sweep, TheNeighbourCountTurns36StopsOf10Degrees) {
   int stops = 0;
   std::vector<double> stop_yaw, stop_drift;
   while (sim->executive(0).mode == PhysicsMode::kCounting && sim->time_s() < 120) {
-    const bool looks = sim->executive(0).sweep_stopped;
+    const bool looks = sim->executive(0).count.sweep_stopped;
     const double at_look = turned;
     const double prev = before;
     sim->Step();
@@ -153,15 +153,15 @@ TEST(Sweep, TheNeighbourCountTurns36StopsOf10Degrees) {
     before = WrapAngle(y - last);
     turned += before;
     last = y;
-    if (sim->executive(0).sweep_stops > stops || sim->executive(0).mode != PhysicsMode::kCounting) {
+    if (sim->executive(0).count.sweep_stops > stops || sim->executive(0).mode != PhysicsMode::kCounting) {
       ASSERT_TRUE(looks);
-      stops = sim->executive(0).sweep_stops;
+      stops = sim->executive(0).count.sweep_stops;
       stop_yaw.push_back(at_look);
       stop_drift.push_back(prev);
     }
   }
   ASSERT_NE(sim->executive(0).mode, PhysicsMode::kCounting) << "the sweep did not end";
-  EXPECT_EQ(sim->executive(0).sweep_stops, 36);
+  EXPECT_EQ(sim->executive(0).count.sweep_stops, 36);
   ASSERT_EQ(stop_yaw.size(), 36u);
   for (std::size_t k = 0; k < stop_yaw.size(); ++k) {
     EXPECT_NEAR(stop_yaw[k], static_cast<double>(k + 1) * 10 * kDeg, 0.12) << "stop " << k + 1;
@@ -188,7 +188,7 @@ TEST(Sweep, AGrippedTagIsCountedWithTheSweepToo) {
   ASSERT_EQ(picked, 1);
   EXPECT_TRUE(sim->tags()[0].carried);
   EXPECT_FALSE(sim->tags()[0].read);
-  EXPECT_EQ(sim->executive(0).sweep_stops, 36);
+  EXPECT_EQ(sim->executive(0).count.sweep_stops, 36);
 }
 
 // Tests that a read world with a sweep and a drop point gives the same bits for the same
@@ -231,7 +231,7 @@ TEST(Sweep, WithoutASweepTheCountIsOneContinuousTurn) {
     counting += sim->executive(0).mode == PhysicsMode::kCounting;
   }
   EXPECT_GT(counting, 0);
-  EXPECT_EQ(sim->executive(0).sweep_stops, 0);
+  EXPECT_EQ(sim->executive(0).count.sweep_stops, 0);
 }
 
 // Tests that with a drop point a returning robot reports robot.drop_radius_m from the

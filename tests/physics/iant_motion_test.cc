@@ -277,7 +277,7 @@ TEST(IantMotion, ATurnEndsWithinTheToleranceByTheCompass) {
     sim->Step();
     if (turning && sim->executive(0).mode == PhysicsMode::kSearchMove) {
       ++ends;
-      const double wanted = sim->executive(0).search_heading;
+      const double wanted = sim->executive(0).search.heading;
       EXPECT_LE(std::fabs(WrapAngle(est_yaw - wanted)), 1.0 * kDeg + 1e-12) << "turn " << ends;
       largest_true_off = std::max(largest_true_off, std::fabs(WrapAngle(true_yaw - wanted)));
       // The true heading is off by the deviation there (and the noise, 0.3 degrees).

@@ -367,7 +367,7 @@ NoiseProbe Probe(const std::vector<std::string>& sets, std::uint64_t seed) {
   out.detected = sim->Detect(0);
   out.range = sim->RangeReadings(1);
   sim->SendTo(1, Vec2(3, 3), TripKind::kPheromone);
-  out.target = sim->executive(1).target_W;
+  out.target = sim->executive(1).travel.target_W;
   sim->Script(0, 5.0, 5.0);
   sim->Script(1, 0.0, 0.0);
   for (int k = 0; k < 30; ++k) sim->Step();
