@@ -27,7 +27,7 @@ inline constexpr double kDegree = std::numbers::pi / 180.0;
 void DeclareSimulationKeys(PhysicsSchema& s);  ///< physics.*: physics_world.cc
 void DeclareRobotModelKeys(PhysicsSchema& s);  ///< robot.model, its joints, links, frictions: robot_builder.cc
 void DeclareMotorKeys(PhysicsSchema& s);       ///< robot.motor.*: motors.cc
-void DeclareExecutiveKeys(PhysicsSchema& s);   ///< robot.*: speeds, turns, collection, sweep: executive.cc
+void DeclareExecutiveKeys(PhysicsSchema& s);   ///< robot.*: speeds, turns, collection, sweep: executive_keys.cc
 void DeclareDetectorKeys(PhysicsSchema& s);    ///< sensing.detector: sensors/tag_sensing.cc
 void DeclareLocaliserKeys(PhysicsSchema& s);   ///< sensing.localisation: sensors/localiser.cc
 void DeclareCameraKeys(PhysicsSchema& s);      ///< sensing.camera.*: sensors/camera_detector.cc
