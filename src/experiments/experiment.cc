@@ -9,6 +9,7 @@
 
 #include "core/diagnostics.h"
 #include "core/hash.h"
+#include "core/schema.h"
 
 namespace formica::experiments {
 
@@ -63,95 +64,128 @@ EvaluationSeeds SwapSeeds(const ExperimentSpec& spec, int i) {
   return SeedsForReplicate(DeriveSeed(spec.seed, Fnv1a("swap")), static_cast<std::uint64_t>(i));
 }
 
-ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registry& registry) {
-  const ConfigNode root = ConfigNode::LoadFile(path);
-  root.RequireMap();
-  Diagnostics problems;  // every problem of the file, reported together
-  problems.Try([&] {
-    root.ExpectKeys({"name", "description", "world", "seed", "replicates", "ga", "validation_layouts",
-                     "swap_layouts", "baseline", "swap_worlds", "curves", "conditions", "quick"});
-  });
-  ExperimentSpec s;
-  s.file = path;
-  problems.Try([&] {
-    s.name = root.GetString("name", std::filesystem::path(path).stem().string());
-    root.GetString("description", "");
-  });
-  // The world, relative to the experiment file.
-  const bool world_ok = problems.Try([&] {
-    const ConfigNode w = root.Child("world");
-    std::filesystem::path p(w.AsString());
-    if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
-    s.world_file = p.lexically_normal().string();
-    if (!std::filesystem::exists(s.world_file)) w.Fail("no such world file: " + s.world_file);
-  });
-  // Budgets.
-  auto positive = [](const ConfigNode& n, long long max) {
-    const long long v = n.AsInt();
-    if (v < 1 || v > max) n.Fail("must be in [1, " + std::to_string(max) + "] (got " + std::to_string(v) + ")");
-    return static_cast<int>(v);
-  };
-  // Reads one optional key with `read`, collecting its problem.
-  auto key = [&](const ConfigNode& n, const char* k, const std::function<void(const ConfigNode&)>& read) {
-    problems.Try([&] {
-      if (auto v = n.Find(k)) read(*v);
-    });
-  };
-  auto budgets = [&](const ConfigNode& n, bool is_quick) {
-    key(n, "replicates", [&](const ConfigNode& v) { s.replicates = positive(v, 10000); });
-    key(n, "validation_layouts", [&](const ConfigNode& v) { s.validation_layouts = positive(v, 1000000); });
-    key(n, "swap_layouts", [&](const ConfigNode& v) { s.swap_layouts = positive(v, 1000000); });
-    problems.Try([&] {
-      auto ga = is_quick ? std::optional<ConfigNode>(n) : n.Find("ga");
-      if (!ga) return;
-      if (!is_quick) {
-        problems.Try([&] {
-          ga->ExpectKeys({"optimizer", "population", "generations", "evaluations", "crossover_rate", "mutation_rate",
-                          "mutation_sd"});
-        });
-      }
-      key(*ga, "population", [&](const ConfigNode& v) { s.settings.population = positive(v, 1000000); });
-      key(*ga, "generations", [&](const ConfigNode& v) { s.generations = positive(v, 1000000); });
-      key(*ga, "evaluations", [&](const ConfigNode& v) { s.evaluations = positive(v, 100000); });
-      if (is_quick) return;
-      key(*ga, "optimizer", [&](const ConfigNode& v) {
-        s.optimizer = v.AsString();
-        if (s.optimizer != "ga" && s.optimizer != "cmaes") v.Fail("unknown optimizer (known: ga, cmaes)");
-      });
-      for (auto [k, field] : {std::pair{"crossover_rate", &s.settings.crossover_rate},
-                              {"mutation_rate", &s.settings.mutation_rate}, {"mutation_sd", &s.settings.mutation_sd}}) {
-        key(*ga, k, [&, field = field](const ConfigNode& v) {
-          *field = v.AsDouble();
-          if (*field < 0 || *field > 1) v.Fail("must be in [0, 1]");
-        });
-      }
-    });
-  };
-  key(root, "seed", [&](const ConfigNode& v) {
-    const long long seed = v.AsInt();
-    if (seed < 0) v.Fail("must be in [0, " + std::to_string(std::numeric_limits<long long>::max()) + "] (got " + std::to_string(seed) + ")");
-    s.seed = static_cast<std::uint64_t>(seed);
-  });
-  budgets(root, false);
-  if (quick) {
-    problems.Try([&] {
-      if (auto q = root.Find("quick")) {
-        problems.Try([&] {
-          q->ExpectKeys({"replicates", "population", "generations", "evaluations", "validation_layouts", "swap_layouts"});
-        });
-        budgets(*q, true);
-      }
-    });
-  }
-  problems.Try([&] {
-    if (s.optimizer == "cmaes" && s.settings.population < 5) root.Child("ga").Fail("CMA-ES needs a population of at least 5");
-  });
+namespace {
 
-  // Conditions: named ones and sweeps over one world key.
-  std::set<std::string> names;
-  auto add = [&](const ConfigNode& at, std::string name, std::vector<ConfigOverride> sets) {
+// The budget keys, the same under the file's root (and ga:) and flat under quick:.
+template <typename Section>
+void DeclareBudgets(Schema<ExperimentSpec>& s, const Section& at) {
+  s.Integer(at("replicates"), &ExperimentSpec::replicates, "", 1, 10000, "GA runs per condition");
+  s.Integer(at("validation_layouts"), &ExperimentSpec::validation_layouts, "", 1, 1000000,
+            "fresh layouts each replicate's final genome is re-evaluated on");
+  s.Integer(at("swap_layouts"), &ExperimentSpec::swap_layouts, "", 1, 1000000, "layouts of the swap test");
+}
+
+// The experiment file's keys; `quick`: those of its quick: section instead (the budget alone).
+Schema<ExperimentSpec> ExperimentKeys(bool quick) {
+  Schema<ExperimentSpec> s;
+  const auto ga = [quick](const char* k) { return std::string(quick ? "" : "ga.") + k; };
+  const auto root = [](const char* k) { return std::string(k); };
+  if (!quick) {
+    s.Custom({"name", KeyType::kString, "", {}, {}, "the file's name", {}, "the experiment's name"},
+             [](const ConfigNode& n, ExperimentSpec& e) { e.name = n.AsString(); });
+    s.Custom({"description", KeyType::kString, "", {}, {}, "\"\"", {}, "free text"},
+             [](const ConfigNode& n, ExperimentSpec&) { n.AsString(); });
+    // (The world and the conditions, required, are read below.)
+    s.Joined({"world", KeyType::kPath, "", {}, {}, "required", {}, "the world file, relative to the experiment file"});
+    s.Custom({"seed", KeyType::kInteger, "", Interval::AtLeast(0), {}, "1", {}, "the master seed"},
+             [](const ConfigNode& v, ExperimentSpec& e) {
+               const long long seed = v.AsInt();
+               if (seed < 0) {
+                 v.Fail("must be in [0, " + std::to_string(std::numeric_limits<long long>::max()) + "] (got " +
+                        std::to_string(seed) + ")");
+               }
+               e.seed = static_cast<std::uint64_t>(seed);
+             });
+  }
+  DeclareBudgets(s, root);
+  if (!quick) {
+    s.Choice(ga("optimizer"), &ExperimentSpec::optimizer, {{"ga", std::string("ga")}, {"cmaes", std::string("cmaes")}},
+             "the study's GA or CMA-ES");
+  }
+  s.Integer(ga("population"), [](ExperimentSpec& e) -> int& { return e.settings.population; }, "", 1, 1000000,
+            "teams per generation");
+  s.Integer(ga("generations"), &ExperimentSpec::generations, "", 1, 1000000, "generations per GA run");
+  s.Integer(ga("evaluations"), &ExperimentSpec::evaluations, "", 1, 100000, "evaluations per team and generation");
+  if (!quick) {
+    s.Number(ga("crossover_rate"), [](ExperimentSpec& e) -> double& { return e.settings.crossover_rate; }, "",
+             Interval::Closed(0, 1), "the GA's crossover rate");
+    s.Number(ga("mutation_rate"), [](ExperimentSpec& e) -> double& { return e.settings.mutation_rate; }, "",
+             Interval::Closed(0, 1), "the GA's mutation rate per parameter");
+    s.Number(ga("mutation_sd"), [](ExperimentSpec& e) -> double& { return e.settings.mutation_sd; }, "",
+             Interval::Closed(0, 1), "the GA's mutation sd, relative to each parameter's range");
+    // Read with the conditions, whose names they are.
+    s.Joined({"baseline", KeyType::kString, "", {}, {}, "the first condition", {}, "the condition whose genome is swapped"});
+    s.Joined({"swap_worlds", KeyType::kList, "", {}, {}, "every other condition", {}, "the conditions the swap runs in"});
+    s.Joined({"curves", KeyType::kList, "", {}, {}, "every condition", {}, "the conditions whose F(c) curves are drawn"});
+    s.Joined({"conditions", KeyType::kList, "", {}, {}, "required", {},
+              "named conditions {name, set} and sweeps {sweep, values, set}"});
+    s.Joined({"quick", KeyType::kMapping, "", {}, {}, "{}", {}, "the budget --quick runs (its keys as the budget's, flat)"});
+  }
+  return s;
+}
+
+// Adds the conditions (named ones and sweeps over one world key), each world loaded.
+class ConditionReader {
+ public:
+  ConditionReader(ExperimentSpec& s, bool world_ok, const Registry& registry, Diagnostics& problems)
+      : s_(s), world_ok_(world_ok), registry_(registry), problems_(problems) {}
+
+  void Read(const ConfigNode& root) {
+    const ConfigNode list = root.Child("conditions");
+    const std::vector<ConfigNode> items = list.Elements();
+    if (items.empty()) list.Fail("needs at least one condition");
+    for (const ConfigNode& item : items) {
+      problems_.Try([&] {
+        item.RequireMap();
+        if (item.Has("sweep")) return Sweep(item);
+        item.ExpectKeys({"name", "set"});
+        std::vector<ConfigOverride> sets;
+        if (auto set = item.Find("set")) {
+          set->RequireMap();
+          for (const std::string& sk : set->Keys()) sets.push_back({sk, set->Child(sk).AsString()});
+        }
+        Add(item, item.Child("name").AsString(), sets);
+      });
+    }
+  }
+
+  const std::set<std::string>& names() const { return names_; }
+
+ private:
+  void Sweep(const ConfigNode& item) {
+    item.ExpectKeys({"sweep", "values", "set"});
+    const std::string k = item.Child("sweep").AsString();
+    const ConfigNode values = item.Child("values");
+    const std::vector<ConfigNode> vs = values.Elements();
+    if (vs.empty()) values.Fail("an empty sweep: give at least one value");
+    std::vector<ConfigOverride> common;
+    if (auto set = item.Find("set")) {
+      for (const std::string& sk : set->Keys()) common.push_back({sk, set->Child(sk).AsString()});
+    }
+    const std::string short_key = k.substr(k.rfind('.') + 1);
+    std::vector<std::pair<double, std::string>> seen;  // numbers so far, and how they were written
+    for (const ConfigNode& v : vs) {
+      problems_.Try([&] {
+        // Values written differently but equal as numbers (0.1, 0.10, 1e-1) are one condition.
+        const std::string text = ValueText(v);
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (end != text.c_str() && *end == '\0') {
+          for (const auto& [y, written] : seen) {
+            if (x == y) v.Fail("the value " + text + " equals " + written + ", given before in this sweep: each value once");
+          }
+          seen.emplace_back(x, text);
+        }
+        std::vector<ConfigOverride> sets = common;
+        sets.push_back({k, ValueText(v)});
+        Add(v, short_key + "=" + ValueText(v), sets);
+      });
+    }
+  }
+
+  void Add(const ConfigNode& at, std::string name, std::vector<ConfigOverride> sets) {
     CheckPathName(at, name);
-    if (!names.insert(name).second) at.Fail("duplicate condition name '" + name + "'");
+    if (!names_.insert(name).second) at.Fail("duplicate condition name '" + name + "'");
     // Both sigma readings in one condition is ambiguous: refuse it here, at the condition.
     bool cells = false, metres = false;
     for (const ConfigOverride& o : sets) {
@@ -160,69 +194,31 @@ ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registr
     }
     if (cells && metres) at.Fail("sets both errors.positional_sigma_cells and errors.positional_sigma_m; choose one reading");
     // Without a world (its problem is reported) a condition cannot be loaded.
-    if (!world_ok) return;
-    Condition c{std::move(name), sets, ConditionWorld(s, at, sets, registry)};
+    if (!world_ok_) return;
+    Condition c{std::move(name), sets, ConditionWorld(s_, at, sets, registry_)};
     // Every condition evolves the experiment's controller (the swap and the tables
     // compare genomes of one controller), and that controller has something to evolve.
-    if (!s.conditions.empty() && c.world.controller_id != s.conditions.front().world.controller_id) {
+    if (!s_.conditions.empty() && c.world.controller_id != s_.conditions.front().world.controller_id) {
       at.Fail("this condition runs controller '" + c.world.controller_id + "', the first runs '" +
-              s.conditions.front().world.controller_id + "': every condition must evolve the same controller");
+              s_.conditions.front().world.controller_id + "': every condition must evolve the same controller");
     }
     if (c.world.controller->parameters().empty()) {
       at.Fail("controller '" + c.world.controller_id + "' declares no evolvable parameters: nothing to evolve");
     }
-    s.conditions.push_back(std::move(c));
-  };
-  problems.Try([&] {
-    const ConfigNode list = root.Child("conditions");
-    const std::vector<ConfigNode> items = list.Elements();
-    if (items.empty()) list.Fail("needs at least one condition");
-    for (const ConfigNode& item : items) {
-      problems.Try([&] {
-        item.RequireMap();
-        if (item.Has("sweep")) {
-          item.ExpectKeys({"sweep", "values", "set"});
-          const std::string k = item.Child("sweep").AsString();
-          const ConfigNode values = item.Child("values");
-          const std::vector<ConfigNode> vs = values.Elements();
-          if (vs.empty()) values.Fail("an empty sweep: give at least one value");
-          std::vector<ConfigOverride> common;
-          if (auto set = item.Find("set")) {
-            for (const std::string& sk : set->Keys()) common.push_back({sk, set->Child(sk).AsString()});
-          }
-          const std::string short_key = k.substr(k.rfind('.') + 1);
-          std::vector<std::pair<double, std::string>> seen;  // numbers so far, and how they were written
-          for (const ConfigNode& v : vs) {
-            problems.Try([&] {
-              // Values written differently but equal as numbers (0.1, 0.10, 1e-1) are one condition.
-              const std::string text = ValueText(v);
-              char* end = nullptr;
-              const double x = std::strtod(text.c_str(), &end);
-              if (end != text.c_str() && *end == '\0') {
-                for (const auto& [y, written] : seen) {
-                  if (x == y) v.Fail("the value " + text + " equals " + written + ", given before in this sweep: each value once");
-                }
-                seen.emplace_back(x, text);
-              }
-              std::vector<ConfigOverride> sets = common;
-              sets.push_back({k, ValueText(v)});
-              add(v, short_key + "=" + ValueText(v), sets);
-            });
-          }
-        } else {
-          item.ExpectKeys({"name", "set"});
-          std::vector<ConfigOverride> sets;
-          if (auto set = item.Find("set")) {
-            set->RequireMap();
-            for (const std::string& sk : set->Keys()) sets.push_back({sk, set->Child(sk).AsString()});
-          }
-          add(item, item.Child("name").AsString(), sets);
-        }
-      });
-    }
-  });
+    s_.conditions.push_back(std::move(c));
+  }
 
-  // The swap and the curves name conditions.
+  ExperimentSpec& s_;
+  bool world_ok_;
+  const Registry& registry_;
+  Diagnostics& problems_;
+  std::set<std::string> names_;
+};
+
+// The swap's baseline and worlds and the curves, which name conditions (defaults: the first,
+// every other, every one).
+void ReadConditionLists(const ConfigNode& root, const std::set<std::string>& names, ExperimentSpec& s,
+                        Diagnostics& problems) {
   auto known = [&](const ConfigNode& n) {
     const std::string v = n.AsString();
     if (!names.count(v)) n.Fail("no condition named '" + v + "'");
@@ -235,22 +231,48 @@ ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registr
       s.baseline = s.conditions.front().name;
     }
   });
-  problems.Try([&] {
-    if (auto sw = root.Find("swap_worlds")) {
-      for (const ConfigNode& n : sw->Elements()) problems.Try([&] { s.swap_worlds.push_back(known(n)); });
-    } else {
-      for (const Condition& c : s.conditions) {
-        if (c.name != s.baseline) s.swap_worlds.push_back(c.name);
+  const auto list = [&](const char* key, std::vector<std::string>& out, bool baseline_too) {
+    problems.Try([&] {
+      if (auto l = root.Find(key)) {
+        for (const ConfigNode& n : l->Elements()) problems.Try([&] { out.push_back(known(n)); });
+      } else {
+        for (const Condition& c : s.conditions) {
+          if (baseline_too || c.name != s.baseline) out.push_back(c.name);
+        }
       }
-    }
+    });
+  };
+  list("swap_worlds", s.swap_worlds, false);
+  list("curves", s.curves, true);
+}
+
+}  // namespace
+
+ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registry& registry) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  root.RequireMap();
+  Diagnostics problems;  // every problem of the file, reported together
+  ExperimentSpec s;
+  s.file = path;
+  s.name = std::filesystem::path(path).stem().string();
+  ExperimentKeys(false).Read(root, s, problems);
+  if (quick) {
+    if (auto q = root.Find("quick")) ExperimentKeys(true).Read(*q, s, problems);
+  }
+  // The world, relative to the experiment file.
+  const bool world_ok = problems.Try([&] {
+    const ConfigNode w = root.Child("world");
+    std::filesystem::path p(w.AsString());
+    if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
+    s.world_file = p.lexically_normal().string();
+    if (!std::filesystem::exists(s.world_file)) w.Fail("no such world file: " + s.world_file);
   });
   problems.Try([&] {
-    if (auto cv = root.Find("curves")) {
-      for (const ConfigNode& n : cv->Elements()) problems.Try([&] { s.curves.push_back(known(n)); });
-    } else {
-      for (const Condition& c : s.conditions) s.curves.push_back(c.name);
-    }
+    if (s.optimizer == "cmaes" && s.settings.population < 5) root.Child("ga").Fail("CMA-ES needs a population of at least 5");
   });
+  ConditionReader conditions(s, world_ok, registry, problems);
+  problems.Try([&] { conditions.Read(root); });
+  ReadConditionLists(root, conditions.names(), s, problems);
   problems.ThrowIfAny();
   return s;
 }
