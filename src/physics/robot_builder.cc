@@ -62,88 +62,113 @@ double Extent(const Shape& s, const Eigen::Isometry3d& X_RS, const Eigen::Vector
 
 }  // namespace
 
-RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
-  Diagnostics problems;
-  RobotPlan plan;
+namespace {
 
-  // Each link belongs to the body of its nearest ancestor-or-self that is the root
-  // or the child of a moving joint.
-  // Indexed once (the model's own lookups are linear scans: a walk of the tree
-  // through them is quadratic in its size).
-  std::map<std::string, const Link*> link_of;
-  for (const Link& l : model.links) link_of.emplace(l.name, &l);
-  std::map<std::string, const Joint*> parent_joint;
-  std::map<std::string, std::vector<const Joint*>> child_joints;
-  for (const Joint& j : model.joints) {
-    parent_joint.emplace(j.child, &j);
-    child_joints[j.parent].push_back(&j);
-  }
-  std::map<std::string, int> body_of;
-  const std::map<std::string, Eigen::Isometry3d> X_R = model.LinkPoses();  // joints at zero
-  std::vector<std::string> order;  // links, parents before children
-  order.push_back(model.root_link);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const auto kids = child_joints.find(order[k]);
-    if (kids == child_joints.end()) continue;
-    for (const Joint* j : kids->second) order.push_back(j->child);
-  }
-  auto find_link = [&](const std::string& name) -> const Link* {
-    const auto it = link_of.find(name);
-    return it == link_of.end() ? nullptr : it->second;
-  };
-  // Surface wheels are part of their parent's body: their joints are built as fixed.
-  const bool surface = spec.wheels == WheelModel::kSurface;
-  auto as_fixed = [&](const Joint* j) {
-    return j->type == Joint::Type::kFixed ||
-           (surface && (j->name == spec.left_wheel_joint || j->name == spec.right_wheel_joint));
-  };
-  for (const std::string& link : order) {
-    const auto pj = parent_joint.find(link);
-    const Joint* j = pj == parent_joint.end() ? nullptr : pj->second;
-    if (j == nullptr || !as_fixed(j)) {
-      if (j != nullptr && j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute) {
-        problems.Add(At(model, j->line), "joint[" + j->name + "]",
-                              "the physics world builds fixed, continuous and revolute joints only");
-        continue;
-      }
-      BodyPlan b;
-      b.link = link;
-      b.X_RG = X_R.at(link);
-      b.joint = j;
-      if (j != nullptr) b.parent = body_of.count(j->parent) ? body_of[j->parent] : -1;
-      body_of[link] = static_cast<int>(plan.bodies.size());
-      plan.bodies.push_back(b);
-    } else {
-      if (!body_of.count(j->parent)) continue;  // below an unsupported joint
-      body_of[link] = body_of[j->parent];
+// Plans one robot from its model, stage by stage (PlanRobot): the moving bodies and the
+// links merged into each, each body's mass properties and collision shapes, the drive, the
+// camera and carry frames, and the geometry the controller and sensors use.
+class RobotPlanner {
+ public:
+  RobotPlanner(const RobotModel& model, const PhysicsSpec& spec)
+      : model_(model), spec_(spec), X_R_(model.LinkPoses()), surface_(spec.wheels == WheelModel::kSurface) {
+    // Indexed once (the model's own lookups are linear scans: a walk of the tree through
+    // them is quadratic in its size).
+    for (const Link& l : model.links) link_of_.emplace(l.name, &l);
+    for (const Joint& j : model.joints) {
+      parent_joint_.emplace(j.child, &j);
+      child_joints_[j.parent].push_back(&j);
     }
-    if (body_of.count(link)) plan.bodies[static_cast<std::size_t>(body_of[link])].merged.push_back(link);
   }
 
-  // Mass properties of each body from the links' inertials, as written.
-  for (BodyPlan& b : plan.bodies) {
+  RobotPlan Plan() {
+    AssignBodies();
+    for (BodyPlan& b : plan_.bodies) {
+      if (MassProperties(b)) Collisions(b);
+    }
+    Wheel(spec_.left_wheel_joint, plan_.left_wheel, plan_.left_max_speed, plan_.left_max_torque, "left_wheel_joint");
+    Wheel(spec_.right_wheel_joint, plan_.right_wheel, plan_.right_max_speed, plan_.right_max_torque, "right_wheel_joint");
+    Frames();
+    if (surface_ && (plan_.bodies.size() != 1 || plan_.left_wheel_shape < 0 || plan_.right_wheel_shape < 0)) {
+      problems_.Add(model_.file, "physics.wheels",
+                    "surface wheels need a robot whose only moving joints are its two driven wheels, fixed to its root "
+                    "link's body (this one has " + std::to_string(plan_.bodies.size()) + " moving bodies without them)");
+    }
+    problems_.ThrowIfAny();
+    Track();
+    Geometry();
+    return plan_;
+  }
+
+ private:
+  const Link* FindLink(const std::string& name) const {
+    const auto it = link_of_.find(name);
+    return it == link_of_.end() ? nullptr : it->second;
+  }
+
+  // Each link belongs to the body of its nearest ancestor-or-self that is the root or the
+  // child of a moving joint. Surface wheels are part of their parent's body: their joints
+  // are built as fixed.
+  void AssignBodies() {
+    std::vector<std::string> order;  // links, parents before children
+    order.push_back(model_.root_link);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const auto kids = child_joints_.find(order[k]);
+      if (kids == child_joints_.end()) continue;
+      for (const Joint* j : kids->second) order.push_back(j->child);
+    }
+    auto as_fixed = [&](const Joint* j) {
+      return j->type == Joint::Type::kFixed ||
+             (surface_ && (j->name == spec_.left_wheel_joint || j->name == spec_.right_wheel_joint));
+    };
+    for (const std::string& link : order) {
+      const auto pj = parent_joint_.find(link);
+      const Joint* j = pj == parent_joint_.end() ? nullptr : pj->second;
+      if (j == nullptr || !as_fixed(j)) {
+        if (j != nullptr && j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute) {
+          problems_.Add(At(model_, j->line), "joint[" + j->name + "]",
+                        "the physics world builds fixed, continuous and revolute joints only");
+          continue;
+        }
+        BodyPlan b;
+        b.link = link;
+        b.X_RG = X_R_.at(link);
+        b.joint = j;
+        if (j != nullptr) b.parent = body_of_.count(j->parent) ? body_of_[j->parent] : -1;
+        body_of_[link] = static_cast<int>(plan_.bodies.size());
+        plan_.bodies.push_back(b);
+      } else {
+        if (!body_of_.count(j->parent)) continue;  // below an unsupported joint
+        body_of_[link] = body_of_[j->parent];
+      }
+      if (body_of_.count(link)) plan_.bodies[static_cast<std::size_t>(body_of_[link])].merged.push_back(link);
+    }
+  }
+
+  // A body's mass properties from its links' inertials, as written; false (and a problem)
+  // when it has no mass.
+  bool MassProperties(BodyPlan& b) {
     const Eigen::Isometry3d X_GR = b.X_RG.inverse();
     double m = 0;
     Eigen::Vector3d mc = Eigen::Vector3d::Zero();
     for (const std::string& name : b.merged) {
-      const Link* l = find_link(name);
+      const Link* l = FindLink(name);
       if (!l->has_inertial) continue;
-      const Eigen::Isometry3d X_GL = X_GR * X_R.at(name);
+      const Eigen::Isometry3d X_GL = X_GR * X_R_.at(name);
       m += l->inertial.mass;
       mc += l->inertial.mass * (X_GL * l->inertial.p_LCom);
     }
     if (!(m > 0)) {
-      const Link* l = find_link(b.link);
-      problems.Add(At(model, l->line), "link[" + b.link + "]",
-                            "a moving body needs mass: give it (or a link fixed to it) an <inertial>");
-      continue;
+      const Link* l = FindLink(b.link);
+      problems_.Add(At(model_, l->line), "link[" + b.link + "]",
+                    "a moving body needs mass: give it (or a link fixed to it) an <inertial>");
+      return false;
     }
     const Eigen::Vector3d com = mc / m;
     Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
     for (const std::string& name : b.merged) {
-      const Link* l = find_link(name);
+      const Link* l = FindLink(name);
       if (!l->has_inertial) continue;
-      const Eigen::Isometry3d X_GL = X_GR * X_R.at(name);
+      const Eigen::Isometry3d X_GL = X_GR * X_R_.at(name);
       const Eigen::Matrix3d R = X_GL.linear();
       const Eigen::Vector3d d = X_GL * l->inertial.p_LCom - com;
       I += R * l->inertial.I_Com * R.transpose() +
@@ -165,24 +190,29 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     b.X_GB = Eigen::Isometry3d::Identity();
     b.X_GB.linear() = axes;
     b.X_GB.translation() = com;
+    return true;
+  }
+
+  // A body's collision shapes in its frame (and, for surface wheels, which are the wheels').
+  void Collisions(BodyPlan& b) {
+    const Eigen::Isometry3d X_GR = b.X_RG.inverse();
     const Eigen::Isometry3d X_BG = b.X_GB.inverse();
     for (const std::string& name : b.merged) {
-      const Link* l = find_link(name);
-      const Eigen::Isometry3d X_GL = X_GR * X_R.at(name);
+      const Link* l = FindLink(name);
+      const Eigen::Isometry3d X_GL = X_GR * X_R_.at(name);
       for (const Shape& s : l->collisions) {
         if (s.kind == Shape::Kind::kMesh) {
-          problems.Add(At(model, l->line), "link[" + name + "]/collision",
-                                "collision meshes are not supported by the physics world; use "
-                                "box, cylinder or sphere (meshes are for visuals)");
+          problems_.Add(At(model_, l->line), "link[" + name + "]/collision",
+                        "collision meshes are not supported by the physics world; use "
+                        "box, cylinder or sphere (meshes are for visuals)");
           continue;
         }
-        // A surface wheel's round shape: where its link hangs on a driven wheel's joint
-        // (from the index above: the model's own lookups are linear scans).
-        const auto pj = parent_joint.find(name);
-        if (surface && &b == &plan.bodies[0] && pj != parent_joint.end() &&
+        // A surface wheel's round shape: where its link hangs on a driven wheel's joint.
+        const auto pj = parent_joint_.find(name);
+        if (surface_ && &b == &plan_.bodies[0] && pj != parent_joint_.end() &&
             (s.kind == Shape::Kind::kCylinder || s.kind == Shape::Kind::kSphere)) {
-          for (auto [joint_name, shape] : {std::pair{&spec.left_wheel_joint, &plan.left_wheel_shape},
-                                           std::pair{&spec.right_wheel_joint, &plan.right_wheel_shape}}) {
+          for (auto [joint_name, shape] : {std::pair{&spec_.left_wheel_joint, &plan_.left_wheel_shape},
+                                           std::pair{&spec_.right_wheel_joint, &plan_.right_wheel_shape}}) {
             if (pj->second->name == *joint_name && *shape < 0) *shape = static_cast<int>(b.collisions.size());
           }
         }
@@ -191,88 +221,102 @@ RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) {
     }
   }
 
-  // The drive.
-  auto wheel = [&](const std::string& joint_name, int& index, double& max_speed, double& max_torque,
-                   const char* key) {
-    const Joint* j = model.FindJoint(joint_name);
+  // One driven wheel: its joint's body, limits and (surface wheels) axis, and its radius.
+  void Wheel(const std::string& joint_name, int& index, double& max_speed, double& max_torque, const char* key) {
+    const Joint* j = model_.FindJoint(joint_name);
     if (j == nullptr || (j->type != Joint::Type::kContinuous && j->type != Joint::Type::kRevolute)) {
-      problems.Add(model.file, std::string("robot.") + key,
-                            "'" + joint_name + "' is not a continuous or revolute joint of the model");
+      problems_.Add(model_.file, std::string("robot.") + key,
+                    "'" + joint_name + "' is not a continuous or revolute joint of the model");
       return;
     }
     if (!j->has_limit || !(j->effort > 0) || !(j->velocity > 0)) {
-      problems.Add(At(model, j->line), "joint[" + j->name + "]/limit",
-                            "a driven wheel needs <limit effort> > 0 and <limit velocity> > 0");
+      problems_.Add(At(model_, j->line), "joint[" + j->name + "]/limit",
+                    "a driven wheel needs <limit effort> > 0 and <limit velocity> > 0");
     }
-    index = body_of.count(j->child) ? body_of[j->child] : -1;
-    if (surface && index >= 0) {
-      const BodyPlan& b0 = plan.bodies[static_cast<std::size_t>(index)];
+    index = body_of_.count(j->child) ? body_of_[j->child] : -1;
+    if (surface_ && index >= 0) {
+      const BodyPlan& b0 = plan_.bodies[static_cast<std::size_t>(index)];
       const Eigen::Isometry3d X_BR = (b0.X_RG * b0.X_GB).inverse();
-      const Eigen::Vector3d axis_R = X_R.at(j->child).linear() * j->axis;
+      const Eigen::Vector3d axis_R = X_R_.at(j->child).linear() * j->axis;
       const bool left = key == std::string("left_wheel_joint");
-      (left ? plan.left_axis_B : plan.right_axis_B) = (X_BR.linear() * axis_R).normalized();
+      (left ? plan_.left_axis_B : plan_.right_axis_B) = (X_BR.linear() * axis_R).normalized();
     }
     max_speed = j->velocity;
     max_torque = j->effort;
-    const Link* l = model.FindLink(j->child);
+    const Link* l = model_.FindLink(j->child);
     double r = 0;
     for (const Shape& s : l->collisions) {
       if (s.kind == Shape::Kind::kCylinder || s.kind == Shape::Kind::kSphere) r = std::max(r, s.radius);
     }
     if (!(r > 0)) {
-      problems.Add(At(model, l->line), "link[" + l->name + "]/collision",
-                            "a driven wheel needs a cylinder or sphere collision");
+      problems_.Add(At(model_, l->line), "link[" + l->name + "]/collision",
+                    "a driven wheel needs a cylinder or sphere collision");
     }
-    plan.wheel_radius_m = std::max(plan.wheel_radius_m, r);
-  };
-  wheel(spec.left_wheel_joint, plan.left_wheel, plan.left_max_speed, plan.left_max_torque, "left_wheel_joint");
-  wheel(spec.right_wheel_joint, plan.right_wheel, plan.right_max_speed, plan.right_max_torque, "right_wheel_joint");
-  for (auto [name, X, key] : {std::tuple{spec.camera_link, &plan.X_RCamera, "camera_link"},
-                              std::tuple{spec.carry_link, &plan.X_RCarry, "carry_link"}}) {
-    if (model.FindLink(name) == nullptr) {
-      problems.Add(model.file, std::string("robot.") + key, "the model has no link '" + name + "'");
-    } else {
-      *X = X_R.at(name);
-    }
+    plan_.wheel_radius_m = std::max(plan_.wheel_radius_m, r);
   }
-  if (surface && (plan.bodies.size() != 1 || plan.left_wheel_shape < 0 || plan.right_wheel_shape < 0)) {
-    problems.Add(model.file, "physics.wheels",
-                 "surface wheels need a robot whose only moving joints are its two driven wheels, fixed to its root "
-                 "link's body (this one has " + std::to_string(plan.bodies.size()) + " moving bodies without them)");
-  }
-  problems.ThrowIfAny();
 
-  const Eigen::Vector3d pl = X_R.at(model.FindJoint(spec.left_wheel_joint)->child).translation();
-  const Eigen::Vector3d pr = X_R.at(model.FindJoint(spec.right_wheel_joint)->child).translation();
-  plan.track_m = (pl - pr).norm();
-  if (!(plan.track_m > 0) || pl.y() <= pr.y()) {
-    throw ConfigError(model.file, "robot.left_wheel_joint",
-                      "the left wheel must lie to the left (+y) of the right wheel in the root frame");
+  // The camera's and the carry point's frames.
+  void Frames() {
+    for (auto [name, X, key] : {std::tuple{spec_.camera_link, &plan_.X_RCamera, "camera_link"},
+                                std::tuple{spec_.carry_link, &plan_.X_RCarry, "carry_link"}}) {
+      if (model_.FindLink(name) == nullptr) {
+        problems_.Add(model_.file, std::string("robot.") + key, "the model has no link '" + name + "'");
+      } else {
+        *X = X_R_.at(name);
+      }
+    }
+  }
+
+  // The track: the left wheel to the left of the right one.
+  void Track() {
+    const Eigen::Vector3d pl = X_R_.at(model_.FindJoint(spec_.left_wheel_joint)->child).translation();
+    const Eigen::Vector3d pr = X_R_.at(model_.FindJoint(spec_.right_wheel_joint)->child).translation();
+    plan_.track_m = (pl - pr).norm();
+    if (!(plan_.track_m > 0) || pl.y() <= pr.y()) {
+      throw ConfigError(model_.file, "robot.left_wheel_joint",
+                        "the left wheel must lie to the left (+y) of the right wheel in the root frame");
+    }
   }
 
   // Geometry the controller and sensors use.
-  double low = INFINITY, front = -INFINITY, top = -INFINITY, radius = 0;
-  for (const BodyPlan& b : plan.bodies) {
-    const Eigen::Isometry3d X_RB = b.X_RG * b.X_GB;
-    for (const BodyPlan::Collision& c : b.collisions) {
-      const Eigen::Isometry3d X_RS = X_RB * c.X_BS;
-      low = std::min(low, LowestZ(c.shape, X_RS));
-      for (int k = 0; k < 8; ++k) {
-        const double a = k * 3.14159265358979323846 / 4;
-        radius = std::max(radius, Extent(c.shape, X_RS, Eigen::Vector3d(std::cos(a), std::sin(a), 0)));
-      }
-      if (&b == &plan.bodies[0]) {
-        front = std::max(front, Extent(c.shape, X_RS, Eigen::Vector3d::UnitX()));
-        top = std::max(top, Extent(c.shape, X_RS, Eigen::Vector3d::UnitZ()));
+  void Geometry() {
+    double low = INFINITY, front = -INFINITY, top = -INFINITY, radius = 0;
+    for (const BodyPlan& b : plan_.bodies) {
+      const Eigen::Isometry3d X_RB = b.X_RG * b.X_GB;
+      for (const BodyPlan::Collision& c : b.collisions) {
+        const Eigen::Isometry3d X_RS = X_RB * c.X_BS;
+        low = std::min(low, LowestZ(c.shape, X_RS));
+        for (int k = 0; k < 8; ++k) {
+          const double a = k * 3.14159265358979323846 / 4;
+          radius = std::max(radius, Extent(c.shape, X_RS, Eigen::Vector3d(std::cos(a), std::sin(a), 0)));
+        }
+        if (&b == &plan_.bodies[0]) {
+          front = std::max(front, Extent(c.shape, X_RS, Eigen::Vector3d::UnitX()));
+          top = std::max(top, Extent(c.shape, X_RS, Eigen::Vector3d::UnitZ()));
+        }
       }
     }
+    plan_.spawn_height_m = -low;
+    plan_.front_x_m = front;
+    plan_.sensor_height_m = 0.5 * (top + low);  // half-way up the chassis
+    plan_.radius_m = radius;
   }
-  plan.spawn_height_m = -low;
-  plan.front_x_m = front;
-  plan.sensor_height_m = 0.5 * (top + low);  // half-way up the chassis
-  plan.radius_m = radius;
-  return plan;
-}
+
+  const RobotModel& model_;
+  const PhysicsSpec& spec_;
+  const std::map<std::string, Eigen::Isometry3d> X_R_;  // link poses, joints at zero
+  const bool surface_;
+  std::map<std::string, const Link*> link_of_;
+  std::map<std::string, const Joint*> parent_joint_;
+  std::map<std::string, std::vector<const Joint*>> child_joints_;
+  std::map<std::string, int> body_of_;
+  Diagnostics problems_;
+  RobotPlan plan_;
+};
+
+}  // namespace
+
+RobotPlan PlanRobot(const RobotModel& model, const PhysicsSpec& spec) { return RobotPlanner(model, spec).Plan(); }
 
 namespace {
 btCollisionShape* MakeShape(const Shape& s, ShapeStore& store) {
