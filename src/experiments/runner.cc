@@ -152,8 +152,17 @@ AllReplicatesSwap SummarizeAllReplicates(const SwapRuns& runs) {
 
 }  // namespace
 
-void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream& log) {
-  const fs::path dir(o.out);
+namespace {
+
+// The tables the stages fill, written together at the end (WriteTables).
+struct Tables {
+  std::ostringstream validation, resources, parameters, generations, conditions;
+  std::ostringstream swap, swap_raw, swap_all, swap_pairs, swap_all_raw;
+};
+using Replicates = std::map<std::string, std::vector<Replicate>>;
+
+// The folder: a new experiment needs an empty one; --resume needs the same experiment.
+void GuardFolder(const ExperimentSpec& spec, const RunOptions& o, const fs::path& dir) {
   const fs::path stamp = dir / "experiment.id";
   // What the GA runs depend on (each run also checks its own checkpoint); the
   // re-evaluations and the report are recomputed on every invocation.
@@ -172,12 +181,11 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
   fs::create_directories(dir / "genomes");
   for (const char* sub : {"", "tables", "genomes"}) RemoveStaleTempFiles((dir / sub).string());
   WriteFileAtomic(stamp.string(), id);
-  const auto& specs = spec.conditions.front().world.controller->parameters();
-  ga::ThreadEvaluator threads(o.threads);
-  ga::BatchEvaluator& ev = o.evaluator ? *o.evaluator : threads;
+}
 
+void RunReplicates(const ExperimentSpec& spec, const RunOptions& o, std::ostream& log, const fs::path& dir,
+                   const std::vector<ParameterSpec>& specs, ga::BatchEvaluator& ev, Replicates& reps) {
   // 1. The GA replicates of every condition (each resumable on its own).
-  std::map<std::string, std::vector<Replicate>> reps;
   for (const Condition& c : spec.conditions) {
     for (int r = 0; r < spec.replicates; ++r) {
       const fs::path rdir = dir / "runs" / c.name / ("rep" + std::to_string(r));
@@ -211,13 +219,19 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
     }
   }
 
+}
+
+// Returns each condition's replicate whose genome did best on the validation layouts.
+std::map<std::string, int> Validate(const ExperimentSpec& spec, const RunOptions& o, std::ostream& log,
+                                    const fs::path& dir, const std::vector<ParameterSpec>& specs,
+                                    ga::BatchEvaluator& ev, Replicates& reps, Tables& tables) {
+  std::ostringstream &validation = tables.validation, &resources = tables.resources, &conditions = tables.conditions;
+  std::map<std::string, int> best_rep;
   // 2. Re-evaluate each replicate's final mean genome on the same fresh layouts.
-  std::ostringstream validation, resources, parameters, generations, conditions;
   validation << "condition,replicate,mean,sd,best_genome_mean,best_genome_sd\n";
   resources << "condition,positional_sigma_cells,sigma_reading,detection_miss_rate,replicates,mean,sd,ci95,"
                "best_genome_mean,best_genome_sd,best_genome_ci95\n";
   conditions << "condition,positional_sigma_cells,sigma_reading,detection_miss_rate,overrides\n";
-  std::map<std::string, int> best_rep;
   for (const Condition& c : spec.conditions) {
     std::vector<double> means, best_means;
     int best = 0;
@@ -255,6 +269,12 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
                                      " replicates on the validation layouts)"));
   }
 
+  return best_rep;
+}
+
+void TabulateParameters(const ExperimentSpec& spec, const std::vector<ParameterSpec>& specs, Replicates& reps,
+                        Tables& tables) {
+  std::ostringstream &parameters = tables.parameters, &generations = tables.generations;
   // 3. Evolved parameters per condition (final mean genomes, spread over replicates),
   //    and the per-generation curves averaged over replicates.
   parameters << "condition,parameter,mean,sd,ci95\n";
@@ -288,12 +308,17 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
     }
   }
 
+}
+
+void RunSwaps(const ExperimentSpec& spec, const RunOptions& o, std::ostream& log, ga::BatchEvaluator& ev,
+              Replicates& reps, const std::map<std::string, int>& best_rep, Tables& tables) {
+  std::ostringstream &swap = tables.swap, &swap_raw = tables.swap_raw, &swap_all = tables.swap_all,
+                     &swap_pairs = tables.swap_pairs, &swap_all_raw = tables.swap_all_raw;
   // 4. Parameter swapping. In each swap world, every replicate's final mean genome
   //    of that world and of the baseline run on the same swap layouts (the same
   //    seeds for all; one batch, each genome once per layout). The study's form
   //    takes one genome each (the replicate best on the validation layouts); the
   //    all-replicates form sets every own replicate against every baseline one.
-  std::ostringstream swap, swap_raw, swap_all, swap_pairs, swap_all_raw;
   swap << "world,baseline,n,mean_baseline_genome,sd_baseline_genome,mean_evolved_genome,sd_evolved_genome,"
           "pct_difference,t,dof,p,welch_t,welch_dof,welch_p,paired_t,paired_dof,paired_p\n";
   swap_raw << "world,layout,baseline_genome,evolved_genome\n";
@@ -308,8 +333,8 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
     const Condition& c = spec.condition(wname);
     const SwapRuns runs = RunSwap(c, reps[c.name], base_reps, spec, ev, o, log);
     // The study's form: the two chosen genomes, paired where both completed.
-    const std::vector<EvaluationResult>& ra = runs.base[static_cast<std::size_t>(best_rep[spec.baseline])];
-    const std::vector<EvaluationResult>& rb = runs.own[static_cast<std::size_t>(best_rep[c.name])];
+    const std::vector<EvaluationResult>& ra = runs.base[static_cast<std::size_t>(best_rep.at(spec.baseline))];
+    const std::vector<EvaluationResult>& rb = runs.own[static_cast<std::size_t>(best_rep.at(c.name))];
     std::vector<double> a, b;
     for (std::size_t i = 0; i < ra.size(); ++i) {
       if (!ra[i].ok || !rb[i].ok) continue;
@@ -350,18 +375,22 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
              << opt(all.welch.p) << "," << all.own.size() * all.base.size() << "," << all.pairs_better << "\n";
   }
 
+}
+
+void WriteTables(const ExperimentSpec& spec, const RunOptions& o, std::ostream& log, const fs::path& dir,
+                 const Tables& tables) {
   // 5. Tables (atomic), figures (a script) and the report.
   const fs::path t = dir / "tables";
-  WriteFileAtomic((t / "conditions.csv").string(), conditions.str());
-  WriteFileAtomic((t / "validation.csv").string(), validation.str());
-  WriteFileAtomic((t / "resources_vs_error.csv").string(), resources.str());
-  WriteFileAtomic((t / "parameters.csv").string(), parameters.str());
-  WriteFileAtomic((t / "generations.csv").string(), generations.str());
-  WriteFileAtomic((t / "swap.csv").string(), swap.str());
-  WriteFileAtomic((t / "swap_layouts.csv").string(), swap_raw.str());
-  WriteFileAtomic((t / "swap_all.csv").string(), swap_all.str());
-  WriteFileAtomic((t / "swap_pairs.csv").string(), swap_pairs.str());
-  WriteFileAtomic((t / "swap_all_layouts.csv").string(), swap_all_raw.str());
+  WriteFileAtomic((t / "conditions.csv").string(), tables.conditions.str());
+  WriteFileAtomic((t / "validation.csv").string(), tables.validation.str());
+  WriteFileAtomic((t / "resources_vs_error.csv").string(), tables.resources.str());
+  WriteFileAtomic((t / "parameters.csv").string(), tables.parameters.str());
+  WriteFileAtomic((t / "generations.csv").string(), tables.generations.str());
+  WriteFileAtomic((t / "swap.csv").string(), tables.swap.str());
+  WriteFileAtomic((t / "swap_layouts.csv").string(), tables.swap_raw.str());
+  WriteFileAtomic((t / "swap_all.csv").string(), tables.swap_all.str());
+  WriteFileAtomic((t / "swap_pairs.csv").string(), tables.swap_pairs.str());
+  WriteFileAtomic((t / "swap_all_layouts.csv").string(), tables.swap_all_raw.str());
   nlohmann::json meta;
   meta["name"] = spec.name;
   meta["experiment_file"] = spec.file;
@@ -390,6 +419,23 @@ void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream
   log << "tables in " << t.string();
   if (!o.plot_script.empty()) log << "; report " << (dir / "report.md").string();  // none with --no-figures
   log << "\n";
+}
+
+}  // namespace
+
+void RunExperiment(const ExperimentSpec& spec, const RunOptions& o, std::ostream& log) {
+  const fs::path dir(o.out);
+  GuardFolder(spec, o, dir);
+  const auto& specs = spec.conditions.front().world.controller->parameters();
+  ga::ThreadEvaluator threads(o.threads);
+  ga::BatchEvaluator& ev = o.evaluator ? *o.evaluator : threads;
+  Replicates reps;
+  RunReplicates(spec, o, log, dir, specs, ev, reps);  // 1. the GA replicates of every condition
+  Tables tables;
+  const std::map<std::string, int> best_rep = Validate(spec, o, log, dir, specs, ev, reps, tables);  // 2.
+  TabulateParameters(spec, specs, reps, tables);                                                   // 3.
+  RunSwaps(spec, o, log, ev, reps, best_rep, tables);                                              // 4.
+  WriteTables(spec, o, log, dir, tables);                                                          // 5.
 }
 
 }  // namespace formica::experiments
