@@ -95,13 +95,24 @@ void AddCompareOptions(CLI::App& app, CompareOptions& o) {
   AddFailureOption(app, o.max_failed);
 }
 
-int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv,
-               ga::BatchEvaluator* mpi) {
-  PrepareOut(o.out, OutKind::kFolder, "compare");
-  if (o.worlds.size() < 2 && o.params.size() < 2) {
-    throw ConfigError("--worlds", "worlds", "compare needs two worlds or two parameter files (got one of each): name more worlds "
-                                            "(--worlds A,B) or more parameter files (--params A --params B)");
-  }
+namespace {
+
+// What compare runs: each parameter file's genome and the worlds it runs in (copies of the
+// worlds with robots.controller set to its controller where that is not the worlds').
+struct CompareInputs {
+  std::map<std::string, std::vector<WorldSpec>> worlds_of;  // by controller
+  const std::vector<WorldSpec>* base = nullptr;             // the worlds as given
+  std::vector<std::string> controllers;                     // of each parameter file
+  std::vector<Genome> genomes;
+  std::vector<const std::vector<WorldSpec>*> worlds_for;    // of each parameter file
+};
+
+CompareInputs LoadCompareInputs(const CompareOptions& o, const Registry& registry) {
+  CompareInputs in;
+  std::vector<std::string>& controllers = in.controllers;
+  std::map<std::string, std::vector<WorldSpec>>& worlds_of = in.worlds_of;
+  std::vector<Genome>& genomes = in.genomes;
+  std::vector<const std::vector<WorldSpec>*>& worlds_for = in.worlds_for;
   std::vector<ConfigOverride> overrides;
   for (const std::string& s : o.sets) overrides.push_back(ConfigOverride::Parse(s));
   std::vector<WorldSpec> loaded;
@@ -119,11 +130,9 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
   // Each parameter file runs its own controller (its controller: key, or the controller
   // its keys belong to): a file for another controller than the worlds' runs in copies of
   // the worlds with robots.controller set to it, on the same layouts and seeds.
-  std::vector<std::string> controllers;
   for (const std::string& p : o.params) controllers.push_back(ParameterFileController(p, loaded.front().controller_id, registry));
-  std::map<std::string, std::vector<WorldSpec>> worlds_of;  // by controller
   worlds_of.emplace(loaded.front().controller_id, std::move(loaded));
-  const std::vector<WorldSpec>& base = worlds_of.begin()->second;
+  in.base = &worlds_of.begin()->second;
   for (std::size_t p = 0; p < o.params.size(); ++p) {
     if (worlds_of.count(controllers[p])) continue;
     if (registry.FindController(controllers[p]) == nullptr) {
@@ -144,169 +153,200 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
     }
     worlds_of.emplace(controllers[p], std::move(copies));
   }
-  std::vector<Genome> genomes;
-  std::vector<const std::vector<WorldSpec>*> worlds_for;
   for (std::size_t p = 0; p < o.params.size(); ++p) {
     const std::vector<WorldSpec>& ws = worlds_of.at(controllers[p]);
     genomes.push_back(LoadGenomeFile(o.params[p], ws.front().controller->parameters(), controllers[p], &registry, ws.front().file));
     worlds_for.push_back(&ws);
   }
+  return in;
+}
+
+// The files are one set: an older run's manifest (written last) and report go first, so
+// that tables written before a failure (a full disk) never stand beside another run's
+// manifest. A folder holding manifest.json holds a complete set.
+void ClearOlderRun(const CompareOptions& o) {
   fs::create_directories(o.out);
-  // The files are one set: an older run's manifest (written last) and report go first, so
-  // that tables written before a failure (a full disk) never stand beside another run's
-  // manifest. A folder holding manifest.json holds a complete set.
   for (const char* f : {"manifest.json", "report.md"}) {
     std::error_code ec;
     fs::remove(fs::path(o.out) / f, ec);
     if (ec) throw ConfigError(o.out, "--out", std::string("cannot remove the older run's ") + f + ": " + ec.message());
   }
-  const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = ParamsLabels(o.params, controllers);
+}
 
-  ga::ThreadEvaluator threads(o.threads);
-  ga::BatchEvaluator& evaluator = Pick(threads, mpi);
-  const auto n = static_cast<std::size_t>(o.replicates);
-  std::vector<ga::EvaluationTask> tasks;
-  for (std::size_t i = 0; i < n; ++i) tasks.push_back({0, SeedsForReplicate(o.seed, i)});
-
-  std::ostringstream results_csv, summary_csv, paired_csv, report;
-  results_csv << "params,world,replicate,layout_seed,behaviour_seed,ok,collected,failure\n";
-  summary_csv << "params,world,engine,n,failed,mean,sd,ci95,gap,pickup_error_m,arrival_error_m,detection_miss_rate,"
-                 "neighbour_count_miss_rate,robot_collisions,fence_collisions,search_steps,finds_per_search_step,"
-                 "time_travelling,time_searching,time_returning,time_approaching,time_counting\n";
-  paired_csv << "params,world,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
-  // Between parameter sets, per world (each against the first set, on the same layouts).
-  std::ostringstream params_csv;
-  params_csv << "world,params,controller,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
-  std::vector<std::vector<experiments::WorldResults>> by_world(base.size());
-  report << "# Grid versus physics: " << o.replicates << " paired replicates, seed " << o.seed << "\n\n"
-         << "Replicate i uses the same layout and behaviour seeds in every world (the same resource cells; "
-            "the physics world places tags at their centres). The first world is the reference.\n\n";
+// What compare writes, filled parameter file by parameter file.
+struct CompareTables {
+  std::ostringstream results_csv, summary_csv, paired_csv, params_csv, report, timing;
   nlohmann::json emergent_all;
-  std::ostringstream timing;  // wall times: timing.log, never the results
-  const ga::FailurePolicy policy{o.max_failed};
+  std::vector<std::vector<experiments::WorldResults>> by_world;  // per world, each parameter file's results
+};
 
-  for (std::size_t p = 0; p < genomes.size(); ++p) {
-    const std::vector<WorldSpec>& worlds = *worlds_for[p];
-    std::vector<experiments::WorldResults> per_world;
-    std::vector<nlohmann::json> emergent(worlds.size());
-    std::vector<double> wall(worlds.size());
-    // Search effort and its yield, in both kinds of world: search steps per evaluation
-    // and resources found per step (what the grid's d_e governs; see calibrate).
-    std::vector<double> steps(worlds.size()), yield(worlds.size());
-    // Where the robots' time goes: shares of robot-time per mode (the grid has no
-    // approaching or counting; a physics robot avoids within its modes).
-    const std::array<const char*, 5> kModes = {"travelling", "searching", "returning", "approaching", "counting"};
-    std::vector<std::array<double, 5>> share(worlds.size());
-    for (std::size_t w = 0; w < worlds.size(); ++w) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::vector<EvaluationResult> results = evaluator.EvaluateAll(worlds[w], {genomes[p]}, tasks);
-      wall[w] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      // The failure policy, per world (failed replicates are left out of its pairs).
-      const std::string what = params_labels[p] + " in " + world_labels[w];
-      auto label = [](std::size_t i) { return "replicate " + std::to_string(i); };
-      ga::PoliceBatch(results, policy, what, label, &std::cerr, "  ");
-      experiments::WorldResults wr;
-      wr.world = world_labels[w];
-      for (std::size_t i = 0; i < n; ++i) {
-        const EvaluationSeeds s = SeedsForReplicate(o.seed, i);
-        wr.collected.push_back(results[i].collected);
-        wr.ok.push_back(results[i].ok);
-        results_csv << CsvCell(params_labels[p]) << "," << CsvCell(world_labels[w]) << "," << i << "," << s.layout << ","
-                    << s.behaviour << "," << (results[i].ok ? 1 : 0) << "," << results[i].collected << ","
-                    << CsvCell(results[i].failure) << "\n";
-      }
-      if (HasEmergent(results.front())) emergent[w] = EmergentErrors(results);
-      // One pass over the completed evaluations: search steps, and robot-seconds per mode
-      // (a mode an engine does not have is absent from its metrics and counts 0).
-      double ok = 0, sum = 0;
-      std::array<double, 5> t{};
-      for (const EvaluationResult& r : results) {
-        if (!r.ok) continue;
-        ++ok, sum += r.metric("search_steps");
-        for (const ResultMetrics::Ref m : r.metrics) {
-          for (std::size_t k = 0; k < kModes.size(); ++k) {
-            if (m.name.rfind("robot_s_", 0) == 0 && m.name.compare(8, std::string::npos, kModes[k]) == 0) t[k] += m.value;
-          }
+// One parameter file in every world: what each world gave.
+struct ParamsRun {
+  std::vector<experiments::WorldResults> per_world;
+  std::vector<nlohmann::json> emergent;
+  std::vector<double> wall, steps, yield;
+  std::vector<std::array<double, 5>> share;
+};
+
+// Where the robots' time goes: shares of robot-time per mode (the grid has no approaching or
+// counting; a physics robot avoids within its modes).
+constexpr std::array<const char*, 5> kModes = {"travelling", "searching", "returning", "approaching", "counting"};
+
+ParamsRun EvaluateParams(const CompareOptions& o, std::size_t p, const CompareInputs& in,
+                         const std::vector<std::string>& world_labels, const std::vector<std::string>& params_labels,
+                         ga::BatchEvaluator& evaluator, bool mpi, const std::vector<ga::EvaluationTask>& tasks,
+                         CompareTables& tables) {
+  const std::vector<Genome>& genomes = in.genomes;
+  const std::vector<const std::vector<WorldSpec>*>& worlds_for = in.worlds_for;
+  const auto n = static_cast<std::size_t>(o.replicates);
+  const ga::FailurePolicy policy{o.max_failed};
+  std::ostringstream &results_csv = tables.results_csv, &timing = tables.timing;
+  auto& by_world = tables.by_world;
+  ParamsRun run;
+  const std::vector<WorldSpec>& worlds = *worlds_for[p];
+  std::vector<experiments::WorldResults>& per_world = run.per_world;
+  std::vector<nlohmann::json>& emergent = run.emergent;
+  emergent.resize(worlds.size());
+  std::vector<double>& wall = run.wall;
+  wall.resize(worlds.size());
+  // Search effort and its yield, in both kinds of world: search steps per evaluation
+  // and resources found per step (what the grid's d_e governs; see calibrate).
+  std::vector<double>& steps = run.steps;
+  std::vector<double>& yield = run.yield;
+  steps.resize(worlds.size()), yield.resize(worlds.size());
+  std::vector<std::array<double, 5>>& share = run.share;
+  share.resize(worlds.size());
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<EvaluationResult> results = evaluator.EvaluateAll(worlds[w], {genomes[p]}, tasks);
+    wall[w] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // The failure policy, per world (failed replicates are left out of its pairs).
+    const std::string what = params_labels[p] + " in " + world_labels[w];
+    auto label = [](std::size_t i) { return "replicate " + std::to_string(i); };
+    ga::PoliceBatch(results, policy, what, label, &std::cerr, "  ");
+    experiments::WorldResults wr;
+    wr.world = world_labels[w];
+    for (std::size_t i = 0; i < n; ++i) {
+      const EvaluationSeeds s = SeedsForReplicate(o.seed, i);
+      wr.collected.push_back(results[i].collected);
+      wr.ok.push_back(results[i].ok);
+      results_csv << CsvCell(params_labels[p]) << "," << CsvCell(world_labels[w]) << "," << i << "," << s.layout << ","
+                  << s.behaviour << "," << (results[i].ok ? 1 : 0) << "," << results[i].collected << ","
+                  << CsvCell(results[i].failure) << "\n";
+    }
+    if (HasEmergent(results.front())) emergent[w] = EmergentErrors(results);
+    // One pass over the completed evaluations: search steps, and robot-seconds per mode
+    // (a mode an engine does not have is absent from its metrics and counts 0).
+    double ok = 0, sum = 0;
+    std::array<double, 5> t{};
+    for (const EvaluationResult& r : results) {
+      if (!r.ok) continue;
+      ++ok, sum += r.metric("search_steps");
+      for (const ResultMetrics::Ref m : r.metrics) {
+        for (std::size_t k = 0; k < kModes.size(); ++k) {
+          if (m.name.rfind("robot_s_", 0) == 0 && m.name.compare(8, std::string::npos, kModes[k]) == 0) t[k] += m.value;
         }
       }
-      steps[w] = ok > 0 ? sum / ok : std::nan("");
-      yield[w] = experiments::FindsPerSearchStep(results);
-      double total = 0;
-      for (double v : t) total += v;
-      for (std::size_t k = 0; k < t.size(); ++k) share[w][k] = total > 0 ? t[k] / total : std::nan("");
-      std::cerr << "  " << params_labels[p] << " in " << world_labels[w] << ": " << n << " evaluations, " << FormatDouble(wall[w]) << " s\n";
-      timing << "params " << params_labels[p] << " world " << world_labels[w] << " evaluations " << n << " wall_s "
-             << FormatDouble(wall[w]) << " " << (mpi ? "mpi_ranks " : "threads ") << evaluator.parallelism() << "\n";
-      experiments::WorldResults as_params = wr;
-      as_params.world = params_labels[p];
-      by_world[w].push_back(std::move(as_params));
-      per_world.push_back(std::move(wr));
     }
-    const experiments::Comparison c = experiments::Compare(per_world);
-
-    report << "## " << params_labels[p] << " (" << o.params[p] << ", controller " << controllers[p] << ")\n\n"
-           << "| world | engine | n | failed | collected (mean ± 95% CI) | sd | gap to " << world_labels[0]
-           << " | pickup error (m) | arrival error (m) | detection miss | neighbour-count miss | robot / fence collisions"
-              " | search steps | finds per search step | robot-time % travel / search / return / approach / count |\n"
-           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (std::size_t w = 0; w < worlds.size(); ++w) {
-      const experiments::WorldSummary& s = c.worlds[w];
-      const nlohmann::json& e = emergent[w];
-      const double gap = w == 0 ? 0.0 : c.paired[w - 1].gap;
-      auto get = [&](const char* a, const char* b = nullptr) {
-        if (e.is_null() || !e.contains(a)) return nlohmann::json();
-        return b ? e[a][b] : e[a];
-      };
-      summary_csv << CsvCell(params_labels[p]) << "," << CsvCell(world_labels[w]) << "," << worlds[w].engine_id << "," << s.n << "," << s.failed << ","
-                  << Num(s.mean) << "," << Num(s.sd) << "," << Num(s.ci95) << "," << Num(gap) << "," << Num(get("pickup_error", "mean_m")) << ","
-                  << Num(get("arrival_error", "mean_m")) << "," << Num(get("detection_miss_rate")) << ","
-                  << Num(get("neighbour_count_miss_rate")) << "," << Num(get("robot_collisions_per_evaluation")) << ","
-                  << Num(get("fence_collisions_per_evaluation")) << "," << Num(steps[w]) << "," << Num(yield[w]) << ",";
-      for (std::size_t k = 0; k < share[w].size(); ++k) summary_csv << (k ? "," : "") << Num(share[w][k]);
-      summary_csv << "\n";
-      auto cell = [&](const nlohmann::json& v, int digits) {
-        if (!v.is_number()) return std::string("—");
-        std::ostringstream os;
-        os.setf(std::ios::fixed);
-        os.precision(digits);
-        os << v.get<double>();
-        return os.str();
-      };
-      std::string split;
-      for (std::size_t k = 0; k < share[w].size(); ++k) {
-        if (k) split += " / ";
-        split += cell(Finite(100 * share[w][k]), 0);
-      }
-      std::ostringstream ci;
-      ci.setf(std::ios::fixed);
-      ci.precision(1);
-      ci << s.mean << " ± " << s.ci95;
-      report << "| " << world_labels[w] << " | " << worlds[w].engine_id << " | " << s.n << " | " << s.failed << " | " << ci.str()
-             << " | " << cell(s.sd, 1) << " | " << (w == 0 ? std::string("—") : cell(100 * gap, 1) + "%") << " | "
-             << cell(get("pickup_error", "mean_m"), 3) << " | " << cell(get("arrival_error", "mean_m"), 3) << " | "
-             << cell(get("detection_miss_rate"), 3) << " | " << cell(get("neighbour_count_miss_rate"), 3) << " | "
-             << cell(get("robot_collisions_per_evaluation"), 0) << " / " << cell(get("fence_collisions_per_evaluation"), 0)
-             << " | " << cell(Finite(steps[w]), 0) << " | " << cell(Finite(yield[w]), 4) << " | " << split << " |\n";
-      emergent_all[params_labels[p]][world_labels[w]] = e;
-    }
-    report << "\nPaired differences (world − " << world_labels[0] << ", replicates both completed):\n\n"
-           << "| world | n | mean difference ± 95% CI | sd | t | dof | p |\n|---|---|---|---|---|---|---|\n";
-    for (const experiments::PairedDifference& d : c.paired) {
-      paired_csv << CsvCell(params_labels[p]) << "," << CsvCell(d.world) << "," << CsvCell(d.reference) << "," << d.n << "," << Num(d.mean) << "," << Num(d.sd)
-                 << "," << Num(d.ci95) << "," << Num(d.gap) << "," << Num(d.t) << "," << Num(d.dof) << "," << Num(d.p) << "\n";
-      std::ostringstream row;
-      row.setf(std::ios::fixed);
-      row.precision(2);
-      row << "| " << d.world << " | " << d.n << " | " << d.mean << " ± " << d.ci95 << " | " << d.sd << " | " << d.t << " | "
-          << d.dof << " | " << std::setprecision(4) << d.p << " |\n";
-      report << row.str();
-    }
-    report << "\n";
-    Out() << report.str().substr(report.str().rfind("## " + params_labels[p]));
+    steps[w] = ok > 0 ? sum / ok : std::nan("");
+    yield[w] = experiments::FindsPerSearchStep(results);
+    double total = 0;
+    for (double v : t) total += v;
+    for (std::size_t k = 0; k < t.size(); ++k) share[w][k] = total > 0 ? t[k] / total : std::nan("");
+    std::cerr << "  " << params_labels[p] << " in " << world_labels[w] << ": " << n << " evaluations, " << FormatDouble(wall[w]) << " s\n";
+    timing << "params " << params_labels[p] << " world " << world_labels[w] << " evaluations " << n << " wall_s "
+           << FormatDouble(wall[w]) << " " << (mpi ? "mpi_ranks " : "threads ") << evaluator.parallelism() << "\n";
+    experiments::WorldResults as_params = wr;
+    as_params.world = params_labels[p];
+    by_world[w].push_back(std::move(as_params));
+    per_world.push_back(std::move(wr));
   }
+  return run;
+}
 
-  // The parameter sets against the first, world by world.
-  if (genomes.size() > 1) {
+// The parameter file's section of the report, its summary and paired rows.
+void ReportParams(const CompareOptions& o, std::size_t p, const CompareInputs& in, const ParamsRun& run,
+                  const std::vector<std::string>& world_labels, const std::vector<std::string>& params_labels,
+                  CompareTables& tables) {
+  const std::vector<WorldSpec>& worlds = *in.worlds_for[p];
+  const std::vector<std::string>& controllers = in.controllers;
+  const std::vector<experiments::WorldResults>& per_world = run.per_world;
+  const std::vector<nlohmann::json>& emergent = run.emergent;
+  const std::vector<double>&steps = run.steps, &yield = run.yield;
+  const std::vector<std::array<double, 5>>& share = run.share;
+  std::ostringstream &summary_csv = tables.summary_csv, &paired_csv = tables.paired_csv, &report = tables.report;
+  nlohmann::json& emergent_all = tables.emergent_all;
+  const experiments::Comparison c = experiments::Compare(per_world);
+
+  report << "## " << params_labels[p] << " (" << o.params[p] << ", controller " << controllers[p] << ")\n\n"
+         << "| world | engine | n | failed | collected (mean ± 95% CI) | sd | gap to " << world_labels[0]
+         << " | pickup error (m) | arrival error (m) | detection miss | neighbour-count miss | robot / fence collisions"
+            " | search steps | finds per search step | robot-time % travel / search / return / approach / count |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    const experiments::WorldSummary& s = c.worlds[w];
+    const nlohmann::json& e = emergent[w];
+    const double gap = w == 0 ? 0.0 : c.paired[w - 1].gap;
+    auto get = [&](const char* a, const char* b = nullptr) {
+      if (e.is_null() || !e.contains(a)) return nlohmann::json();
+      return b ? e[a][b] : e[a];
+    };
+    summary_csv << CsvCell(params_labels[p]) << "," << CsvCell(world_labels[w]) << "," << worlds[w].engine_id << "," << s.n << "," << s.failed << ","
+                << Num(s.mean) << "," << Num(s.sd) << "," << Num(s.ci95) << "," << Num(gap) << "," << Num(get("pickup_error", "mean_m")) << ","
+                << Num(get("arrival_error", "mean_m")) << "," << Num(get("detection_miss_rate")) << ","
+                << Num(get("neighbour_count_miss_rate")) << "," << Num(get("robot_collisions_per_evaluation")) << ","
+                << Num(get("fence_collisions_per_evaluation")) << "," << Num(steps[w]) << "," << Num(yield[w]) << ",";
+    for (std::size_t k = 0; k < share[w].size(); ++k) summary_csv << (k ? "," : "") << Num(share[w][k]);
+    summary_csv << "\n";
+    auto cell = [&](const nlohmann::json& v, int digits) {
+      if (!v.is_number()) return std::string("—");
+      std::ostringstream os;
+      os.setf(std::ios::fixed);
+      os.precision(digits);
+      os << v.get<double>();
+      return os.str();
+    };
+    std::string split;
+    for (std::size_t k = 0; k < share[w].size(); ++k) {
+      if (k) split += " / ";
+      split += cell(Finite(100 * share[w][k]), 0);
+    }
+    std::ostringstream ci;
+    ci.setf(std::ios::fixed);
+    ci.precision(1);
+    ci << s.mean << " ± " << s.ci95;
+    report << "| " << world_labels[w] << " | " << worlds[w].engine_id << " | " << s.n << " | " << s.failed << " | " << ci.str()
+           << " | " << cell(s.sd, 1) << " | " << (w == 0 ? std::string("—") : cell(100 * gap, 1) + "%") << " | "
+           << cell(get("pickup_error", "mean_m"), 3) << " | " << cell(get("arrival_error", "mean_m"), 3) << " | "
+           << cell(get("detection_miss_rate"), 3) << " | " << cell(get("neighbour_count_miss_rate"), 3) << " | "
+           << cell(get("robot_collisions_per_evaluation"), 0) << " / " << cell(get("fence_collisions_per_evaluation"), 0)
+           << " | " << cell(Finite(steps[w]), 0) << " | " << cell(Finite(yield[w]), 4) << " | " << split << " |\n";
+    emergent_all[params_labels[p]][world_labels[w]] = e;
+  }
+  report << "\nPaired differences (world − " << world_labels[0] << ", replicates both completed):\n\n"
+         << "| world | n | mean difference ± 95% CI | sd | t | dof | p |\n|---|---|---|---|---|---|---|\n";
+  for (const experiments::PairedDifference& d : c.paired) {
+    paired_csv << CsvCell(params_labels[p]) << "," << CsvCell(d.world) << "," << CsvCell(d.reference) << "," << d.n << "," << Num(d.mean) << "," << Num(d.sd)
+               << "," << Num(d.ci95) << "," << Num(d.gap) << "," << Num(d.t) << "," << Num(d.dof) << "," << Num(d.p) << "\n";
+    std::ostringstream row;
+    row.setf(std::ios::fixed);
+    row.precision(2);
+    row << "| " << d.world << " | " << d.n << " | " << d.mean << " ± " << d.ci95 << " | " << d.sd << " | " << d.t << " | "
+        << d.dof << " | " << std::setprecision(4) << d.p << " |\n";
+    report << row.str();
+  }
+  report << "\n";
+  Out() << report.str().substr(report.str().rfind("## " + params_labels[p]));
+}
+
+// The parameter sets against the first, world by world.
+void ReportParamsAgainstFirst(const CompareOptions& o, const CompareInputs& in, const std::vector<std::string>& world_labels,
+                              const std::vector<std::string>& params_labels, CompareTables& tables) {
+  const std::vector<WorldSpec>& base = *in.base;
+  const std::vector<std::string>& controllers = in.controllers;
+  const auto& by_world = tables.by_world;
+  std::ostringstream &report = tables.report, &params_csv = tables.params_csv;
+  if (in.genomes.size() > 1) {
     report << "## Parameter sets against " << params_labels[0] << ", per world\n\n"
            << "Each set against " << params_labels[0] << " (" << o.params[0]
            << ") in the same world on the same layouts and seeds (replicates both completed).\n\n";
@@ -336,6 +376,47 @@ int RunCompare(const CompareOptions& o, const Registry& registry, const std::vec
     }
     Out() << report.str().substr(report.str().rfind("## Parameter sets against"));
   }
+
+}
+
+}  // namespace
+
+int RunCompare(const CompareOptions& o, const Registry& registry, const std::vector<std::string>& argv,
+               ga::BatchEvaluator* mpi) {
+  PrepareOut(o.out, OutKind::kFolder, "compare");
+  if (o.worlds.size() < 2 && o.params.size() < 2) {
+    throw ConfigError("--worlds", "worlds", "compare needs two worlds or two parameter files (got one of each): name more worlds "
+                                            "(--worlds A,B) or more parameter files (--params A --params B)");
+  }
+  const CompareInputs in = LoadCompareInputs(o, registry);
+  ClearOlderRun(o);
+  const std::vector<std::string> world_labels = Labels(o.worlds), params_labels = ParamsLabels(o.params, in.controllers);
+  ga::ThreadEvaluator threads(o.threads);
+  ga::BatchEvaluator& evaluator = Pick(threads, mpi);
+  std::vector<ga::EvaluationTask> tasks;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(o.replicates); ++i) tasks.push_back({0, SeedsForReplicate(o.seed, i)});
+
+  CompareTables tables;
+  std::ostringstream &results_csv = tables.results_csv, &summary_csv = tables.summary_csv,
+                     &paired_csv = tables.paired_csv, &params_csv = tables.params_csv, &report = tables.report,
+                     &timing = tables.timing;
+  nlohmann::json& emergent_all = tables.emergent_all;
+  results_csv << "params,world,replicate,layout_seed,behaviour_seed,ok,collected,failure\n";
+  summary_csv << "params,world,engine,n,failed,mean,sd,ci95,gap,pickup_error_m,arrival_error_m,detection_miss_rate,"
+                 "neighbour_count_miss_rate,robot_collisions,fence_collisions,search_steps,finds_per_search_step,"
+                 "time_travelling,time_searching,time_returning,time_approaching,time_counting\n";
+  paired_csv << "params,world,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
+  // Between parameter sets, per world (each against the first set, on the same layouts).
+  params_csv << "world,params,controller,reference,n,mean_difference,sd,ci95,gap,t,dof,p\n";
+  tables.by_world.resize(in.base->size());
+  report << "# Grid versus physics: " << o.replicates << " paired replicates, seed " << o.seed << "\n\n"
+         << "Replicate i uses the same layout and behaviour seeds in every world (the same resource cells; "
+            "the physics world places tags at their centres). The first world is the reference.\n\n";
+  for (std::size_t p = 0; p < in.genomes.size(); ++p) {
+    const ParamsRun run = EvaluateParams(o, p, in, world_labels, params_labels, evaluator, mpi != nullptr, tasks, tables);
+    ReportParams(o, p, in, run, world_labels, params_labels, tables);
+  }
+  ReportParamsAgainstFirst(o, in, world_labels, params_labels, tables);
 
   WriteFileAtomic(o.out + "/results.csv", results_csv.str());
   WriteFileAtomic(o.out + "/paired_params.csv", params_csv.str());
