@@ -198,12 +198,20 @@ void AddRenderOptions(CLI::App& app, RenderCommandOptions& o) {
             {"--trails", [own_camera] { return !own_camera(); }, "--camera robot:N shows what the robot's camera sees"}});
 }
 
-int RunRender(const RenderCommandOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
-  namespace fs = std::filesystem;
-  const std::string ext = fs::path(o.out).extension().string();
-  const bool video = ext == ".mp4";
-  if (!video && ext != ".png") throw ConfigError("--out", "out", "'" + o.out + "': expected a .mp4 or .png file");
-  PrepareOut(o.out, OutKind::kFile, "render");
+namespace {
+
+// What a render shows: the world, the genome, the view and its size, and the stretch of time.
+struct RenderPlan {
+  WorldSpec world;
+  Genome genome;
+  CameraChoice choice;
+  render::Intrinsics K, K_pip;
+  bool video = false, pip = false;
+  double start = 0, duration = 0;
+};
+
+// Reads the world and parameters and checks every option against them.
+RenderPlan PlanRender(const RenderCommandOptions& o, const Registry& registry, bool video) {
   const CameraChoice choice = ParseCamera(o.camera);
 
   std::vector<ConfigOverride> overrides;
@@ -255,29 +263,105 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
                                          std::to_string(K.width) + "x" + std::to_string(K.height));
     }
   }
+  return RenderPlan{world, genome, choice, K, K_pip, video, pip, start, duration};
+}
 
-  // Open the output first so a bad path or size fails before any work.
-  render::VideoOptions vo;
-  vo.fps = o.fps;
-  vo.threads = 0;  // x264's own frame threads encode while the next frame renders
-  std::unique_ptr<render::VideoWriter> writer;
-  if (video) writer = std::make_unique<render::VideoWriter>(o.out, K.width, K.height, vo);
+// One render: the run, its renderers, the robots' trails and the frames taken.
+class RenderRun {
+ public:
+  // `writer`: the video's, opened (null for a still).
+  RenderRun(const RenderCommandOptions& o, const RenderPlan& plan, std::unique_ptr<render::VideoWriter> writer)
+      : o_(o),
+        world(plan.world),
+        choice(plan.choice),
+        K(plan.K),
+        K_pip(plan.K_pip),
+        video(plan.video),
+        pip(plan.pip),
+        start(plan.start),
+        duration(plan.duration),
+        sim(plan.world, plan.genome, SeedsForReplicate(o.seed, 0)),
+        scene(sim.scene()),
+        side(scene.arena_size_m + 2 * scene.fence_thickness_m),
+        own(choice.kind == CameraChoice::Kind::kRobot),
+        trails_s(own ? 0 : o.trails_s >= 0 ? o.trails_s : choice.kind == CameraChoice::Kind::kOverview ? 60 : 0),
+        trail(static_cast<std::size_t>(plan.world.robots)),
+        text_scale(std::max(1, K.width / 400)),
+        frames(video ? std::max(1L, static_cast<long>(std::floor(duration * o.fps + 1e-9))) : 1),
+        writer_(std::move(writer)) {
+    render::RenderOptions ro;
+    ro.samples = choice.kind == CameraChoice::Kind::kRobot ? 1 : o.samples;
+    renderer = std::make_unique<render::Renderer>(sim.scene(), ro);
+    if (pip) pip_renderer = std::make_unique<render::Renderer>(sim.scene());
+  }
 
-  // The rasteriser draws in this thread (measured on 2 cores: helper threads gained
-  // nothing while the encoder's threads are busy); LP_NUM_THREADS overrides.
-  render::SetRasterThreads(0);
-  physics::PhysicsSim sim(world, genome, SeedsForReplicate(o.seed, 0));
-  render::RenderOptions ro;
-  ro.samples = choice.kind == CameraChoice::Kind::kRobot ? 1 : o.samples;
-  render::Renderer renderer(sim.scene(), ro);
-  std::unique_ptr<render::Renderer> pip_renderer;
-  if (pip) pip_renderer = std::make_unique<render::Renderer>(sim.scene());
+  // Runs to the asked duration, taking every frame; the wall time.
+  double Run() {
+    const RenderCommandOptions& o = o_;
+    record();
+    ProgressBar progress(frames);
+    // Frame k shows the world at start + k / fps: taken after the physics step that reaches it.
+    const auto wall0 = std::chrono::steady_clock::now();
+    auto due = [&](long k) { return (video ? start + static_cast<double>(k) / o.fps : duration) - 1e-9; };
+    if (due(0) <= 0) take();
+    sim.set_step_observer([&](double t) {
+      while (taken < frames && t >= due(taken)) take();
+      progress.Update(taken, t);
+    });
+    // The run goes on to the asked duration (the last frame lies within its last 1 / fps).
+    while (!sim.failed() && (taken < frames || sim.time_s() < start + duration - 1e-9) && sim.time_s() < world.duration_s - 1e-9) {
+      sim.Step();
+      record();
+    }
+    sim.set_step_observer(nullptr);
+    progress.Done();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  const render::SceneDesc& scene = sim.scene();
-  const double side = scene.arena_size_m + 2 * scene.fence_thickness_m;
-  double follow_yaw = 0;
-  bool follow_started = false;
-  auto view = [&]() {
+  }
+
+  // Writes the video or still, its manifest, and the summary lines; the exit code.
+  int Finish(const std::vector<std::string>& argv, double wall_s) {
+    const RenderCommandOptions& o = o_;
+    if (writer_) {
+      writer_->Finish();
+    } else {
+      render::WritePng(o.out, frame);
+    }
+    nlohmann::json extra;
+    extra["subcommand"] = "render";
+    extra["camera"] = o.camera;
+    extra["frames"] = taken;
+    extra["fps"] = video ? o.fps : 0;
+    extra["start_s"] = start;
+    extra["size"] = std::to_string(K.width) + "x" + std::to_string(K.height);
+    extra["simulated_s"] = sim.time_s();
+    extra["collected"] = sim.collected();
+    extra["ok"] = !sim.failed();
+    extra["failure"] = sim.Result().failure;
+    extra["overrides"] = o.sets;
+    extra["wall_s"] = wall_s;
+    extra["renderer"] = render::ThreadContext().description();
+    const nlohmann::json manifest = MakeManifest(argv, o.seed, {{"world", o.world}, {"params", o.params}}, extra);
+    WriteFileAtomic(o.out + ".json", manifest.dump(2) + "\n");
+
+    // Through Out(): formica's stdout is its own (main.cc gives fd 1 to stderr).
+    char line[512];
+    std::snprintf(line, sizeof line, ": %ld frame%s of %dx%d, %.1f s simulated, collected %d%s\n", taken, taken == 1 ? "" : "s",
+                  K.width, K.height, sim.time_s(), sim.collected(), sim.failed() ? " (the run failed)" : "");
+    Out() << o.out << line;
+    std::snprintf(line, sizeof line, "  wall %.1f s (render %.1f s, encode %.1f s, physics and the rest %.1f s); manifest ", wall_s,
+                  render_s, encode_s, wall_s - render_s - encode_s);
+    Out() << line << o.out << ".json\n";
+    if (sim.failed()) {
+      std::cerr << "formica render: the run failed at t = " << sim.time_s() << " s: " << sim.Result().failure << "\n";
+      return 1;
+    }
+    return 0;
+  }
+
+ private:
+  // The view's pose (and near and far planes) for the frame.
+  render::CameraView view() {
     render::CameraView cam;
     cam.K = K;
     switch (choice.kind) {
@@ -316,27 +400,20 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
       }
     }
     return cam;
-  };
+  }
 
-  // Trails: every robot's true and estimated position at every control period since t = 0
-  // (drawn: the last trails_s seconds before the frame's time).
-  const bool own = choice.kind == CameraChoice::Kind::kRobot;
-  const double trails_s = own ? 0 : o.trails_s >= 0 ? o.trails_s : choice.kind == CameraChoice::Kind::kOverview ? 60 : 0;
-  struct Mark {
-    double t;
-    Vec2 p, est;
-  };
-  std::vector<std::vector<Mark>> trail(static_cast<std::size_t>(world.robots));
-  auto record = [&] {
+  // Every robot's true and estimated position at this control period (trails).
+  void record() {
     if (trails_s <= 0) return;
     for (int i = 0; i < world.robots; ++i) {
       const Eigen::Vector3d p = sim.RootPose(i).translation();
       trail[static_cast<std::size_t>(i)].push_back({sim.time_s(), Vec2(p.x(), p.y()), sim.estimate(i).p_W});
     }
-  };
-  record();
-  const int text_scale = std::max(1, K.width / 400);
-  auto overlay = [&](render::Image& frame, const render::CameraView& cam, double now) {
+  }
+
+  // Trails (the last trails_s seconds before the frame's time) and the clock and count.
+  void overlay(render::Image& image, const render::CameraView& cam, double now) {
+    const RenderCommandOptions& o = o_;
     if (trails_s > 0) {
       const double z = 0.004;  // just above the floor
       auto px = [&](Vec2 p) { return render::ProjectToPixel(cam, Eigen::Vector3d(p.x(), p.y(), z)); };
@@ -348,9 +425,9 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
         double dashed = 0;
         for (auto it = first; it != m.end() && it + 1 != m.end() && (it + 1)->t <= now + 1e-9; ++it) {
           const auto a = px(it->p), b = px((it + 1)->p), ae = px(it->est), be = px((it + 1)->est);
-          if (a && b) render::DrawLine(frame, *a, *b, c, width);
+          if (a && b) render::DrawLine(image, *a, *b, c, width);
           if (ae && be) {
-            render::DrawLine(frame, *ae, *be, c, width, 4 * width, dashed);
+            render::DrawLine(image, *ae, *be, c, width, 4 * width, dashed);
             dashed += (*be - *ae).norm();
           }
         }
@@ -358,8 +435,8 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
         const Eigen::Vector3d p = sim.RootPose(i).translation();
         const auto a = px(Vec2(p.x(), p.y())), e = px(sim.estimate(i).p_W);
         if (a && e) {
-          render::DrawLine(frame, *a, *e, render::Rgb{255, 255, 255}, width);
-          render::DrawOutline(frame, {*e + Eigen::Vector2d(-3, -3) * width, *e + Eigen::Vector2d(3, -3) * width,
+          render::DrawLine(image, *a, *e, render::Rgb{255, 255, 255}, width);
+          render::DrawOutline(image, {*e + Eigen::Vector2d(-3, -3) * width, *e + Eigen::Vector2d(3, -3) * width,
                                       *e + Eigen::Vector2d(3, 3) * width, *e + Eigen::Vector2d(-3, 3) * width},
                               c, width);
         }
@@ -368,20 +445,16 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
     if (o.hud) {
       const std::string text = "T " + Clock(now) + "   COLLECTED " + std::to_string(sim.collected()) + "/" +
                                std::to_string(world.layout->resource_count());
-      render::DrawText(frame, 4 * text_scale, 4 * text_scale, text, text_scale, render::Rgb{255, 255, 255});
+      render::DrawText(image, 4 * text_scale, 4 * text_scale, text, text_scale, render::Rgb{255, 255, 255});
     }
-  };
+  }
 
-  const long frames = video ? std::max(1L, static_cast<long>(std::floor(duration * o.fps + 1e-9))) : 1;
-  ProgressBar progress(frames);
-  render::Image frame, inset;
-  long taken = 0;
-  double render_s = 0, encode_s = 0;
-  auto take = [&]() {
+  void take() {
+    const RenderCommandOptions& o = o_;
     const auto t0 = std::chrono::steady_clock::now();
     const render::SceneState state = sim.Snapshot();
     const render::CameraView cam = view();
-    renderer.Render(state, cam, frame, 3);
+    renderer->Render(state, cam, frame, 3);
     const double now = video ? start + static_cast<double>(taken) / o.fps : duration;
     overlay(frame, cam, now);
     if (pip) {
@@ -391,65 +464,63 @@ int RunRender(const RenderCommandOptions& o, const Registry& registry, const std
       PictureInPicture(frame, inset, PipScale(K.width, K_pip.width));
     }
     const auto t1 = std::chrono::steady_clock::now();
-    if (writer) writer->Add(frame);
+    if (writer_) writer_->Add(frame);
     const auto t2 = std::chrono::steady_clock::now();
     render_s += std::chrono::duration<double>(t1 - t0).count();
     encode_s += std::chrono::duration<double>(t2 - t1).count();
     ++taken;
+  }
+
+  struct Mark {
+    double t;
+    Vec2 p, est;
   };
+  const RenderCommandOptions& o_;
+  const WorldSpec& world;
+  const CameraChoice choice;
+  const render::Intrinsics K, K_pip;
+  const bool video, pip;
+  const double start, duration;
+  physics::PhysicsSim sim;
+  const render::SceneDesc& scene;
+  const double side;
+  double follow_yaw = 0;
+  bool follow_started = false;
+  const bool own;
+  const double trails_s;
+  std::vector<std::vector<Mark>> trail;
+  const int text_scale;
+  const long frames;
+  std::unique_ptr<render::VideoWriter> writer_;
+  std::unique_ptr<render::Renderer> renderer, pip_renderer;
+  render::Image frame, inset;
+  long taken = 0;
+  double render_s = 0, encode_s = 0;
+};
 
-  // Frame k shows the world at start + k / fps: taken after the physics step that reaches it.
-  const auto wall0 = std::chrono::steady_clock::now();
-  auto due = [&](long k) { return (video ? start + static_cast<double>(k) / o.fps : duration) - 1e-9; };
-  if (due(0) <= 0) take();
-  sim.set_step_observer([&](double t) {
-    while (taken < frames && t >= due(taken)) take();
-    progress.Update(taken, t);
-  });
-  // The run goes on to the asked duration (the last frame lies within its last 1 / fps).
-  while (!sim.failed() && (taken < frames || sim.time_s() < start + duration - 1e-9) && sim.time_s() < world.duration_s - 1e-9) {
-    sim.Step();
-    record();
-  }
-  sim.set_step_observer(nullptr);
-  progress.Done();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}  // namespace
 
-  if (writer) {
-    writer->Finish();
-  } else {
-    render::WritePng(o.out, frame);
+int RunRender(const RenderCommandOptions& o, const Registry& registry, const std::vector<std::string>& argv) {
+  namespace fs = std::filesystem;
+  const std::string ext = fs::path(o.out).extension().string();
+  const bool video = ext == ".mp4";
+  if (!video && ext != ".png") throw ConfigError("--out", "out", "'" + o.out + "': expected a .mp4 or .png file");
+  PrepareOut(o.out, OutKind::kFile, "render");
+  const RenderPlan plan = PlanRender(o, registry, video);
+  // Open the output first so a bad path or size fails before any work.
+  std::unique_ptr<render::VideoWriter> writer;
+  if (video) {
+    render::VideoOptions vo;
+    vo.fps = o.fps;
+    vo.threads = 0;  // x264's own frame threads encode while the next frame renders
+    writer = std::make_unique<render::VideoWriter>(o.out, plan.K.width, plan.K.height, vo);
   }
-  nlohmann::json extra;
-  extra["subcommand"] = "render";
-  extra["camera"] = o.camera;
-  extra["frames"] = taken;
-  extra["fps"] = video ? o.fps : 0;
-  extra["start_s"] = start;
-  extra["size"] = std::to_string(K.width) + "x" + std::to_string(K.height);
-  extra["simulated_s"] = sim.time_s();
-  extra["collected"] = sim.collected();
-  extra["ok"] = !sim.failed();
-  extra["failure"] = sim.Result().failure;
-  extra["overrides"] = o.sets;
-  extra["wall_s"] = wall_s;
-  extra["renderer"] = render::ThreadContext().description();
-  const nlohmann::json manifest = MakeManifest(argv, o.seed, {{"world", o.world}, {"params", o.params}}, extra);
-  WriteFileAtomic(o.out + ".json", manifest.dump(2) + "\n");
-
-  // Through Out(): formica's stdout is its own (main.cc gives fd 1 to stderr).
-  char line[512];
-  std::snprintf(line, sizeof line, ": %ld frame%s of %dx%d, %.1f s simulated, collected %d%s\n", taken, taken == 1 ? "" : "s",
-                K.width, K.height, sim.time_s(), sim.collected(), sim.failed() ? " (the run failed)" : "");
-  Out() << o.out << line;
-  std::snprintf(line, sizeof line, "  wall %.1f s (render %.1f s, encode %.1f s, physics and the rest %.1f s); manifest ", wall_s,
-                render_s, encode_s, wall_s - render_s - encode_s);
-  Out() << line << o.out << ".json\n";
-  if (sim.failed()) {
-    std::cerr << "formica render: the run failed at t = " << sim.time_s() << " s: " << sim.Result().failure << "\n";
-    return 1;
-  }
-  return 0;
+  // The rasteriser draws in this thread (measured on 2 cores: helper threads gained
+  // nothing while the encoder's threads are busy); LP_NUM_THREADS overrides.
+  render::SetRasterThreads(0);
+  RenderRun run(o, plan, std::move(writer));
+  const double wall_s = run.Run();
+  return run.Finish(argv, wall_s);
 }
 
 }  // namespace formica::app
