@@ -153,6 +153,244 @@ struct Renderer::Impl {
   std::vector<std::uint8_t> rgba;   // read-back buffer
   std::vector<Instance> instances;  // this frame's instances
 
+
+  // One draw of this frame: a mesh's instances [first, first + count), colour, mode, texture.
+  struct Draw {
+    const GpuMesh* mesh;
+    std::size_t first, count;
+    Eigen::Vector4f rgba;
+    int mode;
+    GLuint texture;
+  };
+
+  // The frame buffer of a size (made at its first frame, kept for the next ones).
+  Target& FrameBuffer(int w, int h) {
+    const int samples = options.samples;
+    Target& t = targets[{w, h, samples}];
+    if (t.fbo != 0) return t;
+    gl.GenFramebuffers(1, &t.fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+    gl.GenRenderbuffers(1, &t.colour);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, t.colour);
+    if (samples > 1) gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    else gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.colour);
+    gl.GenRenderbuffers(1, &t.depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, t.depth);
+    if (samples > 1) gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
+    else gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("incomplete frame buffer " + std::to_string(w) + "x" + std::to_string(h));
+    }
+    if (samples > 1) {
+      gl.GenFramebuffers(1, &t.resolve_fbo);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, t.resolve_fbo);
+      gl.GenRenderbuffers(1, &t.resolve_colour);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, t.resolve_colour);
+      gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.resolve_colour);
+    }
+    return t;
+  }
+
+  // Binds the frame buffer, scissors a region, clears, and sets every program's uniforms;
+  // returns the view-projection matrix.
+  Eigen::Matrix4f BeginFrame(const Target& t, const CameraView& camera, const PixelBox& box, bool whole) {
+    const int w = camera.K.width, h = camera.K.height;
+    gl.BindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+    gl.Viewport(0, 0, w, h);
+    // A region is drawn through the scissor (GL's rows count from the bottom): the clear
+    // and every fragment outside it are skipped, those inside are rasterised as in the
+    // whole frame.
+    if (whole) {
+      gl.Disable(GL_SCISSOR_TEST);
+    } else {
+      gl.Enable(GL_SCISSOR_TEST);
+      gl.Scissor(box.x0, h - box.y1, box.x1 - box.x0, box.y1 - box.y0);
+    }
+    const Eigen::Vector3f& bg = scene.background_rgb;
+    gl.ClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LESS);
+    gl.Enable(GL_CULL_FACE);
+    gl.CullFace(GL_BACK);
+
+    const Eigen::Matrix4f view_proj = ProjectionMatrix(camera.K) * ViewMatrix(camera.X_WC);
+    const Eigen::Vector3f light = Eigen::Vector3f(0.25f, 0.35f, 1.0f).normalized();
+    for (const Impl::Program& p : programs) {
+      gl.UseProgram(p.id);
+      gl.UniformMatrix4fv(p.u_view_proj, 1, GL_FALSE, view_proj.data());
+      gl.Uniform3f(p.u_light, light.x(), light.y(), light.z());
+      if (p.u_tags >= 0) gl.Uniform1i(p.u_tags, 0);
+      if (p.u_texture >= 0) gl.Uniform1i(p.u_texture, 1);
+      if (p.u_tile >= 0) gl.Uniform1f(p.u_tile, static_cast<float>(scene.floor.texture_tile_m));
+    }
+    return view_proj;
+  }
+
+  // This frame's instances and draws: floor, nest, fence, the tags in view, and each part of
+  // each robot in view (culled part by part).
+  std::vector<Draw> Gather(const SceneState& state, const Frustum& frustum, FrameStats& stats) {
+    std::vector<Draw> draws;
+    instances.clear();
+    auto add = [&](const Eigen::Isometry3d& X, int layer) {
+      Instance in;
+      ToInstance(X, layer, in);
+      instances.push_back(in);
+    };
+    const SceneDesc& s = scene;
+    const Eigen::Vector4f white(1, 1, 1, 1);
+    {  // Floor (its top at z = 0), nest, fence.
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = Eigen::Vector3d(0, 0, -0.005);
+      const std::size_t first = instances.size();
+      add(X, 0);
+      draws.push_back({&floor_box, first, 1, Eigen::Vector4f(s.floor.rgb.x(), s.floor.rgb.y(), s.floor.rgb.z(), 1),
+                       s.floor.texture ? 3 : 0, floor_texture});
+      X.translation() = Eigen::Vector3d(s.nest.x(), s.nest.y(), 0.001);
+      const std::size_t nest_first = instances.size();
+      add(X, 0);
+      draws.push_back({&nest_disc, nest_first, 1, Eigen::Vector4f(s.nest_rgb.x(), s.nest_rgb.y(), s.nest_rgb.z(), 1), 0, 0});
+      const double half = 0.5 * s.arena_size_m, ft = 0.5 * s.fence_thickness_m, fh = 0.5 * s.fence_height_m;
+      const Eigen::Vector4f fence(s.fence_rgb.x(), s.fence_rgb.y(), s.fence_rgb.z(), 1);
+      for (int side = 0; side < 2; ++side) {
+        const std::size_t fx = instances.size();
+        for (double sign : {-1.0, 1.0}) {
+          X.translation() = side == 0 ? Eigen::Vector3d(0, sign * (half + ft), fh) : Eigen::Vector3d(sign * (half + ft), 0, fh);
+          add(X, 0);
+        }
+        draws.push_back({side == 0 ? &fence_x : &fence_y, fx, 2, fence, 0, 0});
+      }
+    }
+    {  // Tags: one instanced draw of the ones in view.
+      const std::size_t first = instances.size();
+      const float tag_r = static_cast<float>(0.5 * std::sqrt(2 * s.tag_size_m * s.tag_size_m + s.tag_thickness_m * s.tag_thickness_m));
+      for (const TagPose& tag : state.tags) {
+        if (!frustum.Sees(tag.X_WT.translation().cast<float>(), tag_r)) continue;
+        add(tag.X_WT, ((tag.id % tag_ids) + tag_ids) % tag_ids);
+      }
+      stats.tags_drawn = static_cast<int>(instances.size() - first);
+      if (stats.tags_drawn > 0) draws.push_back({&tag_box, first, static_cast<std::size_t>(stats.tags_drawn), white, 1, 0});
+    }
+    {  // Robots: those in view, one instanced draw per part.
+      std::vector<std::size_t> seen;
+      for (std::size_t i = 0; i < state.robots.size(); ++i) {
+        if (state.robots[i].empty()) continue;
+        if (frustum.Sees(state.robots[i][0].translation().cast<float>(), static_cast<float>(s.robot_bound_radius_m))) seen.push_back(i);
+      }
+      stats.robots_drawn = static_cast<int>(seen.size());
+      if (!seen.empty()) {
+        for (std::size_t b = 0; b < s.robot.size(); ++b) {
+          for (const Part& part : s.robot[b].parts) {
+            // A part names a mesh and a texture of the scene, a body a pose of each robot: loud if not.
+            FORMICA_THROW_UNLESS(part.mesh >= 0 && part.mesh < static_cast<int>(meshes.size()), b, part.mesh, meshes.size());
+            FORMICA_THROW_UNLESS(part.texture < static_cast<int>(textures.size()), b, part.texture, textures.size());
+            const GpuMesh& mesh = meshes[static_cast<std::size_t>(part.mesh)];
+            const std::size_t first = instances.size();
+            for (std::size_t i : seen) {
+              FORMICA_THROW_UNLESS(b < state.robots[i].size(), i, b, state.robots[i].size());
+              // Each part is culled on its own: a robot's camera sees little of its robot.
+              const Eigen::Isometry3d X_WP = state.robots[i][b] * part.X_BP;
+              if (!frustum.Sees((X_WP * mesh.centre.cast<double>()).cast<float>(), mesh.radius * kPartScale)) continue;
+              add(X_WP, 0);
+            }
+            if (instances.size() == first) continue;
+            const int mode = part.texture >= 0 ? 2 : 0;
+            const GLuint tex = part.texture >= 0 ? textures[static_cast<std::size_t>(part.texture)] : 0;
+            draws.push_back({&meshes[static_cast<std::size_t>(part.mesh)], first, instances.size() - first, part.rgba, mode, tex});
+          }
+        }
+      }
+    }
+
+    return draws;
+  }
+
+  // Uploads the instances once, then draws, nearest first.
+  void Submit(const std::vector<Draw>& draws, FrameStats& stats) {
+    int current = -1;
+    // Upload the instances once, then draw.
+    gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo);
+    const std::size_t bytes = instances.size() * sizeof(Instance);
+    if (bytes > instance_capacity) {
+      instance_capacity = std::max<std::size_t>(bytes, 2 * instance_capacity);
+      gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_capacity), nullptr, GL_STREAM_DRAW);
+    }
+    gl.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), instances.data());
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, tag_array);
+    // Nearest first (robots, tags, fence, nest, floor): the depth test then rejects hidden
+    // floor before it is shaded.
+    for (auto it = draws.rbegin(); it != draws.rend(); ++it) {
+      const Draw& d = *it;
+      if (d.count == 0 || d.mesh->count == 0) continue;
+      gl.BindVertexArray(d.mesh->vao);
+      const std::size_t base = d.first * sizeof(Instance);
+      for (GLuint c = 0; c < 4; ++c) {
+        gl.VertexAttribPointer(3 + c, 4, GL_FLOAT, GL_FALSE, sizeof(Instance), reinterpret_cast<void*>(base + c * 4 * sizeof(float)));
+      }
+      gl.VertexAttribIPointer(7, 1, GL_INT, sizeof(Instance), reinterpret_cast<void*>(base + offsetof(Instance, layer)));
+      const Impl::Program& p = programs[d.mode];
+      if (d.mode != current) {
+        gl.UseProgram(p.id);
+        current = d.mode;
+      }
+      gl.Uniform4f(p.u_colour, d.rgba.x(), d.rgba.y(), d.rgba.z(), d.rgba.w());
+      if (d.mode >= 2) {
+        gl.ActiveTexture(GL_TEXTURE1);
+        gl.BindTexture(GL_TEXTURE_2D, d.texture);
+        gl.ActiveTexture(GL_TEXTURE0);
+      }
+      gl.DrawElementsInstanced(GL_TRIANGLES, d.mesh->count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(d.count));
+      ++stats.draw_calls;
+    }
+    gl.BindVertexArray(0);
+
+  }
+
+  // Reads the region back (resolving multisampling first) into `out`, flipped to rows
+  // from the top, as `channels` channels.
+  void ReadBack(const Target& t, const PixelBox& box, bool whole, Image& out, int channels) {
+    const int samples = options.samples;
+    const int w = out.width, h = out.height;
+    // Read back (resolving multisampling first), bottom row first, then flip.
+    if (samples > 1) {
+      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo);
+      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, t.resolve_fbo);
+      gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t.resolve_fbo);
+    } else {
+      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo);
+    }
+    const int bw = box.x1 - box.x0, bh = box.y1 - box.y0;
+    rgba.resize(static_cast<std::size_t>(bw) * bh * 4);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(box.x0, h - box.y1, bw, bh, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    if (!whole) gl.Disable(GL_SCISSOR_TEST);
+    CheckGl(gl, "rendering a frame");
+
+    for (int y = box.y0; y < box.y1; ++y) {
+      const std::uint8_t* src = rgba.data() + static_cast<std::size_t>(box.y1 - 1 - y) * bw * 4;
+      std::uint8_t* dst = out.row(y) + static_cast<std::size_t>(box.x0) * channels;
+      if (channels == 4) {
+        std::memcpy(dst, src, static_cast<std::size_t>(bw) * 4);
+      } else if (channels == 3) {
+        for (int x = 0; x < bw; ++x) {
+          dst[3 * x] = src[4 * x];
+          dst[3 * x + 1] = src[4 * x + 1];
+          dst[3 * x + 2] = src[4 * x + 2];
+        }
+      } else {
+        // Luma (ITU-R BT.601 weights in 8-bit fixed point), as a grey camera would see.
+        for (int x = 0; x < bw; ++x) {
+          dst[x] = static_cast<std::uint8_t>((77 * src[4 * x] + 150 * src[4 * x + 1] + 29 * src[4 * x + 2] + 128) >> 8);
+        }
+      }
+    }
+  }
+
   Impl(const SceneDesc& s, const RenderOptions& o)
       : scene(s), options(o), context(ThreadContext()), gl(context.gl()), thread(std::this_thread::get_id()) {}
 };
@@ -366,7 +604,6 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
 void Renderer::Render(const SceneState& state, const CameraView& camera, Image& out, int channels,
                       const PixelBox& region) {
   Impl& r = *impl_;
-  const GlFunctions& gl = r.gl;
   if (std::this_thread::get_id() != r.thread) throw std::logic_error("a Renderer is used on another thread than its own");
   if (channels != 1 && channels != 3 && channels != 4) throw std::invalid_argument("channels must be 1, 3 or 4");
   const int w = camera.K.width, h = camera.K.height;
@@ -377,218 +614,10 @@ void Renderer::Render(const SceneState& state, const CameraView& camera, Image& 
   const PixelBox box = Clipped(region, w, h);
   if (box.empty()) return;
   const bool whole = box == PixelBox{0, 0, w, h};
-
-  // The frame buffer for this size (kept for the next frame of the same size).
-  const int samples = r.options.samples;
-  Target& t = r.targets[{w, h, samples}];
-  if (t.fbo == 0) {
-    gl.GenFramebuffers(1, &t.fbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, t.fbo);
-    gl.GenRenderbuffers(1, &t.colour);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, t.colour);
-    if (samples > 1) gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
-    else gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.colour);
-    gl.GenRenderbuffers(1, &t.depth);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, t.depth);
-    if (samples > 1) gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
-    else gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
-    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw std::runtime_error("incomplete frame buffer " + std::to_string(w) + "x" + std::to_string(h));
-    }
-    if (samples > 1) {
-      gl.GenFramebuffers(1, &t.resolve_fbo);
-      gl.BindFramebuffer(GL_FRAMEBUFFER, t.resolve_fbo);
-      gl.GenRenderbuffers(1, &t.resolve_colour);
-      gl.BindRenderbuffer(GL_RENDERBUFFER, t.resolve_colour);
-      gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.resolve_colour);
-    }
-  }
-  gl.BindFramebuffer(GL_FRAMEBUFFER, t.fbo);
-  gl.Viewport(0, 0, w, h);
-  // A region is drawn through the scissor (GL's rows count from the bottom): the clear
-  // and every fragment outside it are skipped, those inside are rasterised as in the
-  // whole frame.
-  if (whole) {
-    gl.Disable(GL_SCISSOR_TEST);
-  } else {
-    gl.Enable(GL_SCISSOR_TEST);
-    gl.Scissor(box.x0, h - box.y1, box.x1 - box.x0, box.y1 - box.y0);
-  }
-  const Eigen::Vector3f& bg = r.scene.background_rgb;
-  gl.ClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
-  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  gl.Enable(GL_DEPTH_TEST);
-  gl.DepthFunc(GL_LESS);
-  gl.Enable(GL_CULL_FACE);
-  gl.CullFace(GL_BACK);
-
-  const Eigen::Matrix4f view_proj = ProjectionMatrix(camera.K) * ViewMatrix(camera.X_WC);
-  const Frustum frustum(view_proj);
-  const Eigen::Vector3f light = Eigen::Vector3f(0.25f, 0.35f, 1.0f).normalized();
-  for (const Impl::Program& p : r.programs) {
-    gl.UseProgram(p.id);
-    gl.UniformMatrix4fv(p.u_view_proj, 1, GL_FALSE, view_proj.data());
-    gl.Uniform3f(p.u_light, light.x(), light.y(), light.z());
-    if (p.u_tags >= 0) gl.Uniform1i(p.u_tags, 0);
-    if (p.u_texture >= 0) gl.Uniform1i(p.u_texture, 1);
-    if (p.u_tile >= 0) gl.Uniform1f(p.u_tile, static_cast<float>(r.scene.floor.texture_tile_m));
-  }
-  int current = -1;
-
-  // Gather this frame's instances: each draw is (mesh, first instance, count, colour, mode, texture).
-  struct Draw {
-    const GpuMesh* mesh;
-    std::size_t first, count;
-    Eigen::Vector4f rgba;
-    int mode;
-    GLuint texture;
-  };
-  std::vector<Draw> draws;
-  r.instances.clear();
-  auto add = [&](const Eigen::Isometry3d& X, int layer) {
-    Instance in;
-    ToInstance(X, layer, in);
-    r.instances.push_back(in);
-  };
-  const SceneDesc& s = r.scene;
-  const Eigen::Vector4f white(1, 1, 1, 1);
-  {  // Floor (its top at z = 0), nest, fence.
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = Eigen::Vector3d(0, 0, -0.005);
-    const std::size_t first = r.instances.size();
-    add(X, 0);
-    draws.push_back({&r.floor_box, first, 1, Eigen::Vector4f(s.floor.rgb.x(), s.floor.rgb.y(), s.floor.rgb.z(), 1),
-                     s.floor.texture ? 3 : 0, r.floor_texture});
-    X.translation() = Eigen::Vector3d(s.nest.x(), s.nest.y(), 0.001);
-    const std::size_t nest_first = r.instances.size();
-    add(X, 0);
-    draws.push_back({&r.nest_disc, nest_first, 1, Eigen::Vector4f(s.nest_rgb.x(), s.nest_rgb.y(), s.nest_rgb.z(), 1), 0, 0});
-    const double half = 0.5 * s.arena_size_m, ft = 0.5 * s.fence_thickness_m, fh = 0.5 * s.fence_height_m;
-    const Eigen::Vector4f fence(s.fence_rgb.x(), s.fence_rgb.y(), s.fence_rgb.z(), 1);
-    for (int side = 0; side < 2; ++side) {
-      const std::size_t fx = r.instances.size();
-      for (double sign : {-1.0, 1.0}) {
-        X.translation() = side == 0 ? Eigen::Vector3d(0, sign * (half + ft), fh) : Eigen::Vector3d(sign * (half + ft), 0, fh);
-        add(X, 0);
-      }
-      draws.push_back({side == 0 ? &r.fence_x : &r.fence_y, fx, 2, fence, 0, 0});
-    }
-  }
-  {  // Tags: one instanced draw of the ones in view.
-    const std::size_t first = r.instances.size();
-    const float tag_r = static_cast<float>(0.5 * std::sqrt(2 * s.tag_size_m * s.tag_size_m + s.tag_thickness_m * s.tag_thickness_m));
-    for (const TagPose& tag : state.tags) {
-      if (!frustum.Sees(tag.X_WT.translation().cast<float>(), tag_r)) continue;
-      add(tag.X_WT, ((tag.id % r.tag_ids) + r.tag_ids) % r.tag_ids);
-    }
-    stats_.tags_drawn = static_cast<int>(r.instances.size() - first);
-    if (stats_.tags_drawn > 0) draws.push_back({&r.tag_box, first, static_cast<std::size_t>(stats_.tags_drawn), white, 1, 0});
-  }
-  {  // Robots: those in view, one instanced draw per part.
-    std::vector<std::size_t> seen;
-    for (std::size_t i = 0; i < state.robots.size(); ++i) {
-      if (state.robots[i].empty()) continue;
-      if (frustum.Sees(state.robots[i][0].translation().cast<float>(), static_cast<float>(s.robot_bound_radius_m))) seen.push_back(i);
-    }
-    stats_.robots_drawn = static_cast<int>(seen.size());
-    if (!seen.empty()) {
-      for (std::size_t b = 0; b < s.robot.size(); ++b) {
-        for (const Part& part : s.robot[b].parts) {
-          // A part names a mesh and a texture of the scene, a body a pose of each robot: loud if not.
-          FORMICA_THROW_UNLESS(part.mesh >= 0 && part.mesh < static_cast<int>(r.meshes.size()), b, part.mesh, r.meshes.size());
-          FORMICA_THROW_UNLESS(part.texture < static_cast<int>(r.textures.size()), b, part.texture, r.textures.size());
-          const GpuMesh& mesh = r.meshes[static_cast<std::size_t>(part.mesh)];
-          const std::size_t first = r.instances.size();
-          for (std::size_t i : seen) {
-            FORMICA_THROW_UNLESS(b < state.robots[i].size(), i, b, state.robots[i].size());
-            // Each part is culled on its own: a robot's camera sees little of its robot.
-            const Eigen::Isometry3d X_WP = state.robots[i][b] * part.X_BP;
-            if (!frustum.Sees((X_WP * mesh.centre.cast<double>()).cast<float>(), mesh.radius * kPartScale)) continue;
-            add(X_WP, 0);
-          }
-          if (r.instances.size() == first) continue;
-          const int mode = part.texture >= 0 ? 2 : 0;
-          const GLuint tex = part.texture >= 0 ? r.textures[static_cast<std::size_t>(part.texture)] : 0;
-          draws.push_back({&r.meshes[static_cast<std::size_t>(part.mesh)], first, r.instances.size() - first, part.rgba, mode, tex});
-        }
-      }
-    }
-  }
-
-  // Upload the instances once, then draw.
-  gl.BindBuffer(GL_ARRAY_BUFFER, r.instance_vbo);
-  const std::size_t bytes = r.instances.size() * sizeof(Instance);
-  if (bytes > r.instance_capacity) {
-    r.instance_capacity = std::max<std::size_t>(bytes, 2 * r.instance_capacity);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(r.instance_capacity), nullptr, GL_STREAM_DRAW);
-  }
-  gl.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), r.instances.data());
-  gl.ActiveTexture(GL_TEXTURE0);
-  gl.BindTexture(GL_TEXTURE_2D_ARRAY, r.tag_array);
-  // Nearest first (robots, tags, fence, nest, floor): the depth test then rejects hidden
-  // floor before it is shaded.
-  for (auto it = draws.rbegin(); it != draws.rend(); ++it) {
-    const Draw& d = *it;
-    if (d.count == 0 || d.mesh->count == 0) continue;
-    gl.BindVertexArray(d.mesh->vao);
-    const std::size_t base = d.first * sizeof(Instance);
-    for (GLuint c = 0; c < 4; ++c) {
-      gl.VertexAttribPointer(3 + c, 4, GL_FLOAT, GL_FALSE, sizeof(Instance), reinterpret_cast<void*>(base + c * 4 * sizeof(float)));
-    }
-    gl.VertexAttribIPointer(7, 1, GL_INT, sizeof(Instance), reinterpret_cast<void*>(base + offsetof(Instance, layer)));
-    const Impl::Program& p = r.programs[d.mode];
-    if (d.mode != current) {
-      gl.UseProgram(p.id);
-      current = d.mode;
-    }
-    gl.Uniform4f(p.u_colour, d.rgba.x(), d.rgba.y(), d.rgba.z(), d.rgba.w());
-    if (d.mode >= 2) {
-      gl.ActiveTexture(GL_TEXTURE1);
-      gl.BindTexture(GL_TEXTURE_2D, d.texture);
-      gl.ActiveTexture(GL_TEXTURE0);
-    }
-    gl.DrawElementsInstanced(GL_TRIANGLES, d.mesh->count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(d.count));
-    ++stats_.draw_calls;
-  }
-  gl.BindVertexArray(0);
-
-  // Read back (resolving multisampling first), bottom row first, then flip.
-  if (samples > 1) {
-    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo);
-    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, t.resolve_fbo);
-    gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t.resolve_fbo);
-  } else {
-    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo);
-  }
-  const int bw = box.x1 - box.x0, bh = box.y1 - box.y0;
-  r.rgba.resize(static_cast<std::size_t>(bw) * bh * 4);
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl.ReadPixels(box.x0, h - box.y1, bw, bh, GL_RGBA, GL_UNSIGNED_BYTE, r.rgba.data());
-  if (!whole) gl.Disable(GL_SCISSOR_TEST);
-  CheckGl(gl, "rendering a frame");
-
-  for (int y = box.y0; y < box.y1; ++y) {
-    const std::uint8_t* src = r.rgba.data() + static_cast<std::size_t>(box.y1 - 1 - y) * bw * 4;
-    std::uint8_t* dst = out.row(y) + static_cast<std::size_t>(box.x0) * channels;
-    if (channels == 4) {
-      std::memcpy(dst, src, static_cast<std::size_t>(bw) * 4);
-    } else if (channels == 3) {
-      for (int x = 0; x < bw; ++x) {
-        dst[3 * x] = src[4 * x];
-        dst[3 * x + 1] = src[4 * x + 1];
-        dst[3 * x + 2] = src[4 * x + 2];
-      }
-    } else {
-      // Luma (ITU-R BT.601 weights in 8-bit fixed point), as a grey camera would see.
-      for (int x = 0; x < bw; ++x) {
-        dst[x] = static_cast<std::uint8_t>((77 * src[4 * x] + 150 * src[4 * x + 1] + 29 * src[4 * x + 2] + 128) >> 8);
-      }
-    }
-  }
+  const Target& t = r.FrameBuffer(w, h);
+  const Frustum frustum(r.BeginFrame(t, camera, box, whole));
+  r.Submit(r.Gather(state, frustum, stats_), stats_);
+  r.ReadBack(t, box, whole, out, channels);
 }
 
 }  // namespace formica::render
