@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/diagnostics.h"
+#include "core/schema.h"
 
 namespace formica {
 
@@ -152,26 +153,52 @@ std::vector<std::string> SettingSpecProblems(const std::vector<SettingSpec>& spe
   return out;
 }
 
+namespace {
+
+// The settings' declarations as keys of the one schema (core/schema.h): SettingSpec is the
+// plug-in interface's form of a declaration, read and documented as every key is.
+Schema<Settings> SettingsSchema(const std::vector<SettingSpec>& specs) {
+  Schema<Settings> schema;
+  for (const SettingSpec& s : specs) {
+    const KeyType type = s.type == "number"    ? KeyType::kNumber
+                         : s.type == "integer" ? KeyType::kInteger
+                         : s.type == "boolean" ? KeyType::kBoolean
+                                               : KeyType::kString;
+    schema.Custom({s.name, type, s.unit, Interval::Closed(s.min, s.max), {}, s.fallback, {}, s.description},
+                  [s](const ConfigNode& n, Settings& out) { ReadValue(n, s, out); });
+  }
+  return schema;
+}
+
+// Copies setting `s` from `from` into `to`.
+void CopySetting(const SettingSpec& s, const Settings& from, Settings& to) {
+  if (s.type == "number") to.SetNumber(s.name, from.Number(s.name));
+  else if (s.type == "integer") to.SetInteger(s.name, from.Integer(s.name));
+  else if (s.type == "boolean") to.SetBoolean(s.name, from.Boolean(s.name));
+  else to.SetString(s.name, from.String(s.name));
+}
+
+}  // namespace
+
 Settings ReadSettings(const ConfigNode* node, const std::vector<SettingSpec>& specs,
                       const std::string& controller_id, const std::string& where) {
   Diagnostics problems;
-  Settings out;
   if (node != nullptr && specs.empty()) {
     node->Fail("controller '" + controller_id + "' declares no settings");
   }
+  // The mapping's keys through the schema's reader (unknown keys, types, ranges), then every
+  // setting in declaration order: the one given, else its default, else "missing".
+  Settings given;
   if (node != nullptr) {
     node->RequireMap();
-    std::vector<std::string> names;
-    for (const SettingSpec& s : specs) names.push_back(s.name);
-    problems.Try([&] { node->ExpectKeys(names); });
+    SettingsSchema(specs).Read(*node, given, problems);
   }
+  Settings out;
   for (const SettingSpec& s : specs) {
     problems.Try([&] {
-      if (node != nullptr) {
-        if (auto n = node->Find(s.name)) {
-          ReadValue(*n, s, out);
-          return;
-        }
+      if (node != nullptr && node->Find(s.name)) {
+        if (given.Has(s.name)) CopySetting(s, given, out);
+        return;
       }
       const std::string key = "robots.settings." + s.name;
       if (s.fallback == "required") {
