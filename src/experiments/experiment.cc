@@ -112,13 +112,13 @@ Schema<ExperimentSpec> ExperimentKeys(bool quick) {
     s.Number(ga("mutation_rate"), [](ExperimentSpec& e) -> double& { return e.settings.mutation_rate; }, "",
              Interval::Closed(0, 1), "the GA's mutation rate per parameter");
     s.Number(ga("mutation_sd"), [](ExperimentSpec& e) -> double& { return e.settings.mutation_sd; }, "",
-             Interval::Closed(0, 1), "the GA's mutation sd, relative to each parameter's range");
+             Interval::Closed(0, 1), "the GA's mutation sd, relative to the gene's value");
     // Read with the conditions, whose names they are.
     s.Joined({"baseline", KeyType::kString, "", {}, {}, "the first condition", {}, "the condition whose genome is swapped"});
     s.Joined({"swap_worlds", KeyType::kList, "", {}, {}, "every other condition", {}, "the conditions the swap runs in"});
     s.Joined({"curves", KeyType::kList, "", {}, {}, "every condition", {}, "the conditions whose F(c) curves are drawn"});
     s.Joined({"conditions", KeyType::kList, "", {}, {}, "required", {},
-              "named conditions {name, set} and sweeps {sweep, values, set}"});
+              "named conditions {name, set: {KEY: VALUE, ...}} and sweeps {sweep: KEY, values: [...], set: {...}}; a sweep makes one condition per value, named KEY=VALUE by the key's last name"});
     s.Joined({"quick", KeyType::kMapping, "", {}, {}, "{}", {}, "the budget --quick runs (its keys as the budget's, flat)"});
   }
   return s;
@@ -247,6 +247,15 @@ void ReadConditionLists(const ConfigNode& root, const std::set<std::string>& nam
 }
 
 }  // namespace
+
+std::vector<KeyDoc> ExperimentFileKeys() {
+  std::vector<KeyDoc> docs = ExperimentKeys(false).Docs();
+  for (KeyDoc& k : ExperimentKeys(true).Docs({}, "quick.")) {
+    k.fallback = "the file's " + k.name.substr(6);
+    docs.push_back(k);
+  }
+  return docs;
+}
 
 ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registry& registry) {
   const ConfigNode root = ConfigNode::LoadFile(path);

@@ -43,6 +43,9 @@ struct ExperimentSpec {
   const Condition& condition(const std::string& name) const;
 };
 
+/// The keys of an experiment file, as the reader declares them (docs/world-keys.md).
+std::vector<KeyDoc> ExperimentFileKeys();
+
 /// Loads and validates an experiment file; `quick` applies its `quick:` budget.
 /// Throws ConfigError / ConfigErrors naming file, line and field.
 ExperimentSpec LoadExperiment(const std::string& path, bool quick, const Registry& registry);
