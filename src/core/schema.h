@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One typed declaration per key of a world file. A part of formica declares the keys it
+/// One typed declaration per key of a world (or experiment) file. A part of formica declares the keys it
 /// reads next to the code that uses them (the grid its clock, each sensor its own, ...):
 /// path, type, unit and scale, accepted range, default, choices, the engines it applies
 /// to and a line of documentation. One reader, Schema::Read, walks a file against the
@@ -48,7 +48,7 @@ struct Interval {
   /// What a value must be, for a message: ">= 0.01 and <= 10", "> 0", "in [1, 100]"
   /// (`integer`: the bracket form, as a count reads).
   std::string Requirement(bool integer = false) const;
-  /// The interval as documentation: "[0.01, 10]", "(0, 1]", ">= 0", "any".
+  /// The interval as documentation: "[0.01, 10]", "(0, 1]", ">= 0"; "" when any number is.
   std::string Text(bool integer = false) const;
 };
 

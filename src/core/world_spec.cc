@@ -292,7 +292,8 @@ WorldSpec ReadWorldSpec(const ConfigNode& root, const Registry& registry) {
     }
   });
   w.controller_id = registry.default_controller();
-  WorldKeySchema(&registry).Read(root, w, problems, w.engine_id,
+  // (An unknown engine, already refused, judges no key's engine.)
+  WorldKeySchema(&registry).Read(root, w, problems, w.engine ? w.engine_id : "",
                                  w.engine ? w.engine->WorldSections() : std::vector<std::string>{});
   // The rules that join keys, or keys and the registry.
   CheckNest(root, w, problems);

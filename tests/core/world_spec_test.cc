@@ -33,6 +33,20 @@ void ExpectError(const std::string& yaml, const std::string& location, const std
   }
 }
 
+// Tests that an unknown engine is the one problem of a world whose keys are otherwise fine:
+// a grid-only key is not judged against an engine the file does not have.
+TEST(WorldSpecTest, AnUnknownEngineJudgesNoKeysEngine) {
+  try {
+    Read("engine: warp\nerrors:\n  localisation: {slope: [0.1, 0.1], intercept_m: [0, 0]}\n");
+    FAIL() << "an unknown engine was accepted";
+  } catch (const ConfigErrors& e) {
+    FAIL() << "more than the engine refused: " << e.what();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "engine") << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown engine 'warp'"), std::string::npos) << e.what();
+  }
+}
+
 // Tests that the paper's world reads with the study's values.
 TEST(WorldSpecTest, PaperWorldDefaults) {
   const WorldSpec w = DefaultGridWorld();
