@@ -268,3 +268,8 @@ set_tests_properties(world_keys_test PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME generation_genomes_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/generation_genomes_test.sh $<TARGET_FILE:formica> ${FORMICA_SYSTEM_PYTHON})
 set_tests_properties(generation_genomes_test PROPERTIES LABELS integration TIMEOUT 120)
+
+# The paired comparison in parts and its report (scripts/iant_ga_compare.sh, iant_ga_report.py).
+add_test(NAME iant_ga_compare_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/iant_ga_compare_test.sh $<TARGET_FILE:formica> ${FORMICA_SYSTEM_PYTHON})
+set_tests_properties(iant_ga_compare_test PROPERTIES LABELS integration TIMEOUT 120)
