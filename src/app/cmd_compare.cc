@@ -264,6 +264,46 @@ ParamsRun EvaluateParams(const CompareOptions& o, std::size_t p, const CompareIn
   return run;
 }
 
+// The error profiles of each world that has them (emergent.json's), in the report: per
+// 1 m bin of distance from the nest to 6 m, the lab's two as sd x / y and the errors of
+// going back to a find as rms, in cm, each with its count of events.
+void ReportProfiles(const std::vector<std::string>& world_labels, const std::vector<nlohmann::json>& emergent,
+                    std::ostringstream& report) {
+  constexpr int kBins = 6;
+  const std::array<std::pair<const char*, const char*>, 4> kinds{
+      {{"localisation_error", "localisation sd x / y"}, {"travel_error", "travel sd x / y"},
+       {"return_error", "return rms (own find)"}, {"recruit_error", "recruit rms (another's find)"}}};
+  std::ostringstream rows;
+  for (std::size_t w = 0; w < world_labels.size(); ++w) {
+    const nlohmann::json& e = emergent[w];
+    if (!e.is_object()) continue;
+    for (const auto& [key, what] : kinds) {
+      if (!e.contains(key) || !e[key].is_array() || e[key].empty()) continue;
+      const bool axes = std::string(key) == "localisation_error" || std::string(key) == "travel_error";
+      rows << "| " << world_labels[w] << " | " << what << " |";
+      for (int k = 0; k < kBins; ++k) {
+        const nlohmann::json b = k < static_cast<int>(e[key].size()) ? e[key][static_cast<std::size_t>(k)] : nlohmann::json();
+        auto cm = [&](const char* f) {
+          if (!b.is_object() || !b[f].is_number()) return std::string("—");
+          std::ostringstream os;
+          os << std::fixed << std::setprecision(1) << 100 * b[f].get<double>();
+          return os.str();
+        };
+        const long n = b.is_object() && b["n"].is_number() ? std::lround(b["n"].get<double>()) : 0;
+        rows << " " << (axes ? cm("sd_x_m") + " / " + cm("sd_y_m") : cm("rms_m")) << " (" << n << ") |";
+      }
+      rows << "\n";
+    }
+  }
+  if (rows.str().empty()) return;
+  report << "Errors by distance from the nest (cm; events in brackets): localisation (recorded find minus find) "
+            "and travel (an informed trip's end minus its target) as each axis's sd; the errors of going back to a "
+            "delivered find (the trip's true end against the find's true place) as the rms of their length. "
+            "The lab's lines and their bins: docs/iant-world.md.\n\n"
+         << "| world | error | 0–1 m | 1–2 m | 2–3 m | 3–4 m | 4–5 m | 5–6 m |\n|---|---|---|---|---|---|---|---|\n"
+         << rows.str() << "\n";
+}
+
 // The parameter file's section of the report, its summary and paired rows.
 void ReportParams(const CompareOptions& o, std::size_t p, const CompareInputs& in, const ParamsRun& run,
                   const std::vector<std::string>& world_labels, const std::vector<std::string>& params_labels,
@@ -336,6 +376,7 @@ void ReportParams(const CompareOptions& o, std::size_t p, const CompareInputs& i
     report << row.str();
   }
   report << "\n";
+  ReportProfiles(world_labels, emergent, report);
   Out() << report.str().substr(report.str().rfind("## " + params_labels[p]));
 }
 

@@ -39,6 +39,8 @@ nlohmann::json GridEmergent(const std::vector<EvaluationResult>& results) {
   auto share = [](double seen, double of) { return of > 0 ? nlohmann::json(seen / of) : nlohmann::json(nullptr); };
   e["localisation_error"] = PooledProfile(results, "localisation_error");
   e["travel_error"] = PooledProfile(results, "travel_error");
+  e["return_error"] = PooledProfile(results, "return_error");
+  e["recruit_error"] = PooledProfile(results, "recruit_error");
   // A look at a resource (the search's look-ahead check) finds it with this share.
   e["tag_detection_probability"] = share(pickups, pickups + misses);
   e["neighbour_detection_probability"] = share(nb_counted, nb_true);
@@ -83,6 +85,9 @@ nlohmann::json PooledProfile(const std::vector<EvaluationResult>& results, const
     b["mean_y_m"] = mean(sy);
     b["sd_x_m"] = sd(sx, qx);
     b["sd_y_m"] = sd(sy, qy);
+    // The root mean square of the error's length (for the return and recruit errors: how far
+    // from the find the robot arrives).
+    b["rms_m"] = n > 0 ? nlohmann::json(std::sqrt((qx + qy) / n)) : nlohmann::json(nullptr);
     bins.push_back(b);
   }
   return bins;
@@ -165,6 +170,9 @@ nlohmann::json EmergentErrors(const std::vector<EvaluationResult>& results) {
   // Tag detection counts the passes of searches (those of neighbour counts are apart).
   emergent["localisation_error"] = PooledProfile(results, "localisation_error");
   emergent["travel_error"] = PooledProfile(results, "travel_error");
+  // Back at a delivered find: one's own (site fidelity) and another robot's (recruited).
+  emergent["return_error"] = PooledProfile(results, "return_error");
+  emergent["recruit_error"] = PooledProfile(results, "recruit_error");
   double count_passes = 0, count_detections = 0;
   for (const EvaluationResult& r : results) {
     if (!r.ok || !HasMetric(r, "count_tag_passes")) continue;

@@ -109,6 +109,8 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
   empty.bins.resize(static_cast<std::size_t>(bins));
   localisation_.assign(n, empty);
   travel_.assign(n, empty);
+  return_.assign(n, empty);
+  recruit_.assign(n, empty);
 
   // Tick 0: everyone at the nest with a uniform heading, on the first trip.
   for (std::size_t i = 0; i < n; ++i) {
@@ -194,6 +196,9 @@ void GridSim::SetTrip(int i, const Trip& trip) {
   r.give_up = trip.give_up;
   r.target = arena_.WorldToCell(trip.target_W);
   r.intended = r.target;
+  const FindPlaces::Find* find = trip.kind != TripKind::kUninformed ? finds_.At(trip.target_W) : nullptr;
+  r.to_find = find != nullptr;
+  if (find) r.find = *find;
   // Positional error on the way out: pheromone and site-fidelity targets only.
   if (trip.kind != TripKind::kUninformed) {
     r.target = world_.errors.travel.on ? PerturbByDistance(r.target, world_.errors.travel, arena_, noise_rng(i))
@@ -246,6 +251,10 @@ void GridSim::Arrive(int i, const Observation& o) {
     const Vec2 aim = arena_.CellToWorld(r.intended);
     travel_[static_cast<std::size_t>(i)].Add((aim - nest_W_).norm(), arena_.CellToWorld(r.target) - aim);
     if (trace_) trace_->Event(o.time_s, i, TraceEventKind::kArrival, arena_.CellToWorld(r.target), aim);
+  }
+  if (r.to_find) {
+    const Vec2 at = r.find.true_W;
+    (r.find.robot == i ? return_ : recruit_)[static_cast<std::size_t>(i)].Add((at - nest_W_).norm(), arena_.CellToWorld(r.pos) - at);
   }
   team_->Arrived(i, o);
 }
@@ -335,6 +344,7 @@ void GridSim::AtNest(int i) {
     // The lab's localisation profile: the recorded find against the find, by its distance.
     const Vec2 found_W = arena_.CellToWorld(r.found);
     localisation_[static_cast<std::size_t>(i)].Add((found_W - nest_W_).norm(), visit.found_W_est - found_W);
+    finds_.Record(visit.found_W_est, found_W, i);
     r.carrying = false;
     if (trace_) {
       trace_->Event(Now(tick_), i, TraceEventKind::kDelivery, found_W, visit.found_W_est, TagAt(r.found));
@@ -536,7 +546,8 @@ EvaluationResult GridSim::Result() const {
   metrics.push_back({"robot_s_counting", ModeSeconds(Mode::kCounting)});
   metrics.push_back({"neighbours_true", static_cast<double>(neighbours_true_)});
   metrics.push_back({"neighbours_counted", static_cast<double>(neighbours_counted_)});
-  for (const auto& [name, per_robot] : {std::pair{"localisation_error", &localisation_}, std::pair{"travel_error", &travel_}}) {
+  for (const auto& [name, per_robot] : {std::pair{"localisation_error", &localisation_}, std::pair{"travel_error", &travel_},
+                                        std::pair{"return_error", &return_}, std::pair{"recruit_error", &recruit_}}) {
     ErrorProfile all;
     all.bins.resize(static_cast<std::size_t>(ProfileBins(arena_.size_m, nest_W_)));
     for (const ErrorProfile& p : *per_robot) all.Merge(p);

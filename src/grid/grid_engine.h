@@ -42,6 +42,10 @@ struct GridRobot {
   int neighbours = 0;   ///< detected neighbours of the carried resource
   TripKind trip = TripKind::kUninformed;
   TravelGiveUp give_up;  ///< the current trip's give-up rule
+  /// The delivered find the trip's target was recorded for (FindPlaces), if any: for the
+  /// return and recruit errors at the arrival.
+  bool to_find = false;
+  FindPlaces::Find find;
   /// Run: the search step at tick last_moved has moved, and its look-ahead (at a cell
   /// that held a resource when the step was run ahead) waits for that tick.
   bool look_pending = false;
@@ -177,9 +181,12 @@ class GridSim {
   // The lab's terms (app/emergent.h): neighbours present and counted at each find, and
   // the localisation (recorded find minus find) and travel (an informed trip's end
   // minus its target before the error) profiles by distance from the nest, per robot
-  // (each in its own events' order, which Run keeps; merged in robot order).
+  // (each in its own events' order, which Run keeps; merged in robot order); and the return
+  // and recruit errors (an informed trip's end against the true place of the delivered find
+  // its target was recorded for: the robot's own, another's), with every delivery's place.
   long neighbours_true_ = 0, neighbours_counted_ = 0;
-  std::vector<ErrorProfile> localisation_, travel_;
+  std::vector<ErrorProfile> localisation_, travel_, return_, recruit_;
+  FindPlaces finds_;
   Vec2 nest_W_;
   TraceLog* trace_ = nullptr;  // set by RunTraced only
   std::vector<int> tag_of_;    // RunTraced: each cell's resource number (-1: none)

@@ -58,6 +58,8 @@ Executive::Executive(const WorldSpec& world, const PhysicsSpec& spec, const Robo
   const int bins = ProfileBins(world.arena.size_m, nest_W_);
   metrics_.localisation.bins.resize(static_cast<std::size_t>(bins));
   metrics_.travel.bins.resize(static_cast<std::size_t>(bins));
+  metrics_.return_error.bins.resize(static_cast<std::size_t>(bins));
+  metrics_.recruit_error.bins.resize(static_cast<std::size_t>(bins));
 }
 
 Vec2 Executive::TruePlace(int i) const {
@@ -171,6 +173,9 @@ void Executive::StartTrip(int i, const Trip& trip) {
   }
   r.travel.kind = trip.kind;
   r.travel.give_up = trip.give_up;
+  const FindPlaces::Find* find = trip.kind != TripKind::kUninformed ? finds_.At(trip.target_W) : nullptr;
+  r.travel.to_find = find != nullptr;
+  if (find) r.travel.find = *find;
   Vec2 target = trip.target_W;
   // Injected positional error on the way out: pheromone and site-fidelity targets only.
   const double sigma_m = world_.errors.positional_sigma_cells * cell_m_;
@@ -249,6 +254,7 @@ void Executive::Deliver(int i) {
     }
     const double half = 0.5 * world_.arena.size_m;
     visit.found_W_est = Vec2(std::clamp(found.x(), -half, half), std::clamp(found.y(), -half, half));
+    finds_.Record(visit.found_W_est, r.find.found_true, i);
     if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kDelivery, r.find.found_true, visit.found_W_est, tag);
   }
   if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kNestFix, TruePlace(i), localiser_.estimate(i).p_W);
@@ -286,6 +292,14 @@ void Executive::Control(int i) {
           const Eigen::Vector3d p = physics_.RootPose(i).translation();
           metrics_.return_err_sq += (Vec2(p.x(), p.y()) - r.find.last_find_true).squaredNorm();
           ++metrics_.returns;
+        }
+        if (r.travel.to_find) {
+          // Back at a delivered find: the true arrival against the find's true place, the
+          // robot's own (a return) or another's (a recruit), by the find's distance.
+          const Eigen::Vector3d p = physics_.RootPose(i).translation();
+          const Vec2 at = r.travel.find.true_W;
+          (r.travel.find.robot == i ? metrics_.return_error : metrics_.recruit_error)
+              .Add((at - nest_W_).norm(), Vec2(p.x(), p.y()) - at);
         }
         team_.Arrived(i, Observe(i));
         BeginSearchStep(i);

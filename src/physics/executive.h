@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/error_profile.h"
 #include "core/plugin.h"
 #include "core/random.h"
 #include "core/world_spec.h"
@@ -36,6 +37,10 @@ struct TravelState {
   TravelGiveUp give_up;      ///< the trip's give-up rule
   Vec2 target_W{0, 0};       ///< travel target, estimated frame
   double travelled = 0;      ///< metres since the last travel step decision
+  /// The delivered find the trip's target was recorded for (FindPlaces), if any: for the
+  /// return and recruit errors at the arrival.
+  bool to_find = false;
+  FindPlaces::Find find;
 };
 
 /// The search (kSearchTurn, kSearchMove).
@@ -155,6 +160,7 @@ class Executive {
   double step_m_;       // one search step's length
   double step_done_m_;  // the distance at which a search step is done
   Vec2 nest_W_;
+  FindPlaces finds_;  ///< every delivered find, by its recorded place
   std::vector<ExecutiveState> robots_;
   std::vector<Rng> motion_, noise_;
 };

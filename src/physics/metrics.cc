@@ -60,6 +60,8 @@ void PhysicsMetrics::AppendProfiles(Metrics& out) const {
   out.push_back({"count_tag_detections", static_cast<double>(count_tag_detections)});
   localisation.Append("localisation_error", out);
   travel.Append("travel_error", out);
+  return_error.Append("return_error", out);
+  recruit_error.Append("recruit_error", out);
 }
 
 }  // namespace formica::physics

@@ -50,6 +50,10 @@ struct PhysicsMetrics {
   // error profiles.
   long count_tag_passes = 0, count_tag_detections = 0;
   ErrorProfile localisation, travel;
+  /// After those: the true arrival point of an informed trip against the true place of the
+  /// find its target was recorded for, binned by the find's distance from the nest; the
+  /// robot's own find (a return) or another robot's (a recruit).
+  ErrorProfile return_error, recruit_error;
   /// Where the parts that count events also record them, when the evaluation is traced
   /// (PhysicsSim::RunTraced); nullptr otherwise. Recording never changes a tally.
   TraceLog* trace = nullptr;

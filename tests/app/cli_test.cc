@@ -398,6 +398,19 @@ TEST(CliTest, CompareWritesTablesOfPairedWorlds) {
   EXPECT_FALSE(g_e.contains("pickup_error")) << g_e;
   EXPECT_TRUE(g_e["localisation_error"].is_array()) << g_e;
   EXPECT_EQ(g_e["tag_detection_probability"], 1.0) << g_e;
+  // The errors of going back to a find, in both worlds, and in the report's table of
+  // profiles with each axis of the lab's two (a row per world and error).
+  for (const char* w : {"paper-grid", "paper-physics"}) {
+    for (const char* k : {"return_error", "recruit_error"}) {
+      EXPECT_TRUE(e["paper-evolved"][w][k].is_array() && !e["paper-evolved"][w][k].empty()) << w << " " << k;
+    }
+  }
+  const std::string report = Slurp(out / "report.md");
+  EXPECT_NE(report.find("| world | error | 0–1 m | 1–2 m | 2–3 m | 3–4 m | 4–5 m | 5–6 m |"), std::string::npos) << report;
+  for (const char* row : {"| paper-grid | localisation sd x / y |", "| paper-physics | travel sd x / y |",
+                          "| paper-physics | return rms (own find) |", "| paper-grid | recruit rms (another's find) |"}) {
+    EXPECT_NE(report.find(row), std::string::npos) << row << "\n" << report;
+  }
   // The grid's results are those `evaluate` gives for the same seeds.
   const Outcome g = RunFormica("evaluate --world " + src + "/worlds/paper-grid.yaml --params " + src +
                                    "/worlds/params/paper-evolved.yaml --replicates 3 --set evaluation.duration_s=60 --format json",

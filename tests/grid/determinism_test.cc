@@ -51,7 +51,10 @@ TEST(DeterminismTest, MatchesRecordedHash) {
   // 2026-12-24: the random generator became SplitMix64 (was PCG64): every draw changed.
   // The pile layout's PolarCell and RoundHalfAway in place of lround, built with PCG64,
   // still hash to the previous 0xaf67c51a154295aa (checked).
-  EXPECT_EQ(BatchHash(2, w, kGenome), 0x8d858601e156f103ull) << std::hex << BatchHash(2, w, kGenome);
+  // 2026-12-25: the return and recruit error profiles (return_error_bin*, recruit_error_bin*)
+  // joined the hashed metrics; with them left out it still hashes to the previous
+  // 0x8d858601e156f103 (checked).
+  EXPECT_EQ(BatchHash(2, w, kGenome), 0x6372da996b567970ull) << std::hex << BatchHash(2, w, kGenome);
 }
 
 // Tests that layouts depend only on the layout seed: two teams with different

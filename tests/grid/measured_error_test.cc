@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/engine.h"
 #include "grid/grid_engine.h"
 #include "tests/test_worlds.h"
 
@@ -113,6 +114,102 @@ TEST(MeasuredError, LocalisationMovesTheRecordedFindAndTravelTheInformedTarget) 
       EXPECT_EQ(ty, 0.0);
     } else {
       EXPECT_NEAR(std::sqrt(ty / n), trav, 0.1 * trav);
+    }
+  }
+}
+
+// Sums a profile's metric (`what`: "n", "sq_x_m2", ...) over its bins.
+double ProfileSum(const EvaluationResult& r, const std::string& name, const std::string& what) {
+  double sum = 0;
+  for (int k = 0; r.metrics.Find(name + "_bin" + std::to_string(k) + "_n"); ++k) {
+    sum += r.metric(name + "_bin" + std::to_string(k) + "_" + what);
+  }
+  return sum;
+}
+
+// Tests that an informed trip's arrival is measured from the true place of the find its
+// target was recorded for: robot 0 delivers a find 36 cells east of the nest with only
+// localisation error (so it arrives at the recorded cell), goes back to it by site fidelity
+// (a return error: its own find), and robot 1 is sent there by robot 0's pheromone (a recruit
+// error); each is the arrival cell minus the find, in the find's distance bin, once.
+TEST(ReturnAndRecruitError, EachArrivalIsMeasuredFromItsTargetsTrueFind) {
+  ScriptedWorld sw(2, {"errors.localisation.slope=[0.075, 0]", "errors.localisation.intercept_m=[0, 0]"});
+  const Cell site{45 + 36, 45};
+  Vec2 est(0, 0);
+  bool recruit = false;
+  sw.script.at_nest = [&](int i, const Observation& o, const NestVisit& v) {
+    if (i == 0 && v.carrying) {
+      est = v.found_W_est;
+      return Trip{TripKind::kSiteFidelity, v.found_W_est};
+    }
+    if (i == 1 && recruit) return Trip{TripKind::kPheromone, est};
+    return Trip{TripKind::kUninformed, o.p_WR_est};
+  };
+  sw.script.search_step = [](int, const Observation&) {
+    SearchAction a;
+    a.move = false;  // stay: the search moves nobody
+    return a;
+  };
+  GridSim sim(sw.world, Genome{}, EvaluationSeeds{3, 4}, Layout{});
+  sim.Step();
+  GridRobot& r0 = sim.robots()[0];
+  r0.mode = Mode::kReturning;
+  r0.carrying = true;
+  r0.found = site;
+  r0.pos = Cell{46, 45};
+  sim.Step();  // home: the delivery, and the trip back to the recorded place
+  ASSERT_EQ(r0.mode, Mode::kDeparting);
+  ASSERT_EQ(r0.trip, TripKind::kSiteFidelity);
+  const Cell recorded = sw.world.arena.WorldToCell(est);
+  ASSERT_NE(recorded, site) << "no localisation error drawn: pick another seed";
+  for (int k = 0; k < 400 && r0.mode == Mode::kDeparting; ++k) sim.Step();
+  ASSERT_EQ(r0.pos, recorded);
+  GridRobot& r1 = sim.robots()[1];
+  recruit = true;
+  r1.mode = Mode::kReturning;
+  r1.carrying = false;
+  r1.pos = Cell{46, 45};
+  sim.Step();  // home, and sent by robot 0's pheromone
+  ASSERT_EQ(r1.trip, TripKind::kPheromone);
+  for (int k = 0; k < 400 && r1.mode == Mode::kDeparting; ++k) sim.Step();
+  ASSERT_EQ(r1.pos, recorded);
+
+  const EvaluationResult res = sim.Result();
+  const Vec2 find = sw.world.arena.CellToWorld(site), nest = sw.world.arena.CellToWorld(sw.world.arena.nest);
+  const int bin = static_cast<int>(std::floor((find - nest).norm()));
+  const Vec2 error = sw.world.arena.CellToWorld(recorded) - find;
+  for (const char* name : {"return_error", "recruit_error"}) {
+    SCOPED_TRACE(name);
+    const std::string b = std::string(name) + "_bin" + std::to_string(bin);
+    EXPECT_EQ(ProfileSum(res, name, "n"), 1.0);
+    EXPECT_EQ(res.metric(b + "_n"), 1.0);
+    EXPECT_NEAR(res.metric(b + "_sum_x_m"), error.x(), 1e-12);
+    EXPECT_NEAR(res.metric(b + "_sum_y_m"), error.y(), 1e-12);
+    EXPECT_NEAR(res.metric(b + "_sum_d_m"), (find - nest).norm(), 1e-12);
+  }
+}
+
+// Tests, over whole CPFA evaluations, that every informed trip that arrives is traced to a
+// delivered find (the CPFA sends robots only to recorded places): return and recruit events
+// together are the travel profile's; both kinds occur; without error every one is zero, and
+// with the lab's localisation error they are not.
+TEST(ReturnAndRecruitError, EveryInformedArrivalOfTheCpfaIsTracedToItsFind) {
+  const Genome g{{0.005, 0.005, 0.002, 0.4, 0.15, 0.8, 0.5, 1.5, 0.0005}};
+  for (bool with_error : {false, true}) {
+    SCOPED_TRACE(with_error ? "localisation error" : "no error");
+    const WorldSpec w = DefaultGridWorld(with_error ? std::vector<std::string>{"errors.localisation.slope=[0.164, 0.166]",
+                                                                               "errors.localisation.intercept_m=[-0.153, -0.161]"}
+                                                    : std::vector<std::string>{});
+    const EvaluationResult r = Evaluate(w, g, SeedsForReplicate(7, 0));
+    const double returns = ProfileSum(r, "return_error", "n"), recruits = ProfileSum(r, "recruit_error", "n");
+    EXPECT_GT(returns, 0);
+    EXPECT_GT(recruits, 0);
+    EXPECT_EQ(returns + recruits, ProfileSum(r, "travel_error", "n"));
+    const double sq = ProfileSum(r, "return_error", "sq_x_m2") + ProfileSum(r, "recruit_error", "sq_y_m2");
+    if (with_error) {
+      EXPECT_GT(sq, 0);
+    } else {
+      EXPECT_EQ(sq, 0);
     }
   }
 }

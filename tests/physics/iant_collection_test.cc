@@ -299,6 +299,79 @@ TEST(DropPoint, ARobotInsideTheDropRadiusReportsAtOnce) {
   EXPECT_LT((Xy(sim->RootPose(0)) - Vec2(1.0, 0.0)).norm(), 0.01);
 }
 
+// Sums a profile's events over its bins.
+double ProfileEvents(const EvaluationResult& r, const std::string& name) {
+  double n = 0;
+  for (int k = 0; r.metrics.Find(name + "_bin" + std::to_string(k) + "_n"); ++k) n += r.metric(name + "_bin" + std::to_string(k) + "_n");
+  return n;
+}
+
+// Tests that an informed trip's arrival is measured from the true place of the find its
+// target was recorded for: robot 0 reads a tag, reports it and goes back by site fidelity
+// (a return error: its own find), robot 1 is sent to the same recorded place by pheromone
+// (a recruit error), and a trip to a place no delivery recorded is in neither. Each error is
+// the robot's true position at its arrival minus the tag, in the tag's distance bin.
+TEST(ReturnAndRecruitError, EachArrivalIsMeasuredFromItsTargetsTrueFind) {
+  ScriptedPhysics p(2, {"robot.collection=read"});
+  std::unique_ptr<PhysicsSim> sim;
+  Vec2 est(0, 0);
+  bool reported = false;
+  std::vector<Vec2> arrivals[2];
+  p.script.at_nest = [&](int i, const Observation& o, const NestVisit& v) {
+    if (i == 0 && v.carrying) {
+      est = v.found_W_est;
+      reported = true;
+      return Trip{TripKind::kSiteFidelity, v.found_W_est};
+    }
+    return Trip{TripKind::kUninformed, o.p_WR_est};
+  };
+  p.script.arrived = [&](int i, const Observation&) {
+    if (reported) arrivals[i].push_back(Xy(sim->RootPose(i)));  // not the first trip's
+  };
+  p.script.search_step = [&](int, const Observation&) {
+    SearchAction a;
+    a.move = !reported;  // search for the tag, then stay where each trip ends
+    return a;
+  };
+  const Vec2 tag(-2.0, 2.0);
+  sim = p.Sim({tag, Vec2(4.5, 4.5)});
+  const Vec2 at = BehindTag(tag);
+  sim->Place(0, at.x(), at.y(), 0.0);
+  sim->Place(1, 3.0, -3.0, 0.0);
+  sim->Script(1, 0.0, 0.0);  // robot 1 waits
+  for (int k = 0; k < 2000 && arrivals[0].empty(); ++k) sim->Step();
+  ASSERT_TRUE(reported) << "robot 0 never reported its find";
+  ASSERT_EQ(arrivals[0].size(), 1u) << "robot 0 never arrived back";
+  // Robot 1: first to a place no delivery recorded, then by pheromone to robot 0's find.
+  arrivals[1].clear();
+  sim->Place(0, 4.0, 4.0, 0.0);  // out of robot 1's way, and held there
+  sim->Script(0, 0.0, 0.0);
+  sim->SendTo(1, Vec2(2.0, -2.0), TripKind::kSiteFidelity);
+  for (int k = 0; k < 2000 && arrivals[1].empty(); ++k) sim->Step();
+  ASSERT_EQ(arrivals[1].size(), 1u);
+  sim->SendTo(1, est, TripKind::kPheromone);
+  for (int k = 0; k < 3000 && arrivals[1].size() < 2; ++k) sim->Step();
+  ASSERT_EQ(arrivals[1].size(), 2u) << "robot 1 never arrived at the find";
+
+  const EvaluationResult r = sim->Result();
+  EXPECT_EQ(ProfileEvents(r, "travel_error"), 3.0);
+  const std::string bin = "_bin" + std::to_string(static_cast<int>(std::floor((tag - sim->nest_W()).norm())));
+  for (const auto& [name, arrival] : {std::pair{"return_error", arrivals[0][0]}, std::pair{"recruit_error", arrivals[1][1]}}) {
+    SCOPED_TRACE(name);
+    const std::string b = std::string(name) + bin;
+    EXPECT_EQ(ProfileEvents(r, name), 1.0);
+    EXPECT_EQ(r.metric(b + "_n"), 1.0);
+    EXPECT_NEAR(r.metric(b + "_sum_x_m"), arrival.x() - tag.x(), 1e-12);
+    EXPECT_NEAR(r.metric(b + "_sum_y_m"), arrival.y() - tag.y(), 1e-12);
+    EXPECT_NEAR(r.metric(b + "_sum_d_m"), (tag - sim->nest_W()).norm(), 1e-12);
+  }
+  // And emergent pools them, with the rms of the error's length.
+  const nlohmann::json e = app::EmergentErrors({r});
+  const nlohmann::json& ret = e["return_error"][static_cast<std::size_t>(std::floor((tag - sim->nest_W()).norm()))];
+  EXPECT_NEAR(ret["rms_m"].get<double>(), (arrivals[0][0] - tag).norm(), 1e-12);
+  EXPECT_TRUE(e["recruit_error"][0]["rms_m"].is_null());  // an empty bin
+}
+
 // Tests the bins that cover an arena from its nest: the farthest corner's distance, rounded up.
 TEST(ErrorProfile, BinsCoverTheArenaFromTheNest) {
   EXPECT_EQ(ProfileBins(10.0, Vec2(0, 0)), 8);          // 7.07 m
