@@ -273,3 +273,8 @@ set_tests_properties(generation_genomes_test PROPERTIES LABELS integration TIMEO
 add_test(NAME iant_ga_compare_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/iant_ga_compare_test.sh $<TARGET_FILE:formica> ${FORMICA_SYSTEM_PYTHON})
 set_tests_properties(iant_ga_compare_test PROPERTIES LABELS integration TIMEOUT 120)
+
+# The error structure's table (scripts/error_structure.py), its grid rows on 3 layouts.
+add_test(NAME error_structure_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/error_structure_test.sh $<TARGET_FILE:formica> ${FORMICA_SYSTEM_PYTHON})
+set_tests_properties(error_structure_test PROPERTIES LABELS integration TIMEOUT 120)

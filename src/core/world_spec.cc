@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "core/diagnostics.h"
@@ -167,6 +168,18 @@ void DeclareErrorKeys(Schema<WorldSpec>& s) {
              w.errors.neighbour_miss_given = true;
            })
       .Only("grid", std::string("errors.neighbour_miss_rate") + kGridErrorModel);
+  // Each robot's constant bias (grid only): what a return to one's own find undoes.
+  s.Number("errors.robot_bias.scale_sd", [](WorldSpec& w) -> double& { return w.errors.robot_bias.scale_sd; }, "",
+           Interval::Closed(0, 0.5),
+           "sd of the log of each robot's odometry scale, drawn once per evaluation: a find is recorded at the nest "
+           "plus its offset times the scale, and a trip ends where the robot's own scaled offset reaches its target")
+      .Only("grid", std::string("errors.robot_bias.scale_sd") + kGridErrorModel);
+  s.Number("errors.robot_bias.heading_sd_deg", [](WorldSpec& w) -> double& { return w.errors.robot_bias.heading_sd_rad; },
+           "deg", Interval::Closed(0, 45),
+           "sd of each robot's constant heading offset, drawn once per evaluation: the offset from the nest turned by "
+           "it on recording, and back on the way out",
+           std::numbers::pi / 180.0)
+      .Only("grid", std::string("errors.robot_bias.heading_sd_deg") + kGridErrorModel);
   // The lab's measured model (grid only): errors.localisation and errors.travel, each
   // {slope: [x, y], intercept_m: [x, y]}, both given.
   for (const auto& [model, what] : {std::pair{"localisation", "where a find is recorded, sd per axis max(slope d + "

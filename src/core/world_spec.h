@@ -42,6 +42,16 @@ struct ErrorSpec {
   /// recorded (`errors.localisation`) and where a trip to a remembered place ends
   /// (`errors.travel`), each by the distance of the find or the target from the nest.
   DistanceError localisation, travel;
+  /// Each robot's constant dead-reckoning bias (grid only; off at 0): an odometry scale
+  /// exp(N(0, scale_sd)) and a heading offset N(0, heading_sd_rad), drawn once per robot and
+  /// evaluation. A robot records a find at the nest plus its offset scaled and turned by its
+  /// own bias, and a trip ends where its own biased offset reaches the target: so a robot
+  /// going back to its own find undoes its bias, and one sent to another's does not.
+  struct RobotBias {
+    double scale_sd = 0.0;
+    double heading_sd_rad = 0.0;
+    bool on() const { return scale_sd > 0 || heading_sd_rad > 0; }
+  } robot_bias;
   bool neighbour_miss_given = false;  ///< errors.neighbour_miss_rate given
   double neighbour_miss_rate = 0.0;   ///< in [0, 1)
   /// The chance to miss each neighbour in a count: its own key, else d_e (the study's).

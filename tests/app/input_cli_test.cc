@@ -222,6 +222,12 @@ TEST(InputCli, TheMeasuredErrorModelIsRefusedWhereBadAtItsLine) {
       {"sigma", "engine: grid\nerrors:\n  positional_sigma_cells: 2\n  travel: {slope: [0.1, 0.1], intercept_m: [0, 0]}\n", 3,
        "cannot be combined"},
       {"miss", grid + "  neighbour_miss_rate: 1.2\n", after + 1, "errors.neighbour_miss_rate: must be in [0, 1)"},
+      {"bias-scale", grid + "  robot_bias:\n    scale_sd: -0.1\n", after + 2,
+       "errors.robot_bias.scale_sd: must be >= 0 and <= 0.5"},
+      {"bias-heading", grid + "  robot_bias: {heading_sd_deg: 60}\n", after + 1,
+       "errors.robot_bias.heading_sd_deg: must be >= 0 and <= 45 deg"},
+      {"bias-type", grid + "  robot_bias: {scale_sd: wide}\n", after + 1, "errors.robot_bias.scale_sd"},
+      {"bias-key", grid + "  robot_bias: {scale: 0.1}\n", after + 1, "errors.robot_bias.scale: unknown key"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -237,6 +243,11 @@ TEST(InputCli, TheMeasuredErrorModelIsRefusedWhereBadAtItsLine) {
   const int line = static_cast<int>(std::count(physics.begin(), physics.begin() + static_cast<long>(pos + at.size()), '\n')) + 1;
   const std::string file = Write(dir / "physics.yaml", formica::testing::WithAbsoluteModel(physics)).string();
   formica::testing::ExpectValidateRefuses(dir, file, line, {"errors.neighbour_miss_rate", "grid's measured error model"});
+  // And so the robots' constant bias (the physics world's biases emerge from its mechanisms).
+  std::string biased = Slurp(kPhysics);
+  biased.insert(pos + at.size(), "  robot_bias: {scale_sd: 0.1}\n");
+  const std::string file2 = Write(dir / "physics-bias.yaml", formica::testing::WithAbsoluteModel(biased)).string();
+  formica::testing::ExpectValidateRefuses(dir, file2, line, {"errors.robot_bias.scale_sd", "grid's measured error model"});
 }
 
 // Tests that validate says which kind it took each file as and why, and refuses

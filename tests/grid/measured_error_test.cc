@@ -214,6 +214,49 @@ TEST(ReturnAndRecruitError, EveryInformedArrivalOfTheCpfaIsTracedToItsFind) {
   }
 }
 
+// Tests each robot's constant bias (errors.robot_bias) over 20 CPFA evaluations of the
+// iAnt grid (8 cm cells): with an odometry scale and a heading offset of sd 0.12 (6.9
+// degrees) the recorded finds err by about 0.12 d per axis (the 3-5 m bins' sd within 25%
+// of it: their thousands of events hold the sd to a few per cent, the lognormal scale, the
+// rounding onto cells and the spread of d inside a bin to about 10%); a robot going back
+// to its own find undoes its bias, arriving within 2 cells of it in rms (only the recorded
+// cell's rounding is left), while one recruited to another's misses by about the two
+// robots' biases together (rms above 0.1 d); off, nothing is drawn (the determinism hash).
+TEST(RobotBias, AReturnUndoesTheRobotsOwnBiasAndARecruitDoesNot) {
+  std::vector<ConfigOverride> o;
+  for (const char* set : {"errors.robot_bias.scale_sd=0.12", "errors.robot_bias.heading_sd_deg=6.875"}) {
+    o.push_back(ConfigOverride::Parse(set));
+  }
+  const WorldSpec w = LoadWorldFile(std::string(FORMICA_SOURCE_DIR) + "/worlds/iant-grid.yaml", o, formica::testing::TestRegistry());
+  ASSERT_TRUE(w.errors.robot_bias.on());
+  EXPECT_NEAR(w.errors.robot_bias.heading_sd_rad, 0.12, 1e-3);
+  const Genome g{{0.005, 0.005, 0.002, 0.4, 0.15, 0.8, 0.5, 1.5, 0.0005}};
+  std::vector<EvaluationResult> results;
+  for (std::size_t i = 0; i < 20; ++i) results.push_back(Evaluate(w, g, SeedsForReplicate(11, i)));
+  auto pooled = [&](const std::string& name, int bin, const std::string& what) {
+    double sum = 0;
+    for (const EvaluationResult& r : results) sum += r.metric(name + "_bin" + std::to_string(bin) + "_" + what);
+    return sum;
+  };
+  for (int bin : {3, 4}) {
+    SCOPED_TRACE("bin " + std::to_string(bin));
+    const double n = pooled("localisation_error", bin, "n"), d = pooled("localisation_error", bin, "sum_d_m") / n;
+    ASSERT_GT(n, 500);
+    for (const char* axis : {"x", "y"}) {
+      const double m = pooled("localisation_error", bin, std::string("sum_") + axis + "_m") / n;
+      const double sd = std::sqrt(pooled("localisation_error", bin, std::string("sq_") + axis + "_m2") / n - m * m);
+      EXPECT_NEAR(sd, 0.12 * d, 0.25 * 0.12 * d) << axis;
+    }
+    auto rms = [&](const char* name) {
+      const double k = pooled(name, bin, "n");
+      EXPECT_GT(k, 50) << name;
+      return std::sqrt((pooled(name, bin, "sq_x_m2") + pooled(name, bin, "sq_y_m2")) / k);
+    };
+    EXPECT_LT(rms("return_error"), 2 * 0.08);
+    EXPECT_GT(rms("recruit_error"), 0.1 * d);
+  }
+}
+
 // The mean neighbour count of a centre whose 8 neighbours all hold a resource, over
 // 4,000 counts, in a grid world with `sets`.
 double MeanCount(const std::vector<std::string>& sets) {
