@@ -5,9 +5,9 @@
 /// pool exactly. Both engines keep them (the grid for its injected errors, the physics
 /// world for its emergent ones); `app/emergent.h` pools them, `formica calibrate --model
 /// distance` fits the lab's lines to them. Besides the lab's two, both keep the errors of
-/// going back to a find (docs/iant-world.md "The lab's error profiles"): the return error (a trip to one's own find) and
-/// the recruit error (a pheromone trip to another robot's), for which FindPlaces keeps where
-/// each delivered find truly was.
+/// going back to a delivered find (docs/iant-world.md, "The lab's error profiles"): the
+/// return error (a trip to one's own find) and the recruit error (to another robot's), for
+/// which FindPlaces keeps where each delivered find truly was.
 
 #include <map>
 #include <string>
