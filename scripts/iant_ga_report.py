@@ -32,7 +32,7 @@ from iant_swap_report import collected, mean_ci, ttest_rel  # noqa: E402
 
 LABELS = {"a": "(a) grid GA, error-free", "b": "(b) grid GA, the lab's measured errors",
           "c": "(c) grid GA, calibrated", "r": "(r) iAnt GA from random genomes",
-          "e": "(e) iAnt GA seeded from the grid"}
+          "e": "(s) iAnt GA seeded from the grid"}
 
 
 def label(name, extra):
