@@ -95,6 +95,22 @@ def figures(e):
     return out
 
 
+def per_axis(e):
+    """Each axis of the lab's two profiles at 1-2 to 5-6 m against the lab's x and y lines:
+    (error, bin, axis, formica's cm or None, the lab's cm, events, whether the check scores it).
+    The check (figures) scores localisation per axis at 2-5 m and travel only as the rms of
+    its axes, so travel per axis and the 1-2 and 5-6 m bins are out of its sample."""
+    out = []
+    for name, key, lines in (("localisation", "localisation_error", LOCALISATION), ("travel", "travel_error", TRAVEL)):
+        for lo in (1, 2, 3, 4, 5):
+            b = bin_of(e.get(key, []), lo)
+            for axis in (0, 1):
+                v = None if b is None or b.get(f"sd_{'xy'[axis]}_m") is None else 100 * b[f"sd_{'xy'[axis]}_m"]
+                scored = name == "localisation" and lo in BINS
+                out.append((name, lo, "xy"[axis], v, lab_sd_cm(lines[axis], lo + 0.5), 0 if b is None else int(b["n"]), scored))
+    return out
+
+
 def load_swap_report():
     spec = importlib.util.spec_from_file_location("iant_swap_report", os.path.join(REPO, "scripts", "iant_swap_report.py"))
     module = importlib.util.module_from_spec(spec)
@@ -230,6 +246,17 @@ def main(argv):
     lines += ["", "| figure | iant.yaml | the lab | tolerance | within |", "|---|---|---|---|---|"]
     for label, v, lab, tol, ok in figs:
         lines.append(f"| {label} | {v} | {lab} | {tol} | {'–' if ok is None else 'yes' if ok else '**no**'} |")
+    lines.append("")
+    lines.append("**Each axis.** The lab's lines differ by axis (its travel error along y is about twice that "
+                 "along x at 5 m); the check above scores travel only as the rms of its axes, and neither error "
+                 "below 2 m or beyond 5 m. Each axis of both, against the lab's line at the bin's middle, marked "
+                 "fitted (a figure of the check, which the world's fit chased) or out of sample:")
+    lines += ["", "| error | axis | bin | iant.yaml (cm) | the lab (cm) | off | events | fitted |",
+              "|---|---|---|---|---|---|---|---|"]
+    for name, lo, axis, v, lab, n, scored in per_axis(e):
+        off = "–" if v is None or lab <= 0 else f"{100 * (v / lab - 1):+.0f}%"
+        lines.append(f"| {name} | {axis} | {lo}–{lo + 1} m | {'–' if v is None else f'{v:.1f}'} | {lab:.1f} | {off} | {n} | "
+                     f"{'yes' if scored else 'no: out of sample'} |")
     lines.append("")
     png = os.path.join(folder, "compare.png")
     if os.path.exists(png):

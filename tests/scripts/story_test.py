@@ -96,6 +96,14 @@ class Story(unittest.TestCase):
         self.assertEqual(len(figures), 11)
         within = sum(1 for line in figures if line.endswith("| yes |"))
         self.assertIn(f"**The errors.** {within} of the 11 figures", text)
+        # Each axis, the bins the check leaves out marked: travel y at 4.5 m against the lab's
+        # 0.173 * 450 - 13.9 = 63.9 cm is 30 cm, -53%; x at 1.5 m against 0.045 * 150 + 9.32 =
+        # 16.1 cm is +87%; localisation x at 2.5 m is the check's own figure.
+        self.assertIn("| travel | y | 4–5 m | 30.0 | 63.9 | -53% | 100 | no: out of sample |", text)
+        self.assertIn("| travel | x | 1–2 m | 30.0 | 16.1 | +87% | 100 | no: out of sample |", text)
+        self.assertIn("| localisation | x | 2–3 m | 33.5 | 25.7 | +30% | 100 | yes |", text)
+        axes = [line for line in text.splitlines() if line.startswith("| localisation |") or line.startswith("| travel |")]
+        self.assertEqual(len(axes), 20)
         self.assertEqual([f for f in os.listdir(self.folder) if ".tmp." in f], [])
 
     def test_an_interval_holding_zero_is_not_called_a_gap(self):
