@@ -35,6 +35,12 @@ LAB_TRAVEL = ["errors.travel.slope=[0.045, 0.173]", "errors.travel.intercept_m=[
 BINS = [1, 2, 3, 4]  # 1-2 m .. 4-5 m
 
 
+
+def fail(message):
+    """Bad input: the message on stderr and exit code 2."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
 def rows(bias):
     scale, heading = bias
     b = [f"errors.robot_bias.scale_sd={scale}", f"errors.robot_bias.heading_sd_deg={heading}"]
@@ -57,7 +63,8 @@ def evaluate(a, name, world, sets, replicates, out):
     print(f"{name}: {' '.join(cmd)}", file=sys.stderr, flush=True)
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
-        sys.exit(f"error_structure: {name}: formica evaluate failed ({res.returncode}):\n{res.stderr}")
+        print(f"error_structure: {name}: formica evaluate failed ({res.returncode}):\n{res.stderr}", file=sys.stderr)
+        sys.exit(res.returncode)  # formica's own code: 2 for bad input, 1 for a failed run
     summary = json.loads(res.stdout)
     collected = {}
     with open(os.path.join(folder, "evaluations.csv")) as f:
@@ -86,9 +93,9 @@ def main(argv):
         bias = tuple(float(v) for v in a.bias.split(","))
         assert len(bias) == 2
     except (ValueError, AssertionError):
-        sys.exit(f"error_structure: --bias {a.bias!r} is not SCALE_SD,HEADING_DEG")
+        fail(f"error_structure: --bias {a.bias!r} is not SCALE_SD,HEADING_DEG")
     if a.replicates < 2 or a.iant_replicates < 0 or a.iant_replicates > a.replicates:
-        sys.exit("error_structure: --replicates must be at least 2 and --iant-replicates in [0, --replicates]")
+        fail("error_structure: --replicates must be at least 2 and --iant-replicates in [0, --replicates]")
     os.makedirs(a.out, exist_ok=True)
     table = []
     base = None

@@ -35,6 +35,12 @@ LABELS = {"a": "(a) grid GA, error-free", "b": "(b) grid GA, the lab's measured 
           "e": "(s) iAnt GA seeded from the grid"}
 
 
+
+def fail(message):
+    """Bad input: the message on stderr and exit code 2."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
 def label(name, extra):
     if name in extra:
         return extra[name]
@@ -96,17 +102,17 @@ def main(argv):
     a = ap.parse_args(argv)
     runs = read_runs(a.out)
     if not runs:
-        sys.exit(f"iant_ga_report: no genome folder with evaluations in {a.out}")
+        fail(f"iant_ga_report: no genome folder with evaluations in {a.out}")
     extra = {}
     for item in a.label:
         if "=" not in item:
-            sys.exit(f"iant_ga_report: --label {item!r} is not NAME=TEXT")
+            fail(f"iant_ga_report: --label {item!r} is not NAME=TEXT")
         k, v = item.split("=", 1)
         extra[k] = v
     versus = [v for v in a.versus.split(",") if v]
     for v in versus:
         if v not in runs:
-            sys.exit(f"iant_ga_report: --versus {v}: no such genome in {a.out} (there are {', '.join(runs)})")
+            fail(f"iant_ga_report: --versus {v}: no such genome in {a.out} (there are {', '.join(runs)})")
     pairs = []
     for i, v in enumerate(versus):  # the --versus genomes among themselves, later against earlier
         pairs += [(w, v) for w in versus[i + 1:]]
@@ -114,7 +120,7 @@ def main(argv):
     for p in a.pair:
         x, sep, y = p.partition(":")
         if not sep or x not in runs or y not in runs:
-            sys.exit(f"iant_ga_report: --pair {p!r} is not X:Y of two genomes in {a.out}")
+            fail(f"iant_ga_report: --pair {p!r} is not X:Y of two genomes in {a.out}")
         pairs.append((x, y))
 
     print("| genome | layouts | collected per hour (mean ± 95% CI) | sd |")

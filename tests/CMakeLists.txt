@@ -197,7 +197,9 @@ add_test(NAME story_test COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE
 # The iAnt's chassis mesh is the script's output, closed and wound outward (scripts/make_iant_mesh.py).
 add_test(NAME make_iant_mesh_test
   COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/make_iant_mesh_test.py)
-set_tests_properties(iant_swap_report_test compare_readings_test plot_profiles_test story_test make_iant_mesh_test
+add_test(NAME per_axis_test
+  COMMAND ${FORMICA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/per_axis_test.py)
+set_tests_properties(iant_swap_report_test compare_readings_test plot_profiles_test story_test make_iant_mesh_test per_axis_test
   PROPERTIES LABELS unit ENVIRONMENT MPLBACKEND=Agg)
 
 # The replay viewer in headless Chromium (formica view; docs/traces.md): Debian's python3

@@ -30,5 +30,5 @@ PY
 set +e
 "$python" "$here/scripts/error_structure.py" "$out/bad" --formica "$formica" --bias 0.1 > /dev/null 2> "$out/err"; rc=$?
 set -e
-[ "$rc" -ne 0 ] && grep -q 'is not SCALE_SD,HEADING_DEG' "$out/err" || fail "--bias 0.1 gave exit $rc: $(cat "$out/err")"
+[ "$rc" -eq 2 ] && grep -q "is not SCALE_SD,HEADING_DEG" "$out/err" || fail "--bias 0.1 gave exit $rc: $(cat "$out/err")"
 echo "error_structure_test: ok"

@@ -81,5 +81,5 @@ done
 set +e; LAYOUTS=x compare "$out/bad" x="$p1" > /dev/null 2> "$out/err"; rc=$?
 "$python" "$here/scripts/iant_ga_report.py" "$out/c" --versus z > /dev/null 2> "$out/err2"; rc2=$?; set -e
 [ "$rc" -eq 2 ] || fail "LAYOUTS=x gave exit $rc"
-[ "$rc2" -ne 0 ] && grep -q 'no such genome' "$out/err2" || fail "the report took an unknown --versus"
+[ "$rc2" -eq 2 ] && grep -q "no such genome" "$out/err2" || fail "the report took an unknown --versus"
 echo "iant_ga_compare_test: ok"
