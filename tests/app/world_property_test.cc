@@ -39,6 +39,10 @@ const std::map<std::string, std::set<std::string>>& Legal() {
       {"errors.detection_miss_rate", {"0", "1e-300"}},
       {"errors.neighbour_miss_rate", {"0", "1e-300"}},
       {"physics:errors.neighbour_miss_rate", {}},  // the grid's measured model: refused by the physics engine
+      {"errors.robot_bias.scale_sd", {"0", "1e-300"}},
+      {"errors.robot_bias.heading_sd_deg", {"0", "1e-300"}},
+      {"physics:errors.robot_bias.scale_sd", {}},  // the grid's: the physics world's biases emerge
+      {"physics:errors.robot_bias.heading_sd_deg", {}},
       {"grid.count_ticks", {"0"}},  // 0: the return begins at once after a find (the study's)
       {"layout.singles", {"0"}},
       {"layout.piles.count", {"0"}},  // a group of no piles
