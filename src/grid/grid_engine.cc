@@ -112,15 +112,9 @@ GridSim::GridSim(const WorldSpec& world, const Genome& genome, const EvaluationS
   return_.assign(n, empty);
   recruit_.assign(n, empty);
 
+  // Drawn before anything else of the noise streams, and only when on (off: no draw).
   if (world.errors.robot_bias.on()) {
-    // Drawn before anything else of the noise streams, and only when on (off: no draw).
-    for (std::size_t i = 0; i < n; ++i) {
-      const double scale = std::exp(noise_[i].Normal(0.0, world.errors.robot_bias.scale_sd));
-      const double turn = noise_[i].Normal(0.0, world.errors.robot_bias.heading_sd_rad);
-      bias_scale_.push_back(scale);
-      bias_cos_.push_back(std::cos(turn));
-      bias_sin_.push_back(std::sin(turn));
-    }
+    for (std::size_t i = 0; i < n; ++i) bias_.push_back(RobotBiasFrame::Draw(world.errors.robot_bias, noise_[i]));
   }
 
   // Tick 0: everyone at the nest with a uniform heading, on the first trip.
@@ -186,20 +180,6 @@ Cell PerturbAxes(Cell c, double sd_x, double sd_y, const ArenaGeometry& arena, R
 }
 }  // namespace
 
-Vec2 GridSim::Biased(int i, const Vec2& p_W) const {
-  if (bias_scale_.empty()) return p_W;
-  const auto k = static_cast<std::size_t>(i);
-  const Vec2 d = p_W - nest_W_;
-  return nest_W_ + bias_scale_[k] * Vec2(bias_cos_[k] * d.x() - bias_sin_[k] * d.y(), bias_sin_[k] * d.x() + bias_cos_[k] * d.y());
-}
-
-Vec2 GridSim::Unbiased(int i, const Vec2& target_W) const {
-  if (bias_scale_.empty()) return target_W;
-  const auto k = static_cast<std::size_t>(i);
-  const Vec2 d = (target_W - nest_W_) / bias_scale_[k];
-  return nest_W_ + Vec2(bias_cos_[k] * d.x() + bias_sin_[k] * d.y(), -bias_sin_[k] * d.x() + bias_cos_[k] * d.y());
-}
-
 Cell GridSim::Perturb(Cell c, double sigma, const ArenaGeometry& arena, Rng& rng) {
   return sigma <= 0 ? c : PerturbAxes(c, sigma, sigma, arena, rng);
 }
@@ -222,7 +202,9 @@ void GridSim::SetTrip(int i, const Trip& trip) {
   r.target = arena_.WorldToCell(trip.target_W);
   r.intended = r.target;
   // A robot's own bias on the way out: it drives to where its biased offset is the target.
-  if (trip.kind != TripKind::kUninformed && !bias_scale_.empty()) r.target = arena_.WorldToCell(Unbiased(i, trip.target_W));
+  if (trip.kind != TripKind::kUninformed && !bias_.empty()) {
+    r.target = arena_.WorldToCell(bias_[static_cast<std::size_t>(i)].Reached(nest_W_, trip.target_W));
+  }
   const FindPlaces::Find* find = trip.kind != TripKind::kUninformed ? finds_.At(trip.target_W) : nullptr;
   r.to_find = find != nullptr;
   if (find) r.find = *find;
@@ -365,7 +347,8 @@ void GridSim::AtNest(int i) {
     ++collected_;
     visit.neighbours = r.neighbours;
     // The robot's own bias first (errors.robot_bias), then the independent error.
-    const Cell biased = bias_scale_.empty() ? r.found : arena_.WorldToCell(Biased(i, arena_.CellToWorld(r.found)));
+    const Cell biased = bias_.empty() ? r.found
+                                      : arena_.WorldToCell(bias_[static_cast<std::size_t>(i)].Recorded(nest_W_, arena_.CellToWorld(r.found)));
     const Cell recorded = world_.errors.localisation.on
                               ? PerturbByDistance(biased, world_.errors.localisation, arena_, noise_rng(i))
                               : Perturb(biased, sigma_cells_, arena_, noise_rng(i));

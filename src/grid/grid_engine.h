@@ -7,6 +7,7 @@
 
 #include "core/engine.h"
 #include "core/error_profile.h"
+#include "grid/robot_bias.h"
 #include "grid/grid_timing.h"
 #include "grid/kenneth.h"
 
@@ -173,13 +174,7 @@ class GridSim {
   std::vector<std::uint8_t> res_;
   std::vector<GridRobot> robots_;
   std::vector<Rng> motion_, noise_;
-  /// errors.robot_bias: each robot's odometry scale and the cos and sin of its heading
-  /// offset (empty when off).
-  std::vector<double> bias_scale_, bias_cos_, bias_sin_;
-  /// Where robot i records a true place (the nest plus its biased offset), and the true
-  /// place where its own biased offset is `target_W` (the inverse); identities when off.
-  Vec2 Biased(int i, const Vec2& p_W) const;
-  Vec2 Unbiased(int i, const Vec2& target_W) const;
+  std::vector<RobotBiasFrame> bias_;  ///< errors.robot_bias: each robot's (empty when off)
   std::unique_ptr<TeamController> team_;
   // Counters reported as metrics.
   long travel_steps_ = 0, search_steps_ = 0, return_steps_ = 0, pickups_ = 0, misses_ = 0,

@@ -276,30 +276,11 @@ void Executive::Control(int i) {
       const Vec2 p_est = localiser_.estimate(i).p_W;
       if ((r.travel.target_W - p_est).norm() <= 0.5 * cell_m_) {
         if (r.travel.kind != TripKind::kUninformed) {
-          const Eigen::Vector3d p = physics_.RootPose(i).translation();
-          const double e = (Vec2(p.x(), p.y()) - p_est).norm();
-          metrics_.arrival_err_sum += e;
-          metrics_.arrival_err_sq += e * e;
-          ++metrics_.arrivals;
-          // The lab's travel profile: true arrival point against the target driven to,
-          // binned by the target's distance from the nest.
-          metrics_.travel.Add((r.travel.target_W - nest_W_).norm(), Vec2(p.x(), p.y()) - r.travel.target_W);
-          if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kArrival, Vec2(p.x(), p.y()), r.travel.target_W);
-        }
-        if (r.travel.kind == TripKind::kSiteFidelity && r.find.has_find) {
-          // The whole error of a return to one's own find, as the grid's σ models it (at the
-          // recording and again on the way out): where the robot is against where it found.
-          const Eigen::Vector3d p = physics_.RootPose(i).translation();
-          metrics_.return_err_sq += (Vec2(p.x(), p.y()) - r.find.last_find_true).squaredNorm();
-          ++metrics_.returns;
-        }
-        if (r.travel.to_find) {
-          // Back at a delivered find: the true arrival against the find's true place, the
-          // robot's own (a return) or another's (a recruit), by the find's distance.
-          const Eigen::Vector3d p = physics_.RootPose(i).translation();
-          const Vec2 at = r.travel.find.true_W;
-          (r.travel.find.robot == i ? metrics_.return_error : metrics_.recruit_error)
-              .Add((at - nest_W_).norm(), Vec2(p.x(), p.y()) - at);
+          const Vec2 at = TruePlace(i);
+          const bool own_site = r.travel.kind == TripKind::kSiteFidelity && r.find.has_find;
+          metrics_.AddArrival(i, at, p_est, r.travel.target_W, nest_W_, own_site ? &r.find.last_find_true : nullptr,
+                              r.travel.to_find ? &r.travel.find : nullptr);
+          if (metrics_.trace) metrics_.trace->Event(time_s(), i, TraceEventKind::kArrival, at, r.travel.target_W);
         }
         team_.Arrived(i, Observe(i));
         BeginSearchStep(i);

@@ -55,6 +55,28 @@ Metrics PhysicsMetrics::List(double control_rate_hz, double simulated_s) const {
   };
 }
 
+void PhysicsMetrics::AddArrival(int robot, const Vec2& at, const Vec2& est, const Vec2& target_W, const Vec2& nest_W,
+                                const Vec2* own_site, const FindPlaces::Find* find) {
+  const double e = (at - est).norm();
+  arrival_err_sum += e;
+  arrival_err_sq += e * e;
+  ++arrivals;
+  // The lab's travel profile: true arrival point against the target driven to, binned by
+  // the target's distance from the nest.
+  travel.Add((target_W - nest_W).norm(), at - target_W);
+  if (own_site) {
+    // The whole error of a return to one's own find, as the grid's σ models it (at the
+    // recording and again on the way out): where the robot is against where it found.
+    return_err_sq += (at - *own_site).squaredNorm();
+    ++returns;
+  }
+  if (find) {
+    // Back at a delivered find: the true arrival against the find's true place, the robot's
+    // own (a return) or another's (a recruit), by the find's distance.
+    (find->robot == robot ? return_error : recruit_error).Add((find->true_W - nest_W).norm(), at - find->true_W);
+  }
+}
+
 void PhysicsMetrics::AppendProfiles(Metrics& out) const {
   out.push_back({"count_tag_passes", static_cast<double>(count_tag_passes)});
   out.push_back({"count_tag_detections", static_cast<double>(count_tag_detections)});

@@ -58,6 +58,12 @@ struct PhysicsMetrics {
   /// (PhysicsSim::RunTraced); nullptr otherwise. Recording never changes a tally.
   TraceLog* trace = nullptr;
 
+  /// Tallies robot `robot`'s arrival at the end of an informed trip: `at` its true place, `est`
+  /// its estimate, `target_W` the target it drove to; `own_site` the true place of its last
+  /// delivered find when the trip is a site-fidelity one with a find (else nullptr), `find`
+  /// the delivered find the target was recorded for (else nullptr).
+  void AddArrival(int robot, const Vec2& at, const Vec2& est, const Vec2& target_W, const Vec2& nest_W,
+                  const Vec2* own_site, const FindPlaces::Find* find);
   /// Counts a control period of a robot in mode `m`.
   void CountMode(PhysicsMode m) { ++mode_periods[static_cast<std::size_t>(m)]; }
   /// The metric list of an evaluation (fixed order), for `control_rate_hz` and `simulated_s`.
