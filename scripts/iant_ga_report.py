@@ -22,13 +22,12 @@ iAnt GAs; a, b and c those of issue 17's grid GAs; --label NAME=TEXT gives any o
 """
 import argparse
 import csv
-import glob
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from iant_swap_report import collected, mean_ci, ttest_rel  # noqa: E402
+from iant_swap_report import mean_ci, swap_runs, ttest_rel  # noqa: E402
 
 LABELS = {"a": "(a) grid GA, error-free", "b": "(b) grid GA, the lab's measured errors",
           "c": "(c) grid GA, calibrated", "r": "(r) iAnt GA from random genomes",
@@ -52,19 +51,9 @@ def label(name, extra):
 
 
 def read_runs(out):
-    """Collected per layout (replicate index) of each genome folder in OUT, completed ones only."""
-    runs = {}
-    for d in sorted(glob.glob(os.path.join(out, "*"))):
-        if not os.path.isdir(d):
-            continue
-        tables = [os.path.join(d, "evaluations.csv")] + sorted(glob.glob(os.path.join(d, "part-*", "evaluations.csv")))
-        held = {}
-        for t in tables:
-            if os.path.exists(t):
-                held.update(collected(t))
-        if held:
-            runs[os.path.basename(d)] = held
-    return runs
+    """Collected per layout (replicate index) of each genome folder in OUT, completed ones only
+    (iant_swap_report's reading of a swap run in parts, over every folder)."""
+    return swap_runs(out, sorted(n for n in os.listdir(out) if os.path.isdir(os.path.join(out, n))))
 
 
 def paired(x, y):
